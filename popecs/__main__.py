@@ -1,0 +1,6 @@
+"""`python -m popecs` runs the popecs command line."""
+import sys
+
+from popecs.cli import main
+
+sys.exit(main())

@@ -1,0 +1,39 @@
+"""The `popecs` command line: tools for game makers (MD2 inspection, viewing, rendering).
+
+Each concern registers its own sub-commands; this module only wires them:
+``popecs md2 info`` comes from :mod:`popecs.md2.cli`, ``popecs md2 view`` and
+``popecs md2 render`` from :mod:`popecs.render.md2_viewer`.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full argument parser, with every concern's sub-commands registered."""
+    parser = argparse.ArgumentParser(prog="popecs", description="popecs tools")
+    groups = parser.add_subparsers(dest="group", required=True)
+    md2 = groups.add_parser("md2", help="inspect, view and render Quake II MD2 models")
+    md2_commands = md2.add_subparsers(dest="command", required=True)
+    from popecs.md2 import cli as md2_cli
+
+    md2_cli.register(md2_commands)
+    try:
+        from popecs.render import md2_viewer
+    except ImportError:  # the renderer is optional for `info`
+        md2_viewer = None
+    if md2_viewer is not None:
+        md2_viewer.register(md2_commands)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the `popecs` console script; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    return int(args.func(args) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
