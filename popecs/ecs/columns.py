@@ -1,0 +1,185 @@
+"""Structure-of-arrays storage for the hot numeric state of every body.
+
+Each named column is one numpy array whose row ``i`` belongs to the entity
+``columns.entity[i]``. Rows stay dense: removing a row moves the last row
+into the hole. Systems read and write whole columns (``columns.pos[:n]``);
+game code goes through the light handles in :mod:`popecs.ecs.handles`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ColumnSpec:
+    """How one column is laid out: element dtype, trailing shape and default value."""
+
+    dtype: Any
+    shape: tuple[int, ...] = ()
+    default: Any = 0
+
+
+#: The columns every body has. Other concerns may add their own with
+#: :meth:`Columns.add_column` (the renderer adds sprite columns, for example).
+CORE_COLUMNS: dict[str, ColumnSpec] = {
+    "pos": ColumnSpec(np.float64, (2,)),
+    "prev_pos": ColumnSpec(np.float64, (2,)),
+    "vel": ColumnSpec(np.float64, (2,)),
+    "acc": ColumnSpec(np.float64, (2,)),          # the body's own acceleration (listeners, thrust)
+    "force_acc": ColumnSpec(np.float64, (2,)),    # sum of forces / mass, recomputed each step
+    "heading": ColumnSpec(np.float64),
+    "prev_heading": ColumnSpec(np.float64),
+    "radius": ColumnSpec(np.float64, (), 0.5),
+    "mass": ColumnSpec(np.float64, (), 1.0),
+    "bounciness": ColumnSpec(np.float64, (), 1.0),
+    "max_speed": ColumnSpec(np.float64, (), 3.0),
+    "fixed": ColumnSpec(np.bool_, (), False),
+    "absorber": ColumnSpec(np.bool_, (), False),
+    "edge_x": ColumnSpec(np.int8),
+    "edge_y": ColumnSpec(np.int8),
+    "age": ColumnSpec(np.float64),
+    "lifetime": ColumnSpec(np.float64, (), np.inf),
+    "forces": ColumnSpec(np.uint32),              # bit i = world force i acts on this body
+    "layer": ColumnSpec(np.uint32, (), 1),        # collision layer bits this body is on
+    "mask": ColumnSpec(np.uint32, (), 0xFFFFFFFF),  # collision layers this body collides with
+}
+
+
+class Columns:
+    """Dense, growable numpy columns with one row per live body.
+
+    ``len(columns)`` is the number of live rows; ``columns.<name>`` is the
+    live slice of that column (a view, writable). ``columns.entity[i]`` is
+    the esper entity id owning row ``i``.
+    """
+
+    def __init__(self, capacity: int = 1024, specs: dict[str, ColumnSpec] | None = None) -> None:
+        self._capacity = max(16, int(capacity))
+        self._n = 0
+        self._specs: dict[str, ColumnSpec] = {}
+        self._data: dict[str, np.ndarray] = {}
+        self._entity = np.zeros(self._capacity, dtype=np.int64)
+        self.on_move: Callable[[int, int, int], None] | None = None  # (entity, old_row, new_row)
+        for name, spec in (specs or CORE_COLUMNS).items():
+            self.add_column(name, spec)
+
+    # -- schema ---------------------------------------------------------------
+    def add_column(self, name: str, spec: ColumnSpec) -> None:
+        """Add a column (every existing row gets the default). Re-adding the same spec is a no-op."""
+        if name in self._specs:
+            if self._specs[name] != spec:
+                raise ValueError(f"column {name!r} already exists with spec {self._specs[name]}, not {spec}")
+            return
+        if name.startswith("_") or name in ("entity", "names", "add_column", "append", "remove"):
+            raise ValueError(f"column name {name!r} is reserved")
+        arr = np.empty((self._capacity, *spec.shape), dtype=spec.dtype)
+        arr[...] = spec.default
+        self._specs[name] = spec
+        self._data[name] = arr
+
+    @property
+    def names(self) -> list[str]:
+        """Names of all columns, in the order they were added."""
+        return list(self._specs)
+
+    def spec(self, name: str) -> ColumnSpec:
+        """The layout of column ``name``."""
+        return self._specs[name]
+
+    # -- access ---------------------------------------------------------------
+    def __len__(self) -> int:
+        return self._n
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        data = self.__dict__.get("_data")
+        if data is not None and name in data:
+            return data[name][: self._n]
+        raise AttributeError(f"Columns has no column {name!r}; known columns: {', '.join(self._specs)}")
+
+    def column(self, name: str) -> np.ndarray:
+        """The live slice of column ``name`` (same as attribute access)."""
+        try:
+            return self._data[name][: self._n]
+        except KeyError:
+            raise KeyError(f"no column {name!r}; known columns: {', '.join(self._specs)}") from None
+
+    def raw(self, name: str) -> np.ndarray:
+        """The whole backing array of a column, capacity rows long (for handles)."""
+        return self._data[name]
+
+    @property
+    def entity(self) -> np.ndarray:
+        """Entity id of each live row."""
+        return self._entity[: self._n]
+
+    # -- rows -----------------------------------------------------------------
+    def append(self, entity: int, values: dict[str, Any]) -> int:
+        """Add a row for ``entity`` with ``values`` (others default); returns the row index."""
+        if self._n == self._capacity:
+            self._grow(self._capacity * 2)
+        row = self._n
+        self._n += 1
+        self._entity[row] = entity
+        for name, arr in self._data.items():
+            arr[row] = values[name] if name in values else self._specs[name].default
+        unknown = set(values) - set(self._data)
+        if unknown:
+            self._n -= 1
+            raise KeyError(f"unknown column(s) {sorted(unknown)}; known columns: {', '.join(self._specs)}")
+        return row
+
+    def remove(self, row: int) -> None:
+        """Remove ``row``, moving the last row into its place (reported via ``on_move``)."""
+        last = self._n - 1
+        if not 0 <= row <= last:
+            raise IndexError(f"row {row} out of range 0..{last}")
+        if row != last:
+            for arr in self._data.values():
+                arr[row] = arr[last]
+            moved = int(self._entity[last])
+            self._entity[row] = moved
+            if self.on_move is not None:
+                self.on_move(moved, last, row)
+        self._n = last
+
+    def clear(self) -> None:
+        """Drop every row (capacity is kept)."""
+        self._n = 0
+
+    def _grow(self, capacity: int) -> None:
+        for name, arr in self._data.items():
+            new = np.empty((capacity, *arr.shape[1:]), dtype=arr.dtype)
+            new[: self._n] = arr[: self._n]
+            new[self._n:] = self._specs[name].default
+            self._data[name] = new
+        ent = np.zeros(capacity, dtype=np.int64)
+        ent[: self._n] = self._entity[: self._n]
+        self._entity = ent
+        self._capacity = capacity
+
+    # -- snapshots ------------------------------------------------------------
+    def snapshot(self) -> dict[str, np.ndarray]:
+        """Copies of every live column plus ``entity`` (for save files and digests)."""
+        snap = {name: arr[: self._n].copy() for name, arr in self._data.items()}
+        snap["entity"] = self._entity[: self._n].copy()
+        return snap
+
+    def restore(self, snap: dict[str, np.ndarray]) -> None:
+        """Replace all rows with a snapshot made by :meth:`snapshot` (same schema required)."""
+        n = len(snap["entity"])
+        missing = set(self._data) - set(snap)
+        if missing:
+            raise KeyError(f"snapshot lacks column(s) {sorted(missing)}")
+        if n > self._capacity:
+            self._n = 0
+            self._grow(max(n, self._capacity * 2))
+        for name, arr in self._data.items():
+            src = np.asarray(snap[name])
+            if src.shape != (n, *arr.shape[1:]):
+                raise ValueError(f"snapshot column {name!r} has shape {src.shape}, expected {(n, *arr.shape[1:])}")
+            arr[:n] = src
+        self._entity[:n] = snap["entity"]
+        self._n = n

@@ -1,0 +1,95 @@
+"""Forces: Pop's cForce family as bulk numpy operations.
+
+A force computes the acceleration it gives a set of rows (Pop:
+acceleration = sum of forces / mass). Each world force has a bit; a body's
+``forces`` column says which forces act on it. Write your own force by
+subclassing :class:`Force` (a dataclass, so save files can rebuild it) and
+decorating it with :func:`popecs.ecs.components.component`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from popecs.ecs import validate as v
+from popecs.ecs.columns import Columns
+from popecs.ecs.components import component
+
+
+class Force:
+    """Base of all forces: ``acceleration(columns, rows)`` returns (k, 2) or a broadcastable (2,)."""
+
+    def acceleration(self, columns: Columns, rows: np.ndarray | slice) -> np.ndarray:
+        """Acceleration this force gives the bodies in ``rows`` (force / mass)."""
+        raise NotImplementedError
+
+
+def _unit(direction: tuple[float, float], where: str) -> tuple[float, float]:
+    dx, dy = v.vec2(where, direction)
+    norm = math.hypot(dx, dy)
+    if norm == 0:
+        raise v.ComponentValueError(f"{where} must be a non-zero vector, got {direction!r}")
+    return dx / norm, dy / norm
+
+
+@component
+@dataclass
+class Gravity(Force):
+    """Uniform gravity: force = intensity * mass * direction, so every body accelerates alike."""
+
+    intensity: float = 25.0
+    direction: tuple = (0.0, -1.0)
+
+    def __post_init__(self) -> None:
+        self.intensity = v.finite_scalar("Gravity.intensity", self.intensity)
+        self.direction = _unit(self.direction, "Gravity.direction")
+        self._acc = np.array(self.direction) * self.intensity
+
+    def acceleration(self, columns: Columns, rows) -> np.ndarray:
+        return self._acc
+
+
+@component
+@dataclass
+class Drag(Force):
+    """Drag toward a wind velocity: force = coefficient * (wind - velocity)."""
+
+    coefficient: float = 0.5
+    wind: tuple = (0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        self.coefficient = v.non_negative("Drag.coefficient", self.coefficient)
+        self.wind = v.vec2("Drag.wind", self.wind)
+        self._wind = np.array(self.wind)
+
+    def acceleration(self, columns: Columns, rows) -> np.ndarray:
+        vel = columns.vel[rows]
+        mass = columns.mass[rows]
+        return (self.coefficient * (self._wind - vel)) / mass[:, None]
+
+
+@component
+@dataclass
+class PointGravity(Force):
+    """Attraction toward a point: force = intensity * mass / max(d, min_distance)**2 along the line to it."""
+
+    intensity: float = 10.0
+    center: tuple = (0.0, 0.0)
+    min_distance: float = 0.5
+    _center: np.ndarray = field(init=False, repr=False, compare=False, default=None)
+
+    def __post_init__(self) -> None:
+        self.intensity = v.finite_scalar("PointGravity.intensity", self.intensity)
+        self.center = v.vec2("PointGravity.center", self.center)
+        self.min_distance = v.positive("PointGravity.min_distance", self.min_distance)
+        self._center = np.array(self.center)
+
+    def acceleration(self, columns: Columns, rows) -> np.ndarray:
+        delta = self._center - columns.pos[rows]
+        dist = np.maximum(np.hypot(delta[:, 0], delta[:, 1]), self.min_distance)
+        return delta * (self.intensity / dist**3)[:, None]
+
+
+FORCE_TYPES: dict[str, type[Force]] = {"gravity": Gravity, "drag": Drag, "point_gravity": PointGravity}

@@ -1,0 +1,100 @@
+"""The physics systems: forces, integration with edges, and ageing, all over whole columns."""
+from __future__ import annotations
+
+import numpy as np
+
+from popecs.ecs import priorities
+from popecs.ecs.system import System
+from popecs.physics.border import apply_edges
+
+
+class ForceSystem(System):
+    """Sums each body's forces into ``force_acc`` (acceleration = sum F / m)."""
+
+    priority = priorities.FORCES
+
+    def process(self, dt: float) -> None:
+        cols = self.world.columns
+        n = len(cols)
+        force_acc = cols.force_acc
+        force_acc[:] = 0.0
+        if n == 0 or not self.world.forces:
+            return
+        masks = cols.forces
+        for bit, force in enumerate(self.world.forces.values()):
+            flag = np.uint32(1 << bit)
+            has = (masks & flag) != 0
+            count = int(np.count_nonzero(has))
+            if count == 0:
+                continue
+            rows = slice(None) if count == n else np.flatnonzero(has)
+            force_acc[rows] += force.acceleration(cols, rows)
+
+
+class IntegrateSystem(System):
+    """Moves bodies: v += a dt, clamp to max speed, x += v dt, then the border's edge strategies.
+
+    Fixed bodies do not move. Bodies that hit a ``die`` edge are queued for deletion.
+    """
+
+    priority = priorities.INTEGRATE
+
+    def process(self, dt: float) -> None:
+        world = self.world
+        cols = world.columns
+        if len(cols) == 0:
+            return
+        pos, vel = cols.pos, cols.vel
+        cols.prev_pos[:] = pos
+        cols.prev_heading[:] = cols.heading
+        fixed = cols.fixed
+        any_fixed = bool(fixed.any())
+        moving = ~fixed if any_fixed else slice(None)
+        acc = cols.acc + cols.force_acc
+        if any_fixed:
+            vel[moving] += acc[moving] * dt
+        else:
+            vel += acc * dt
+        max_speed = cols.max_speed
+        speed2 = np.einsum("ij,ij->i", vel, vel)
+        over = speed2 > max_speed * max_speed
+        if over.any():
+            idx = np.flatnonzero(over)
+            vel[idx] *= (max_speed[idx] / np.sqrt(speed2[idx]))[:, None]
+        if any_fixed:
+            pos[moving] += vel[moving] * dt
+        else:
+            pos += vel * dt
+        dead = apply_edges(world.border, pos, vel, cols.radius, cols.bounciness, cols.edge_x, cols.edge_y)
+        if len(dead):
+            world.delete_rows_later(dead)
+
+
+class AgeSystem(System):
+    """Ages bodies and queues those past their lifetime for deletion."""
+
+    priority = priorities.INTEGRATE - 1
+
+    def process(self, dt: float) -> None:
+        cols = self.world.columns
+        if len(cols) == 0:
+            return
+        age = cols.age
+        age += dt
+        expired = np.flatnonzero(age >= cols.lifetime)
+        if len(expired):
+            self.world.delete_rows_later(expired)
+
+
+class LifecycleSystem(System):
+    """Applies the step's deferred deletes and spawns at one fixed point (Pop's service requests)."""
+
+    priority = priorities.LIFECYCLE
+
+    def process(self, dt: float) -> None:
+        self.world.flush()
+
+
+def physics_systems(world) -> list[System]:
+    """The standard physics and lifecycle systems for ``world``."""
+    return [ForceSystem(world), IntegrateSystem(world), AgeSystem(world), LifecycleSystem(world)]
