@@ -1,0 +1,168 @@
+"""The in-memory MD2 model: decoded arrays, frame interpolation and render-ready arrays."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from popecs.md2.animations import DEFAULT_FPS, animation_fps, derive_animations
+from popecs.md2.errors import MD2Error
+from popecs.md2.normals import NORMALS
+
+
+@dataclass(eq=False)
+class GLCommand:
+    """One GL command of an MD2: a triangle strip or fan.
+
+    ``texcoords`` float32 (n, 2) are already in 0..1; ``indices`` (n,) are
+    vertex indices into the model's frames.
+    """
+
+    kind: str  # "strip" or "fan"
+    texcoords: np.ndarray
+    indices: np.ndarray
+
+    def triangles(self) -> list[tuple[int, int, int]]:
+        """The (vertex, vertex, vertex) triangles this command draws, in GL's winding."""
+        idx = [int(i) for i in self.indices]
+        out = []
+        for i in range(len(idx) - 2):
+            if self.kind == "fan":
+                out.append((idx[0], idx[i + 1], idx[i + 2]))
+            elif i % 2 == 0:
+                out.append((idx[i], idx[i + 1], idx[i + 2]))
+            else:
+                out.append((idx[i + 1], idx[i], idx[i + 2]))
+        return out
+
+
+@dataclass(eq=False)
+class UnweldedMesh:
+    """Render arrays with one vertex per distinct (vertex index, st index) pair.
+
+    A renderer uploads ``texcoords`` and ``indices`` once and one frame of
+    ``positions`` / ``normals`` (or two, to blend) per draw. ``indices``
+    keep the file's triangle winding.
+    """
+
+    positions: np.ndarray  # float32 (frames, n, 3)
+    normals: np.ndarray  # float32 (frames, n, 3)
+    texcoords: np.ndarray  # float32 (n, 2)
+    indices: np.ndarray  # uint32 (tris, 3)
+    vertex_ids: np.ndarray  # int (n,): the model vertex each render vertex comes from
+    st_ids: np.ndarray  # int (n,): the model st each render vertex comes from
+
+
+@dataclass(eq=False)
+class MD2Model:
+    """A decoded MD2 model; every array is numpy, built in bulk.
+
+    Construct one with :func:`popecs.md2.load` or
+    :func:`popecs.md2.builder.build_model`, or directly from arrays.
+    ``normal_indices`` is the source of truth for normals (``normals`` is
+    the table lookup); ``frame_scale`` / ``frame_translate`` hold the
+    quantisation grid the positions were read from, so that saving a loaded
+    model reproduces its bytes (the writer recomputes them when positions
+    no longer fit). ``animations`` is derived from ``frame_names`` when not
+    given. The unwelded mesh is cached: call :meth:`clear_cache` after
+    changing arrays in place.
+    """
+
+    skin_width: int
+    skin_height: int
+    skins: list[str]
+    frame_names: list[str]
+    positions: np.ndarray  # float32 (frames, verts, 3)
+    normal_indices: np.ndarray  # uint8 (frames, verts)
+    texcoords: np.ndarray  # float32 (num_st, 2)
+    triangles: np.ndarray  # int (tris, 3) vertex indices
+    triangle_texcoords: np.ndarray  # int (tris, 3) st indices
+    glcmds: list[GLCommand] = field(default_factory=list)
+    animations: dict[str, tuple[int, int]] | None = None
+    frame_scale: np.ndarray | None = None  # float32 (frames, 3)
+    frame_translate: np.ndarray | None = None  # float32 (frames, 3)
+    normals: np.ndarray | None = None  # float32 (frames, verts, 3); derived when None
+    _unwelded: UnweldedMesh | None = field(default=None, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.animations is None:
+            self.animations = derive_animations(self.frame_names)
+        if self.normals is None:
+            self.normals = NORMALS[self.normal_indices]
+
+    @property
+    def num_frames(self) -> int:
+        """How many frames the model has."""
+        return int(self.positions.shape[0])
+
+    @property
+    def num_vertices(self) -> int:
+        """How many vertices each frame has."""
+        return int(self.positions.shape[1])
+
+    def animation_fps(self, name: str, default: float = DEFAULT_FPS) -> float:
+        """Frames per second to play animation ``name`` at (standard table, else ``default``)."""
+        return animation_fps(name, default)
+
+    def _check_frame(self, frame: int, what: str) -> int:
+        if not 0 <= int(frame) < self.num_frames:
+            raise MD2Error(f"{what} {frame} is out of range: the model has frames 0..{self.num_frames - 1}")
+        return int(frame)
+
+    def interpolate(self, frame_a: int, frame_b: int, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Blend two frames: positions (verts, 3) and unit normals (verts, 3) at ``t`` in 0..1.
+
+        ``t = 0`` gives ``frame_a``, ``t = 1`` gives ``frame_b``. Frames out
+        of range raise :class:`MD2Error`.
+        """
+        a = self._check_frame(frame_a, "frame_a")
+        b = self._check_frame(frame_b, "frame_b")
+        t = np.float32(t)
+        pos = self.positions[a] + (self.positions[b] - self.positions[a]) * t
+        nrm = self.normals[a] + (self.normals[b] - self.normals[a]) * t
+        length = np.linalg.norm(nrm, axis=1, keepdims=True)
+        # opposite normals blend to zero at t = 0.5: keep frame_a's there
+        nrm = np.where(length > 1e-6, nrm / np.maximum(length, 1e-6), self.normals[a])
+        return pos.astype(np.float32), nrm.astype(np.float32)
+
+    def unwelded(self) -> UnweldedMesh:
+        """The render arrays (one vertex per distinct (vertex, st) pair), computed once and cached."""
+        if self._unwelded is None:
+            tris = np.asarray(self.triangles, dtype=np.int64).reshape(-1, 3)
+            sts = np.asarray(self.triangle_texcoords, dtype=np.int64).reshape(-1, 3)
+            num_st = max(len(self.texcoords), 1)
+            keys = (tris * num_st + sts).ravel()
+            unique, inverse = np.unique(keys, return_inverse=True)
+            vertex_ids, st_ids = unique // num_st, unique % num_st
+            self._unwelded = UnweldedMesh(
+                positions=np.ascontiguousarray(self.positions[:, vertex_ids], dtype=np.float32),
+                normals=np.ascontiguousarray(self.normals[:, vertex_ids], dtype=np.float32),
+                texcoords=np.ascontiguousarray(self.texcoords[st_ids], dtype=np.float32).reshape(-1, 2),
+                indices=inverse.reshape(-1, 3).astype(np.uint32),
+                vertex_ids=vertex_ids,
+                st_ids=st_ids,
+            )
+        return self._unwelded
+
+    def clear_cache(self) -> None:
+        """Forget the cached unwelded mesh (after changing arrays in place)."""
+        self._unwelded = None
+
+    def bounding_box(self) -> tuple[np.ndarray, np.ndarray]:
+        """(min (3,), max (3,)) over every vertex of every frame; zeros for an empty model."""
+        if self.positions.size == 0:
+            return np.zeros(3, np.float32), np.zeros(3, np.float32)
+        flat = self.positions.reshape(-1, 3)
+        return flat.min(axis=0), flat.max(axis=0)
+
+    def mean_radius(self) -> float:
+        """Mean over frames of the largest distance of a vertex from that frame's bbox centre.
+
+        Pop scales a critter's model by ``radius / (0.85 * mean_radius())``.
+        """
+        if self.positions.size == 0:
+            return 0.0
+        lo, hi = self.positions.min(axis=1), self.positions.max(axis=1)
+        centre = (lo + hi) / 2
+        dist = np.linalg.norm(self.positions - centre[:, None, :], axis=2)
+        return float(dist.max(axis=1).mean())

@@ -1,0 +1,199 @@
+"""Reading MD2 files: validate the header against the file, then decode every section in bulk.
+
+Sizes are checked against the file length before anything is allocated, so
+a corrupt file raises :class:`MD2Error` quickly and never asks for more
+memory than the file could describe.
+"""
+from __future__ import annotations
+
+import io
+import os
+from pathlib import Path
+from typing import BinaryIO, Union
+
+import numpy as np
+
+from popecs.md2 import format as fmt
+from popecs.md2.errors import MD2Error
+from popecs.md2.model import GLCommand, MD2Model
+
+Source = Union[str, os.PathLike, bytes, bytearray, memoryview, BinaryIO]
+
+
+def load(source: Source) -> MD2Model:
+    """Read an MD2 model from a path, a binary file object or bytes.
+
+    Raises :class:`MD2Error` for every malformed input, naming the field
+    and the offending value or offset.
+    """
+    return parse(_read_bytes(source))
+
+
+def _read_bytes(source: Source) -> bytes:
+    if isinstance(source, (bytes, bytearray, memoryview)):
+        return bytes(source)
+    if isinstance(source, (str, os.PathLike)):
+        try:
+            return Path(source).read_bytes()
+        except OSError as exc:
+            raise MD2Error(f"cannot read MD2 file {os.fspath(source)!r}: {exc.strerror or exc}") from exc
+    if hasattr(source, "read"):
+        try:
+            data = source.read()
+        except (OSError, ValueError) as exc:
+            raise MD2Error(f"cannot read MD2 from file object: {exc}") from exc
+        if not isinstance(data, (bytes, bytearray, memoryview)):
+            raise MD2Error(f"MD2 file object must be opened in binary mode (read() gave {type(data).__name__})")
+        return bytes(data)
+    raise MD2Error(f"MD2 source must be a path, bytes or a binary file object, not {type(source).__name__}")
+
+
+def parse(data: bytes) -> MD2Model:
+    """Decode the bytes of a whole MD2 file (trailing bytes after ``ofs_end`` are ignored)."""
+    h = read_header(data)
+    nf, nv = h["num_frames"], h["num_xyz"]
+    skins = _read_skins(data, h)
+    texcoords = _read_st(data, h)
+    triangles, triangle_st = _read_triangles(data, h)
+    frames = np.frombuffer(data, dtype=fmt.frame_dtype(nv), count=nf, offset=h["ofs_frames"]) if nf else None
+    if frames is None:
+        scale = translate = np.zeros((0, 3), np.float32)
+        verts = np.zeros((0, nv, 4), np.uint8)
+        names: list[str] = []
+    else:
+        scale, translate, verts = frames["scale"], frames["translate"], frames["verts"]
+        names = [_cstring(n) for n in frames["name"]]
+        _check_finite(scale, "scale")
+        _check_finite(translate, "translate")
+    normal_indices = np.ascontiguousarray(verts[..., 3])
+    if normal_indices.size and int(normal_indices.max()) >= fmt.NUM_NORMALS:
+        f, v = np.argwhere(normal_indices >= fmt.NUM_NORMALS)[0]
+        raise MD2Error(f"frame {f} vertex {v}: normal index {normal_indices[f, v]} "
+                       f"(expected < {fmt.NUM_NORMALS})")
+    positions = verts[..., :3].astype(np.float32) * scale[:, None, :] + translate[:, None, :]
+    return MD2Model(
+        skin_width=h["skin_width"], skin_height=h["skin_height"], skins=skins, frame_names=names,
+        positions=positions, normal_indices=normal_indices, texcoords=texcoords,
+        triangles=triangles, triangle_texcoords=triangle_st, glcmds=_read_glcmds(data, h),
+        frame_scale=np.array(scale, np.float32), frame_translate=np.array(translate, np.float32),
+    )
+
+
+def read_header(data: bytes) -> dict[str, int]:
+    """The 17 header fields as a dict, checked for magic, version, counts, limits and section bounds."""
+    if len(data) < fmt.HEADER_BYTES:
+        raise MD2Error(f"file is {len(data)} bytes, shorter than the {fmt.HEADER_BYTES}-byte MD2 header")
+    raw = np.frombuffer(data, dtype=fmt.HEADER_DTYPE, count=1)[0]
+    h = {name: int(raw[name]) for name in fmt.HEADER_FIELDS}
+    if h["magic"] != fmt.MAGIC:
+        raise MD2Error(f"magic is {data[:4]!r} ({h['magic']}), expected b'IDP2' ({fmt.MAGIC})")
+    if h["version"] != fmt.VERSION:
+        raise MD2Error(f"version is {h['version']}, expected {fmt.VERSION}")
+    for name in ("skin_width", "skin_height"):
+        if h[name] < 0:
+            raise MD2Error(f"{name} is {h[name]}, expected >= 0")
+    for name, limit in fmt.COUNT_LIMITS.items():
+        if h[name] < 0:
+            raise MD2Error(f"{name} is {h[name]}, expected >= 0")
+        if limit is not None and h[name] > limit:
+            raise MD2Error(f"{name} is {h[name]}, above the engine limit of {limit}")
+    if h["num_st"] and (h["skin_width"] == 0 or h["skin_height"] == 0):
+        raise MD2Error(f"skin size is {h['skin_width']}x{h['skin_height']} with {h['num_st']} texcoords; "
+                       f"expected a non-zero skin_width and skin_height")
+    if h["framesize"] != fmt.framesize_for(h["num_xyz"]):
+        raise MD2Error(f"framesize is {h['framesize']}, expected 40 + 4 * num_xyz = "
+                       f"{fmt.framesize_for(h['num_xyz'])}")
+    end = h["ofs_end"]
+    if not fmt.HEADER_BYTES <= end <= len(data):
+        raise MD2Error(f"ofs_end is {end}, expected between {fmt.HEADER_BYTES} and the file size {len(data)}")
+    sizes = {
+        "skins": h["num_skins"] * fmt.SKIN_NAME_BYTES,
+        "st": h["num_st"] * fmt.ST_DTYPE.itemsize,
+        "tris": h["num_tris"] * fmt.TRIANGLE_DTYPE.itemsize,
+        "frames": h["num_frames"] * h["framesize"],
+        "glcmds": h["num_glcmds"] * 4,
+    }
+    for section, size in sizes.items():
+        ofs = h[f"ofs_{section}"]
+        if size == 0:
+            continue
+        if ofs < fmt.HEADER_BYTES or ofs + size > end:
+            raise MD2Error(f"ofs_{section} is {ofs}: its {size} bytes would end at {ofs + size}, outside "
+                           f"{fmt.HEADER_BYTES}..ofs_end ({end})")
+    return h
+
+
+def _cstring(raw: bytes) -> str:
+    return raw.split(b"\0", 1)[0].decode("latin-1")
+
+
+def _check_finite(values: np.ndarray, field: str) -> None:
+    bad = ~np.isfinite(values)
+    if bad.any():
+        f = int(np.argwhere(bad)[0][0])
+        raise MD2Error(f"frame {f}: {field} is {values[f].tolist()}, expected finite numbers")
+
+
+def _read_skins(data: bytes, h: dict[str, int]) -> list[str]:
+    """Skin names with empty slots dropped and backslashes normalised to '/'."""
+    raw = np.frombuffer(data, dtype=fmt.SKIN_DTYPE, count=h["num_skins"], offset=h["ofs_skins"]) \
+        if h["num_skins"] else []
+    names = (_cstring(bytes(r)).strip().replace("\\", "/") for r in raw)
+    return [n for n in names if n]
+
+
+def _read_st(data: bytes, h: dict[str, int]) -> np.ndarray:
+    if not h["num_st"]:
+        return np.zeros((0, 2), np.float32)
+    st = np.frombuffer(data, dtype=fmt.ST_DTYPE, count=h["num_st"], offset=h["ofs_st"])
+    out = np.empty((len(st), 2), np.float32)
+    out[:, 0] = st["s"] / np.float32(h["skin_width"])
+    out[:, 1] = st["t"] / np.float32(h["skin_height"])
+    return out
+
+
+def _read_triangles(data: bytes, h: dict[str, int]) -> tuple[np.ndarray, np.ndarray]:
+    if not h["num_tris"]:
+        return np.zeros((0, 3), np.int32), np.zeros((0, 3), np.int32)
+    tris = np.frombuffer(data, dtype=fmt.TRIANGLE_DTYPE, count=h["num_tris"], offset=h["ofs_tris"])
+    xyz, st = tris["xyz"].astype(np.int32), tris["st"].astype(np.int32)
+    for arr, count, what in ((xyz, h["num_xyz"], "vertex"), (st, h["num_st"], "st")):
+        bad = arr >= count
+        if bad.any():
+            t, c = np.argwhere(bad)[0]
+            raise MD2Error(f"triangle {t}: {what} index {arr[t, c]} out of range (num_{'xyz' if what == 'vertex' else 'st'} "
+                           f"is {count}) at offset {h['ofs_tris'] + 12 * int(t)}")
+    return xyz, st
+
+
+def _read_glcmds(data: bytes, h: dict[str, int]) -> list[GLCommand]:
+    """Decode the strip/fan stream; every run must end inside the section and name valid vertices."""
+    n_words = h["num_glcmds"]
+    if not n_words:
+        return []
+    ofs = h["ofs_glcmds"]
+    words = np.frombuffer(data, dtype="<i4", count=n_words, offset=ofs)
+    commands: list[GLCommand] = []
+    pos = 0
+    while True:
+        if pos >= n_words:
+            raise MD2Error(f"glcmds: no terminating 0 within num_glcmds ({n_words}) words "
+                           f"(section at offset {ofs})")
+        count = int(words[pos])
+        if count == 0:
+            return commands
+        n = abs(count)
+        stop = pos + 1 + 3 * n
+        if stop > n_words:
+            raise MD2Error(f"glcmds: command at word {pos} (offset {ofs + 4 * pos}) has {n} vertices, "
+                           f"running past the section's {n_words} words")
+        run = np.frombuffer(data, dtype=fmt.GLCMD_VERTEX_DTYPE, count=n, offset=ofs + 4 * (pos + 1))
+        indices = run["index"].astype(np.int32)
+        bad = (indices < 0) | (indices >= h["num_xyz"])
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise MD2Error(f"glcmds: command at word {pos} (offset {ofs + 4 * pos}) vertex {k}: "
+                           f"index {indices[k]} out of range (num_xyz is {h['num_xyz']})")
+        texcoords = np.stack([run["s"], run["t"]], axis=1).astype(np.float32)
+        commands.append(GLCommand("strip" if count > 0 else "fan", texcoords, indices))
+        pos = stop
