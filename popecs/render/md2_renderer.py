@@ -1,0 +1,212 @@
+"""Instanced, animated MD2 models: one draw call per model, however many critters.
+
+:meth:`MD2Renderer.upload` sends a model to the GPU once: every frame's
+positions and normals into one float texture, texcoords and triangle indices
+into buffers, the skin into a texture (a checker when the skin is missing).
+:meth:`MD2Renderer.draw` then takes per-instance numpy columns (position,
+heading, scale, frame_a, frame_b, blend), packs them into one instance
+buffer, and issues a single instanced draw; the vertex shader interpolates.
+
+:meth:`MD2Renderer.draw_cpu` is the classic path kept as a benchmark
+baseline: interpolate each instance's pose with numpy, upload it, one draw
+call per instance.
+
+Placement: the model is centred on its bounding box (over all frames) and
+stands upright in the x-y world plane, facing +x at heading 0 and -x at pi.
+:func:`scale_for_radius` gives Pop's cSpriteQuake scale for a critter radius.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from popecs.camera import Camera, gl_bytes
+from popecs.render.buffers import InstanceBuffer, vertex_array
+from popecs.render.shaders import load_program
+from popecs.render.skins import resolve_skin
+from popecs.render.stats import RenderStats
+
+ROW_FLOATS = 8
+INSTANCE_ATTRS = [("3f", "i_pos"), ("1f", "i_yaw"), ("1f", "i_scale"), ("2f", "i_frames"), ("1f", "i_blend")]
+FRAME_TEXTURE_WIDTH = 4096
+LIGHT = np.array([-0.4, 0.6, 0.7], dtype=np.float32) / np.linalg.norm([-0.4, 0.6, 0.7])
+
+
+def scale_for_radius(model, radius: float) -> float:
+    """Pop's cSpriteQuake scale: ``radius / (0.85 * model.mean_radius())``."""
+    mean = float(model.mean_radius())
+    return float(radius) / (0.85 * mean) if mean > 0 else 1.0
+
+
+def _matrix(view: Camera | np.ndarray) -> bytes:
+    return gl_bytes(view.view_projection() if isinstance(view, Camera) else view)
+
+
+@dataclass(eq=False)
+class MD2Mesh:
+    """One model's GPU resources, shared by every instance drawn with it."""
+
+    model: object
+    num_vertices: int
+    num_frames: int
+    index_count: int
+    offset: np.ndarray          # model-space offset that centres the bounding box
+    frames: moderngl.Texture
+    skin: moderngl.Texture
+    skin_is_checker: bool
+    vao: moderngl.VertexArray
+    stream: InstanceBuffer
+    cpu_vbo: moderngl.Buffer | None = None
+    cpu_vao: moderngl.VertexArray | None = None
+
+    def release(self) -> None:
+        """Free the textures and buffers."""
+        for obj in (self.vao, self.frames, self.skin, self.cpu_vao, self.cpu_vbo):
+            if obj is not None:
+                obj.release()
+        self.stream.release()
+
+
+class MD2Renderer:
+    """Uploads MD2 models and draws their instances into the bound framebuffer."""
+
+    def __init__(self, ctx: moderngl.Context, stats: RenderStats | None = None) -> None:
+        self.ctx = ctx
+        self.stats = stats if stats is not None else RenderStats()
+        self.program = load_program(ctx, "md2")
+        self._cpu_program: moderngl.Program | None = None
+
+    # -- upload ----------------------------------------------------------------
+    def upload(self, model, skin: str | os.PathLike | np.ndarray | None = None,
+               model_path: str | os.PathLike | None = None, *, center: bool = True) -> MD2Mesh:
+        """Send ``model`` (a popecs.md2.MD2Model) to the GPU once; returns its MD2Mesh.
+
+        ``skin`` is an image array, a skin path, or None to look beside
+        ``model_path``; a missing or unreadable skin gives a checker texture
+        and one warning naming the file.
+        """
+        ctx = self.ctx
+        mesh = model.unwelded()
+        frames, n = int(mesh.positions.shape[0]), int(mesh.positions.shape[1])
+        texels = np.empty((frames, n, 2, 4), dtype=np.float32)
+        texels[:, :, 0, :3] = mesh.positions
+        texels[:, :, 1, :3] = mesh.normals
+        texels[..., 3] = 0.0
+        flat = texels.reshape(-1, 4)
+        width = min(FRAME_TEXTURE_WIDTH, max(1, len(flat)))
+        rows = -(-len(flat) // width)
+        padded = np.zeros((rows * width, 4), dtype=np.float32)
+        padded[: len(flat)] = flat
+        frame_tex = ctx.texture((width, rows), 4, padded.tobytes(), dtype="f4")
+        frame_tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+
+        rgba, is_checker = resolve_skin(skin, model, model_path)
+        skin_tex = ctx.texture((rgba.shape[1], rgba.shape[0]), 4, np.ascontiguousarray(rgba).tobytes())
+        skin_tex.filter = (moderngl.NEAREST, moderngl.NEAREST) if is_checker else (moderngl.LINEAR, moderngl.LINEAR)
+
+        lo, hi = model.bounding_box()
+        offset = -(np.asarray(lo, np.float32) + np.asarray(hi, np.float32)) / 2 if center else np.zeros(3, np.float32)
+        uv = ctx.buffer(np.ascontiguousarray(mesh.texcoords, dtype=np.float32).tobytes())
+        ibo = ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32).tobytes())
+        stream = InstanceBuffer(ctx, ROW_FLOATS, capacity=64)
+        vao = vertex_array(ctx, self.program, [(uv, [("2f", "in_uv")], False), (stream.buffer, INSTANCE_ATTRS, True)],
+                           index_buffer=ibo)
+        return MD2Mesh(model=model, num_vertices=n, num_frames=frames, index_count=int(mesh.indices.size),
+                       offset=offset.astype(np.float32), frames=frame_tex, skin=skin_tex, skin_is_checker=is_checker,
+                       vao=vao, stream=stream)
+
+    # -- the instanced path ----------------------------------------------------
+    def _begin(self, program: moderngl.Program, mesh: MD2Mesh, view) -> None:
+        ctx = self.ctx
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        ctx.disable(moderngl.BLEND | moderngl.CULL_FACE)
+        program["u_mvp"].write(_matrix(view))
+        program["u_offset"].value = tuple(float(v) for v in mesh.offset)
+        program["u_light"].value = tuple(float(v) for v in LIGHT)
+        mesh.skin.use(location=0)
+        program["u_skin"].value = 0
+
+    def draw(self, mesh: MD2Mesh, view: Camera | np.ndarray, positions: np.ndarray, headings, scales,
+             frame_a, frame_b, blend) -> int:
+        """Draw N instances of ``mesh`` in one draw call; returns N.
+
+        ``positions`` is (N, 2) world x, y (z = 0) or (N, 3); ``headings``
+        (yaw, radians), ``scales``, ``frame_a``, ``frame_b``, ``blend`` are
+        (N,) arrays or scalars. ``view`` is a Camera or a 4x4 view-projection.
+        """
+        positions = np.asarray(positions)
+        n = len(positions)
+        if n == 0:
+            return 0
+        rows = mesh.stream.rows(n)
+        dims = positions.shape[1]
+        rows[:, :dims] = positions
+        if dims == 2:
+            rows[:, 2] = 0.0
+        rows[:, 3] = headings
+        rows[:, 4] = scales
+        last = mesh.num_frames - 1
+        rows[:, 5] = np.clip(frame_a, 0, last)
+        rows[:, 6] = np.clip(frame_b, 0, last)
+        rows[:, 7] = blend
+        mesh.stream.upload(n)
+        prog = self.program
+        self._begin(prog, mesh, view)
+        mesh.frames.use(location=1)
+        prog["u_frames"].value = 1
+        prog["u_nverts"].value = mesh.num_vertices
+        prog["u_width"].value = mesh.frames.width
+        mesh.vao.render(moderngl.TRIANGLES, vertices=mesh.index_count, instances=n)
+        self.stats.record("md2", n)
+        return n
+
+    # -- the CPU baseline ------------------------------------------------------
+    def draw_cpu(self, mesh: MD2Mesh, view: Camera | np.ndarray, positions: np.ndarray, headings, scales,
+                 frame_a, frame_b, blend) -> int:
+        """Same arguments as :meth:`draw`; interpolates on the CPU, one upload + draw call per instance."""
+        if self._cpu_program is None:
+            self._cpu_program = load_program(self.ctx, "md2_cpu")
+        prog = self._cpu_program
+        um = mesh.model.unwelded()
+        if mesh.cpu_vao is None:
+            mesh.cpu_vbo = self.ctx.buffer(reserve=mesh.num_vertices * 8 * 4, dynamic=True)
+            uv = self.ctx.buffer(np.ascontiguousarray(um.texcoords, np.float32).tobytes())
+            ibo = self.ctx.buffer(np.ascontiguousarray(um.indices, np.uint32).tobytes())
+            mesh.cpu_vao = vertex_array(self.ctx, prog, [(mesh.cpu_vbo, [("3f", "in_pos"), ("3f", "in_normal")], False),
+                                                         (uv, [("2f", "in_uv")], False)], index_buffer=ibo)
+        positions = np.asarray(positions, dtype=np.float64)
+        n = len(positions)
+        pos3 = np.zeros((n, 3)) if positions.shape[1] == 2 else positions
+        if positions.shape[1] == 2:
+            pos3[:, :2] = positions
+        headings, scales, blend = (np.broadcast_to(np.asarray(v, np.float64), (n,)) for v in (headings, scales, blend))
+        last = mesh.num_frames - 1
+        fa = np.clip(np.broadcast_to(np.asarray(frame_a), (n,)).astype(int), 0, last)
+        fb = np.clip(np.broadcast_to(np.asarray(frame_b), (n,)).astype(int), 0, last)
+        self._begin(prog, mesh, view)
+        vertex = np.empty((mesh.num_vertices, 6), dtype=np.float32)
+        for i in range(n):
+            t = np.float32(blend[i])
+            pa, pb = um.positions[fa[i]], um.positions[fb[i]]
+            na, nb = um.normals[fa[i]], um.normals[fb[i]]
+            vertex[:, :3] = pa + (pb - pa) * t
+            vertex[:, 3:] = na + (nb - na) * t
+            mesh.cpu_vbo.orphan()
+            mesh.cpu_vbo.write(vertex)
+            prog["u_pos"].value = tuple(pos3[i])
+            prog["u_yaw"].value = float(headings[i])
+            prog["u_scale"].value = float(scales[i])
+            mesh.cpu_vao.render(moderngl.TRIANGLES)
+            self.stats.record("md2-cpu", 1)
+        return n
+
+
+def heading_for_velocity(vx: np.ndarray, default: float = 0.0) -> np.ndarray:
+    """Heading (0 facing +x, pi facing -x) from the sign of x velocity; 0 velocity keeps ``default``."""
+    vx = np.asarray(vx, dtype=np.float64)
+    return np.where(vx < 0, math.pi, np.where(vx > 0, 0.0, default))
