@@ -53,7 +53,7 @@ class UnweldedMesh:
     st_ids: np.ndarray  # int (n,): the model st each render vertex comes from
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, repr=False)
 class MD2Model:
     """A decoded MD2 model; every array is numpy, built in bulk.
 
@@ -83,6 +83,11 @@ class MD2Model:
     frame_translate: np.ndarray | None = None  # float32 (frames, 3)
     normals: np.ndarray | None = None  # float32 (frames, verts, 3); derived when None
     _unwelded: UnweldedMesh | None = field(default=None, init=False, repr=False, compare=False)
+
+    def __repr__(self) -> str:
+        return (f"MD2Model({self.num_frames} frames, {self.num_vertices} vertices, "
+                f"{len(self.triangles)} triangles, {len(self.texcoords)} st, skin "
+                f"{self.skin_width}x{self.skin_height}, skins={self.skins!r})")
 
     def __post_init__(self) -> None:
         if self.animations is None:
