@@ -70,7 +70,12 @@ def parse(data: bytes) -> MD2Model:
         f, v = np.argwhere(normal_indices >= fmt.NUM_NORMALS)[0]
         raise MD2Error(f"frame {f} vertex {v}: normal index {normal_indices[f, v]} "
                        f"(expected < {fmt.NUM_NORMALS})")
-    positions = verts[..., :3].astype(np.float32) * scale[:, None, :] + translate[:, None, :]
+    with np.errstate(over="ignore", invalid="ignore"):
+        positions = verts[..., :3].astype(np.float32) * scale[:, None, :] + translate[:, None, :]
+    if not np.isfinite(positions).all():
+        f = int(np.argwhere(~np.isfinite(positions))[0][0])
+        raise MD2Error(f"frame {f}: scale {scale[f].tolist()} and translate {translate[f].tolist()} "
+                       f"overflow float32 positions, expected finite positions")
     return MD2Model(
         skin_width=h["skin_width"], skin_height=h["skin_height"], skins=skins, frame_names=names,
         positions=positions, normal_indices=normal_indices, texcoords=texcoords,

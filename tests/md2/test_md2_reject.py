@@ -151,3 +151,8 @@ def test_text_mode_file_object(tmp_path):
     path.write_bytes(b"IDP2")
     with open(path, "r", encoding="latin-1") as f, pytest.raises(MD2Error, match="binary"):
         load(f)
+
+
+def test_frame_scale_overflowing_positions(good):
+    h = read_header(good)
+    rejects(poke(good, h["ofs_frames"] + h["framesize"] + 4, np.float32(3e38).tobytes()), "frame 1", "overflow")
