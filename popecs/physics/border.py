@@ -77,47 +77,44 @@ class Border:
 
 def _edge_axis(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, bounciness: np.ndarray,
                codes: np.ndarray, lo_edge: float, hi_edge: float) -> np.ndarray | None:
-    """Apply the strategies on one axis in place; returns the rows that hit a ``die`` edge (or None)."""
-    dead = None
-    first = int(codes[0]) if len(codes) else BOUNCE
-    uniform = bool((codes == first).all())
-    groups = [(first, slice(None))] if uniform else [(c, np.flatnonzero(codes == c)) for c in (BOUNCE, WRAP, CLAMP, DIE)]
-    for code, rows in groups:
-        if not uniform and len(rows) == 0:
-            continue
-        p, vel_r = pos[rows], vel[rows]
-        if code == WRAP:
-            width = hi_edge - lo_edge
-            out = (p < lo_edge) | (p >= hi_edge)
-            if out.any():
-                p = np.where(out, lo_edge + np.mod(p - lo_edge, width), p)
-                p = np.minimum(p, np.nextafter(hi_edge, lo_edge))
-                pos[rows] = p
-            continue
-        r = radius[rows]
-        lo = lo_edge + r
-        hi = hi_edge - r
-        too_big = lo > hi
-        if too_big.any():
-            mid = 0.5 * (lo_edge + hi_edge)
-            lo = np.where(too_big, mid, lo)
-            hi = np.where(too_big, mid, hi)
-        below, above = p < lo, p > hi
-        hit = below | above
-        if not hit.any():
-            continue
-        if code == BOUNCE:
-            b = bounciness[rows]
-            p = np.where(below, 2 * lo - p, np.where(above, 2 * hi - p, p))
-            vel_r = np.where(below, np.abs(vel_r) * b, np.where(above, -np.abs(vel_r) * b, vel_r))
-        else:  # CLAMP, DIE: stop at the edge, no outward speed
-            vel_r = np.where(below, np.maximum(vel_r, 0.0), np.where(above, np.minimum(vel_r, 0.0), vel_r))
-            if code == DIE:
-                idx = np.flatnonzero(hit)
-                dead = idx if uniform else rows[idx]
-        pos[rows] = np.clip(p, lo, hi)
-        vel[rows] = vel_r
-    return dead
+    """Apply the strategies on one axis in place; returns the rows that hit a ``die`` edge (or None).
+
+    Only rows past an edge are touched, so the common case (few hits) costs
+    two comparisons over the column.
+    """
+    out_lo = (pos - radius) < lo_edge
+    out_hi = (pos + radius) > hi_edge
+    hit = np.flatnonzero(out_lo | out_hi)
+    if len(hit) == 0:
+        return None
+    p, vel_h, r, code = pos[hit], vel[hit], radius[hit], codes[hit]
+    below, above = out_lo[hit], out_hi[hit]
+    lo, hi = lo_edge + r, hi_edge - r
+    too_big = lo > hi  # a body wider than the border sits in the middle
+    if too_big.any():
+        mid = 0.5 * (lo_edge + hi_edge)
+        lo, hi = np.where(too_big, mid, lo), np.where(too_big, mid, hi)
+    wrap = code == WRAP
+    bounce = code == BOUNCE
+    stop = ~(wrap | bounce)  # CLAMP and DIE
+    b = bounciness[hit]
+    new_p = np.where(below, 2 * lo - p, 2 * hi - p)
+    new_v = np.where(below, np.abs(vel_h) * b, -np.abs(vel_h) * b)
+    p = np.where(bounce, new_p, p)
+    vel_h = np.where(bounce, new_v, vel_h)
+    vel_h = np.where(stop & below, np.maximum(vel_h, 0.0), np.where(stop & above, np.minimum(vel_h, 0.0), vel_h))
+    p = np.clip(p, lo, hi)
+    if wrap.any():
+        # wrapping uses the centre: only centres past the border itself move to the other side
+        q = pos[hit]
+        width = hi_edge - lo_edge
+        wrapped = lo_edge + np.mod(q - lo_edge, width)
+        wrapped = np.minimum(wrapped, np.nextafter(hi_edge, lo_edge))
+        p = np.where(wrap, np.where((q < lo_edge) | (q >= hi_edge), wrapped, q), p)
+    pos[hit] = p
+    vel[hit] = vel_h
+    dies = code == DIE
+    return hit[dies] if dies.any() else None
 
 
 def apply_edges(border: Border, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray,

@@ -44,8 +44,8 @@ class Gravity(Force):
 
     def __post_init__(self) -> None:
         self.intensity = v.finite_scalar("Gravity.intensity", self.intensity)
-        self.direction = _unit(self.direction, "Gravity.direction")
-        self._acc = np.array(self.direction) * self.intensity
+        self.direction = tuple(v.vec2("Gravity.direction", self.direction))  # kept as given, for save files
+        self._acc = np.array(_unit(self.direction, "Gravity.direction")) * self.intensity
 
     def acceleration(self, columns: Columns, rows) -> np.ndarray:
         return self._acc

@@ -38,6 +38,12 @@ class IntegrateSystem(System):
     """
 
     priority = priorities.INTEGRATE
+    _buffer: np.ndarray | None = None
+
+    def _scratch(self, n: int) -> np.ndarray:
+        if self._buffer is None or len(self._buffer) < n:
+            self._buffer = np.empty((max(n, 1024) * 2, 2))
+        return self._buffer[:n]
 
     def process(self, dt: float) -> None:
         world = self.world
@@ -50,21 +56,23 @@ class IntegrateSystem(System):
         fixed = cols.fixed
         any_fixed = bool(fixed.any())
         moving = ~fixed if any_fixed else slice(None)
-        acc = cols.acc + cols.force_acc
+        dv = np.add(cols.acc, cols.force_acc, out=self._scratch(len(cols)))
+        dv *= dt
         if any_fixed:
-            vel[moving] += acc[moving] * dt
+            vel[moving] += dv[moving]
         else:
-            vel += acc * dt
+            vel += dv
         max_speed = cols.max_speed
         speed2 = np.einsum("ij,ij->i", vel, vel)
         over = speed2 > max_speed * max_speed
         if over.any():
             idx = np.flatnonzero(over)
             vel[idx] *= (max_speed[idx] / np.sqrt(speed2[idx]))[:, None]
+        dx = np.multiply(vel, dt, out=dv)
         if any_fixed:
-            pos[moving] += vel[moving] * dt
+            pos[moving] += dx[moving]
         else:
-            pos += vel * dt
+            pos += dx
         dead = apply_edges(world.border, pos, vel, cols.radius, cols.bounciness, cols.edge_x, cols.edge_y)
         if len(dead):
             world.delete_rows_later(dead)

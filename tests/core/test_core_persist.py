@@ -1,0 +1,115 @@
+"""Determinism, state digests, and save / load / continue = never saved."""
+import io
+
+import numpy as np
+import pytest
+
+from popecs.ecs import Counters, Health, Score, System, World, tag
+from popecs.ecs.persist import SaveFileError, StateError, dumps, load, loads, save, state_digest
+from popecs.loop import Game
+from popecs.physics import Border, Drag, Gravity
+
+Ball = tag("Ball")
+
+
+class Spawner(System):
+    """Random spawns and deletes every few steps, driven by the world's seeded RNG."""
+
+    priority = 650
+
+    def process(self, dt):
+        w = self.world
+        if w.step_count % 7 == 0:
+            w.spawn_later(Ball(), Health(value=3), body=dict(
+                position=(w.rng.uniform(1, 99), w.rng.uniform(1, 11)), velocity=w.rng.normal(size=2) * 4,
+                radius=w.rng.uniform(0.3, 0.8), bounciness=0.9, forces=("gravity", "drag"), edge=("die", "bounce")))
+        if w.step_count % 11 == 0 and len(w.columns):
+            w.delete_later(int(w.columns.entity[w.rng.integers(len(w.columns))]))
+
+
+def make_game(seed=42):
+    world = World(seed=seed, border=Border.sized(100, 12))
+    world.add_force("gravity", Gravity(25, (-0.3, -1)))
+    world.add_force("drag", Drag(0.2))
+    world.spawn(Score(), Counters(), body=dict(position=(2, 1), edge="clamp"))
+    return Game(world, [Spawner(world)])
+
+
+def test_same_seed_same_digest_and_different_seed_differs():
+    a, b, c = make_game(1), make_game(1), make_game(2)
+    for g in (a, b, c):
+        g.run_steps(500)
+    assert state_digest(a.world) == state_digest(b.world)
+    assert state_digest(a.world) != state_digest(c.world)
+    assert len(a.world.columns) > 10
+
+
+def test_save_load_continue_equals_never_saved(tmp_path):
+    never = make_game()
+    never.run_steps(1200)
+    saved = make_game()
+    saved.run_steps(600)
+    path = tmp_path / "game.sav"
+    save(saved.world, path, game="test")
+    resumed = make_game(seed=999)  # a different game object; everything comes from the file
+    resumed.world.spawn(Ball(), body=dict(position=(5, 5)))
+    load(resumed.world, path, game="test")
+    assert state_digest(resumed.world) == state_digest(saved.world)
+    resumed.run_steps(600)
+    assert state_digest(resumed.world) == state_digest(never.world)
+    # entity ids survive, and new ones continue the sequence
+    assert resumed.world.entities() == never.world.entities()
+
+
+@pytest.mark.parametrize("damage", ["truncate", "flip", "magic", "append", "game", "empty"])
+def test_bad_save_files_raise_and_leave_game_untouched(damage):
+    g = make_game()
+    g.run_steps(100)
+    data = bytearray(dumps(g.world, game="test"))
+    other = make_game(seed=5)
+    other.run_steps(50)
+    before = state_digest(other.world)
+    game_name = "test"
+    if damage == "truncate":
+        data = data[: len(data) // 2]
+    elif damage == "flip":
+        data[len(data) // 2] ^= 0x40
+    elif damage == "magic":
+        data[:4] = b"PK\x03\x04"
+    elif damage == "append":
+        data += b"junk"
+    elif damage == "game":
+        game_name = "other-game"
+    elif damage == "empty":
+        data = b""
+    with pytest.raises(SaveFileError) as info:
+        loads(other.world, bytes(data), game=game_name, where="slot1.sav")
+    assert "slot1.sav" in str(info.value)
+    assert state_digest(other.world) == before
+    other.run_steps(10)  # still runs
+
+
+def test_missing_file_and_unsaveable_component(tmp_path):
+    g = make_game()
+    with pytest.raises(SaveFileError, match="cannot read save file"):
+        load(g.world, tmp_path / "nope.sav")
+
+    class Opaque:
+        pass
+
+    g.world.spawn(Opaque())
+    with pytest.raises(StateError, match="Opaque.*not registered"):
+        dumps(g.world)
+
+
+def test_save_to_file_object_and_digest_ignores_world_name():
+    g = make_game()
+    g.run_steps(30)
+    buf = io.BytesIO()
+    save(g.world, buf)
+    h = make_game()
+    buf.seek(0)
+    load(h.world, buf)
+    assert h.world.name != g.world.name
+    assert state_digest(h.world) == state_digest(g.world)
+    assert np.array_equal(h.world.columns.pos, g.world.columns.pos)
