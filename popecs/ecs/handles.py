@@ -33,7 +33,7 @@ class RowRef:
     def live_row(self) -> int:
         """The current row, or DeadEntityError if the entity was deleted."""
         if self.row < 0:
-            raise DeadEntityError(f"entity {self.entity} was deleted; its handle can no longer be used")
+            raise v.DeadEntityError(f"entity {self.entity} was deleted; its handle can no longer be used")
         return self.row
 
 

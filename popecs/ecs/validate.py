@@ -15,7 +15,7 @@ class DeadEntityError(LookupError):
     """A handle was used after its entity was deleted."""
 
 
-EDGE_NAMES = ("bounce", "wrap", "clamp", "die", "none")
+EDGE_NAMES = ("bounce", "wrap", "clamp", "die")
 EDGE_CODES = {name: code for code, name in enumerate(EDGE_NAMES)}
 
 
@@ -74,7 +74,7 @@ def vec2(field: str, value: Any) -> tuple[float, float]:
 
 
 def edge_code(field: str, value: Any) -> int:
-    """The code of an edge strategy given by name ('bounce', 'wrap', 'clamp', 'die', 'none')."""
+    """The code of an edge strategy given by name ('bounce', 'wrap', 'clamp', 'die')."""
     if isinstance(value, (int, np.integer)) and 0 <= int(value) < len(EDGE_NAMES):
         return int(value)
     if isinstance(value, str) and value.lower() in EDGE_CODES:
