@@ -1,0 +1,151 @@
+"""Instanced MD2 rendering read back from the framebuffer: poses, blending, skins, draw calls."""
+import logging
+
+import numpy as np
+import pytest
+
+from popecs.camera import Camera
+from popecs.render.md2_renderer import MD2Renderer, scale_for_radius
+from popecs.render.skins import CHECKER_COLORS
+from tests.render.conftest import lit_mask, shared_model
+from tests.render.md2_fixtures import LEAN, leaning_box, two_colour_skin
+
+pytestmark = pytest.mark.gl
+
+
+@pytest.fixture
+def md2r(gl_context):
+    return MD2Renderer(gl_context)
+
+
+@pytest.fixture
+def box():
+    return leaning_box()
+
+
+def render_box(target, md2r, mesh, frame_a, frame_b, blend, heading=0.0):
+    cam = Camera((0, 0, 16, 9), target.size, show_fraction=1.0)
+    target.clear((0, 0, 0, 1))
+    md2r.draw(mesh, cam, np.array([[8.0, 4.5]]), heading, 0.15, frame_a, frame_b, blend)
+    return target.read_pixels(), cam
+
+
+def top_row_centre(mask: np.ndarray) -> float:
+    rows = np.nonzero(mask.any(axis=1))[0]
+    top = rows.min() + 2
+    return float(np.nonzero(mask[top])[0].mean())
+
+
+def test_model_renders_upright_and_non_empty(make_target, md2r, box):
+    target = make_target(320, 180)
+    mesh = md2r.upload(box, skin=two_colour_skin())
+    px, cam = render_box(target, md2r, mesh, 0, 0, 0.0)
+    mask = lit_mask(px)
+    ys, xs = np.nonzero(mask)
+    assert mask.sum() > 100
+    height, width = ys.max() - ys.min() + 1, xs.max() - xs.min() + 1
+    assert height > 4 * width, "the z-up model stands upright in the y-up world"
+    assert md2r.stats.draw_calls == 1
+
+
+def test_silhouette_changes_between_frames_and_halfway_lies_between(make_target, md2r, box):
+    target = make_target(320, 180)
+    mesh = md2r.upload(box, skin=two_colour_skin())
+    m0 = lit_mask(render_box(target, md2r, mesh, 0, 0, 0.0)[0])
+    m1 = lit_mask(render_box(target, md2r, mesh, 1, 1, 0.0)[0])
+    mh = lit_mask(render_box(target, md2r, mesh, 0, 1, 0.5)[0])
+    assert (m0 ^ m1).sum() > 0.3 * m0.sum(), "leaning changes the silhouette"
+    c0, c1, ch = top_row_centre(m0), top_row_centre(m1), top_row_centre(mh)
+    assert c1 > c0 + 10, "the top leans toward +x at heading 0"
+    assert ch == pytest.approx((c0 + c1) / 2, abs=2.0)
+
+
+def test_heading_pi_faces_minus_x(make_target, md2r, box):
+    target = make_target(320, 180)
+    mesh = md2r.upload(box, skin=two_colour_skin())
+    px, cam = render_box(target, md2r, mesh, 1, 1, 0.0)
+    right = top_row_centre(lit_mask(px))
+    left = top_row_centre(lit_mask(render_box(target, md2r, mesh, 1, 1, 0.0, heading=np.pi)[0]))
+    mid = cam.world_to_screen((8.0, 4.5))[0]
+    assert right > mid + 10
+    assert left == pytest.approx(2 * mid - right, abs=2.0), "the lean is mirrored"
+
+
+def test_skin_colours_appear(make_target, md2r, box):
+    target = make_target(320, 180)
+    mesh = md2r.upload(box, skin=two_colour_skin())
+    px = render_box(target, md2r, mesh, 0, 0, 0.0)[0]
+    lit = px[lit_mask(px)][:, :3].astype(int)
+    assert (lit[:, 1] > 3 * (lit[:, 0] + lit[:, 2] + 1)).mean() > 0.95, "green skin half"
+
+
+def test_missing_skin_draws_a_checker_and_warns_once(make_target, md2r, box, tmp_path, caplog):
+    missing = tmp_path / "no_such_skin.pcx"
+    with caplog.at_level(logging.WARNING, logger="popecs.render.skins"):
+        mesh = md2r.upload(box, skin=missing)
+        md2r.upload(box, skin=missing)
+    warnings = [r for r in caplog.records if "no_such_skin.pcx" in r.getMessage()]
+    assert len(warnings) == 1
+    assert mesh.skin_is_checker
+    target = make_target(320, 180)
+    cam = Camera((0, 0, 16, 9), target.size, show_fraction=1.0)
+    target.clear((0, 0, 0, 1))
+    md2r.draw(mesh, cam, np.array([[8.0, 4.5]]), 0.0, 0.3, 0, 0, 0.0)
+    lit = target.read_pixels()[lit_mask(target.read_pixels())][:, :3].astype(int)
+    magenta = (lit[:, 0] > 100) & (lit[:, 2] > 100) & (lit[:, 1] < 40)
+    assert magenta.mean() > 0.2, f"checker colour {CHECKER_COLORS[0]} is visible"
+
+
+def test_skin_file_is_loaded(make_target, md2r, box, tmp_path):
+    from PIL import Image
+
+    path = tmp_path / "box.png"
+    Image.fromarray(two_colour_skin(), "RGBA").save(path)
+    mesh = md2r.upload(box, skin=path)
+    assert not mesh.skin_is_checker
+
+
+def test_one_draw_call_for_1000_instances_and_gpu_matches_cpu(make_target, md2r, box):
+    target = make_target(320, 180)
+    cam = Camera((0, 0, 16, 9), target.size, show_fraction=1.0)
+    mesh = md2r.upload(box, skin=two_colour_skin())
+    rng = np.random.default_rng(3)
+    n = 1000
+    pos = rng.uniform([0, 0], [16, 9], size=(n, 2))
+    args = (pos, rng.uniform(0, 6.3, n), 0.02, rng.integers(0, 3, n), rng.integers(0, 3, n), rng.uniform(0, 1, n))
+    md2r.stats.begin_frame()
+    target.clear((0, 0, 0, 1))
+    md2r.draw(mesh, cam, *args)
+    assert (md2r.stats.draw_calls, md2r.stats.instances) == (1, n)
+    gpu = target.read_pixels()
+    target.clear((0, 0, 0, 1))
+    md2r.draw_cpu(mesh, cam, *[a[:50] if np.ndim(a) else a for a in args])
+    cpu = target.read_pixels()
+    target.clear((0, 0, 0, 1))
+    md2r.draw(mesh, cam, *[a[:50] if np.ndim(a) else a for a in args])
+    assert np.abs(target.read_pixels().astype(int) - cpu.astype(int)).max() <= 8
+    assert lit_mask(gpu).sum() > lit_mask(cpu).sum()
+
+
+def test_real_sydney_model_is_skinned_and_animates(make_target, md2r):
+    import popecs.md2 as md2
+
+    path = shared_model("irrlicht_sydney.md2")
+    model = md2.load(path)
+    mesh = md2r.upload(model, model_path=path)
+    assert not mesh.skin_is_checker, "irrlicht_sydney.bmp found beside the model"
+    target = make_target(240, 240)
+    cam = Camera((0, 0, 4, 4), target.size, show_fraction=1.0)
+    masks = []
+    for frame in (0, 185):
+        target.clear((0, 0, 0, 1))
+        md2r.draw(mesh, cam, np.array([[2.0, 2.0]]), 0.0, scale_for_radius(model, 1.5), frame, frame, 0.0)
+        px = target.read_pixels()
+        masks.append(lit_mask(px))
+        if frame == 0:
+            ys, xs = np.nonzero(masks[-1])
+            assert np.ptp(ys) > 2 * np.ptp(xs), "standing upright"
+            skin = md2.load_skin(md2.find_skin(path, model))[..., :3].reshape(-1, 3).mean(axis=0)
+            seen = px[masks[-1]][:, :3].mean(axis=0)
+            assert np.allclose(seen / seen.sum(), skin / skin.sum(), atol=0.08), "the skin's colours"
+    assert (masks[0] ^ masks[1]).sum() > 0.3 * masks[0].sum(), "death pose differs from stand"
