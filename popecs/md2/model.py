@@ -93,7 +93,7 @@ class MD2Model:
         if self.animations is None:
             self.animations = derive_animations(self.frame_names)
         if self.normals is None:
-            self.normals = NORMALS[self.normal_indices]
+            self.normals = np.take(NORMALS, self.normal_indices, axis=0)
 
     @property
     def num_frames(self) -> int:

@@ -71,11 +71,17 @@ def parse(data: bytes) -> MD2Model:
         raise MD2Error(f"frame {f} vertex {v}: normal index {normal_indices[f, v]} "
                        f"(expected < {fmt.NUM_NORMALS})")
     with np.errstate(over="ignore", invalid="ignore"):
-        positions = verts[..., :3].astype(np.float32) * scale[:, None, :] + translate[:, None, :]
-    if not np.isfinite(positions).all():
-        f = int(np.argwhere(~np.isfinite(positions))[0][0])
+        # byte * scale + translate is monotonic in byte: bytes 0 and 255 bound every position
+        top = np.float32(255) * scale + translate
+    if not np.isfinite(top).all():
+        f = int(np.argwhere(~np.isfinite(top))[0][0])
         raise MD2Error(f"frame {f}: scale {scale[f].tolist()} and translate {translate[f].tolist()} "
                        f"overflow float32 positions, expected finite positions")
+    positions = np.empty((nf, nv, 3), np.float32)
+    for axis in range(3):  # one axis at a time keeps numpy's inner loop long (verts, not 3)
+        out = positions[:, :, axis]
+        np.multiply(verts[:, :, axis], scale[:, axis, None], out=out, dtype=np.float32)
+        out += translate[:, axis, None]
     return MD2Model(
         skin_width=h["skin_width"], skin_height=h["skin_height"], skins=skins, frame_names=names,
         positions=positions, normal_indices=normal_indices, texcoords=texcoords,
