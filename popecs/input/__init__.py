@@ -1,0 +1,30 @@
+"""Input and listeners: actions from keyboard, gamepad, scripts and recordings, turned into motion.
+
+A game wires a keyboard and a hopper player like this::
+
+    from popecs.input import GlfwKeyboard, Hopper, input_plugin
+    player = world.spawn(Player(), Hopper(walk_speed=6), body={...})
+    input_plugin(game, GlfwKeyboard(window, Bindings.from_config(cfg["controls"], "game.toml")))
+
+Inputs are sampled once per fixed step into ``world.resources["input"]``
+(:class:`InputState`), so a :class:`Recorder` file replays
+(:class:`ReplaySource`, :func:`replay`) to the same state digest.
+"""
+from popecs.input.bindings import (ACTIONS, COMMAND_ACTIONS, DEFAULT_BUTTONS, DEFAULT_KEYS, MOVE_ACTIONS,
+                                   BindingError, Bindings)
+from popecs.input.commands import CommandWatcher
+from popecs.input.keys import GAMEPAD_AXES, GAMEPAD_BUTTONS, KEY_CODES
+from popecs.input.listeners import LISTENER_TYPES, Arrow, Hopper, ListenerSystem, Scooter, listener_from_config
+from popecs.input.plugin import input_plugin, replay
+from popecs.input.recording import Recorder, ReplayError, ReplaySource
+from popecs.input.sources import CombinedSource, GlfwGamepad, GlfwKeyboard, InputSource, ScriptedInput
+from popecs.input.state import InputSample, InputState
+from popecs.input.system import InputSystem
+
+__all__ = [
+    "ACTIONS", "Arrow", "BindingError", "Bindings", "COMMAND_ACTIONS", "CombinedSource", "CommandWatcher",
+    "DEFAULT_BUTTONS", "DEFAULT_KEYS", "GAMEPAD_AXES", "GAMEPAD_BUTTONS", "GlfwGamepad", "GlfwKeyboard",
+    "Hopper", "InputSample", "InputSource", "InputState", "InputSystem", "KEY_CODES", "LISTENER_TYPES",
+    "ListenerSystem", "MOVE_ACTIONS", "Recorder", "ReplayError", "ReplaySource", "Scooter", "ScriptedInput",
+    "input_plugin", "listener_from_config", "replay",
+]

@@ -1,0 +1,38 @@
+"""Frame-level commands (pause, quit, fullscreen, screenshot, zoom ...), seen even while the simulation is paused.
+
+Movement is sampled inside the fixed step; but a paused game runs no
+steps, so "pause" again could never be seen there. The frame loop asks a
+:class:`CommandWatcher` once per rendered frame instead, and it calls the
+handler of each command action that went down since the previous frame.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable, Iterable, Mapping
+
+from popecs.input.bindings import COMMAND_ACTIONS
+
+
+class CommandWatcher:
+    """Calls ``handlers[action]()`` once per press of a command action, polled once per frame.
+
+    ``source`` is any input source (usually the same keyboard the game
+    uses); ``actions`` limits which actions count as commands.
+    """
+
+    def __init__(self, source: Any, handlers: Mapping[str, Callable[[], Any]] | None = None, *,
+                 actions: Iterable[str] = COMMAND_ACTIONS) -> None:
+        self.source = source
+        self.handlers = dict(handlers or {})
+        self.actions = frozenset(actions)
+        self._down: frozenset[str] = frozenset()
+
+    def poll(self, world: Any) -> list[str]:
+        """Sample the source; run and return (sorted) the command actions newly pressed since the last poll."""
+        down = frozenset(self.source.sample(world).actions) & self.actions
+        pressed = sorted(down - self._down)
+        self._down = down
+        for action in pressed:
+            handler = self.handlers.get(action)
+            if handler is not None:
+                handler()
+        return pressed
