@@ -6,7 +6,6 @@ memory than the file could describe.
 """
 from __future__ import annotations
 
-import io
 import os
 from pathlib import Path
 from typing import BinaryIO, Union
@@ -168,12 +167,12 @@ def _read_triangles(data: bytes, h: dict[str, int]) -> tuple[np.ndarray, np.ndar
         return np.zeros((0, 3), np.int32), np.zeros((0, 3), np.int32)
     tris = np.frombuffer(data, dtype=fmt.TRIANGLE_DTYPE, count=h["num_tris"], offset=h["ofs_tris"])
     xyz, st = tris["xyz"].astype(np.int32), tris["st"].astype(np.int32)
-    for arr, count, what in ((xyz, h["num_xyz"], "vertex"), (st, h["num_st"], "st")):
-        bad = arr >= count
+    for arr, field, what in ((xyz, "num_xyz", "vertex"), (st, "num_st", "st")):
+        bad = arr >= h[field]
         if bad.any():
             t, c = np.argwhere(bad)[0]
-            raise MD2Error(f"triangle {t}: {what} index {arr[t, c]} out of range (num_{'xyz' if what == 'vertex' else 'st'} "
-                           f"is {count}) at offset {h['ofs_tris'] + 12 * int(t)}")
+            raise MD2Error(f"triangle {t}: {what} index {arr[t, c]} out of range ({field} is {h[field]}) "
+                           f"at offset {h['ofs_tris'] + fmt.TRIANGLE_DTYPE.itemsize * int(t)}")
     return xyz, st
 
 

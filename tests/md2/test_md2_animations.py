@@ -53,3 +53,16 @@ def test_standard_table_and_fps():
     assert animation_fps("run") == 10 and animation_fps("point") == 6
     assert animation_fps("crstnd") == 10 and animation_fps("crdeath") == 5  # names files use
     assert animation_fps("hover") == DEFAULT_FPS and animation_fps("hover", 12) == 12
+
+
+def test_normal_table_is_the_packaged_data_file():
+    from importlib import resources
+
+    import numpy as np
+
+    from popecs.md2 import NORMALS
+
+    assert resources.files("popecs.md2").joinpath("anorms.txt").is_file()
+    assert NORMALS.shape == (162, 3) and NORMALS.dtype == np.float32
+    assert np.allclose(np.linalg.norm(NORMALS, axis=1), 1, atol=1e-4)
+    assert np.allclose(NORMALS[0], [-0.525731, 0.0, 0.850651])

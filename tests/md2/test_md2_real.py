@@ -31,7 +31,8 @@ def test_faerie():
     assert m.frame_names[0] == "stand01" and m.frame_names[-1] == "death308"
     assert len(m.texcoords) > m.num_vertices
     assert m.animations["death"] == (178, 197)
-    assert (m.animations["death1"], m.animations["death2"], m.animations["death3"]) == ((178, 183), (184, 189), (190, 197))
+    parts = (m.animations["death1"], m.animations["death2"], m.animations["death3"])
+    assert parts == ((178, 183), (184, 189), (190, 197))
     assert m.animations["pain1"] == (54, 57)
 
 

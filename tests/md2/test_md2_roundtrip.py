@@ -72,11 +72,9 @@ def test_glcmds_are_real_strips_drawing_every_triangle_with_its_winding():
     drawn = Counter()
     for cmd in model.glcmds:
         assert cmd.kind in ("strip", "fan")
-        # a GL vertex carries (vertex, texcoord): compare corners, not just vertices
-        uv = {int(i): None for i in cmd.indices}
+        assert len(cmd.indices) >= 3 and cmd.texcoords.shape == (len(cmd.indices), 2)
         for tri in cmd.triangles():
             drawn[_canonical(tri)] += 1
-        assert len(uv) >= 3
     expected = Counter(_canonical(tuple(int(v) for v in t)) for t in model.triangles)
     assert drawn == expected
     assert len(model.glcmds) < len(model.triangles) / 4  # strips, not one command per triangle
