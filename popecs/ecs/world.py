@@ -65,6 +65,22 @@ class World:
                 esper.switch_world("default")
             esper.delete_world(self.name)
 
+    def reset(self, seed: int | None = None) -> None:
+        """Remove every entity and queued request, and reseed the RNG (forces, border and columns' schema stay)."""
+        self.activate()
+        for ref in self._refs.values():
+            ref.row = -1
+        self._refs.clear()
+        self._spawn_queue.clear()
+        self._delete_queue.clear()
+        self.columns.clear()
+        esper.clear_database()
+        if seed is not None:
+            self.seed = int(seed)
+        self.rng = np.random.default_rng(self.seed)
+        self.time = 0.0
+        self.step_count = 0
+
     # -- forces ---------------------------------------------------------------
     def add_force(self, name: str, force: Force) -> int:
         """Register a force under ``name``; bodies opt in through ``BodySpec.forces``. Returns its bit."""

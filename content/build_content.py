@@ -1,0 +1,265 @@
+"""Build Ballworld's content from scratch: the player and hoop MD2 models and their PCX skins.
+
+Run ``python content/build_content.py`` (or ``python -m content.build_content``);
+it rewrites content/models/ byte for byte the same every time. Nothing here
+comes from a third party: the meshes are made of primitive parts posed per
+frame, and the skins are painted with Pillow.
+
+The player, "hopper", is a low-poly figure (head, torso, arms, legs) facing
++x in MD2's z-up space, with named frames stand01.., run1.., jump1..,
+pain1.., death1.. so engines derive the animation ranges from the names.
+"""
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, ImageDraw
+
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from popecs.md2 import build_model, save  # noqa: E402
+
+OUT = Path(__file__).resolve().parent / "models"
+SKIN = 128  # skin size in pixels
+
+# skin regions (x0, y0, x1, y1) in pixels, one per body part
+REGIONS = {
+    "head": (0, 0, 64, 32),
+    "torso": (64, 0, 128, 48),
+    "arm": (0, 32, 64, 64),
+    "leg": (0, 64, 64, 128),
+    "shoe": (64, 64, 128, 96),
+}
+
+
+# --------------------------------------------------------------------------- meshes
+def ellipsoid(center, radii, region, rings=6, segments=10):
+    """Vertices, triangles and skin texcoords of a low-poly ellipsoid."""
+    verts, st = [], []
+    x0, y0, x1, y1 = REGIONS[region]
+    for i in range(rings + 1):
+        phi = math.pi * i / rings
+        for j in range(segments + 1):
+            theta = 2 * math.pi * j / segments
+            verts.append((center[0] + radii[0] * math.sin(phi) * math.cos(theta),
+                          center[1] + radii[1] * math.sin(phi) * math.sin(theta),
+                          center[2] + radii[2] * math.cos(phi)))
+            st.append((x0 + (x1 - x0 - 1) * j / segments, y0 + (y1 - y0 - 1) * i / rings))
+    tris = []
+    w = segments + 1
+    for i in range(rings):
+        for j in range(segments):
+            a, b, c, d = i * w + j, i * w + j + 1, (i + 1) * w + j, (i + 1) * w + j + 1
+            tris += [(a, b, c), (b, d, c)]
+    return np.array(verts, np.float64), np.array(tris, np.int32), np.array(st, np.float64)
+
+
+def box(lo, hi, region):
+    """A box as 6 separately textured faces (24 vertices, 12 triangles), Quake winding."""
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    corners = np.array([[lo[0] if i & 1 == 0 else hi[0], lo[1] if i & 2 == 0 else hi[1],
+                         lo[2] if i & 4 == 0 else hi[2]] for i in range(8)])
+    faces = [(0, 2, 6, 4), (1, 5, 7, 3), (0, 4, 5, 1), (2, 3, 7, 6), (0, 1, 3, 2), (4, 6, 7, 5)]
+    x0, y0, x1, y1 = REGIONS[region]
+    verts, st, tris = [], [], []
+    for f in faces:
+        base = len(verts)
+        for k, idx in enumerate(f):
+            verts.append(corners[idx])
+            st.append((x0 + (x1 - x0 - 1) * (k in (1, 2)), y0 + (y1 - y0 - 1) * (k in (2, 3))))
+        tris += [(base, base + 1, base + 2), (base, base + 2, base + 3)]
+    tris = np.array(tris, np.int32)
+    # orient every face outward (cross(c - a, b - a) points out, as MD2 files wind)
+    v = np.array(verts)
+    centre = (lo + hi) / 2
+    for t in range(len(tris)):
+        a, b, c = v[tris[t]]
+        if np.dot(np.cross(c - a, b - a), (a + b + c) / 3 - centre) < 0:
+            tris[t] = tris[t][[0, 2, 1]]
+    return v, tris, np.array(st, np.float64)
+
+
+def fix_winding(verts, tris, centre):
+    """Flip triangles so cross(c - a, b - a) points away from ``centre``."""
+    out = tris.copy()
+    a, b, c = verts[tris[:, 0]], verts[tris[:, 1]], verts[tris[:, 2]]
+    n = np.cross(c - a, b - a)
+    inward = np.einsum("ij,ij->i", n, (a + b + c) / 3 - centre) < 0
+    out[inward] = out[inward][:, [0, 2, 1]]
+    return out
+
+
+class Part:
+    """One rigid body part: rest-pose mesh, and the joint it turns around."""
+
+    def __init__(self, name, verts, tris, st, joint):
+        self.name, self.verts, self.tris, self.st, self.joint = name, verts, tris, st, np.asarray(joint, float)
+
+
+def rot_y(angle):
+    """Rotation about the model's y axis (the figure swings limbs in the x-z plane)."""
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def hopper_parts():
+    """The figure's parts in rest pose, standing on z = 0, about 2 units tall, facing +x."""
+    parts = []
+    v, t, s = ellipsoid((0, 0, 1.72), (0.2, 0.2, 0.24), "head")
+    parts.append(Part("head", v, fix_winding(v, t, np.array([0, 0, 1.72])), s, (0, 0, 1.45)))
+    v, t, s = box((-0.16, -0.28, 0.95), (0.16, 0.28, 1.48), "torso")
+    parts.append(Part("torso", v, t, s, (0, 0, 0.95)))
+    for side in (-1, 1):
+        v, t, s = box((-0.08, side * 0.3 - 0.08, 0.95), (0.08, side * 0.3 + 0.08, 1.45), "arm")
+        parts.append(Part(f"arm{side}", v, t, s, (0, side * 0.3, 1.42)))
+        v, t, s = box((-0.1, side * 0.13 - 0.1, 0.12), (0.1, side * 0.13 + 0.1, 0.96), "leg")
+        parts.append(Part(f"leg{side}", v, t, s, (0, side * 0.13, 0.95)))
+        v, t, s = box((-0.1, side * 0.13 - 0.1, 0.0), (0.22, side * 0.13 + 0.1, 0.12), "shoe")
+        parts.append(Part(f"shoe{side}", v, t, s, (0, side * 0.13, 0.95)))
+    return parts
+
+
+def pose(parts, arm_l=0.0, arm_r=0.0, leg_l=0.0, leg_r=0.0, lean=0.0, lift=0.0, fall=0.0):
+    """Vertex positions of all parts for one pose (angles in radians; ``fall`` tips the body backwards)."""
+    out = []
+    limb = {"arm-1": arm_l, "arm1": arm_r, "leg-1": leg_l, "leg1": leg_r, "shoe-1": leg_l, "shoe1": leg_r}
+    for p in parts:
+        v = p.verts
+        angle = limb.get(p.name, 0.0)
+        if angle:
+            v = (v - p.joint) @ rot_y(angle).T + p.joint
+        if lean and p.name in ("head", "torso") or (lean and p.name.startswith("arm")):
+            hip = np.array([0, 0, 0.95])
+            v = (v - hip) @ rot_y(lean).T + hip
+        if fall:
+            v = v @ rot_y(-fall).T
+            v = v + np.array([0, 0, 0.25 * math.sin(fall)])
+        out.append(v + np.array([0, 0, lift]))
+    return np.concatenate(out)
+
+
+def hopper_model():
+    """The player model with stand, run, jump, pain and death animations."""
+    parts = hopper_parts()
+    tris, st, base = [], [], 0
+    for p in parts:
+        tris.append(p.tris + base)
+        st.append(p.st)
+        base += len(p.verts)
+    tris, st = np.concatenate(tris), np.concatenate(st)
+    frames = []
+    for k in range(12):  # stand: breathing arm sway
+        a = 0.08 * math.sin(2 * math.pi * k / 12)
+        frames.append((f"stand{k + 1:02d}", pose(parts, arm_l=a, arm_r=-a, lift=0.01 * math.sin(2 * math.pi * k / 12))))
+    for k in range(6):  # run: limbs swing in opposition
+        s = math.sin(2 * math.pi * k / 6)
+        frames.append((f"run{k + 1}", pose(parts, arm_l=0.9 * s, arm_r=-0.9 * s, leg_l=-0.8 * s, leg_r=0.8 * s,
+                                           lean=0.15, lift=0.05 * abs(math.cos(2 * math.pi * k / 6)))))
+    for k in range(6):  # jump: crouch, spring, tuck, reach
+        f = k / 5
+        frames.append((f"jump{k + 1}", pose(parts, arm_l=-2.4 * f, arm_r=-2.4 * f, leg_l=0.9 * math.sin(math.pi * f),
+                                            leg_r=0.5 * math.sin(math.pi * f), lift=0.1 * math.sin(math.pi * f))))
+    for k in range(4):  # pain: jolt backwards
+        f = math.sin(math.pi * (k + 1) / 5)
+        frames.append((f"pain{k + 1}", pose(parts, arm_l=-1.2 * f, arm_r=-1.0 * f, lean=-0.45 * f)))
+    for k in range(8):  # death: topple backwards and lie still
+        f = (k + 1) / 8
+        frames.append((f"death{k + 1}", pose(parts, arm_l=-1.5 * f, arm_r=-1.3 * f, leg_l=0.3 * f,
+                                             fall=(math.pi / 2) * f * f)))
+    return build_model(frames, tris, st, skin_width=SKIN, skin_height=SKIN, skins=["hopper.pcx"])
+
+
+def hoop_model():
+    """The goal hoop: a ring on a post, standing in the x-z plane, slowly pulsing."""
+    rings, tube = 24, 8
+    frames = []
+    for k in range(8):
+        pulse = 1.0 + 0.04 * math.sin(2 * math.pi * k / 8)
+        verts = []
+        for i in range(rings):
+            u = 2 * math.pi * i / rings
+            for j in range(tube):
+                w = 2 * math.pi * j / tube
+                r = 1.0 * pulse + 0.12 * math.cos(w)
+                verts.append((r * math.cos(u), 0.12 * math.sin(w), 1.6 + r * math.sin(u)))
+        frames.append(np.array(verts))
+    tris, st = [], []
+    for i in range(rings):
+        for j in range(tube):
+            a = i * tube + j
+            b = ((i + 1) % rings) * tube + j
+            c = i * tube + (j + 1) % tube
+            d = ((i + 1) % rings) * tube + (j + 1) % tube
+            tris += [(a, c, b), (b, c, d)]
+    for i in range(rings):
+        for j in range(tube):
+            st.append((4 + 120 * i / rings, 4 + 56 * j / tube))
+    ring_tris = fix_winding(frames[0], np.array(tris, np.int32), np.array([0, 0, 1.6]))
+    # post under the ring
+    pv, pt, ps = box((-0.08, -0.08, 0.0), (0.08, 0.08, 0.62), "torso")
+    ps[:] = (64, 96)
+    n = len(frames[0])
+    all_frames = [(f"glow{k + 1}", np.concatenate([f, pv])) for k, f in enumerate(frames)]
+    tris = np.concatenate([ring_tris, pt + n])
+    st = np.concatenate([np.array(st), ps])
+    return build_model(all_frames, tris, st, skin_width=SKIN, skin_height=SKIN, skins=["hoop.pcx"])
+
+
+# --------------------------------------------------------------------------- skins
+def hopper_skin() -> Image.Image:
+    """The player's skin: face, shirt with a number, sleeves, jeans, red shoes."""
+    img = Image.new("RGB", (SKIN, SKIN), (0, 0, 0))
+    d = ImageDraw.Draw(img)
+    d.rectangle(REGIONS["head"], fill=(236, 188, 150))
+    d.rectangle((0, 0, 63, 8), fill=(92, 56, 30))  # hair on top
+    for ex in (27, 36):  # eyes and mouth on the +x side of the head (theta = 0 at the seam)
+        d.ellipse((ex - 2, 12, ex + 2, 16), fill=(30, 30, 60))
+    d.ellipse((0, 12, 4, 16), fill=(30, 30, 60))
+    d.ellipse((59, 12, 63, 16), fill=(30, 30, 60))
+    d.line((0, 22, 5, 22), fill=(160, 60, 60), width=2)
+    d.line((58, 22, 63, 22), fill=(160, 60, 60), width=2)
+    d.rectangle(REGIONS["torso"], fill=(240, 140, 20))
+    for y in range(4, 48, 10):
+        d.line((64, y, 127, y), fill=(250, 200, 60), width=3)
+    d.rectangle(REGIONS["arm"], fill=(230, 120, 20))
+    d.rectangle(REGIONS["leg"], fill=(40, 70, 150))
+    for x in range(0, 64, 8):
+        d.line((x, 64, x, 127), fill=(50, 85, 170))
+    d.rectangle(REGIONS["shoe"], fill=(200, 30, 30))
+    d.rectangle((64, 96, 127, 127), fill=(120, 120, 130))
+    return img
+
+
+def hoop_skin() -> Image.Image:
+    """The hoop's skin: bright stripes on the ring, grey post."""
+    img = Image.new("RGB", (SKIN, SKIN), (255, 215, 0))
+    d = ImageDraw.Draw(img)
+    for x in range(4, 124, 20):
+        d.rectangle((x, 0, x + 9, 63), fill=(230, 40, 160))
+    d.rectangle((0, 64, 127, 127), fill=(150, 150, 160))
+    return img
+
+
+def save_pcx(img: Image.Image, path: Path) -> None:
+    """An 8-bit paletted, RLE-compressed PCX, as Quake tools wrote skins."""
+    img.convert("P", palette=Image.Palette.ADAPTIVE, colors=255, dither=Image.Dither.NONE).save(path, format="PCX")
+
+
+def main() -> None:
+    """Write every content file."""
+    OUT.mkdir(parents=True, exist_ok=True)
+    save(hopper_model(), OUT / "hopper.md2")
+    save_pcx(hopper_skin(), OUT / "hopper.pcx")
+    save(hoop_model(), OUT / "hoop.md2")
+    save_pcx(hoop_skin(), OUT / "hoop.pcx")
+    for name in ("hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx"):
+        print(f"wrote {OUT / name} ({(OUT / name).stat().st_size:,} bytes)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,190 @@
+"""Reading a world configuration: TOML in, a fully checked :class:`GameConfig` out (or one ConfigError)."""
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from popecs.config import model as m
+from popecs.config.errors import ConfigError
+from popecs.config.schema import Field, check_table
+from popecs.physics.forces import FORCE_TYPES
+
+
+@dataclass
+class GameConfig:
+    """A checked world configuration: every section with defaults filled and paths resolved."""
+
+    path: Path
+    game: dict[str, Any]
+    world: dict[str, Any]
+    camera: dict[str, Any]
+    layers: list[str]
+    forces: dict[str, dict[str, Any]]
+    prefabs: dict[str, dict[str, Any]]
+    spawn: list[dict[str, Any]]
+    spawners: dict[str, dict[str, Any]]
+    bindings: dict[str, Any]
+    hud: dict[str, Any]
+    rules: dict[str, Any]
+    rules_module: ModuleType | None = None
+    overrides: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def file(self) -> str:
+        """The configuration's path as text, for messages."""
+        return str(self.path)
+
+    def layer_bits(self, names: list[str], where: str) -> int:
+        """The bit mask of the named collision layers."""
+        bits = 0
+        for name in names:
+            if name not in self.layers:
+                raise ConfigError(self.file, where, f"unknown collision layer {name!r}; "
+                                  f"declared in [collision].layers: {', '.join(self.layers) or '(none)'}")
+            bits |= 1 << self.layers.index(name)
+        return bits
+
+
+def _dataclass_fields(cls: type, table: dict[str, Any], file: str, where: str, skip: tuple[str, ...]) -> dict[str, Any]:
+    names = [f.name for f in dataclasses.fields(cls) if f.init and not f.name.startswith("_")]
+    kwargs = {k: v for k, v in table.items() if k not in skip}
+    for key in kwargs:
+        if key not in names:
+            raise ConfigError(file, f"{where}.{key}", f"unknown key for {cls.__name__}; expected one of: {', '.join(names)}")
+    return kwargs
+
+
+def _check_edge(value: Any, file: str, where: str) -> Any:
+    items = [value] if isinstance(value, str) else value
+    if not isinstance(items, list) or len(items) not in (1, 2) or not all(isinstance(x, str) for x in items):
+        raise ConfigError(file, where, f"must be an edge name or an [x, y] pair of them ({', '.join(m.EDGES)}), got {value!r}")
+    for item in items:
+        if item not in m.EDGES:
+            raise ConfigError(file, where, f"must be one of {', '.join(m.EDGES)}, got {item!r}")
+    return value if isinstance(value, str) else tuple(items)
+
+
+def _listener_types() -> dict[str, type]:
+    try:
+        from popecs.input import listeners
+    except ImportError:
+        return {}
+    return getattr(listeners, "LISTENER_TYPES", {})
+
+
+def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
+    file, where = cfg.file, f"prefabs.{name}"
+    p = check_table(raw, m.PREFAB, file, where)
+    p["edge"] = _check_edge(p["edge"], file, f"{where}.edge")
+    for force in p["forces"]:
+        if force not in cfg.forces:
+            raise ConfigError(file, f"{where}.forces", f"unknown force {force!r}; [forces] declares: "
+                              f"{', '.join(cfg.forces) or '(none)'}")
+    p["layer_bits"] = cfg.layer_bits(p["layer"], f"{where}.layer") if p["layer"] else 1
+    p["mask_bits"] = cfg.layer_bits(p["collides_with"], f"{where}.collides_with") if p["layer"] or p["collides_with"] else 0xFFFFFFFF
+    for tag_name in p["tags"]:
+        if not tag_name.isidentifier():
+            raise ConfigError(file, f"{where}.tags", f"tag names must be identifiers, got {tag_name!r}")
+    if p["health"]:
+        p["health"] = check_table(p["health"], m.HEALTH, file, f"{where}.health")
+    if p["sprite"]:
+        s = check_table(p["sprite"], m.SPRITE, file, f"{where}.sprite")
+        for key in ("model", "skin", "image"):
+            if s[key]:
+                path = (cfg.path.parent / s[key]).resolve()
+                if not path.is_file():
+                    raise ConfigError(file, f"{where}.sprite.{key}", f"file not found: {path}")
+                s[key] = str(path)
+        if s["kind"] == "md2" and not s["model"]:
+            raise ConfigError(file, f"{where}.sprite.model", "is required for kind = \"md2\"")
+        if s["kind"] == "polygon" and s["sides"] < 3:
+            raise ConfigError(file, f"{where}.sprite.sides", f"must be >= 3 for a polygon, got {s['sides']}")
+        p["sprite"] = s
+    if p["listener"]:
+        table = dict(p["listener"])
+        kind = table.get("type")
+        types = _listener_types()
+        if kind not in types:
+            raise ConfigError(file, f"{where}.listener.type", f"must be one of {', '.join(sorted(types)) or '(none)'}, got {kind!r}")
+        kwargs = _dataclass_fields(types[kind], table, file, f"{where}.listener", skip=("type",))
+        for key, value in kwargs.items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+                raise ConfigError(file, f"{where}.listener.{key}", f"must be a number >= 0, got {value!r}")
+        p["listener"] = {"type": kind, **kwargs}
+    return p
+
+
+def _load_rules(cfg: GameConfig, raw_rules: dict[str, Any]) -> None:
+    module_name = cfg.game["rules"]
+    if not module_name:
+        if raw_rules:
+            raise ConfigError(cfg.file, "rules", "has parameters but [game].rules names no rules module")
+        return
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise ConfigError(cfg.file, "game.rules", f"cannot import rules module {module_name!r}: {exc}") from None
+    schema: dict[str, Field] = getattr(module, "RULES_SCHEMA", {})
+    cfg.rules = check_table(raw_rules, schema, cfg.file, "rules")
+    cfg.rules_module = module
+
+
+def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> GameConfig:
+    """Read and check a world configuration file; raises ConfigError naming file, key and expectation."""
+    path = Path(path)
+    file = str(path)
+    try:
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ConfigError(file, "", "configuration file not found") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(file, "", f"TOML syntax error: {exc}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(file, "", f"cannot read configuration: {exc}") from None
+    top = check_table(raw, m.TOP, file, "")
+    cfg = GameConfig(
+        path=path.resolve(), game=check_table(top["game"], m.GAME, file, "game"),
+        world=check_table(top["world"], m.WORLD, file, "world"),
+        camera=check_table(top["camera"], m.CAMERA, file, "camera"),
+        layers=check_table(top["collision"], m.COLLISION, file, "collision")["layers"],
+        forces={}, prefabs={}, spawn=[], spawners={},
+        bindings=check_table(top["input"], m.INPUT, file, "input")["bindings"],
+        hud=check_table(top["hud"], m.HUD, file, "hud"), rules={}, overrides=dict(overrides or {}))
+    if len(cfg.layers) > 32 or len(set(cfg.layers)) != len(cfg.layers):
+        raise ConfigError(file, "collision.layers", "must be at most 32 distinct names")
+    for name, table in top["forces"].items():
+        where = f"forces.{name}"
+        if not isinstance(table, dict):
+            raise ConfigError(file, where, f"must be a table, got {table!r}")
+        kind = check_table({"type": table.get("type")}, m.FORCE_COMMON, file, where)["type"]
+        kwargs = _dataclass_fields(FORCE_TYPES[kind], table, file, where, skip=("type",))
+        try:
+            FORCE_TYPES[kind](**{k: tuple(v) if isinstance(v, list) else v for k, v in kwargs.items()})
+        except (ValueError, TypeError) as exc:
+            raise ConfigError(file, where, str(exc)) from None
+        cfg.forces[name] = {"type": kind, **kwargs}
+    for name, table in top["prefabs"].items():
+        cfg.prefabs[name] = _check_prefab(name, table, cfg)
+    spawn = top["spawn"]
+    if not isinstance(spawn, list):
+        raise ConfigError(file, "spawn", "must be an array of tables ([[spawn]] entries)")
+    for i, entry in enumerate(spawn):
+        s = check_table(entry, m.SPAWN, file, f"spawn[{i}]")
+        if s["prefab"] not in cfg.prefabs:
+            raise ConfigError(file, f"spawn[{i}].prefab", f"unknown prefab {s['prefab']!r}; known: {', '.join(cfg.prefabs)}")
+        cfg.spawn.append(s)
+    for name, table in top["spawners"].items():
+        s = check_table(table, m.SPAWNER, file, f"spawners.{name}")
+        if s["prefab"] not in cfg.prefabs:
+            raise ConfigError(file, f"spawners.{name}.prefab", f"unknown prefab {s['prefab']!r}; known: {', '.join(cfg.prefabs)}")
+        if s["max_alive"] < 0 or s["start_count"] < 0:
+            raise ConfigError(file, f"spawners.{name}", "max_alive and start_count must be >= 0")
+        cfg.spawners[name] = s
+    _load_rules(cfg, top["rules"])
+    return cfg

@@ -1,0 +1,126 @@
+"""The schema of a game's world configuration (TOML), section by section.
+
+A game is a world configuration: its border and shape, camera, forces,
+prefabs (kinds of critter), what to spawn at start, spawners, input
+bindings, HUD, and a rules module for what the configuration can't say.
+"""
+from __future__ import annotations
+
+from popecs.config.schema import Field
+
+EDGES = ("bounce", "wrap", "clamp", "die")
+
+GAME = {
+    "name": Field("str", doc="identifier of the game (save and replay files check it)"),
+    "title": Field("str", "popecs game"),
+    "seed": Field("int", 0),
+    "step": Field("positive", 1.0 / 120.0, doc="fixed simulation step, seconds"),
+    "max_frame": Field("positive", 0.25, doc="longest frame time fed to the clock"),
+    "rules": Field("str", "", doc="module with setup(game) and optional step(game)"),
+    "window": Field("vec2", [1280, 720]),
+    "background": Field("color", [0.08, 0.09, 0.14]),
+}
+
+WORLD = {
+    "width": Field("positive"),
+    "height": Field("positive"),
+    "origin": Field("vec2", [0.0, 0.0]),
+    "shape": Field("str", "rect", choices=("rect", "xscroller", "yscroller")),
+}
+
+CAMERA = {
+    "zoom": Field("positive", 1.0, doc="Pop's zoom: shows 1/zoom of the default 0.75 of the world"),
+    "projection": Field("str", "ortho", choices=("ortho", "perspective")),
+    "track": Field("bool", True, doc="follow the player"),
+    "margin": Field("unit", 0.85, doc="the player stays within this central part of the view"),
+}
+
+COLLISION = {
+    "layers": Field("list[str]", [], doc="names of collision layers, in bit order"),
+}
+
+FORCE_COMMON = {"type": Field("str", choices=("gravity", "drag", "point_gravity"))}
+
+SPRITE = {
+    "kind": Field("str", "circle", choices=("circle", "polygon", "texture", "md2", "none")),
+    "color": Field("color", [1.0, 1.0, 1.0, 1.0]),
+    "sides": Field("int", 0, doc="polygon sides"),
+    "image": Field("str", "", doc="texture image (path relative to the configuration)"),
+    "model": Field("str", "", doc="MD2 model path (relative to the configuration)"),
+    "skin": Field("str", "", doc="MD2 skin path; default: found beside the model"),
+    "scale": Field("positive", 1.0, doc="drawn size relative to the radius"),
+    "offset": Field("vec2", [0.0, 0.0], doc="drawing offset in world units"),
+    "animation": Field("str", "stand"),
+}
+
+HEALTH = {
+    "value": Field("nonneg", 5.0),
+    "maximum": Field("positive", 5.0),
+    "safe_wait": Field("nonneg", 0.3),
+}
+
+PREFAB = {
+    "radius": Field("positive", 0.5),
+    "mass": Field("positive", 0.0),  # 0 here means: density * radius**3
+    "density": Field("positive", 1.0),
+    "bounciness": Field("unit", 1.0),
+    "max_speed": Field("nonneg", 3.0),
+    "fixed": Field("bool", False),
+    "absorber": Field("bool", False),
+    "solid": Field("bool", True, doc="false: a sensor that only triggers rule handlers"),
+    "edge": Field("any", "bounce", doc="one of bounce, wrap, clamp, die, or an [x, y] pair of them"),
+    "lifetime": Field("nonneg", float("inf")),
+    "forces": Field("list[str]", []),
+    "layer": Field("list[str]", [], doc="collision layers this prefab is on"),
+    "collides_with": Field("list[str]", [], doc="collision layers it collides with"),
+    "tags": Field("list[str]", []),
+    "velocity": Field("vec2", [0.0, 0.0]),
+    "heading": Field("number", 0.0),
+    "health": Field("table", {}),
+    "score": Field("bool", False),
+    "listener": Field("table", {}),
+    "sprite": Field("table", {}),
+}
+
+SPAWN = {
+    "prefab": Field("str"),
+    "position": Field("vec2", [0.0, 0.0]),
+    "velocity": Field("any", None),
+    "count": Field("int", 1),
+}
+
+SPAWNER = {
+    "prefab": Field("str"),
+    "rate": Field("nonneg", 1.0, doc="spawns per second"),
+    "max_alive": Field("int", 100),
+    "x": Field("vec2", [0.0, 0.0], doc="x range; relative to the target when 'relative_to' is set"),
+    "y": Field("vec2", [0.0, 0.0]),
+    "vx": Field("vec2", [0.0, 0.0]),
+    "vy": Field("vec2", [0.0, 0.0]),
+    "relative_to": Field("str", "", choices=("", "player")),
+    "start_count": Field("int", 0, doc="spawned at start"),
+}
+
+HUD = {
+    "show_fps": Field("bool", True),
+    "show_profile": Field("bool", False),
+    "fields": Field("list[str]", ["score", "health"]),
+}
+
+INPUT = {
+    "bindings": Field("table", {}),
+}
+
+TOP = {
+    "game": Field("table"),
+    "world": Field("table"),
+    "camera": Field("table", {}),
+    "collision": Field("table", {}),
+    "forces": Field("table", {}),
+    "prefabs": Field("table", {}),
+    "spawn": Field("any", []),
+    "spawners": Field("table", {}),
+    "input": Field("table", {}),
+    "hud": Field("table", {}),
+    "rules": Field("table", {}, doc="parameters for the rules module, checked by its RULES_SCHEMA"),
+}

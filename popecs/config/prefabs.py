@@ -1,0 +1,95 @@
+"""Prefabs: the kinds of critter a configuration declares, turned into components and body rows."""
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from popecs.config.loader import GameConfig
+from popecs.ecs.body import BodySpec
+from popecs.ecs.components import Counters, Health, Name, Player, Score, tag
+from popecs.ecs.world import World
+from popecs.render.components import Sprite, sprite_row_values
+
+
+class Prefabs:
+    """Makes entities from a configuration's ``[prefabs]``: ``prefabs.spawn("ball", position=(x, y))``.
+
+    ``model_index`` maps an MD2 model path to the index the renderer knows
+    it by (kept in the ``sprite_layer`` column).
+    """
+
+    def __init__(self, config: GameConfig, world: World) -> None:
+        self.config = config
+        self.world = world
+        self.model_index: dict[str, int] = {}
+        self.extra_components: dict[str, list[Callable[[], Any]]] = {}
+        for p in config.prefabs.values():
+            model = p["sprite"].get("model") if p["sprite"] else ""
+            if model and model not in self.model_index:
+                self.model_index[model] = len(self.model_index)
+
+    @property
+    def names(self) -> list[str]:
+        """Declared prefab names."""
+        return list(self.config.prefabs)
+
+    def add_component(self, prefab: str, factory: Callable[[], Any]) -> None:
+        """Give every future ``prefab`` entity an extra component made by ``factory()`` (rules use this)."""
+        self._check(prefab)
+        self.extra_components.setdefault(prefab, []).append(factory)
+
+    def _check(self, name: str) -> dict[str, Any]:
+        try:
+            return self.config.prefabs[name]
+        except KeyError:
+            raise KeyError(f"unknown prefab {name!r}; {self.config.file} declares: {', '.join(self.names)}") from None
+
+    def build(self, name: str, position: tuple[float, float], velocity: tuple[float, float] | None = None,
+              **overrides: Any) -> tuple[list[Any], BodySpec]:
+        """The components and body spec of a new ``name`` entity (``overrides`` replace BodySpec fields)."""
+        p = self._check(name)
+        comps: list[Any] = [Name(name)]
+        for tag_name in p["tags"]:
+            comps.append(Player() if tag_name == "Player" else tag(tag_name)())
+        if p["health"]:
+            comps.append(Health(**p["health"]))
+        if p["score"]:
+            comps.extend([Score(), Counters()])
+        if p["listener"]:
+            from popecs.input import listeners
+            kind = p["listener"]["type"]
+            params = {k: v for k, v in p["listener"].items() if k != "type"}
+            comps.append(listeners.LISTENER_TYPES[kind](**params))
+        extra: dict[str, Any] = {}
+        if p["sprite"]:
+            s = p["sprite"]
+            sprite = Sprite(kind=s["kind"], color=tuple(s["color"]), sides=s["sides"], image=s["image"],
+                            model=s["model"], skin=s["skin"], scale=s["scale"], offset=tuple(s["offset"]),
+                            animation=s["animation"])
+            comps.append(sprite)
+            extra = sprite_row_values(sprite, self.model_index.get(s["model"], 0))
+        for factory in self.extra_components.get(name, ()):
+            comps.append(factory())
+        spec = BodySpec(position=position, velocity=velocity if velocity is not None else tuple(p["velocity"]),
+                        heading=p["heading"], radius=p["radius"], mass=p["mass"] or None, density=p["density"],
+                        bounciness=p["bounciness"], max_speed=p["max_speed"], fixed=p["fixed"],
+                        absorber=p["absorber"], edge=p["edge"], lifetime=p["lifetime"], forces=tuple(p["forces"]),
+                        layer=p["layer_bits"], mask=p["mask_bits"], extra=extra)
+        if "solid" in self.world.columns.names:
+            spec.extra["solid"] = p["solid"]
+        for key, value in overrides.items():
+            if not hasattr(spec, key):
+                raise TypeError(f"prefab override {key!r} is not a body field")
+            setattr(spec, key, value)
+        return comps, spec
+
+    def spawn(self, name: str, position: tuple[float, float], velocity: tuple[float, float] | None = None,
+              *, later: bool = False, then: Callable[[int], None] | None = None, **overrides: Any) -> int | None:
+        """Create a ``name`` entity now (returns it) or at the next flush (``later=True``, returns None)."""
+        comps, spec = self.build(name, position, velocity, **overrides)
+        if later:
+            self.world.spawn_later(*comps, body=spec, then=then)
+            return None
+        entity = self.world.spawn(*comps, body=spec)
+        if then is not None:
+            then(entity)
+        return entity
