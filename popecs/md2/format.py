@@ -37,6 +37,9 @@ COUNT_LIMITS: dict[str, int | None] = {
     "num_frames": MAX_FRAMES,
 }
 
+#: Counts Quake II requires to be at least 1 ("model has no vertices / triangles / frames").
+NONZERO_COUNTS = ("num_xyz", "num_tris", "num_frames")
+
 SKIN_DTYPE = np.dtype((np.bytes_, SKIN_NAME_BYTES))
 ST_DTYPE = np.dtype([("s", "<i2"), ("t", "<i2")])
 TRIANGLE_DTYPE = np.dtype([("xyz", "<u2", (3,)), ("st", "<u2", (3,))])

@@ -107,6 +107,9 @@ def read_header(data: bytes) -> dict[str, int]:
             raise MD2Error(f"{name} is {h[name]}, expected >= 0")
         if limit is not None and h[name] > limit:
             raise MD2Error(f"{name} is {h[name]}, above the engine limit of {limit}")
+    for name in fmt.NONZERO_COUNTS:
+        if h[name] == 0:
+            raise MD2Error(f"{name} is 0, expected at least 1 (Quake II refuses such a model)")
     if h["num_st"] and (h["skin_width"] == 0 or h["skin_height"] == 0):
         raise MD2Error(f"skin size is {h['skin_width']}x{h['skin_height']} with {h['num_st']} texcoords; "
                        f"expected a non-zero skin_width and skin_height")

@@ -89,6 +89,9 @@ def _check_counts(model: MD2Model, nf: int, nv: int, nt: int) -> None:
                                ("triangles", nt, fmt.MAX_TRIANGLES), ("skins", len(model.skins), fmt.MAX_SKINS)):
         if count > limit:
             raise MD2Error(f"cannot save {count} {what}: the engine limit is {limit}")
+    for what, count in (("frames", nf), ("vertices", nv), ("triangles", nt)):
+        if count == 0:
+            raise MD2Error(f"cannot save a model with no {what}: Quake II refuses it")
     if len(model.frame_names) != nf:
         raise MD2Error(f"frame_names has {len(model.frame_names)} names for {nf} frames")
     if np.shape(model.normal_indices) != (nf, nv):
@@ -124,6 +127,9 @@ def to_bytes(model: MD2Model, *, rebuild_glcmds: bool = False) -> bytes:
     if tri_st.size and (tri_st.min() < 0 or tri_st.max() >= len(tc)):
         raise MD2Error(f"triangle_texcoords: st index out of range 0..{len(tc) - 1}")
 
+    if len(tc) and (model.skin_width <= 0 or model.skin_height <= 0):
+        raise MD2Error(f"skin size is {model.skin_width}x{model.skin_height} with {len(tc)} texcoords, "
+                       f"expected a positive skin_width and skin_height")
     skins = b"".join(_encode_name(s, fmt.SKIN_NAME_BYTES, "skin name").ljust(fmt.SKIN_NAME_BYTES, b"\0")
                      for s in model.skins)
     st_px = np.rint(tc * np.array([model.skin_width, model.skin_height], np.float64))

@@ -156,3 +156,8 @@ def test_text_mode_file_object(tmp_path):
 def test_frame_scale_overflowing_positions(good):
     h = read_header(good)
     rejects(poke(good, h["ofs_frames"] + h["framesize"] + 4, np.float32(3e38).tobytes()), "frame 1", "overflow")
+
+
+@pytest.mark.parametrize("field", ["num_xyz", "num_tris", "num_frames"])
+def test_model_with_nothing_to_draw(good, field):
+    rejects(patched(good, **{field: 0}), field, "is 0")

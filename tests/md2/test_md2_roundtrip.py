@@ -172,7 +172,15 @@ def test_writer_rejects_what_md2_cannot_hold():
     model = small_model(skins=("x" * 64,))
     with pytest.raises(MD2Error, match="skin name"):
         save(model)
+    base = small_model()
+    base.skin_width = 0
+    with pytest.raises(MD2Error, match="skin size"):
+        save(base)
     mesh = torus(8, 4)
+    empty = MD2Model(64, 32, [], ["a"], np.zeros((1, 3, 3), np.float32), np.zeros((1, 3), np.uint8),
+                     np.zeros((0, 2), np.float32), np.zeros((0, 3), int), np.zeros((0, 3), int))
+    with pytest.raises(MD2Error, match="no triangles"):
+        save(empty)
     many = build_model({"f": [mesh.positions()] * 513}, mesh.triangles)
     with pytest.raises(MD2Error, match="513 frames"):
         save(many)
