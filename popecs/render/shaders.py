@@ -2,7 +2,8 @@
 
 Shader sources live beside this module in ``glsl/<name>.vert.glsl`` and
 ``glsl/<name>.frag.glsl``; :func:`load_program` reads and compiles a pair,
-:func:`compile_program` compiles sources given as strings.
+:func:`compile_program` compiles sources given as strings. A source line
+``#include "file.glsl"`` is replaced by that file of ``glsl/`` (shared code).
 """
 from __future__ import annotations
 
@@ -35,11 +36,19 @@ def compile_program(ctx: moderngl.Context, name: str, vertex: str, fragment: str
 
 @lru_cache(maxsize=None)
 def shader_source(filename: str) -> str:
-    """The text of ``glsl/<filename>`` shipped with the package."""
+    """The text of ``glsl/<filename>`` shipped with the package, its includes expanded."""
     try:
-        return resources.files(GLSL_PACKAGE).joinpath(GLSL_FOLDER, filename).read_text(encoding="utf-8")
+        text = resources.files(GLSL_PACKAGE).joinpath(GLSL_FOLDER, filename).read_text(encoding="utf-8")
     except FileNotFoundError as exc:
         raise ShaderError(filename, f"shader source file {GLSL_FOLDER}/{filename} is missing from {GLSL_PACKAGE}") from exc
+    lines = []
+    for line in text.splitlines():
+        stripped = line.strip()
+        if stripped.startswith("#include"):
+            lines.append(shader_source(stripped.split(None, 1)[1].strip().strip('"')))
+        else:
+            lines.append(line)
+    return "\n".join(lines) + "\n"
 
 
 def load_program(ctx: moderngl.Context, name: str) -> moderngl.Program:

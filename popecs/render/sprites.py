@@ -4,6 +4,12 @@ Kinds: shaded circles (a unit quad; the ball is shaded in the fragment
 shader), regular n-gons and custom polygons (their own small mesh, drawn
 instanced), and textured quads (a texture array, one layer per instance).
 
+Circles small enough for the driver's point-size limit (255 px on llvmpipe)
+are drawn as point sprites, one vertex per circle; larger ones as instanced
+quads. On llvmpipe points halve the frame time of 10k small balls. Both are
+a single draw call; pass ``point_circles=False`` to always use quads (for a
+driver that clips points by their centre).
+
 Every instance is one row of 9 float32 values,
 ``x, y, size, rotation, r, g, b, a, layer``, packed from the caller's arrays
 with a handful of vectorised numpy copies: there is no per-entity Python in
@@ -113,7 +119,8 @@ class SpriteRenderer:
     Pass a shared RenderStats to total a frame across renderers.
     """
 
-    def __init__(self, ctx: moderngl.Context, stats: RenderStats | None = None) -> None:
+    def __init__(self, ctx: moderngl.Context, stats: RenderStats | None = None, *,
+                 point_circles: bool = True) -> None:
         self.ctx = ctx
         self.stats = stats if stats is not None else RenderStats()
         self._quad = ctx.buffer(QUAD_CORNERS.tobytes())
@@ -122,6 +129,10 @@ class SpriteRenderer:
         self._poly = load_program(ctx, "sprite_poly")
         self._textured = load_program(ctx, "sprite_textured")
         self._circle_vao = self._instanced_vao("circle", self._circle, self._quad, [("2f", "in_corner")])
+        self._point = load_program(ctx, "sprite_circle_point")
+        self._point_vao = vertex_array(ctx, self._point, [(self._stream("circle").buffer, INSTANCE_ATTRS, False)])
+        size_range = ctx.info.get("GL_POINT_SIZE_RANGE") or (1.0, 64.0)
+        self.max_point_size = float(size_range[1]) if point_circles else 0.0
         self._textured_vao = self._instanced_vao("textured", self._textured, self._quad, [("2f", "in_corner")])
         self._meshes: dict[object, tuple[moderngl.VertexArray, InstanceBuffer, int]] = {}
         self._single = None
@@ -172,10 +183,17 @@ class SpriteRenderer:
         uniform signature; a lit ball looks the same at every rotation.
         """
         n = self._fill("circle", positions, radii, colors, rotations)
-        if n:
+        if not n:
+            return 0
+        pixel = camera.pixel_size()
+        if 2.0 * (float(np.max(radii)) + 1.5 * pixel) / pixel <= self.max_point_size:
+            self._begin(self._point, camera)
+            self.ctx.enable(moderngl.PROGRAM_POINT_SIZE)
+            self._point_vao.render(moderngl.POINTS, vertices=n)
+        else:
             self._begin(self._circle, camera)
             self._circle_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=n)
-            self.stats.record("circles", n)
+        self.stats.record("circles", n)
         return n
 
     def draw_polygons(self, camera: Camera, sides: int, positions: np.ndarray, radii, colors, rotations=None) -> int:
