@@ -1,0 +1,252 @@
+"""Broadphase: which pairs of bodies might touch, found over whole columns at once.
+
+The method is a *banded sort-and-sweep*. Bodies are cut into bands across
+the world's short axis, each band ``2 * rmax`` high (so any two touching
+discs lie in the same band or in neighbouring bands), and sorted by one key
+``band * stride + s`` where ``s`` is the coordinate along the long axis.
+For every body, two ``np.searchsorted`` calls find the run of later bodies
+in its own band, and the run of bodies in the band above, whose ``s`` lies
+within reach; the runs are expanded into index pairs without a Python loop
+and filtered exactly. Work and memory grow with N plus the number of pairs
+found, never with N**2, whatever the world's shape: a long thin world has
+few bands, a square one many.
+
+A handful of discs much bigger than the rest (a hoop among balls) would
+widen every band and every window, so bodies over ``LARGE_FACTOR`` times
+the median radius are taken out of the sweep and tested against everyone
+directly (N work each). The sort is warm-started from the previous step's
+order when the body count is unchanged (the order is then almost sorted).
+
+The pair test is on bounding squares: rows ``i < j`` are a candidate pair
+when ``|x_i - x_j| < r_i + r_j + margin`` and the same holds for ``y``, and
+their layers match (see :func:`layers_match`). The narrowphase then keeps
+the pairs whose discs overlap. Bodies do not collide across a wrapping edge.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: a body is "large" (tested directly, outside the sweep) above this multiple of the median radius
+LARGE_FACTOR = 4.0
+#: at most this many large bodies are split off; beyond it they simply widen the sweep
+MAX_LARGE = 64
+
+_EMPTY = np.empty(0, dtype=np.intp)
+_ALL_BITS = np.uint32(0xFFFFFFFF)
+
+
+def layers_match(layer: np.ndarray, mask: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """Which pairs (i, j) collide by their layers: ``layer[i] & mask[j]`` and ``layer[j] & mask[i]`` both non-zero.
+
+    Each body declares the layers it is on (``layer``) and the layers it
+    collides with (``mask``); a pair counts only when each accepts the other.
+    """
+    li, lj = layer[i], layer[j]
+    return ((li & mask[j]) != 0) & ((lj & mask[i]) != 0)
+
+
+def _filter_layers(layer: np.ndarray | None, mask: np.ndarray | None,
+                   i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    if layer is None or mask is None or len(i) == 0:
+        return i, j
+    if bool((mask == _ALL_BITS).all()) and bool((layer != 0).all()):
+        return i, j  # every body accepts every layer: nothing to filter
+    keep = layers_match(layer, mask, i, j)
+    return i[keep], j[keep]
+
+
+class SweepBroadphase:
+    """The banded sort-and-sweep, keeping last step's sort order to warm-start the next sort.
+
+    Call :meth:`pairs` once a step; ``last_candidates`` is the number of
+    index pairs the sweep examined before the exact bounding-square test.
+    """
+
+    def __init__(self) -> None:
+        self._orders: list[np.ndarray | None] = [None, None]
+        self.last_candidates = 0
+
+    def pairs(self, pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,
+              mask: np.ndarray | None = None, *, margin: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """Row pairs (i, j), i < j, whose bounding squares (grown by ``margin``) overlap and whose layers match.
+
+        ``pos`` is (N, 2), ``radius`` (N,); ``layer`` and ``mask`` are uint32
+        (N,) or None for "everything collides". Both results are intp arrays.
+        """
+        n = len(radius)
+        self.last_candidates = 0
+        if n < 2:
+            return _EMPTY, _EMPTY
+        if margin < 0 or not np.isfinite(margin):
+            raise ValueError(f"broadphase margin must be finite and >= 0, got {margin!r}")
+        half = 0.5 * margin
+        r = radius + half if half else radius
+        i_parts, j_parts = [], []
+
+        large = _large_rows(r)
+        if len(large):
+            small = np.ones(n, dtype=bool)
+            small[large] = False
+            small_rows = np.flatnonzero(small)
+            li, lj = _direct_pairs(pos, r, large, n)
+            i_parts.append(li)
+            j_parts.append(lj)
+            si, sj = self._sweep(pos[small_rows], r[small_rows], warm=False)
+            i_parts.append(small_rows[si])
+            j_parts.append(small_rows[sj])
+        else:
+            si, sj = self._sweep(pos, r, warm=True)
+            i_parts.append(si)
+            j_parts.append(sj)
+
+        i = np.concatenate(i_parts) if len(i_parts) > 1 else i_parts[0]
+        j = np.concatenate(j_parts) if len(j_parts) > 1 else j_parts[0]
+        i, j = _filter_layers(layer, mask, i, j)
+        lo = np.minimum(i, j)
+        hi = np.maximum(i, j)
+        return lo, hi
+
+    # -- the sweep ---------------------------------------------------------------
+    def _sweep(self, pos: np.ndarray, r: np.ndarray, *, warm: bool) -> tuple[np.ndarray, np.ndarray]:
+        n = len(r)
+        if n < 2:
+            return _EMPTY, _EMPTY
+        x, y = pos[:, 0], pos[:, 1]
+        lo_x, hi_x = float(x.min()), float(x.max())
+        lo_y, hi_y = float(y.min()), float(y.max())
+        # sweep along the long axis, band across the short one
+        if hi_x - lo_x >= hi_y - lo_y:
+            s, t, s0, span, t0 = x, y, lo_x, hi_x - lo_x, lo_y
+        else:
+            s, t, s0, span, t0 = y, x, lo_y, hi_y - lo_y, lo_x
+        rmax = float(r.max())
+        band = np.floor((t - t0) * (0.5 / rmax)).astype(np.int64)
+        stride = span + 4.0 * rmax + 1.0
+        s_rel = s - s0
+        i_parts, j_parts = [], []
+        for parity in (0, 1):
+            # parity 0 groups bands {0,1},{2,3},...; parity 1 groups {0},{1,2},{3,4},...
+            group = (band + parity) >> 1
+            key = group * stride
+            key += s_rel
+            order = self._sorted_order(parity, key, warm)
+            ks = key[order]
+            rs = r[order]
+            p, q = _window_pairs(ks, rs + rmax)
+            if len(p) == 0:
+                continue
+            self.last_candidates += len(p)
+            if parity == 1:  # pairs within one band were found with parity 0
+                bs = band[order]
+                cross = bs[p] != bs[q]
+                p, q = p[cross], q[cross]
+            # exact bounding-square test in sorted space (near-contiguous gathers)
+            xs, ys = x[order], y[order]
+            rr = rs[p] + rs[q]
+            keep = np.abs(xs[p] - xs[q]) < rr
+            keep &= np.abs(ys[p] - ys[q]) < rr
+            i_parts.append(order[p[keep]])
+            j_parts.append(order[q[keep]])
+        if not i_parts:
+            return _EMPTY, _EMPTY
+        return np.concatenate(i_parts), np.concatenate(j_parts)
+
+    def _sorted_order(self, slot: int, key: np.ndarray, warm: bool) -> np.ndarray:
+        prev = self._orders[slot]
+        if warm and prev is not None and len(prev) == len(key):
+            # nearly sorted already: timsort on the permuted keys is close to linear
+            order = prev[np.argsort(key[prev], kind="stable")]
+        else:
+            order = np.argsort(key, kind="stable")
+        if warm:
+            self._orders[slot] = order
+        return order
+
+
+def _window_pairs(ks: np.ndarray, reach: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Sorted-position pairs (p, q), p < q, with ``ks[q] - ks[p] < reach[p]``.
+
+    Offset by offset: offset 1 is one contiguous whole-array comparison;
+    at offset k > 1 only the positions whose partner at k-1 was still within
+    reach are tested (the keys are sorted, so once a partner is out of
+    reach every later one is too). The active set shrinks geometrically, so
+    the total work is a small multiple of N even where bodies pile up.
+    """
+    n = len(ks)
+    active = np.flatnonzero((ks[1:] - ks[:-1]) < reach[:-1])
+    p_parts, q_parts = [active], [active + 1]
+    limit = ks[active] + reach[active]  # absolute reach of each active position
+    k = 2
+    while True:
+        inside = active < n - k
+        if not inside.all():
+            active, limit = active[inside], limit[inside]
+        if len(active) == 0:
+            break
+        q = active + k
+        within = ks[q] < limit
+        active, limit = active[within], limit[within]
+        p_parts.append(active)
+        q_parts.append(q[within])
+        k += 1
+    return np.concatenate(p_parts), np.concatenate(q_parts)
+
+
+def _large_rows(r: np.ndarray) -> np.ndarray:
+    """Rows whose radius is far above the median (at most MAX_LARGE of them), else empty."""
+    rmax = float(r.max())
+    if len(r) < 8:
+        return _EMPTY
+    med = float(np.median(r)) if len(r) < 4096 else float(np.median(r[:: max(1, len(r) // 2048)]))
+    if rmax <= LARGE_FACTOR * med:
+        return _EMPTY
+    large = np.flatnonzero(r > LARGE_FACTOR * med)
+    if len(large) > MAX_LARGE:
+        return _EMPTY
+    return large
+
+
+def _direct_pairs(pos: np.ndarray, r: np.ndarray, large: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Each large body against every other body; a pair of two large bodies is reported once."""
+    is_large = np.zeros(n, dtype=bool)
+    is_large[large] = True
+    i_parts, j_parts = [], []
+    for k in large.tolist():  # a few bodies, each a whole-column test
+        d = np.abs(pos - pos[k])
+        rr = r + r[k]
+        hit = (d[:, 0] < rr) & (d[:, 1] < rr)
+        hit[k] = False
+        hit &= ~is_large | (np.arange(n) > k)  # large-large pairs once
+        others = np.flatnonzero(hit)
+        i_parts.append(np.full(len(others), k, dtype=np.intp))
+        j_parts.append(others)
+    return np.concatenate(i_parts), np.concatenate(j_parts)
+
+
+def candidate_pairs(pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,
+                    mask: np.ndarray | None = None, *, margin: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """One-off broadphase (no warm start): see :meth:`SweepBroadphase.pairs`."""
+    return SweepBroadphase().pairs(pos, radius, layer, mask, margin=margin)
+
+
+def brute_force_pairs(pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,
+                      mask: np.ndarray | None = None, *, margin: float = 0.0,
+                      chunk: int = 2048) -> tuple[np.ndarray, np.ndarray]:
+    """The same pairs as :meth:`SweepBroadphase.pairs` by an O(N**2) test, in row chunks (reference and benchmark)."""
+    n = len(radius)
+    r = radius + 0.5 * margin
+    i_parts, j_parts = [], []
+    for start in range(0, n, chunk):
+        stop = min(n, start + chunk)
+        rr = r[start:stop, None] + r[None, :]
+        hit = np.abs(pos[start:stop, None, 0] - pos[None, :, 0]) < rr
+        hit &= np.abs(pos[start:stop, None, 1] - pos[None, :, 1]) < rr
+        hit &= np.arange(start, stop)[:, None] < np.arange(n)[None, :]
+        a, b = np.nonzero(hit)
+        i_parts.append(a + start)
+        j_parts.append(b)
+    if not i_parts:
+        return _EMPTY, _EMPTY
+    i = np.concatenate(i_parts).astype(np.intp)
+    j = np.concatenate(j_parts).astype(np.intp)
+    return _filter_layers(layer, mask, i, j)

@@ -1,0 +1,254 @@
+"""CollisionSystem: broadphase -> narrowphase -> response -> walls -> handlers, once a step.
+
+The order is fixed and matters for consistency: the whole physical
+response (velocity exchange, push-apart, walls) is computed and written
+first, over whole columns; only then do the rule handlers run. A handler
+that raises therefore never leaves a half-applied response behind: the
+columns hold a complete step, the handlers before the failing one have had
+their (deferred) effects, the rest of the step's events are put back so
+they fire next step, and the error reaches the caller as a
+:class:`~popecs.collisions.handlers.CollisionHandlerError` naming the pair.
+
+Bodies are *solid* unless their ``solid`` column (added by this system,
+default True) is False: a non-solid body is a sensor. Its contacts reach the
+handlers but get no velocity exchange, no push-apart and no walls (a hoop
+that only counts the player passing through). Which pairs are looked at at
+all is decided by the ``layer`` / ``mask`` columns (see
+:func:`popecs.collisions.broadphase.layers_match`), set per prefab.
+
+Contacts already touching last step stay touching while their gap is under
+``skin`` (a little hysteresis), so a body resting on another, pushed apart
+to exactly touching, does not flicker between exit and enter.
+"""
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass, fields
+
+import esper
+import numpy as np
+
+from popecs.collisions.broadphase import SweepBroadphase
+from popecs.collisions.handlers import (CollisionHandlerError, Contact, ContactTracker, HandlerRegistry, Phase,
+                                        _name, pair_keys, split_key)
+from popecs.collisions.narrowphase import Contacts, circle_contacts
+from popecs.collisions.response import resolve
+from popecs.collisions.walls import Wall, Walls
+from popecs.ecs import priorities
+from popecs.ecs.columns import ColumnSpec
+from popecs.ecs.system import System
+
+#: the column that marks physical (True) or sensor (False) bodies
+SOLID = "solid"
+SOLID_SPEC = ColumnSpec(np.bool_, (), True)
+
+#: world -> its collision system (not in world.resources, which save files must serialise)
+_SYSTEMS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+@dataclass
+class CollisionStats:
+    """What the last step did: counts of bodies, pairs, contacts, events and wall hits."""
+
+    bodies: int = 0
+    candidates: int = 0       # index pairs the sweep examined
+    pairs: int = 0            # broadphase pairs (bounding squares overlap, layers match)
+    contacts: int = 0         # discs overlapping (or within the skin of a touching pair)
+    physical: int = 0         # contacts that got the physical response
+    wall_hits: int = 0
+    enters: int = 0
+    stays: int = 0
+    exits: int = 0
+    handler_calls: int = 0
+
+    def as_dict(self) -> dict[str, int]:
+        """The counts as a plain dict."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+class CollisionSystem(System):
+    """Collisions for one world: bulk physical response plus typed rule handlers and static walls.
+
+    ``handlers`` is the rule registry (also reachable as :meth:`on`,
+    :meth:`on_enter`, :meth:`on_stay`, :meth:`on_exit`), ``walls`` the
+    static walls, ``stats`` the last step's :class:`CollisionStats`.
+    """
+
+    priority = priorities.COLLISIONS
+
+    def __init__(self, world, *, skin: float = 0.01, separation: float = 1.0) -> None:
+        super().__init__(world)
+        if not (np.isfinite(skin) and skin >= 0):
+            raise ValueError(f"CollisionSystem skin must be finite and >= 0, got {skin!r}")
+        if not 0.0 <= separation <= 1.0:
+            raise ValueError(f"CollisionSystem separation must be in [0, 1], got {separation!r}")
+        world.add_column(SOLID, SOLID_SPEC)
+        self.skin = float(skin)
+        self.separation = float(separation)
+        self.handlers = HandlerRegistry()
+        self.walls = Walls()
+        self.broadphase = SweepBroadphase()
+        self.tracker = ContactTracker()
+        self.stats = CollisionStats()
+        self.last_contacts = Contacts.empty()
+
+    # -- registration shortcuts ------------------------------------------------
+    def on(self, type_a: type, type_b: type, handler=None, *, phase: Phase = "enter"):
+        """Register a rule handler (see :meth:`HandlerRegistry.on`)."""
+        return self.handlers.on(type_a, type_b, handler, phase=phase)
+
+    def on_enter(self, type_a: type, type_b: type, handler=None):
+        """Register a handler for the first step a pair touches."""
+        return self.handlers.on_enter(type_a, type_b, handler)
+
+    def on_stay(self, type_a: type, type_b: type, handler=None):
+        """Register a handler for every later step a pair keeps touching."""
+        return self.handlers.on_stay(type_a, type_b, handler)
+
+    def on_exit(self, type_a: type, type_b: type, handler=None):
+        """Register a handler for the step a pair stops touching."""
+        return self.handlers.on_exit(type_a, type_b, handler)
+
+    def add_wall(self, xmin: float, ymin: float, xmax: float, ymax: float, **kwargs) -> int:
+        """Add a static box wall (see :class:`~popecs.collisions.walls.Wall`); returns its index."""
+        return self.walls.add(Wall(xmin, ymin, xmax, ymax, **kwargs))
+
+    def set_solid(self, entity: int, solid: bool) -> None:
+        """Make ``entity`` physical (True) or a sensor (False)."""
+        self.world.columns.raw(SOLID)[self.world.row_of(entity)] = bool(solid)
+
+    # -- the step -----------------------------------------------------------------
+    def process(self, dt: float) -> None:
+        """Run one collision step over the world's columns."""
+        world = self.world
+        cols = world.columns
+        stats = CollisionStats(bodies=len(cols))
+        self.stats = stats
+        tracking = len(self.handlers) > 0
+        if not tracking:
+            self.tracker = ContactTracker()
+        skin = self.skin if tracking else 0.0
+        pos, vel, radius = cols.pos, cols.vel, cols.radius
+
+        i, j = self.broadphase.pairs(pos, radius, cols.layer, cols.mask, margin=skin)
+        stats.candidates = self.broadphase.last_candidates
+        stats.pairs = len(i)
+        contacts = circle_contacts(pos, radius, i, j, skin=skin)
+        overlapping = contacts.depth > 0
+        solid = cols.column(SOLID)
+        physical = overlapping & solid[contacts.i] & solid[contacts.j]
+        stats.physical = int(np.count_nonzero(physical))
+        fixed = cols.fixed
+        if stats.physical:
+            resolve(pos, vel, cols.mass, cols.bounciness, fixed | cols.absorber,
+                    contacts.select(physical), separation=self.separation)
+        if len(self.walls):
+            b = world.border
+            stats.wall_hits = self.walls.apply(pos, cols.prev_pos, vel, radius, cols.bounciness, solid & ~fixed,
+                                               cols.layer, cols.mask, (0.5 * b.width, 0.5 * b.height))
+        self.last_contacts = contacts
+        stats.contacts = int(np.count_nonzero(overlapping))
+        if tracking:
+            self._dispatch(contacts, overlapping)
+
+    # -- handlers -----------------------------------------------------------------
+    def _dispatch(self, contacts: Contacts, overlapping: np.ndarray) -> None:
+        world, stats = self.world, self.stats
+        entity = world.columns.entity
+        ei, ej = entity[contacts.i], entity[contacts.j]
+        keys = pair_keys(ei, ej)
+        touching = overlapping | ((contacts.depth > -self.skin) & self.tracker.is_active(keys))
+        idx = np.flatnonzero(touching)
+        stats.contacts = len(idx)
+        entered, stayed, exited = self.tracker.update(keys[idx])
+        entered, stayed = idx[entered], idx[stayed]
+        # (phase, key, contact index or -1), in a fixed order: exits, enters, stays
+        events: list[tuple[str, int, int]] = [("exit", int(k), -1) for k in exited.tolist()]
+        events += [("enter", int(keys[c]), int(c)) for c in np.sort(entered).tolist()]
+        if self.handlers.for_phase("stay"):
+            events += [("stay", int(keys[c]), int(c)) for c in np.sort(stayed).tolist()]
+        by_phase = {p: self.handlers.for_phase(p) for p in ("enter", "stay", "exit")}
+        world.activate()
+        for n, (phase, key, c) in enumerate(events):
+            rules = by_phase[phase]
+            if not rules:
+                continue
+            try:
+                self._deliver(phase, key, c, contacts, ei, rules)
+            except CollisionHandlerError:
+                self._put_back(events[n + 1:])
+                raise
+
+    def _deliver(self, phase: str, key: int, c: int, contacts: Contacts, ei: np.ndarray, rules) -> None:
+        world, stats = self.world, self.stats
+        lo, hi = split_key(key)
+        if phase == "exit" and not (world.exists(lo) and world.exists(hi)):
+            return  # a deleted entity gets no further events
+        setattr(stats, phase + "s", getattr(stats, phase + "s") + 1)
+        for rule in rules:
+            if world.pending_delete(lo) or world.pending_delete(hi):
+                return
+            if esper.has_component(lo, rule.type_a) and esper.has_component(hi, rule.type_b):
+                a, b = lo, hi
+            elif esper.has_component(hi, rule.type_a) and esper.has_component(lo, rule.type_b):
+                a, b = hi, lo
+            else:
+                continue
+            normal, depth = self._geometry(a, b, c, contacts, ei)
+            contact = Contact(a, b, normal, depth, phase, rule.type_a, rule.type_b)
+            stats.handler_calls += 1
+            try:
+                rule.handler(world, contact)
+            except Exception as exc:
+                raise CollisionHandlerError(
+                    f"collision {phase} handler {_name(rule.handler)} for {rule.type_a.__name__} entity {a} "
+                    f"with {rule.type_b.__name__} entity {b} raised {type(exc).__name__}: {exc}",
+                    entity_a=a, entity_b=b, type_a=rule.type_a, type_b=rule.type_b, phase=phase,
+                    handler=rule.handler) from exc
+
+    def _geometry(self, a: int, b: int, c: int, contacts: Contacts, ei: np.ndarray) -> tuple[tuple[float, float], float]:
+        """Normal from a to b and depth: from the contact found this step, or (exits) from positions now."""
+        if c >= 0:
+            nx, ny = contacts.normal[c]
+            if int(ei[c]) != a:
+                nx, ny = -nx, -ny
+            return (float(nx), float(ny)), float(contacts.depth[c])
+        world = self.world
+        cols = world.columns
+        ra, rb = world.row_of(a), world.row_of(b)
+        d = cols.pos[rb] - cols.pos[ra]
+        dist = float(np.hypot(d[0], d[1]))
+        normal = (float(d[0] / dist), float(d[1] / dist)) if dist > 0 else (1.0, 0.0)
+        return normal, float(cols.radius[ra] + cols.radius[rb] - dist)
+
+    def _put_back(self, undelivered: list[tuple[str, int, int]]) -> None:
+        """Undo the bookkeeping of events not delivered, so they fire next step instead."""
+        enters = np.array([k for p, k, _ in undelivered if p == "enter"], dtype=np.int64)
+        exits = np.array([k for p, k, _ in undelivered if p == "exit"], dtype=np.int64)
+        self.tracker.forget(enters)
+        self.tracker.remember(exits)
+
+
+def collision_plugin(world, **options) -> CollisionSystem:
+    """Give ``world`` its CollisionSystem and return it (calling it again returns the same system).
+
+    Run it with the other systems, e.g. ``[*physics_systems(world), collision_plugin(world)]``;
+    ``options`` go to :class:`CollisionSystem`. :func:`collisions_of` finds it again.
+    """
+    existing = _SYSTEMS.get(world)
+    if existing is not None:
+        if options:
+            raise ValueError(f"world {world.name!r} already has a collision system; options {sorted(options)} "
+                             "can only be given the first time")
+        return existing
+    system = CollisionSystem(world, **options)
+    _SYSTEMS[world] = system
+    return system
+
+
+def collisions_of(world) -> CollisionSystem:
+    """The collision system :func:`collision_plugin` gave ``world`` (LookupError if none)."""
+    system = _SYSTEMS.get(world)
+    if system is None:
+        raise LookupError(f"world {world.name!r} has no collision system; call collision_plugin(world) first")
+    return system
