@@ -143,6 +143,9 @@ class ScriptedInput(InputSource):
     duration``; with ``unit="time"`` while ``start <= world.time < start +
     duration`` (seconds). ``fn(world, step)`` returns the actions down (any
     iterable, or an InputSample for axes too); its actions join the events'.
+    A source only reads the world: an autopilot that wants randomness keeps
+    its own RNG, since drawing on ``world.rng`` would change the simulation
+    and a replay (which does not run the autopilot) would differ.
     """
 
     _EPS = 1e-9
