@@ -185,6 +185,14 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Ga
             raise ConfigError(file, f"spawners.{name}.prefab", f"unknown prefab {s['prefab']!r}; known: {', '.join(cfg.prefabs)}")
         if s["max_alive"] < 0 or s["start_count"] < 0:
             raise ConfigError(file, f"spawners.{name}", "max_alive and start_count must be >= 0")
+        lo, hi = s["radius"]
+        if (lo, hi) != (0.0, 0.0) and not 0 < lo <= hi:
+            raise ConfigError(file, f"spawners.{name}.radius", f"must be [min, max] with 0 < min <= max, got {s['radius']!r}")
+        colors = s["colors"]
+        if not isinstance(colors, list):
+            raise ConfigError(file, f"spawners.{name}.colors", f"must be a list of colours, got {colors!r}")
+        for k, c in enumerate(colors):
+            check_table({"color": c}, {"color": Field("color")}, file, f"spawners.{name}.colors[{k}]")
         cfg.spawners[name] = s
     _load_rules(cfg, top["rules"])
     return cfg

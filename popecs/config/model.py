@@ -99,6 +99,8 @@ SPAWNER = {
     "vy": Field("vec2", [0.0, 0.0]),
     "relative_to": Field("str", "", choices=("", "player")),
     "start_count": Field("int", 0, doc="spawned at start"),
+    "radius": Field("vec2", [0.0, 0.0], doc="radius range; [0, 0] keeps the prefab's radius"),
+    "colors": Field("any", [], doc="list of [r, g, b(, a)] colours to pick from; empty keeps the prefab's"),
 }
 
 HUD = {

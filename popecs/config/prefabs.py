@@ -76,6 +76,8 @@ class Prefabs:
                         layer=p["layer_bits"], mask=p["mask_bits"], extra=extra)
         if "solid" in self.world.columns.names:
             spec.extra["solid"] = p["solid"]
+        if "prefab" in self.world.columns.names:
+            spec.extra["prefab"] = self.names.index(name)
         for key, value in overrides.items():
             if not hasattr(spec, key):
                 raise TypeError(f"prefab override {key!r} is not a body field")

@@ -1,0 +1,183 @@
+"""ConfiguredGame: a Game built from a world configuration, with Pop's game-over and restart.
+
+Pop's cGame owned the border, critters, player, collider and viewer, seeded
+the critters and reported status; a ConfiguredGame does the same from a
+:class:`~popecs.config.loader.GameConfig`, then hands the rules module its
+hooks: ``setup(game)`` once (register collision handlers, add systems),
+``populate(game)`` after every (re)start, ``summary(game)`` for reports.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from popecs.collisions.system import collision_plugin
+from popecs.config.loader import GameConfig, load_config
+from popecs.config.prefabs import Prefabs
+from popecs.config.spawners import PREFAB_COLUMN, SpawnerSystem
+from popecs.ecs import priorities
+from popecs.ecs.columns import ColumnSpec
+from popecs.ecs.components import Counters, Health, Player, Score
+from popecs.ecs.persist import dumps, loads, state_digest
+from popecs.ecs.system import System
+from popecs.ecs.world import World
+from popecs.input.plugin import input_plugin
+from popecs.input.state import InputState
+from popecs.loop.game import Game
+from popecs.physics.border import Border, WorldShape
+from popecs.physics.forces import FORCE_TYPES
+from popecs.render.animation import AnimationSet
+from popecs.render.animation_system import MD2AnimationSystem
+from popecs.render.components import add_sprite_columns
+
+
+class GameStateSystem(System):
+    """Pop's game flow inside the step: game over at the player's zero health, restart on the restart action."""
+
+    priority = priorities.RULES - 20
+
+    def __init__(self, world: World, game: "ConfiguredGame") -> None:
+        super().__init__(world)
+        self.game = game
+
+    def process(self, dt: float) -> None:
+        game = self.game
+        state = InputState.of(self.world)
+        if game.game_over and state.pressed("restart"):
+            game.restart()
+            return
+        health = game.player_health()
+        if not game.game_over and health is not None and health.dead:
+            game.game_over = True
+            game.message = game.config.rules.get("game_over_message", "") or "Game over - press Enter to play again"
+
+
+class ConfiguredGame(Game):
+    """A Game made from a world configuration: prefabs, spawners, collisions, input, animation and rules."""
+
+    def __init__(self, config: GameConfig | str | Path, *, seed: int | None = None, input_source: Any = None) -> None:
+        if not isinstance(config, GameConfig):
+            config = load_config(config)
+        self.config = config
+        g, w = config.game, config.world
+        world = World(name=f"{g['name']}-{id(self)}", seed=g["seed"] if seed is None else seed,
+                      border=Border.sized(w["width"], w["height"], tuple(w["origin"])),
+                      shape=WorldShape.parse(w["shape"]))
+        add_sprite_columns(world)
+        world.add_column(PREFAB_COLUMN, ColumnSpec(np.int16, (), -1))
+        for name, table in config.forces.items():
+            params = {k: tuple(v) if isinstance(v, list) else v for k, v in table.items() if k != "type"}
+            world.add_force(name, FORCE_TYPES[table["type"]](**params))
+        super().__init__(world, step=g["step"], max_frame=g["max_frame"])
+        self.message = ""
+        self.restarts = 0
+        self.prefabs = Prefabs(config, world)
+        self.collisions = self.add_system(collision_plugin(world))
+        self.input = input_plugin(self, input_source)
+        self.spawners = self.add_system(SpawnerSystem(world, config.spawners, self.prefabs))
+        self.add_system(GameStateSystem(world, self))
+        self.models = self._load_models()
+        self.animation = self.add_system(MD2AnimationSystem(world, [AnimationSet.for_model(m) for m in self.models]))
+        self.rules = config.rules_module
+        if self.rules is not None and hasattr(self.rules, "setup"):
+            self.rules.setup(self)
+        self.populate()
+
+    @classmethod
+    def from_file(cls, path: str | Path, **kwargs: Any) -> "ConfiguredGame":
+        """Load the configuration at ``path`` and build its game."""
+        return cls(load_config(path), **kwargs)
+
+    # -- content --------------------------------------------------------------
+    def _load_models(self) -> list[Any]:
+        from popecs.md2 import load
+        return [load(path) for path in self.prefabs.model_index]
+
+    # -- the game's life ------------------------------------------------------
+    def populate(self) -> None:
+        """Spawn the configuration's ``[[spawn]]`` entries and spawners' start counts, then the rules' own."""
+        for entry in self.config.spawn:
+            for _ in range(entry["count"]):
+                vel = tuple(entry["velocity"]) if entry["velocity"] is not None else None
+                self.prefabs.spawn(entry["prefab"], tuple(entry["position"]), vel)
+        self.spawners.populate()
+        if self.rules is not None and hasattr(self.rules, "populate"):
+            self.rules.populate(self)
+
+    def restart(self) -> None:
+        """Start over (Pop: Enter after game over): a fresh world from the configuration, a new seed."""
+        self.restarts += 1
+        resources = {"input": self.world.resources.get("input", {}), "restarts": self.restarts}
+        self.world.reset(seed=self.world.seed + 1)
+        self.world.resources.update(resources)
+        self.game_over = False
+        self.message = ""
+        self.populate()
+
+    @property
+    def player(self) -> int | None:
+        """The player entity (lowest id with Player), or None."""
+        return self.world.first(Player)
+
+    def player_health(self) -> Health | None:
+        """The player's Health component, if any."""
+        p = self.player
+        return None if p is None else self.world.try_component(p, Health)
+
+    def summary(self) -> dict[str, Any]:
+        """A JSON-ready report of the run: frames, score, health, counters, game over, digest."""
+        p = self.player
+        score = self.world.try_component(p, Score) if p is not None else None
+        counters = self.world.try_component(p, Counters) if p is not None else None
+        health = self.player_health()
+        out: dict[str, Any] = {
+            "game": self.config.game["name"],
+            "steps": self.world.step_count,
+            "time": round(self.world.time, 6),
+            "score": score.value if score else 0,
+            "health": health.value if health else None,
+            "game_over": self.game_over,
+            "restarts": self.restarts,
+            "entities": len(self.world.entities()),
+        }
+        if counters is not None:
+            out.update({k: int(v) for k, v in sorted(counters.values.items())})
+        if self.rules is not None and hasattr(self.rules, "summary"):
+            out.update(self.rules.summary(self))
+        out["state_digest"] = state_digest(self.world)
+        return out
+
+    # -- save / load ----------------------------------------------------------
+    def _game_state(self) -> dict[str, Any]:
+        return {"game_over": self.game_over, "message": self.message, "restarts": self.restarts}
+
+    def save_bytes(self) -> bytes:
+        """The whole game as save-file bytes."""
+        self.world.resources["game"] = self._game_state()
+        try:
+            return dumps(self.world, game=self.config.game["name"])
+        finally:
+            self.world.resources.pop("game", None)
+
+    def save(self, path: str | Path) -> None:
+        """Save the game to ``path``."""
+        Path(path).write_bytes(self.save_bytes())
+
+    def load(self, path: str | Path) -> None:
+        """Load a save made by :meth:`save` for this game (SaveFileError otherwise, the game untouched)."""
+        from popecs.ecs.persist import load
+        load(self.world, path, game=self.config.game["name"])
+        self._restore_game_state()
+
+    def load_bytes(self, data: bytes) -> None:
+        """Load save-file bytes made by :meth:`save_bytes`."""
+        loads(self.world, data, game=self.config.game["name"])
+        self._restore_game_state()
+
+    def _restore_game_state(self) -> None:
+        state = self.world.resources.pop("game", {})
+        self.game_over = bool(state.get("game_over", False))
+        self.message = str(state.get("message", ""))
+        self.restarts = int(state.get("restarts", 0))
