@@ -162,11 +162,11 @@ class CollisionSystem(System):
         stats.contacts = len(idx)
         entered, stayed, exited = self.tracker.update(keys[idx])
         entered, stayed = idx[entered], idx[stayed]
-        # (phase, key, contact index or -1), in a fixed order: exits, enters, stays
+        # (phase, key, contact index or -1) in a fixed order: exits, enters, stays, each by pair key
         events: list[tuple[str, int, int]] = [("exit", int(k), -1) for k in exited.tolist()]
-        events += [("enter", int(keys[c]), int(c)) for c in np.sort(entered).tolist()]
+        events += [("enter", int(keys[c]), int(c)) for c in entered.tolist()]
         if self.handlers.for_phase("stay"):
-            events += [("stay", int(keys[c]), int(c)) for c in np.sort(stayed).tolist()]
+            events += [("stay", int(keys[c]), int(c)) for c in stayed.tolist()]
         by_phase = {p: self.handlers.for_phase(p) for p in ("enter", "stay", "exit")}
         world.activate()
         for n, (phase, key, c) in enumerate(events):
