@@ -2,9 +2,12 @@
 
 A game wires a keyboard and a hopper player like this::
 
-    from popecs.input import GlfwKeyboard, Hopper, input_plugin
+    from popecs.input import Bindings, Hopper, glfw_controls, input_plugin
     player = world.spawn(Player(), Hopper(walk_speed=6), body={...})
-    input_plugin(game, GlfwKeyboard(window, Bindings.from_config(cfg["controls"], "game.toml")))
+    bindings = Bindings.from_config(cfg.get("controls"), "game.toml")
+    input_plugin(game, glfw_controls(window, bindings))   # keyboard + gamepad
+
+An autopilot is a source too: ``ScriptedInput.autopilot(lambda world, step: {"right"})``.
 
 Inputs are sampled once per fixed step into ``world.resources["input"]``
 (:class:`InputState`), so a :class:`Recorder` file replays
@@ -17,7 +20,8 @@ from popecs.input.keys import GAMEPAD_AXES, GAMEPAD_BUTTONS, KEY_CODES
 from popecs.input.listeners import LISTENER_TYPES, Arrow, Hopper, ListenerSystem, Scooter, listener_from_config
 from popecs.input.plugin import input_plugin, replay
 from popecs.input.recording import Recorder, ReplayError, ReplaySource
-from popecs.input.sources import CombinedSource, GlfwGamepad, GlfwKeyboard, InputSource, ScriptedInput
+from popecs.input.sources import (CombinedSource, GlfwGamepad, GlfwKeyboard, InputSource, ScriptedInput,
+                                  glfw_controls)
 from popecs.input.state import InputSample, InputState
 from popecs.input.system import InputSystem
 
@@ -26,5 +30,5 @@ __all__ = [
     "DEFAULT_BUTTONS", "DEFAULT_KEYS", "GAMEPAD_AXES", "GAMEPAD_BUTTONS", "GlfwGamepad", "GlfwKeyboard",
     "Hopper", "InputSample", "InputSource", "InputState", "InputSystem", "KEY_CODES", "LISTENER_TYPES",
     "ListenerSystem", "MOVE_ACTIONS", "Recorder", "ReplayError", "ReplaySource", "Scooter", "ScriptedInput",
-    "input_plugin", "listener_from_config", "replay",
+    "glfw_controls", "input_plugin", "listener_from_config", "replay",
 ]

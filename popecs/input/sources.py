@@ -221,3 +221,11 @@ class CombinedSource(InputSource):
                 if abs(value) > abs(axes.get(name, 0.0)):
                     axes[name] = value
         return InputSample.of(actions, axes)
+
+
+def glfw_controls(window: Any, bindings: Bindings | None = None, *, joystick_id: int = 0,
+                  dead_zone: float = 0.25, latch_taps: bool = True) -> CombinedSource:
+    """The usual live controls: the window's keyboard plus gamepad ``joystick_id``, one set of bindings."""
+    bindings = bindings or Bindings.default()
+    return CombinedSource(GlfwKeyboard(window, bindings, latch_taps=latch_taps),
+                          GlfwGamepad(joystick_id, bindings, dead_zone=dead_zone))

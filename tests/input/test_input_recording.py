@@ -145,3 +145,35 @@ def test_recorder_refuses_skipped_steps():
     with pytest.raises(ReplayError, match="expected step 3, got step 8"):
         rig.game.step()
     rig.world.close()
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+from popecs.input import InputSample  # noqa: E402
+
+_samples = st.builds(
+    InputSample.of,
+    st.sets(st.sampled_from(["left", "right", "up", "hop", "fire"]), max_size=3),
+    st.dictionaries(st.sampled_from(["move_x", "move_y"]),
+                    st.floats(-1, 1, allow_nan=False).filter(lambda v: v != 0), max_size=2))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(_samples, max_size=40), st.integers(0, 1000))
+def test_any_sample_sequence_round_trips(samples, start):
+    from types import SimpleNamespace
+
+    class Feed:
+        def __init__(self):
+            self.i = 0
+
+        def sample(self, world):
+            s = samples[self.i]
+            self.i += 1
+            return s
+
+    rec = Recorder(Feed(), game="g", dt=0.01, seed=1)
+    for k in range(len(samples)):
+        rec.sample(SimpleNamespace(step_count=start + k))
+    back = ReplaySource.loads(rec.dumps(), game="g")
+    assert [back.sample(SimpleNamespace(step_count=start + k)) for k in range(len(samples))] == samples

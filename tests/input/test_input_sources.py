@@ -216,3 +216,9 @@ def test_command_watcher_sees_presses_once():
     keys.down = {glfw.KEY_P, glfw.KEY_ESCAPE}
     assert watcher.poll(w) == ["pause", "quit"]
     assert hits == ["pause", "pause"]
+
+
+def test_glfw_controls_combines_keyboard_and_gamepad():
+    from popecs.input import glfw_controls
+    src = glfw_controls(WINDOW, latch_taps=False)
+    assert [type(s).__name__ for s in src.sources] == ["GlfwKeyboard", "GlfwGamepad"]
