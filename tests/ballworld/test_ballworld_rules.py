@@ -1,0 +1,185 @@
+"""Ballworld's rules, through its configuration (not hand-built worlds)."""
+import numpy as np
+import pytest
+
+from games.ballworld.rules import Ball, Hoop, is_jump
+from popecs.ecs import Counters, Health, Player, Score
+
+from ballworld_helpers import make_game
+
+
+@pytest.fixture
+def game():
+    return make_game()
+
+
+def balls(game):
+    return sorted(e for e, _ in game.world.query(Ball))
+
+
+def clear_balls(game):
+    for e in balls(game):
+        game.world.delete(e)
+    game.config.spawners["balls"]["rate"] = 0.0
+
+
+def place_ball(game, x, y, vx=0.0, vy=0.0):
+    return game.prefabs.spawn("ball", (x, y), (vx, vy))
+
+
+def test_configuration_builds_the_lecture_world(game):
+    w = game.world
+    assert (w.border.width, w.border.height) == (100.0, 12.0)
+    assert w.shape.name == "XSCROLLER"
+    assert game.config.camera["zoom"] == 4.0
+    p = game.player
+    assert w.body(p).position.x < 5  # starts at the left
+    assert w.body(p).radius == 0.4
+    (hoop,) = [e for e, _ in w.query(Hoop)]
+    assert w.body(hoop).position.x > 90  # the hoop at the right end
+    assert w.component(p, Health).value == 5
+    assert len(balls(game)) == 3
+    for e in balls(game):
+        b = w.body(e)
+        assert b.bounciness == 0.9 and 0.3 <= b.radius <= 0.8
+        assert b.position.x > w.body(p).position.x  # they come from the right
+
+
+def test_lowest_point_test():
+    assert is_jump(1.01, 1.0) and not is_jump(0.99, 1.0) and not is_jump(1.0, 1.0)
+
+
+def test_jump_scores_and_ball_goes_and_a_new_one_comes_right_of_player(game):
+    clear_balls(game)
+    w, p = game.world, game.player
+    w.body(p).position = (30.0, 2.2)  # in the air, bottom at 1.8
+    ball = place_ball(game, 30.0, 1.5)  # centre below the player's lowest point, overlapping
+    game.step()
+    assert not w.exists(ball)
+    assert w.component(p, Score).value == 1
+    assert w.component(p, Counters)["jumps"] == 1
+    assert w.component(p, Health).value == 5
+    (new,) = balls(game)
+    assert w.body(new).position.x >= 30.0 + 10.0 - 1e-9
+
+
+def test_bump_costs_health_with_safe_wait(game):
+    clear_balls(game)
+    w, p = game.world, game.player
+    w.body(p).position = (30.0, 0.4)
+    place_ball(game, 30.5, 0.6)
+    game.step()
+    assert w.component(p, Health).value == 4
+    assert w.component(p, Counters)["bumps"] == 1
+    assert w.component(p, Score).value == 0
+    # a second bump within 0.3 s is ignored (Pop's SAFEWAIT) but the ball still goes
+    for e in balls(game):
+        w.delete(e)
+    place_ball(game, 30.4, 0.6)
+    game.step()
+    assert w.component(p, Health).value == 4
+    assert w.component(p, Counters)["bumps"] == 2
+    assert len(balls(game)) == 1  # the consumed one replaced
+    game.run_steps(int(0.35 / game.dt))
+    for e in balls(game):
+        w.delete(e)
+    w.body(p).position = (30.0, 0.4)
+    place_ball(game, 30.4, 0.6)
+    game.step()
+    assert w.component(p, Health).value == 3
+
+
+def test_hoop_scores_and_sends_player_back_to_the_left(game):
+    clear_balls(game)
+    w, p = game.world, game.player
+    (hoop,) = [e for e, _ in w.query(Hoop)]
+    hx, hy = w.body(hoop).position
+    w.body(p).position = (hx - 0.5, hy - 0.5)
+    game.step()
+    assert w.component(p, Counters)["hoops"] == 1
+    assert w.component(p, Score).value == game.config.rules["hoop_score"]
+    assert tuple(w.body(p).position) == pytest.approx(tuple(game.config.rules["start"]), abs=0.1)
+
+
+def test_balls_roll_left_and_leave_at_the_left_edge(game):
+    clear_balls(game)
+    w = game.world
+    ball = place_ball(game, 6.0, 6.0)
+    w.body(game.player).position = (60.0, 0.4)  # out of the way
+    xs = []
+    for _ in range(int(8 / game.dt)):
+        game.step()
+        if not w.exists(ball):
+            break
+        xs.append(w.body(ball).position.x)
+    assert not w.exists(ball), "the ball should have left at the left edge"
+    assert xs[-1] < xs[0]
+    assert min(xs) >= w.border.xmin
+
+
+def test_balls_bounce_on_the_ground_with_0_9(game):
+    clear_balls(game)
+    w = game.world
+    ball = place_ball(game, 90.0, 6.0)
+    b = w.body(ball)
+    vy_prev = 0.0
+    for _ in range(int(3 / game.dt)):
+        game.step()
+        vy = b.velocity.y
+        if vy_prev < -1 and vy > 0:
+            assert vy == pytest.approx(0.9 * abs(vy_prev), rel=0.05)
+            break
+        vy_prev = vy
+    else:
+        pytest.fail("the ball never bounced")
+
+
+def test_new_balls_keep_arriving_at_the_configured_rate():
+    game = make_game()
+    rate = game.config.spawners["balls"]["rate"]
+    game.world.body(game.player).position = (50, 0.4)
+    start = game.world.resources.get("spawned", {}).get("ball", 0)
+    game.run_steps(int(10 / game.dt))
+    spawned = game.world.resources["spawned"]["ball"] - start
+    cap = game.config.spawners["balls"]["max_alive"]
+    assert 1 <= spawned <= rate * 10 + 1 + 10  # rate-limited (plus replacements)
+    assert len(balls(game)) <= cap
+
+
+def test_game_over_at_zero_health_then_enter_restarts():
+    pressed = {"restart_at": None}
+
+    def actions(world, step):
+        at = pressed["restart_at"]
+        return {"restart"} if at is not None and step >= at else set()
+
+    game = make_game(actions)
+    w, p = game.world, game.player
+    w.component(p, Health).value = 1
+    clear_balls(game)
+    w.body(p).position = (30.0, 0.4)
+    place_ball(game, 30.3, 0.5)
+    game.run_steps(3)
+    assert game.game_over and "Game over" in game.message
+    frozen = w.body(p).position.x
+    game.run_steps(50)
+    assert w.body(p).position.x == frozen  # the simulation stands still
+    pressed["restart_at"] = w.step_count
+    game.run_steps(2)
+    assert not game.game_over and game.restarts == 1
+    p2 = game.player
+    assert w.component(p2, Health).value == 5
+    assert w.component(p2, Score).value == 0
+    assert w.body(p2).position.x < 5
+    assert len(balls(game)) == 3
+
+
+def test_extra_balls_stay_correct_at_10000():
+    game = make_game(extra_balls=10_000)
+    assert len(balls(game)) >= 10_000
+    game.run_steps(60)
+    cols = game.world.columns
+    assert np.isfinite(cols.pos).all()
+    b = game.world.border
+    assert (cols.pos[:, 0] >= b.xmin).all() and (cols.pos[:, 0] <= b.xmax).all()
+    assert (cols.pos[:, 1] - cols.radius >= b.ymin - 1e-9).all()
