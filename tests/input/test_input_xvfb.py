@@ -17,8 +17,6 @@ import pytest
 
 from popecs.input import GlfwKeyboard
 
-from tests.input.conftest import make_rig
-
 pytestmark = pytest.mark.xvfb
 
 TITLE = "popecs-input-e2e"
