@@ -35,7 +35,8 @@ class Contacts:
 
     def select(self, keep: np.ndarray) -> "Contacts":
         """The contacts where boolean or index array ``keep`` selects."""
-        return Contacts(self.i[keep], self.j[keep], self.normal[keep], self.depth[keep])
+        idx = np.flatnonzero(keep) if keep.dtype == np.bool_ else keep
+        return Contacts(self.i[idx], self.j[idx], np.take(self.normal, idx, axis=0), self.depth[idx])
 
     @classmethod
     def empty(cls) -> "Contacts":
@@ -53,14 +54,15 @@ def circle_contacts(pos: np.ndarray, radius: np.ndarray, i: np.ndarray, j: np.nd
     """
     if len(i) == 0:
         return Contacts.empty()
-    d = pos[j] - pos[i]
+    d = np.take(pos, j, axis=0)  # np.take: much faster than pos[j] for (N, 2) rows
+    d -= np.take(pos, i, axis=0)
     dist2 = np.einsum("ij,ij->i", d, d)
     reach = radius[i] + radius[j]
     limit = reach + skin if skin > 0 else reach
     near = dist2 < limit * limit
     if not near.all():
         idx = np.flatnonzero(near)
-        i, j, d, dist2, reach = i[idx], j[idx], d[idx], dist2[idx], reach[idx]
+        i, j, d, dist2, reach = i[idx], j[idx], np.take(d, idx, axis=0), dist2[idx], reach[idx]
     dist = np.sqrt(dist2)
     zero = dist == 0.0
     if zero.any():

@@ -20,7 +20,7 @@ Then overlapping pairs are pushed apart along ``n`` by their depth (times
 
 A body in several contacts gets the sum of the changes each contact asks
 for, all computed from the velocities and positions at the start of the
-response (Jacobi-style accumulation with ``np.bincount``), so the result
+response (Jacobi-style accumulation with ``np.add.at``), so the result
 does not depend on the order of the pairs. Nothing is written until every
 change is computed.
 """
@@ -39,13 +39,23 @@ def inverse_mass(mass: np.ndarray, immovable: np.ndarray) -> np.ndarray:
     return inv
 
 
-def _accumulate(n: int, i: np.ndarray, j: np.ndarray, di: np.ndarray, dj: np.ndarray) -> np.ndarray:
-    """Per-row sums of 2-vectors ``di`` at rows ``i`` and ``dj`` at rows ``j`` (an (n, 2) array)."""
-    rows = np.concatenate((i, j))
-    out = np.empty((n, 2))
-    out[:, 0] = np.bincount(rows, weights=np.concatenate((di[:, 0], dj[:, 0])), minlength=n)
-    out[:, 1] = np.bincount(rows, weights=np.concatenate((di[:, 1], dj[:, 1])), minlength=n)
-    return out
+def scatter_add(target: np.ndarray, rows: np.ndarray, delta: np.ndarray) -> None:
+    """``target[rows[k]] += delta[k]`` for (N, 2) ``target``, summing repeated rows (unbuffered ``np.add.at``).
+
+    On a C-contiguous target this is one ``np.add.at`` on the flat view,
+    which touches only the rows named and makes no N-sized temporaries.
+    """
+    if len(rows) == 0:
+        return
+    if target.flags.c_contiguous:
+        flat_rows = np.empty(2 * len(rows), dtype=np.intp)
+        flat_rows[0::2] = rows
+        flat_rows[0::2] *= 2
+        flat_rows[1::2] = flat_rows[0::2]
+        flat_rows[1::2] += 1
+        np.add.at(target.reshape(-1), flat_rows, np.ascontiguousarray(delta).reshape(-1))
+    else:
+        np.add.at(target, rows, delta)
 
 
 def resolve(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounciness: np.ndarray,
@@ -67,25 +77,23 @@ def resolve(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounciness: np.n
     movable = wsum > 0
     if not movable.all():
         keep = np.flatnonzero(movable)
-        i, j, normal, depth, wi, wj, wsum = i[keep], j[keep], normal[keep], depth[keep], wi[keep], wj[keep], wsum[keep]
+        i, j, depth, wi, wj, wsum = i[keep], j[keep], depth[keep], wi[keep], wj[keep], wsum[keep]
+        normal = np.take(normal, keep, axis=0)
         if len(i) == 0:
             return
     share_i = wi / wsum
     share_j = wj / wsum
 
     # velocity exchange along the normal, for approaching pairs only
-    rel = vel[i] - vel[j]
+    rel = np.take(vel, i, axis=0)  # np.take: much faster than vel[i] for (N, 2) rows
+    rel -= np.take(vel, j, axis=0)
     u = np.einsum("ij,ij->i", rel, normal)
     impulse = np.where(u > 0, (1.0 + bounciness[i] * bounciness[j]) * u, 0.0)
     # push-apart along the normal, for overlapping pairs only
     push = np.maximum(depth, 0.0) * separation
 
-    n = len(vel)
-    a = impulse * share_i
-    b = impulse * share_j
-    dvel = _accumulate(n, i, j, -a[:, None] * normal, b[:, None] * normal)
-    a = push * share_i
-    b = push * share_j
-    dpos = _accumulate(n, i, j, -a[:, None] * normal, b[:, None] * normal)
-    vel += dvel
-    pos += dpos
+    rows = np.concatenate((i, j))
+    dvel = np.concatenate((-impulse * share_i, impulse * share_j))[:, None] * np.concatenate((normal, normal))
+    dpos = np.concatenate((-push * share_i, push * share_j))[:, None] * np.concatenate((normal, normal))
+    scatter_add(vel, rows, dvel)
+    scatter_add(pos, rows, dpos)

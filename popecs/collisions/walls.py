@@ -143,7 +143,7 @@ class Walls:
 
     def _candidates(self, rows, start, pos, radius, layer, mask) -> tuple[np.ndarray, np.ndarray]:
         """(body row, wall index) pairs whose swept bounding box meets the wall and whose layers match."""
-        p0, p1, r = start[rows], pos[rows], radius[rows][:, None]
+        p0, p1, r = np.take(start, rows, axis=0), np.take(pos, rows, axis=0), radius[rows][:, None]
         lo = np.minimum(p0, p1) - r
         hi = np.maximum(p0, p1) + r
         box = self._box
@@ -161,7 +161,7 @@ class Walls:
         r = radius[body][:, None]
         box_lo = self._box[wall, 0:2] - r
         box_hi = self._box[wall, 2:4] + r
-        p0, p1 = start[body], pos[body]
+        p0, p1 = np.take(start, body, axis=0), np.take(pos, body, axis=0)
         d = p1 - p0
         # slab test of the segment p0 -> p1 against the grown box, per axis
         with np.errstate(divide="ignore", invalid="ignore"):
