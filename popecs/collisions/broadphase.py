@@ -141,10 +141,10 @@ class SweepBroadphase:
                 cross = bs[p] != bs[q]
                 p, q = p[cross], q[cross]
             # exact bounding-square test in sorted space (near-contiguous gathers)
-            xs, ys = x[order], y[order]
+            ps = np.take(pos, order, axis=0)  # one row gather: far faster than x[order], y[order]
             rr = rs[p] + rs[q]
-            keep = np.abs(xs[p] - xs[q]) < rr
-            keep &= np.abs(ys[p] - ys[q]) < rr
+            keep = np.abs(ps[p, 0] - ps[q, 0]) < rr
+            keep &= np.abs(ps[p, 1] - ps[q, 1]) < rr
             i_parts.append(order[p[keep]])
             j_parts.append(order[q[keep]])
         if not i_parts:
