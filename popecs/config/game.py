@@ -127,7 +127,13 @@ class ConfiguredGame(Game):
         return None if p is None else self.world.try_component(p, Health)
 
     def summary(self) -> dict[str, Any]:
-        """A JSON-ready report of the run: frames, score, health, counters, game over, digest."""
+        """A JSON-ready report of the run: :meth:`status` plus the state digest."""
+        out = self.status()
+        out["state_digest"] = state_digest(self.world)
+        return out
+
+    def status(self) -> dict[str, Any]:
+        """Cheap per-frame figures (score, health, counters, game over), for the HUD and reports."""
         p = self.player
         score = self.world.try_component(p, Score) if p is not None else None
         counters = self.world.try_component(p, Counters) if p is not None else None
@@ -146,7 +152,6 @@ class ConfiguredGame(Game):
             out.update({k: int(v) for k, v in sorted(counters.values.items())})
         if self.rules is not None and hasattr(self.rules, "summary"):
             out.update(self.rules.summary(self))
-        out["state_digest"] = state_digest(self.world)
         return out
 
     # -- save / load ----------------------------------------------------------

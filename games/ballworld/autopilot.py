@@ -1,0 +1,111 @@
+"""Ballworld's autopilot: walks right, hops over incoming balls, and hops into the hoop.
+
+Each step it tries a few short plans (walk right / stand / walk left, with or
+without starting a hop), predicts the next ~0.9 s of the player and of the
+nearby balls (ballistic flight, bounces on the ground, speed limits), scores
+each plan by the contacts it leads to (a jump is good, a bump is bad, the
+hoop is best) and takes the best one. It is a pure function of the world
+state (no memory, no RNG), so a run with the autopilot is reproducible,
+survives save/load, and replays exactly from a recording.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from popecs.ecs.components import Player
+from popecs.input.listeners import Hopper
+
+from games.ballworld.rules import Hoop
+
+#: (walk direction, start a hop now), in order of preference when scores tie
+PLANS = ((1, False), (1, True), (0, False), (-1, False), (0, True), (-1, True))
+HORIZON = 0.9      # seconds looked ahead
+PLAN_DT = 1 / 30   # prediction step
+SIGHT = 12.0       # balls farther than this are ignored
+JUMP, BUMP, HOOP, PROGRESS = 1.0, -3.0, 6.0, 0.05
+
+
+def _predict(world, player: int, hopper: Hopper) -> np.ndarray:
+    """The score of each plan in PLANS."""
+    cols = world.columns
+    b = world.border
+    prow = world.row_of(player)
+    pr = float(cols.radius[prow])
+    floor = b.ymin + pr
+    n_plans = len(PLANS)
+    walk = np.array([p[0] for p in PLANS], float)
+    start_hop = np.array([p[1] for p in PLANS], bool)
+    can_start = world.time - hopper.last_hop >= hopper.hop_wait and not hopper.hop_held
+    holding = hopper.hop_held and hopper.thrust_left > 1e-9
+    thrust = np.where(start_hop & can_start, hopper.hop_time, hopper.thrust_left if holding else 0.0)
+    px = np.full(n_plans, cols.pos[prow, 0])
+    py = np.full(n_plans, cols.pos[prow, 1])
+    vy = np.full(n_plans, cols.vel[prow, 1])
+    vx = walk * hopper.walk_speed
+    g = float(cols.force_acc[prow, 1])
+
+    near = np.flatnonzero((np.abs(cols.pos[:, 0] - px[0]) < SIGHT) & (cols.entity != player) & ~cols.fixed)
+    bx, by = cols.pos[near, 0].copy(), cols.pos[near, 1].copy()
+    bvx, bvy = cols.vel[near, 0].copy(), cols.vel[near, 1].copy()
+    bax = cols.force_acc[near, 0] + cols.acc[near, 0]
+    bay = cols.force_acc[near, 1] + cols.acc[near, 1]
+    br, bb, bmax = cols.radius[near], cols.bounciness[near], cols.max_speed[near]
+    hoops = [world.body(e) for e, _ in world.query(Hoop)]
+
+    score = PROGRESS * walk
+    touched = np.zeros((n_plans, len(near)), bool)
+    hooped = np.zeros(n_plans, bool)
+    for _ in range(int(HORIZON / PLAN_DT)):
+        dt = PLAN_DT
+        # the player
+        used = np.minimum(thrust, dt)
+        vy = vy + (g + hopper.hop_acceleration * used / dt) * dt
+        thrust = thrust - used
+        px = np.clip(px + vx * dt, b.xmin + pr, b.xmax - pr)
+        py = py + vy * dt
+        landed = py < floor
+        py = np.where(landed, floor, py)
+        vy = np.where(landed, 0.0, vy)
+        # the balls (the same for every plan)
+        bvx, bvy = bvx + bax * dt, bvy + bay * dt
+        speed = np.hypot(bvx, bvy)
+        over = speed > bmax
+        if over.any():
+            k = np.where(over, bmax / np.maximum(speed, 1e-12), 1.0)
+            bvx, bvy = bvx * k, bvy * k
+        bx, by = bx + bvx * dt, by + bvy * dt
+        low = by - br < b.ymin
+        by = np.where(low, 2 * (b.ymin + br) - by, by)
+        bvy = np.where(low, np.abs(bvy) * bb, bvy)
+        # first contacts decide
+        if len(near):
+            dist = np.hypot(bx[None, :] - px[:, None], by[None, :] - py[:, None])
+            hit = (dist < pr + br[None, :]) & ~touched
+            if hit.any():
+                jumped = (py[:, None] - pr) > by[None, :]
+                score = score + np.where(hit & jumped, JUMP, 0.0).sum(1) + np.where(hit & ~jumped, BUMP, 0.0).sum(1)
+                touched |= hit
+        for hoop in hoops:
+            hx, hy = hoop.position
+            inside = np.hypot(px - hx, py - hy) < pr + hoop.radius
+            score = score + np.where(inside & ~hooped, HOOP, 0.0)
+            hooped |= inside
+    return score
+
+
+def autopilot(world, step: int) -> set[str]:
+    """This step's actions for the player."""
+    player = world.first(Player)
+    if player is None:
+        return set()
+    hopper = world.try_component(player, Hopper)
+    if hopper is None:
+        return {"right"}
+    scores = _predict(world, player, hopper)
+    walk, hop = PLANS[int(np.argmax(scores))]  # argmax keeps the first (preferred) plan on ties
+    actions = {"right"} if walk > 0 else {"left"} if walk < 0 else set()
+    holding = hopper.hop_held and hopper.thrust_left > 1e-9
+    can_start = world.time - hopper.last_hop >= hopper.hop_wait and not hopper.hop_held
+    if holding or (hop and can_start):
+        actions.add("hop")
+    return actions

@@ -1,0 +1,171 @@
+"""Running a configured game for people: a real-time window loop, or a headless run of N frames.
+
+Both share one renderer and camera; the window samples the keyboard (and a
+gamepad) once per fixed step, handles Pop's frame-level commands (pause,
+restart, zoom, fullscreen, screenshot, quit) and shows a HUD. Headless
+runs advance exactly 1/fps of game time per frame, so the same seed and
+flags give the same result, and can record a GIF or take a screenshot.
+"""
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class RunOptions:
+    """What a run should do (the command-line flags of a game)."""
+
+    headless: bool | None = None      # None: a window when a display exists
+    frames: int | None = None         # stop after this many frames (headless default 600)
+    fps: float = 60.0                 # frames per second of game time in headless runs
+    size: tuple[int, int] = (1280, 720)
+    record: str | None = None         # GIF path (or folder for PNG frames)
+    record_every: int = 2             # keep every k-th frame in the recording
+    screenshot: str | None = None     # PNG of the last frame
+    profile: bool = False             # per-system timing overlay
+    vsync: bool = True
+
+
+def hud_update(game: Any, renderer: Any, fps: float | None, profile: bool) -> None:
+    """Put the game's status (score, health, ... as its [hud] says), FPS and messages on the HUD."""
+    status = game.status()
+    hud_cfg = game.config.hud
+    parts = []
+    for key in hud_cfg["fields"]:
+        value = status.get(key)
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        parts.append(f"{key.capitalize()} {value}")
+    w, h = renderer.surface.size
+    renderer.hud.set_text("status", "   ".join(parts), (14, 10))
+    if hud_cfg["show_fps"] and fps is not None:
+        renderer.hud.set_text("fps", f"{fps:5.1f} FPS  {renderer.stats.last_draw_calls} draws", (w - 14, 10),
+                              anchor="rt", size=16)
+    message = game.message or ("Paused - press P" if game.paused else "")
+    renderer.hud.set_text("message", message, (w // 2, h // 2), anchor="mm", size=36,
+                          color=(255, 240, 200, 255))
+    renderer.hud.set_timings(game.profiler.medians() if profile or hud_cfg["show_profile"] else None, (14, 44))
+
+
+def make_renderer(game: Any, surface: Any) -> Any:
+    """A WorldRenderer for ``game`` on ``surface``, with the camera its configuration describes."""
+    from popecs.render.world_renderer import ModelEntry, WorldRenderer, camera_for
+
+    cam_cfg = game.config.camera
+    camera = camera_for(game.world, surface.size, zoom=cam_cfg["zoom"], projection=cam_cfg["projection"],
+                        margin=cam_cfg["margin"])
+    skins: dict[str, str] = {}
+    for p in game.config.prefabs.values():
+        if p["sprite"] and p["sprite"]["model"]:
+            skins[p["sprite"]["model"]] = p["sprite"]["skin"]
+    models = [ModelEntry(m, path, skins.get(path, ""), game.animation.animation_sets[i])
+              for i, (m, path) in enumerate(zip(game.models, game.prefabs.model_index))]
+    renderer = WorldRenderer(surface, game.world, camera, models, background=tuple(game.config.game["background"]))
+    follow(game, renderer, jump=True)
+    return renderer
+
+
+def follow(game: Any, renderer: Any, alpha: float = 1.0, jump: bool = False) -> None:
+    """Track the player with the camera (``jump``: centre on it at once)."""
+    player = game.player
+    if player is None or not game.config.camera["track"]:
+        return
+    cols = game.world.columns
+    row = game.world.row_of(player)
+    p = cols.prev_pos[row] + (cols.pos[row] - cols.prev_pos[row]) * alpha
+    if jump:
+        # centre on the player once (the locked axis of a scroller then stays put: the ground stays in view)
+        renderer.camera.look_at(float(p[0]), float(p[1]))
+    else:
+        renderer.camera.track(p)
+
+
+def run_headless(game: Any, options: RunOptions, on_frame: Callable[[int], None] | None = None) -> dict[str, Any]:
+    """Run ``options.frames`` frames offscreen; renders only when recording or taking a screenshot."""
+    frames = options.frames if options.frames is not None else 600
+    need_pixels = bool(options.record or options.screenshot)
+    renderer = recorder = None
+    if need_pixels:
+        from popecs.render.capture import Recorder
+        from popecs.render.context import create_headless
+
+        renderer = make_renderer(game, create_headless(*options.size))
+        if options.record:
+            recorder = Recorder(options.record, fps=options.fps / max(1, options.record_every), max_frames=10_000)
+    frame_dt = 1.0 / options.fps
+    steps_per_frame = max(1, round(frame_dt / game.dt))
+    for frame in range(frames):
+        game.run_steps(steps_per_frame)
+        if on_frame is not None:
+            on_frame(frame)
+        last = frame == frames - 1
+        if renderer is not None and (last or (recorder is not None and frame % options.record_every == 0)):
+            follow(game, renderer)
+            hud_update(game, renderer, options.fps, options.profile)
+            renderer.draw(1.0)
+            if recorder is not None and frame % options.record_every == 0:
+                recorder.add(renderer.surface)
+    result: dict[str, Any] = {"frames": frames}
+    if recorder is not None:
+        result["recording"] = str(recorder.save())
+    if renderer is not None and options.screenshot:
+        result["screenshot"] = str(renderer.screenshot(options.screenshot))
+    if renderer is not None:
+        result["draw_calls"] = renderer.stats.last_draw_calls or renderer.stats.draw_calls
+        renderer.surface.release()
+    return result
+
+
+def run_window(game: Any, surface: Any, options: RunOptions, keyboard: Any,
+               commands: dict[str, Callable[[], None]] | None = None) -> dict[str, Any]:
+    """The real-time loop: poll events, advance the fixed-step clock, track, draw, swap, until closed."""
+    from popecs.input.commands import CommandWatcher
+    from popecs.render.capture import Recorder, screenshot
+
+    renderer = make_renderer(game, surface)
+    recorder = Recorder(options.record, fps=options.fps / max(1, options.record_every)) if options.record else None
+    shots = Path.cwd()
+    handlers = {
+        "pause": lambda: setattr(game, "paused", not game.paused),
+        "zoom_in": renderer.camera.zoom_in,
+        "zoom_out": renderer.camera.zoom_out,
+        "fullscreen": surface.toggle_fullscreen,
+        "screenshot": lambda: log.warning("screenshot saved to %s",
+                                          screenshot(surface, shots / f"screenshot-{int(time.time())}.png")),
+        "quit": surface.close,
+    }
+    handlers.update(commands or {})
+    watcher = CommandWatcher(keyboard, handlers)
+    frames, fps, last = 0, None, time.perf_counter()
+    fps_window: list[float] = []
+    while not surface.should_close:
+        surface.poll()
+        now = time.perf_counter()
+        frame_dt, last = now - last, now
+        watcher.poll(game.world)
+        alpha = game.advance(frame_dt)
+        follow(game, renderer, alpha)
+        fps_window.append(frame_dt)
+        if len(fps_window) > 30:
+            fps_window.pop(0)
+        fps = len(fps_window) / max(1e-9, sum(fps_window))
+        hud_update(game, renderer, fps, options.profile)
+        renderer.draw(alpha)
+        if recorder is not None and frames % options.record_every == 0:
+            recorder.add(surface)
+        surface.swap()
+        frames += 1
+        if options.frames is not None and frames >= options.frames:
+            break
+    result: dict[str, Any] = {"frames": frames}
+    if options.screenshot:
+        result["screenshot"] = str(renderer.screenshot(options.screenshot))
+    if recorder is not None:
+        result["recording"] = str(recorder.save())
+    return result

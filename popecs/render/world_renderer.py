@@ -1,0 +1,148 @@
+"""WorldRenderer: draws a world's columns (circles, polygons, MD2 critters) and a HUD through one camera.
+
+This is the ECS glue of the renderers: it selects rows by sprite kind with
+numpy, interpolates positions between the last two simulated states, and
+hands whole columns to :class:`SpriteRenderer` and :class:`MD2Renderer`,
+one draw call per batch kind and per MD2 model. The draw-call count stays
+the same however many critters there are.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from popecs.camera import Camera
+from popecs.ecs.world import World
+from popecs.physics.border import WorldShape
+from popecs.render.components import KIND_CODES
+from popecs.render.hud import Hud
+from popecs.render.md2_renderer import MD2Renderer, scale_for_radius
+from popecs.render.sprites import PolygonMesh, SpriteRenderer
+from popecs.render.stats import RenderStats
+
+CIRCLE, POLYGON, MD2 = KIND_CODES["circle"], KIND_CODES["polygon"], KIND_CODES["md2"]
+
+
+@dataclass
+class ModelEntry:
+    """One MD2 model the world's sprites use (index = the ``sprite_layer`` column), with its skin."""
+
+    model: Any
+    path: str
+    skin: str = ""
+    animations: Any = None  # popecs.render.animation.AnimationSet
+
+
+def camera_for(world: World, viewport: tuple[int, int], *, zoom: float = 1.0, projection: str = "ortho",
+               margin: float = 0.85) -> Camera:
+    """A Pop viewer for ``world``: scrollers track along one axis only."""
+    b = world.border
+    axes = {WorldShape.RECT: "xy", WorldShape.XSCROLLER: "x", WorldShape.YSCROLLER: "y"}[world.shape]
+    return Camera((b.xmin, b.ymin, b.xmax, b.ymax), viewport, zoom=zoom, track_axes=axes, track_fraction=margin,
+                  projection="perspective" if projection == "perspective" else "orthographic")
+
+
+def interpolated_positions(world: World, alpha: float) -> np.ndarray:
+    """Positions blended between the previous and current step; wraps and teleports are not smeared."""
+    cols = world.columns
+    pos, prev = cols.pos, cols.prev_pos
+    if alpha >= 1.0 or len(pos) == 0:
+        return pos.copy()
+    delta = pos - prev
+    b = world.border
+    jump = (np.abs(delta[:, 0]) > 0.5 * b.width) | (np.abs(delta[:, 1]) > 0.5 * b.height)
+    out = prev + delta * alpha
+    if jump.any():
+        out[jump] = pos[jump]
+    return out
+
+
+class WorldRenderer:
+    """Draws one world into a surface (window or headless) each frame."""
+
+    def __init__(self, surface: Any, world: World, camera: Camera, models: list[ModelEntry] | None = None, *,
+                 background: tuple[float, ...] = (0.08, 0.09, 0.14), font_size: int = 22,
+                 ground: tuple[float, ...] | None = (0.25, 0.55, 0.2, 1.0), view_turn: float = 0.6) -> None:
+        self.surface = surface
+        self.world = world
+        self.camera = camera
+        self.stats = RenderStats()
+        ctx = surface.ctx
+        self.sprites = SpriteRenderer(ctx, self.stats)
+        self.md2 = MD2Renderer(ctx, self.stats)
+        self.hud = Hud(ctx, self.stats, font_size=font_size)
+        bg = tuple(float(c) for c in background)
+        self.background = bg + (1.0,) if len(bg) == 3 else bg
+        self.view_turn = float(view_turn)  # MD2 critters turn this far toward the viewer (radians)
+        self.ground = tuple(ground) if ground is not None else None
+        b = world.border
+        strip = 0.012 * b.height
+        self._ground_mesh = PolygonMesh.from_outline(np.array(
+            [(b.xmin, b.ymin), (b.xmax, b.ymin), (b.xmax, b.ymin + strip), (b.xmin, b.ymin + strip)]))
+        self.models = list(models or [])
+        self.meshes = [self.md2.upload(m.model, m.skin or None, m.path) for m in self.models]
+
+    def draw(self, alpha: float = 1.0) -> RenderStats:
+        """Draw the world as it stands between its last two steps (``alpha``), then the HUD."""
+        self.stats.begin_frame()
+        surface, world = self.surface, self.world
+        surface.use()
+        self.camera.resize(*surface.size)
+        surface.clear(self.background)
+        if self.ground is not None:
+            self.sprites.draw_mesh(self.camera, self._ground_mesh, np.zeros((1, 2)), np.ones(1),
+                                   np.array([self.ground], np.float32), key="ground")
+        cols = world.columns
+        if len(cols):
+            pos = interpolated_positions(world, alpha)
+            kind = cols.sprite_kind
+            radius = cols.radius * cols.sprite_scale
+            self._draw_circles(pos, radius, kind)
+            self._draw_polygons(pos, radius, kind)
+            self._draw_md2(pos, kind)
+        self.hud.draw(surface.size)
+        return self.stats
+
+    def _draw_circles(self, pos: np.ndarray, radius: np.ndarray, kind: np.ndarray) -> None:
+        rows = np.flatnonzero(kind == CIRCLE)
+        if len(rows):
+            self.sprites.draw_circles(self.camera, pos[rows], radius[rows], self.world.columns.color[rows],
+                                      self.world.columns.heading[rows])
+
+    def _draw_polygons(self, pos: np.ndarray, radius: np.ndarray, kind: np.ndarray) -> None:
+        rows = np.flatnonzero(kind == POLYGON)
+        if not len(rows):
+            return
+        cols = self.world.columns
+        sides = cols.sprite_sides[rows]
+        for n in np.unique(sides).tolist():
+            sel = rows[sides == n]
+            self.sprites.draw_polygons(self.camera, int(n), pos[sel], radius[sel], cols.color[sel], cols.heading[sel])
+
+    def _draw_md2(self, pos: np.ndarray, kind: np.ndarray) -> None:
+        rows = np.flatnonzero(kind == MD2)
+        if not len(rows) or not self.meshes:
+            return
+        cols = self.world.columns
+        layer = cols.sprite_layer[rows]
+        for index in np.unique(layer).tolist():
+            sel = rows[layer == index]
+            entry, mesh = self.models[index], self.meshes[index]
+            scale = cols.radius[sel] * cols.sprite_scale[sel] * scale_for_radius(entry.model, 1.0)
+            fa, fb, blend = entry.animations.frames(cols.anim_state[sel], cols.anim_time[sel])
+            heading = cols.heading[sel]
+            yaw = heading + np.where(np.cos(heading) >= 0, -self.view_turn, self.view_turn)
+            self.md2.draw(mesh, self.camera, pos[sel], yaw, scale, fa, fb, blend)
+
+    def screenshot(self, path: str | Path) -> Path:
+        """Save what was last drawn as a PNG."""
+        return self.surface.save_png(path)
+
+    def release(self) -> None:
+        """Free GPU resources."""
+        for mesh in self.meshes:
+            mesh.release()
+        self.sprites.release()
