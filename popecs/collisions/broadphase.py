@@ -15,7 +15,7 @@ A handful of discs much bigger than the rest (a hoop among balls) would
 widen every band and every window, so bodies over ``LARGE_FACTOR`` times
 the median radius are taken out of the sweep and tested against everyone
 directly (N work each). The sort is warm-started from the previous step's
-order when the body count is unchanged (the order is then almost sorted).
+order (then almost sorted), with a result that never depends on history.
 
 The pair test is on bounding squares: rows ``i < j`` are a candidate pair
 when ``|x_i - x_j| < r_i + r_j + margin`` and the same holds for ``y``, and
@@ -91,11 +91,11 @@ class SweepBroadphase:
             li, lj = _direct_pairs(pos, r, large, n)
             i_parts.append(li)
             j_parts.append(lj)
-            si, sj = self._sweep(pos[small_rows], r[small_rows], warm=False)
+            si, sj = self._sweep(np.take(pos, small_rows, axis=0), r[small_rows])
             i_parts.append(small_rows[si])
             j_parts.append(small_rows[sj])
         else:
-            si, sj = self._sweep(pos, r, warm=True)
+            si, sj = self._sweep(pos, r)
             i_parts.append(si)
             j_parts.append(sj)
 
@@ -107,7 +107,7 @@ class SweepBroadphase:
         return lo, hi
 
     # -- the sweep ---------------------------------------------------------------
-    def _sweep(self, pos: np.ndarray, r: np.ndarray, *, warm: bool) -> tuple[np.ndarray, np.ndarray]:
+    def _sweep(self, pos: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         n = len(r)
         if n < 2:
             return _EMPTY, _EMPTY
@@ -129,8 +129,7 @@ class SweepBroadphase:
             group = (band + parity) >> 1
             key = group * stride
             key += s_rel
-            order = self._sorted_order(parity, key, warm)
-            ks = key[order]
+            order, ks = self._sorted_order(parity, key)
             rs = r[order]
             p, q = _window_pairs(ks, rs + rmax)
             if len(p) == 0:
@@ -151,16 +150,34 @@ class SweepBroadphase:
             return _EMPTY, _EMPTY
         return np.concatenate(i_parts), np.concatenate(j_parts)
 
-    def _sorted_order(self, slot: int, key: np.ndarray, warm: bool) -> np.ndarray:
+    def _sorted_order(self, slot: int, key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The stable sort order of ``key`` (ties by row) and the sorted keys, warm-started from last step's order.
+
+        The warm start sorts the keys in last step's order, which is nearly
+        sorted already, so timsort is close to linear. Rows added or removed
+        since (swap-remove) only disturb it a little. Without ties the
+        result is the unique sorted order, the same as a cold sort; with
+        ties it is redone cold, so the pair order (and with it every
+        floating-point sum downstream) depends only on the current state,
+        never on the history: a loaded save steps exactly like the original.
+        """
+        n = len(key)
         prev = self._orders[slot]
-        if warm and prev is not None and len(prev) == len(key):
-            # nearly sorted already: timsort on the permuted keys is close to linear
+        order = None
+        if prev is not None:
+            if len(prev) > n:
+                prev = prev[prev < n]
+            elif len(prev) < n:
+                prev = np.concatenate((prev, np.arange(len(prev), n, dtype=np.intp)))
             order = prev[np.argsort(key[prev], kind="stable")]
-        else:
+            ks = key[order]
+            if bool((ks[1:] == ks[:-1]).any()):
+                order = None
+        if order is None:
             order = np.argsort(key, kind="stable")
-        if warm:
-            self._orders[slot] = order
-        return order
+            ks = key[order]
+        self._orders[slot] = order
+        return order, ks
 
 
 def _window_pairs(ks: np.ndarray, reach: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

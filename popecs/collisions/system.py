@@ -56,9 +56,9 @@ class CollisionStats:
     contacts: int = 0         # discs overlapping (or within the skin of a touching pair)
     physical: int = 0         # contacts that got the physical response
     wall_hits: int = 0
-    enters: int = 0
-    stays: int = 0
-    exits: int = 0
+    enters: int = 0           # pairs that started touching (tracked only while rules are registered)
+    stays: int = 0            # pairs still touching
+    exits: int = 0            # pairs that stopped touching
     handler_calls: int = 0
 
     def as_dict(self) -> dict[str, int]:
@@ -162,19 +162,24 @@ class CollisionSystem(System):
         stats.contacts = len(idx)
         entered, stayed, exited = self.tracker.update(keys[idx])
         entered, stayed = idx[entered], idx[stayed]
-        # (phase, key, contact index or -1) in a fixed order: exits, enters, stays, each by pair key
-        events: list[tuple[str, int, int]] = [("exit", int(k), -1) for k in exited.tolist()]
-        events += [("enter", int(keys[c]), int(c)) for c in entered.tolist()]
-        if self.handlers.for_phase("stay"):
-            events += [("stay", int(keys[c]), int(c)) for c in stayed.tolist()]
+        stats.enters, stats.stays, stats.exits = len(entered), len(stayed), len(exited)
         by_phase = {p: self.handlers.for_phase(p) for p in ("enter", "stay", "exit")}
         world.activate()
-        for n, (phase, key, c) in enumerate(events):
+        # (phase, key, contact index or -1) in a fixed order: exits, enters, stays, each by pair key;
+        # only pairs that some rule of the phase may match reach Python
+        events: list[tuple[str, int, int]] = []
+        for phase, phase_keys, where in (("exit", exited, None), ("enter", keys[entered], entered),
+                                         ("stay", keys[stayed], stayed)):
             rules = by_phase[phase]
-            if not rules:
+            if not rules or len(phase_keys) == 0:
                 continue
+            keep = _may_match(rules, phase_keys)
+            chosen = phase_keys[keep].tolist()
+            at = where[keep].tolist() if where is not None else [-1] * len(chosen)
+            events += [(phase, k, c) for k, c in zip(chosen, at)]
+        for n, (phase, key, c) in enumerate(events):
             try:
-                self._deliver(phase, key, c, contacts, ei, rules)
+                self._deliver(phase, key, c, contacts, ei, by_phase[phase])
             except CollisionHandlerError:
                 self._put_back(events[n + 1:])
                 raise
@@ -184,7 +189,6 @@ class CollisionSystem(System):
         lo, hi = split_key(key)
         if phase == "exit" and not (world.exists(lo) and world.exists(hi)):
             return  # a deleted entity gets no further events
-        setattr(stats, phase + "s", getattr(stats, phase + "s") + 1)
         for rule in rules:
             if world.pending_delete(lo) or world.pending_delete(hi):
                 return
@@ -227,6 +231,34 @@ class CollisionSystem(System):
         exits = np.array([k for p, k, _ in undelivered if p == "exit"], dtype=np.int64)
         self.tracker.forget(enters)
         self.tracker.remember(exits)
+
+
+def _type_members(component_type: type) -> "set[int] | None":
+    """The ids of the entities that have ``component_type`` in esper's current world, or None if unknown.
+
+    Reads esper 3's component index (``esper._components``) to pre-filter
+    events in bulk; without it every event is checked one by one instead.
+    """
+    index = getattr(esper, "_components", None)
+    if not isinstance(index, dict):
+        return None
+    return index.get(component_type, set())
+
+
+def _may_match(rules, keys: np.ndarray) -> np.ndarray:
+    """Which pair keys have an entity of the rarer type of at least one rule (a cheap superset of matches)."""
+    lo, hi = keys >> 32, keys & 0xFFFFFFFF
+    keep = np.zeros(len(keys), dtype=bool)
+    for rule in rules:
+        a, b = _type_members(rule.type_a), _type_members(rule.type_b)
+        if a is None or b is None:
+            return np.ones(len(keys), dtype=bool)
+        rare = a if len(a) <= len(b) else b
+        if not rare:
+            continue
+        ids = np.fromiter(rare, dtype=np.int64, count=len(rare))
+        keep |= np.isin(lo, ids) | np.isin(hi, ids)
+    return keep
 
 
 def collision_plugin(world, **options) -> CollisionSystem:

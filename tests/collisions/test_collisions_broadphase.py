@@ -105,3 +105,27 @@ def test_tiny_inputs():
     assert candidate_pairs(np.zeros((1, 2)), np.ones(1))[0].shape == (0,)
     i, j = candidate_pairs(np.array([[0.0, 0.0], [0.5, 0.0]]), np.array([0.3, 0.3]))
     assert (i.tolist(), j.tolist()) == ([0], [1])
+
+
+@settings(max_examples=40, deadline=None)
+@given(worlds(), st.integers(0, 2**31 - 1))
+def test_pair_order_depends_only_on_the_current_state(world, seed):
+    """A broadphase with history (warm start, rows added and removed) gives the very arrays a fresh one gives."""
+    pos, radius, layer, mask, margin = world
+    rng = np.random.default_rng(seed)
+    bp = SweepBroadphase()
+    for _ in range(4):
+        warm = bp.pairs(pos, radius, layer, mask, margin=margin)
+        cold = SweepBroadphase().pairs(pos, radius, layer, mask, margin=margin)
+        np.testing.assert_array_equal(warm[0], cold[0])
+        np.testing.assert_array_equal(warm[1], cold[1])
+        pos = pos + rng.normal(0, 0.1, pos.shape)
+        keep = rng.random(len(radius)) < 0.9  # some rows go, a few come
+        pos, radius = pos[keep], radius[keep]
+        if layer is not None:
+            layer, mask = layer[keep], mask[keep]
+        if len(radius) > 2:
+            pos = np.concatenate((pos, pos[:2]))  # exact ties
+            radius = np.concatenate((radius, radius[:2]))
+            if layer is not None:
+                layer, mask = np.concatenate((layer, layer[:2])), np.concatenate((mask, mask[:2]))
