@@ -33,6 +33,7 @@ CAMERA = {
     "projection": Field("str", "ortho", choices=("ortho", "perspective")),
     "track": Field("bool", True, doc="follow the player"),
     "margin": Field("unit", 0.85, doc="the player stays within this central part of the view"),
+    "lead": Field("vec2", [0.0, 0.0], doc="track this far ahead of the player (see what is coming)"),
 }
 
 COLLISION = {

@@ -78,7 +78,7 @@ def follow(game: Any, renderer: Any, alpha: float = 1.0, jump: bool = False) -> 
         return
     cols = game.world.columns
     row = game.world.row_of(player)
-    p = cols.prev_pos[row] + (cols.pos[row] - cols.prev_pos[row]) * alpha
+    p = cols.prev_pos[row] + (cols.pos[row] - cols.prev_pos[row]) * alpha + game.config.camera["lead"]
     if jump:
         # centre on the player once (the locked axis of a scroller then stays put: the ground stays in view)
         renderer.camera.look_at(float(p[0]), float(p[1]))
@@ -107,8 +107,9 @@ def run_headless(game: Any, options: RunOptions, on_frame: Callable[[int], None]
         last = frame == frames - 1
         if renderer is not None and (last or (recorder is not None and frame % options.record_every == 0)):
             follow(game, renderer)
-            hud_update(game, renderer, options.fps, options.profile)
-            renderer.draw(1.0)
+            for _ in range(2 if last and renderer.stats.frames == 0 else 1):  # twice: the HUD shows real counts
+                hud_update(game, renderer, options.fps, options.profile)
+                renderer.draw(1.0)
             if recorder is not None and frame % options.record_every == 0:
                 recorder.add(renderer.surface)
     result: dict[str, Any] = {"frames": frames}
