@@ -2,12 +2,14 @@
 
 Setup (the issue's): radii uniform in 0.3-0.8, discs covering 10% of a long
 world 12 high (its length chosen so the total disc area is 10% of
-length x 12), random velocities. Every timed call starts from the same
-state (restored, untimed), so each row times one step of the same world.
+length x 12), random velocities. Every timed call (but ``bulk-moving``) starts
+from the same state (restored, untimed), so it times one step of the same world.
 
 - ``bulk``: :class:`popecs.collisions.CollisionSystem.process` on a real
   World (banded sort-and-sweep broadphase, circle narrowphase, Jacobi
   response, all over whole columns; no handlers, no walls).
+- ``bulk-moving``: the same, but the bodies move between timed calls (as
+  the integrate step would move them), so the warm-started sort has work.
 - ``brute-force``: the same narrowphase and response, but the pairs come
   from testing every pair with numpy, in row chunks (memory N x 2048); up
   to 10k bodies (100k would take minutes).
@@ -158,6 +160,16 @@ def run(ctx: BenchContext) -> list[Row]:
         system.process(dt)
         bulk.extra.update(pairs=system.stats.pairs, contacts=system.stats.contacts)
         rows.append(bulk)
+
+        def move() -> None:  # the integrate step's motion, untimed: the sort's warm start is no longer exact
+            cols.prev_pos[:] = cols.pos
+            cols.pos[:] += cols.vel * dt
+
+        restore()
+        moving = timed_row(NAME, "bulk-moving", n, lambda: system.process(dt), ctx, setup=move,
+                           baseline="per-entity")
+        rows.append(moving)
+        restore()
         if n <= BRUTE_MAX_N:
             runs = 2 if ctx.tiny else max(2, ctx.runs() // (4 if n >= 10_000 else 1))
             brute = timed_row(NAME, "brute-force", n, lambda: brute_force_step(cols), ctx, runs=runs, setup=restore)

@@ -60,7 +60,7 @@ def test_benchmark_runs_in_tiny_mode():
 
     rows = bench_collisions.run(BenchContext(tiny=True))
     variants = {r.variant for r in rows}
-    assert variants == {"bulk", "brute-force", "per-entity"}
+    assert variants == {"bulk", "bulk-moving", "brute-force", "per-entity"}
     assert all(np.isfinite(r.median_ms) for r in rows)
     bulk = next(r for r in rows if r.variant == "bulk")
     assert bulk.extra["pairs"] > 0
