@@ -1,10 +1,16 @@
 """Collisions: bulk broadphase and physical response over the columns, static walls, typed rule handlers.
 
-A game gets the system with ``collisions = collision_plugin(world)``, runs it
-with its other systems, and registers rules with
-``collisions.on(Player, Ball, handler)``. Bodies opt out of the physical
-response (sensors) with ``BodySpec(extra={"solid": False})``; which pairs
-are considered at all is set by the body's ``layer`` / ``mask`` bits.
+One step (:class:`CollisionSystem`, priority COLLISIONS) is broadphase ->
+narrowphase -> response -> walls -> handlers::
+
+    collisions = collision_plugin(world)                  # one per world; run it with the other systems
+    collisions.on(Player, Ball, eat)                      # handler(world, contact), on enter
+    collisions.on_exit(Player, Hoop, leave)               # also on_stay
+    collisions.add_wall(0, -1, 100, 0, bounciness=0.8)    # a static box wall
+    BodySpec(..., extra={"solid": False})                 # a sensor: events, no physical response
+    BodySpec(..., layer=BALL, mask=PLAYER | GROUND)       # which pairs are considered at all
+
+A pair (i, j) is considered when ``layer[i] & mask[j]`` and ``layer[j] & mask[i]``.
 """
 from popecs.collisions.broadphase import SweepBroadphase, brute_force_pairs, candidate_pairs, layers_match
 from popecs.collisions.handlers import CollisionHandlerError, Contact, HandlerRegistry, Rule
