@@ -91,6 +91,15 @@ class CollisionSystem(System):
         self.tracker = ContactTracker()
         self.stats = CollisionStats()
         self.last_contacts = Contacts.empty()
+        world.add_state_hook("collisions.touching", self._touching_state, self._restore_touching)
+
+    def _touching_state(self) -> list[int]:
+        """The pairs touching after the last step (pair keys), for save files and digests."""
+        return self.tracker.active.tolist()
+
+    def _restore_touching(self, keys: list[int] | None) -> None:
+        self.tracker = ContactTracker()
+        self.tracker.active = np.array(sorted(keys or []), dtype=np.int64)
 
     # -- registration shortcuts ------------------------------------------------
     def on(self, type_a: type, type_b: type, handler=None, *, phase: Phase = "enter"):

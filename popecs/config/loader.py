@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
-import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -70,14 +69,6 @@ def _check_edge(value: Any, file: str, where: str) -> Any:
     return value if isinstance(value, str) else tuple(items)
 
 
-def _listener_types() -> dict[str, type]:
-    try:
-        from popecs.input import listeners
-    except ImportError:
-        return {}
-    return getattr(listeners, "LISTENER_TYPES", {})
-
-
 def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
     file, where = cfg.file, f"prefabs.{name}"
     p = check_table(raw, m.PREFAB, file, where)
@@ -107,16 +98,12 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
             raise ConfigError(file, f"{where}.sprite.sides", f"must be >= 3 for a polygon, got {s['sides']}")
         p["sprite"] = s
     if p["listener"]:
-        table = dict(p["listener"])
-        kind = table.get("type")
-        types = _listener_types()
-        if kind not in types:
-            raise ConfigError(file, f"{where}.listener.type", f"must be one of {', '.join(sorted(types)) or '(none)'}, got {kind!r}")
-        kwargs = _dataclass_fields(types[kind], table, file, f"{where}.listener", skip=("type",))
-        for key, value in kwargs.items():
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
-                raise ConfigError(file, f"{where}.listener.{key}", f"must be a number >= 0, got {value!r}")
-        p["listener"] = {"type": kind, **kwargs}
+        from popecs.ecs.validate import ComponentValueError
+        from popecs.input.listeners import listener_from_config
+        try:
+            listener_from_config(p["listener"], "listener")  # checks the type and every setting
+        except ComponentValueError as exc:
+            raise ConfigError(file, f"{where}.listener", str(exc).removeprefix("listener: ")) from None
     return p
 
 

@@ -55,10 +55,8 @@ class Prefabs:
         if p["score"]:
             comps.extend([Score(), Counters()])
         if p["listener"]:
-            from popecs.input import listeners
-            kind = p["listener"]["type"]
-            params = {k: v for k, v in p["listener"].items() if k != "type"}
-            comps.append(listeners.LISTENER_TYPES[kind](**params))
+            from popecs.input.listeners import listener_from_config
+            comps.append(listener_from_config(p["listener"], f"prefab {name!r}"))
         extra: dict[str, Any] = {}
         if p["sprite"]:
             s = p["sprite"]

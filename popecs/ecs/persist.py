@@ -24,7 +24,7 @@ import numpy as np
 from popecs.ecs.components import COMPONENT_TYPES, component_from_dict, component_to_dict
 from popecs.ecs.handles import HANDLE_TYPES, RowRef
 from popecs.ecs.world import World
-from popecs.physics.border import Border, WorldShape
+from popecs.ecs.border import Border, WorldShape
 
 MAGIC = b"POPECS\x00S"
 FORMAT_VERSION = 1
@@ -83,6 +83,7 @@ def _document(world: World) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         "entities": entities,
         "pending_deletes": sorted(world._delete_queue),
         "pending_spawns": len(world._spawn_queue),
+        "hooks": {name: get() for name, (get, _) in sorted(world._state_hooks.items())},
     }
     return doc, world.columns.snapshot()
 
@@ -191,6 +192,10 @@ def _parse(data: bytes, where: str, game: str, world: World) -> _Parsed:
         float(doc["time"]), int(doc["step_count"]), int(doc["next_entity"])
     except Exception as exc:
         raise fail(f"corrupt world document: {type(exc).__name__}: {exc}") from None
+    hooks = doc.get("hooks")
+    if not isinstance(hooks, dict) or set(hooks) != set(world._state_hooks):
+        raise fail(f"saved system state {sorted(hooks) if isinstance(hooks, dict) else hooks!r} does not match "
+                   f"this game's systems {sorted(world._state_hooks)}")
     ids = [e for e, _ in components]
     body_ids = cols["entity"].tolist()
     if len(set(ids)) != len(ids) or not set(body_ids) <= set(ids) or len(set(body_ids)) != len(body_ids):
@@ -225,6 +230,8 @@ def loads(world: World, data: bytes, game: str = "popecs", where: str = "<bytes>
     world.resources = doc["resources"]
     for entity in doc["pending_deletes"]:
         world.delete_later(entity)
+    for name, (_, put) in world._state_hooks.items():
+        put(doc["hooks"].get(name))
 
 
 def load(world: World, path: str | Path | IO[bytes], game: str = "popecs") -> None:

@@ -13,7 +13,7 @@ tests) never see each other's entities.
 from __future__ import annotations
 
 import itertools
-from typing import Any, Iterator
+from typing import TYPE_CHECKING, Any, Iterator
 
 import esper
 import numpy as np
@@ -22,8 +22,10 @@ from popecs.ecs import validate as v
 from popecs.ecs.body import BodySpec
 from popecs.ecs.columns import Columns, ColumnSpec
 from popecs.ecs.handles import HANDLE_TYPES, Acceleration, Body, Lifetime, RowRef, Transform, Velocity
-from popecs.physics.border import Border, WorldShape
-from popecs.physics.forces import Force
+from popecs.ecs.border import Border, WorldShape
+
+if TYPE_CHECKING:
+    from popecs.physics.forces import Force
 
 _world_ids = itertools.count(1)
 
@@ -44,11 +46,12 @@ class World:
         self.rng = np.random.default_rng(self.seed)
         self.time = 0.0
         self.step_count = 0
-        self.forces: dict[str, Force] = {}
+        self.forces: dict[str, "Force"] = {}
         self.resources: dict[str, Any] = {}
         self._refs: dict[int, RowRef] = {}
         self._spawn_queue: list[tuple[tuple, BodySpec | None, Any]] = []
         self._delete_queue: dict[int, None] = {}
+        self._state_hooks: dict[str, tuple[Any, Any]] = {}
         self.activate()
         esper.clear_database()
 
@@ -81,9 +84,20 @@ class World:
         self.time = 0.0
         self.step_count = 0
 
+    def add_state_hook(self, name: str, get: Any, put: Any) -> None:
+        """Let a system keep part of the simulation state outside the columns and components.
+
+        ``get()`` returns that state as plain JSON data; ``put(data)`` restores
+        it. Save files and :func:`~popecs.ecs.persist.state_digest` include it,
+        so a loaded game continues exactly (e.g. which pairs are touching).
+        """
+        self._state_hooks[name] = (get, put)
+
     # -- forces ---------------------------------------------------------------
-    def add_force(self, name: str, force: Force) -> int:
+    def add_force(self, name: str, force: "Force") -> int:
         """Register a force under ``name``; bodies opt in through ``BodySpec.forces``. Returns its bit."""
+        from popecs.physics.forces import Force
+
         if not isinstance(force, Force):
             raise TypeError(f"force {name!r} must be a popecs Force, got {type(force).__name__}")
         if name in self.forces:

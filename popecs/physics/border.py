@@ -1,4 +1,4 @@
-"""The world border and Pop's edge strategies, applied to whole columns at once.
+"""Pop's edge strategies against the world border, applied to whole columns at once.
 
 Edge strategies (per body, per axis, against the border shrunk by the
 body's radius): ``bounce`` reflects, keeping ``bounciness`` of the normal
@@ -8,71 +8,14 @@ edge; ``die`` stops at the edge and asks for the body's deletion. After
 """
 from __future__ import annotations
 
-import enum
-from dataclasses import dataclass
-
 import numpy as np
 
 from popecs.ecs import validate as v
+from popecs.ecs.border import Border, WorldShape
+
+__all__ = ["BOUNCE", "CLAMP", "DIE", "WRAP", "Border", "WorldShape", "apply_edges"]
 
 BOUNCE, WRAP, CLAMP, DIE = (v.EDGE_CODES[n] for n in ("bounce", "wrap", "clamp", "die"))
-
-
-class WorldShape(enum.IntEnum):
-    """Pop's world shapes: how the viewer follows the player."""
-
-    RECT = 0
-    XSCROLLER = 1
-    YSCROLLER = 2
-
-    @classmethod
-    def parse(cls, value: "str | int | WorldShape") -> "WorldShape":
-        """A shape from its name ('rect', 'xscroller', 'yscroller') or number."""
-        if isinstance(value, str):
-            key = value.upper().replace("-", "").replace("_", "")
-            if key in cls.__members__:
-                return cls[key]
-        elif isinstance(value, int) and value in (0, 1, 2):
-            return cls(value)
-        raise v.ComponentValueError(f"world shape must be one of rect, xscroller, yscroller; got {value!r}")
-
-
-@dataclass(frozen=True)
-class Border:
-    """The world's bounding box (Pop's default 14.4 x 9.6 centred on the origin)."""
-
-    xmin: float = -7.2
-    ymin: float = -4.8
-    xmax: float = 7.2
-    ymax: float = 4.8
-
-    def __post_init__(self) -> None:
-        for name in ("xmin", "ymin", "xmax", "ymax"):
-            v.finite_scalar(f"Border.{name}", getattr(self, name))
-        if not (self.xmax > self.xmin and self.ymax > self.ymin):
-            raise v.ComponentValueError(
-                f"Border needs xmax > xmin and ymax > ymin, got x {self.xmin}..{self.xmax}, y {self.ymin}..{self.ymax}")
-
-    @classmethod
-    def sized(cls, width: float, height: float, origin: tuple[float, float] = (0.0, 0.0)) -> "Border":
-        """A border ``width`` x ``height`` whose lower-left corner is ``origin``."""
-        w, h = v.positive("border width", width), v.positive("border height", height)
-        return cls(origin[0], origin[1], origin[0] + w, origin[1] + h)
-
-    @property
-    def width(self) -> float:
-        """xmax - xmin."""
-        return self.xmax - self.xmin
-
-    @property
-    def height(self) -> float:
-        """ymax - ymin."""
-        return self.ymax - self.ymin
-
-    @property
-    def center(self) -> tuple[float, float]:
-        """The middle of the box."""
-        return (0.5 * (self.xmin + self.xmax), 0.5 * (self.ymin + self.ymax))
 
 
 def _edge_axis(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, bounciness: np.ndarray,
