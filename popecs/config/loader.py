@@ -143,6 +143,8 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Ga
         forces={}, prefabs={}, spawn=[], spawners={},
         bindings=check_table(top["input"], m.INPUT, file, "input")["bindings"],
         hud=check_table(top["hud"], m.HUD, file, "hud"), rules={}, overrides=dict(overrides or {}))
+    if cfg.game["ground"] is not None:
+        check_table({"ground": cfg.game["ground"]}, {"ground": Field("color")}, file, "game")
     if len(cfg.layers) > 32 or len(set(cfg.layers)) != len(cfg.layers):
         raise ConfigError(file, "collision.layers", "must be at most 32 distinct names")
     for name, table in top["forces"].items():

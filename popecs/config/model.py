@@ -19,6 +19,7 @@ GAME = {
     "rules": Field("str", "", doc="module with setup(game) and optional step(game)"),
     "window": Field("vec2", [1280, 720]),
     "background": Field("color", [0.08, 0.09, 0.14]),
+    "ground": Field("any", None, doc="colour of a ground strip along the bottom border (none: no strip)"),
 }
 
 WORLD = {

@@ -66,7 +66,9 @@ def make_renderer(game: Any, surface: Any) -> Any:
             skins[p["sprite"]["model"]] = p["sprite"]["skin"]
     models = [ModelEntry(m, path, skins.get(path, ""), game.animation.animation_sets[i])
               for i, (m, path) in enumerate(zip(game.models, game.prefabs.model_index))]
-    renderer = WorldRenderer(surface, game.world, camera, models, background=tuple(game.config.game["background"]))
+    ground = game.config.game["ground"]
+    renderer = WorldRenderer(surface, game.world, camera, models, background=tuple(game.config.game["background"]),
+                             ground=tuple(ground) if ground is not None else None)
     follow(game, renderer, jump=True)
     return renderer
 

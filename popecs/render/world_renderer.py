@@ -65,7 +65,7 @@ class WorldRenderer:
 
     def __init__(self, surface: Any, world: World, camera: Camera, models: list[ModelEntry] | None = None, *,
                  background: tuple[float, ...] = (0.08, 0.09, 0.14), font_size: int = 22,
-                 ground: tuple[float, ...] | None = (0.25, 0.55, 0.2, 1.0), view_turn: float = 0.6) -> None:
+                 ground: tuple[float, ...] | None = None, view_turn: float = 0.6) -> None:
         self.surface = surface
         self.world = world
         self.camera = camera
@@ -77,7 +77,7 @@ class WorldRenderer:
         bg = tuple(float(c) for c in background)
         self.background = bg + (1.0,) if len(bg) == 3 else bg
         self.view_turn = float(view_turn)  # MD2 critters turn this far toward the viewer (radians)
-        self.ground = tuple(ground) if ground is not None else None
+        self.ground = None if ground is None else tuple(ground) + ((1.0,) if len(ground) == 3 else ())
         b = world.border
         strip = 0.012 * b.height
         self._ground_mesh = PolygonMesh.from_outline(np.array(
