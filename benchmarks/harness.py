@@ -1,10 +1,20 @@
-"""Timing primitives shared by every benchmark: medians after warm-up."""
+"""Timing primitives shared by every benchmark (medians after warm-up), and running the suite.
+
+A benchmark is a module ``benchmarks/bench_<name>.py`` defining ``NAME``,
+``DESCRIPTION`` and ``run(ctx: BenchContext) -> list[Row]``. :func:`discover`
+finds them; :func:`run_benchmark` runs one and turns an exception into a
+failed :class:`Outcome` instead of ending the whole run.
+"""
 from __future__ import annotations
 
+import importlib
+import pkgutil
 import statistics
 import time
+import traceback
 from dataclasses import dataclass, field
-from typing import Callable
+from types import ModuleType
+from typing import Any, Callable, Iterable
 
 
 @dataclass
@@ -95,7 +105,32 @@ def measure(fn: Callable[[], object], *, runs: int, warmup: int = 3,
         t0 = time.perf_counter()
         fn()
         samples.append((time.perf_counter() - t0) * 1000.0)
-    return statistics.median(samples), min(samples), max(samples), runs
+    return summarize(samples)
+
+
+def summarize(samples: Iterable[float]) -> tuple[float, float, float, int]:
+    """(median_ms, min_ms, max_ms, runs) of timings taken elsewhere (e.g. from a profiler)."""
+    samples = list(samples)
+    if not samples:
+        raise ValueError("no timings to summarize")
+    return statistics.median(samples), min(samples), max(samples), len(samples)
+
+
+def row_from_samples(name: str, variant: str, n: int, samples: Iterable[float], *,
+                     baseline: str | None = None, **extra: Any) -> Row:
+    """A Row from timings (ms) the benchmark collected itself, one per repetition."""
+    med, lo, hi, k = summarize(samples)
+    return Row(name, variant, n, med, lo, hi, k, baseline=baseline, extra=dict(extra))
+
+
+def profiler_snapshot(profiler: Any) -> dict[str, float]:
+    """Total ms per name that a :class:`popecs.loop.SystemProfiler` holds, keyed by the profiler's own names.
+
+    Reset the profiler before a frame and snapshot it after: the result is
+    that frame's cost per system (summed over its fixed steps), named exactly
+    as the game and its HUD overlay name them.
+    """
+    return dict(profiler.totals())
 
 
 def timed_row(name: str, variant: str, n: int, fn: Callable[[], object], ctx: BenchContext, *,
@@ -116,3 +151,41 @@ def compare(rows: list[Row]) -> list[Row]:
             if base is not None and r.median_ms > 0:
                 r.ratio = base.median_ms / r.median_ms
     return rows
+
+
+# -- the suite ------------------------------------------------------------------
+@dataclass
+class Outcome:
+    """What running one benchmark module gave: its rows, or the error that stopped it."""
+
+    name: str
+    rows: list[Row]
+    seconds: float
+    error: str | None = None
+    traceback: str | None = None
+
+    @property
+    def failed(self) -> bool:
+        """Whether the benchmark raised (its rows are then empty)."""
+        return self.error is not None
+
+
+def discover(package: str = "benchmarks") -> list[ModuleType]:
+    """Import every ``bench_*`` module of ``package``, sorted by file name."""
+    pkg = importlib.import_module(package)
+    names = sorted(m.name for m in pkgutil.iter_modules(pkg.__path__) if m.name.startswith("bench_"))
+    return [importlib.import_module(f"{package}.{name}") for name in names]
+
+
+def run_benchmark(module: ModuleType, ctx: BenchContext) -> Outcome:
+    """Run one benchmark module; an exception becomes a failed Outcome carrying the error."""
+    name = getattr(module, "NAME", module.__name__.rsplit(".", 1)[-1])
+    t0 = time.perf_counter()
+    try:
+        rows = list(module.run(ctx))
+        bad = [r for r in rows if not isinstance(r, Row)]
+        if bad:
+            raise TypeError(f"run() returned {type(bad[0]).__name__}, not Row")
+    except Exception as exc:  # noqa: BLE001 - one failing benchmark must not end the run
+        return Outcome(name, [], time.perf_counter() - t0, f"{type(exc).__name__}: {exc}", traceback.format_exc())
+    return Outcome(name, rows, time.perf_counter() - t0)

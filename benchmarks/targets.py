@@ -1,0 +1,142 @@
+"""The performance targets of issues 2-5 as data, and their evaluation against benchmark rows.
+
+Each :class:`Target` names the row(s) it reads (benchmark, variant, N) and
+one of four kinds of check:
+
+- ``max_ms``: the row's median is below ``limit`` ms;
+- ``min_ratio``: the row's ratio to its baseline is at least ``limit``;
+- ``scaling``: the cost per item at ``n`` is at most ``limit`` times the
+  cost per item at ``n_from`` (1.0 = linear; the log-log slope is shown);
+- ``max_extra``: the row's ``extra[key]`` (e.g. draw calls) is at most ``limit``.
+
+:func:`evaluate` gives one :class:`Verdict` per target: met, missed (and by
+how much) or not measured (the run had no such row: ``--tiny``, ``--only``,
+or a failed benchmark).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable
+
+from benchmarks.harness import Row
+
+
+@dataclass(frozen=True)
+class Target:
+    """One target from an issue: which row, which check, which limit."""
+
+    issue: int
+    label: str
+    kind: str            # "max_ms" | "min_ratio" | "scaling" | "max_extra"
+    name: str            # benchmark NAME
+    variant: str
+    n: int
+    limit: float
+    n_from: int | None = None   # scaling: the smaller N
+    key: str | None = None      # max_extra: which extra field
+
+
+TARGETS: tuple[Target, ...] = (
+    Target(2, "physics: 10k bodies < 1 ms/step", "max_ms", "physics", "bulk", 10_000, 1.0),
+    Target(2, "physics: >= 20x vs per-entity at 10k", "min_ratio", "physics", "bulk", 10_000, 20.0),
+    Target(2, "physics: cost/body at 100k <= 1.5x that at 10k", "scaling", "physics", "bulk", 100_000, 1.5,
+           n_from=10_000),
+    Target(3, "collisions: 10k bodies < 3 ms/step", "max_ms", "collisions", "bulk", 10_000, 3.0),
+    Target(3, "collisions: 100k bodies < 40 ms/step", "max_ms", "collisions", "bulk", 100_000, 40.0),
+    Target(3, "collisions: near-linear (cost/body at 100k <= 1.5x that at 10k)", "scaling", "collisions", "bulk",
+           100_000, 1.5, n_from=10_000),
+    Target(4, "md2 load (512 frames): >= 20x vs per-vertex", "min_ratio", "md2_load", "bulk", 512, 20.0),
+    Target(5, "sprites: 10k circles update+draw >= 3x vs per-entity", "min_ratio", "sprites", "instanced",
+           10_000, 3.0),
+    Target(5, "sprites: 10k circles update+draw < 33.3 ms (30 fps)", "max_ms", "sprites", "instanced",
+           10_000, 1000.0 / 30.0),
+    Target(5, "md2: 1000 animated critters in 1 draw call", "max_extra", "md2_anim", "gpu-instanced", 1000, 1.0,
+           key="draw_calls"),
+)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The outcome of one target: ``status`` is "met", "missed" or "not measured"."""
+
+    target: Target
+    status: str
+    value: float | None
+    detail: str
+
+    @property
+    def text(self) -> str:
+        """"met (...)", "missed by X (...)" or "not measured (...)"."""
+        return f"{self.status} ({self.detail})" if self.status != "missed" else self.detail
+
+
+def _find(rows: Iterable[Row], name: str, variant: str, n: int) -> Row | None:
+    return next((r for r in rows if r.name == name and r.variant == variant and r.n == n), None)
+
+
+def evaluate_one(target: Target, rows: list[Row]) -> Verdict:
+    """Check one target against the rows of a run."""
+    t = target
+    row = _find(rows, t.name, t.variant, t.n)
+    if row is None:
+        return Verdict(t, "not measured", None, f"no {t.name}/{t.variant} row at N={t.n:,}")
+    if t.kind == "max_ms":
+        v = row.median_ms
+        ok = v < t.limit
+        miss = f"missed by {v - t.limit:.2f} ms ({(v / t.limit - 1) * 100:.0f}% over)"
+        detail = f"{v:.3f} ms vs < {t.limit:.4g} ms"
+    elif t.kind == "min_ratio":
+        v = row.ratio
+        if v is None:
+            return Verdict(t, "not measured", None, f"no {row.baseline or 'baseline'} row to compare at N={t.n:,}")
+        ok = v >= t.limit
+        miss = f"missed by {t.limit - v:.1f}x ({(1 - v / t.limit) * 100:.0f}% short)"
+        detail = f"{v:.1f}x vs >= {t.limit:g}x {row.baseline}"
+    elif t.kind == "scaling":
+        base = _find(rows, t.name, t.variant, t.n_from or 0)
+        if base is None or base.median_ms <= 0:
+            return Verdict(t, "not measured", None, f"no {t.name}/{t.variant} row at N={t.n_from:,}")
+        v = (row.median_ms / row.n) / (base.median_ms / base.n)
+        slope = math.log(row.median_ms / base.median_ms) / math.log(row.n / base.n)
+        ok = v <= t.limit
+        miss = f"missed by {v - t.limit:.2f}x ({(v / t.limit - 1) * 100:.0f}% over)"
+        detail = f"{v:.2f}x per item, log-log slope {slope:.2f}, vs <= {t.limit:g}x"
+    elif t.kind == "max_extra":
+        raw = row.extra.get(t.key or "")
+        if raw is None:
+            return Verdict(t, "not measured", None, f"row has no {t.key!r}")
+        v = float(raw)
+        ok = v <= t.limit
+        miss = f"missed by {v - t.limit:g} {t.key}"
+        detail = f"{t.key}={v:g} vs <= {t.limit:g}"
+    else:
+        raise ValueError(f"unknown target kind {t.kind!r} in {t.label!r}")
+    return Verdict(t, "met" if ok else "missed", float(v), detail if ok else f"{miss}: {detail}")
+
+
+def evaluate(rows: Iterable[Row], targets: Iterable[Target] = TARGETS) -> list[Verdict]:
+    """One verdict per target, in the order the targets are listed."""
+    rows = list(rows)
+    return [evaluate_one(t, rows) for t in targets]
+
+
+def format_targets(verdicts: Iterable[Verdict]) -> str:
+    """The targets block printed after the table."""
+    verdicts = list(verdicts)
+    width = max((len(v.target.label) for v in verdicts), default=0)
+    lines = ["targets (issues 2-5)", "--------------------"]
+    for v in verdicts:
+        lines.append(f"#{v.target.issue}  {v.target.label.ljust(width)}  {v.text}")
+    met = sum(v.status == "met" for v in verdicts)
+    missed = sum(v.status == "missed" for v in verdicts)
+    lines.append(f"{met} met, {missed} missed, {len(verdicts) - met - missed} not measured")
+    return "\n".join(lines)
+
+
+def markdown_targets(verdicts: Iterable[Verdict]) -> str:
+    """The targets block as a Markdown table."""
+    out = ["| issue | target | result |", "|---|---|---|"]
+    for v in verdicts:
+        out.append(f"| #{v.target.issue} | {v.target.label} | {v.text} |")
+    return "\n".join(out)
