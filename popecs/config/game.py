@@ -148,6 +148,9 @@ class ConfiguredGame(Game):
             "restarts": self.restarts,
             "entities": len(self.world.entities()),
         }
+        if p is not None and self.world.exists(p):
+            x, y = self.world.body(p).position
+            out["player"] = [round(x, 6), round(y, 6)]
         if counters is not None:
             out.update({k: int(v) for k, v in sorted(counters.values.items())})
         if self.rules is not None and hasattr(self.rules, "summary"):

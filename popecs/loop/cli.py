@@ -21,6 +21,7 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
     p = argparse.ArgumentParser(prog=prog, description=description)
     p.add_argument("--headless", action="store_true", help="run offscreen (default when there is no display)")
     p.add_argument("--frames", type=int, help="stop after N frames (headless default: 600)")
+    p.add_argument("--seconds", type=float, help="window: quit after this many seconds")
     p.add_argument("--seed", type=int, help="random seed (default: the configuration's)")
     p.add_argument("--autopilot", action="store_true", help="let a simple bot play")
     p.add_argument("--record", metavar="OUT.gif", help="record the run to an animated GIF")
@@ -77,7 +78,7 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
         return 2
     auto_default = headless and not any([args.headless, args.frames, args.record, args.screenshot, args.json,
                                          args.autopilot, args.save])
-    options = RunOptions(headless=headless, frames=args.frames, size=args.size, record=args.record,
+    options = RunOptions(headless=headless, frames=args.frames, seconds=args.seconds, size=args.size, record=args.record,
                          screenshot=args.screenshot, profile=args.profile)
     if auto_default:
         # nobody can play without a display: let the bot play and keep a recording

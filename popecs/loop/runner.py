@@ -23,6 +23,7 @@ class RunOptions:
 
     headless: bool | None = None      # None: a window when a display exists
     frames: int | None = None         # stop after this many frames (headless default 600)
+    seconds: float | None = None      # window runs: stop after this much real time
     fps: float = 60.0                 # frames per second of game time in headless runs
     size: tuple[int, int] = (1280, 720)
     record: str | None = None         # GIF path (or folder for PNG frames)
@@ -146,6 +147,7 @@ def run_window(game: Any, surface: Any, options: RunOptions, keyboard: Any,
     handlers.update(commands or {})
     watcher = CommandWatcher(keyboard, handlers)
     frames, fps, last = 0, None, time.perf_counter()
+    stop_at = None if options.seconds is None else last + options.seconds
     fps_window: list[float] = []
     while not surface.should_close:
         surface.poll()
@@ -165,6 +167,8 @@ def run_window(game: Any, surface: Any, options: RunOptions, keyboard: Any,
         surface.swap()
         frames += 1
         if options.frames is not None and frames >= options.frames:
+            break
+        if stop_at is not None and time.perf_counter() >= stop_at:
             break
     result: dict[str, Any] = {"frames": frames}
     if options.screenshot:

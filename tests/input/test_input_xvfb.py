@@ -17,40 +17,12 @@ import pytest
 
 from popecs.input import GlfwKeyboard
 
-pytestmark = pytest.mark.xvfb
+pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
 TITLE = "popecs-input-e2e"
 W, H = 400, 120          # window pixels
 WORLD_W, WORLD_H = 40.0, 12.0
 PX = W / WORLD_W         # 10 pixels per world unit
-
-
-@pytest.fixture
-def xvfb_display(monkeypatch):
-    """A private Xvfb server on a free display (Xvfb picks it: -displayfd); DISPLAY points at it."""
-    for tool in ("Xvfb", "xdotool"):
-        if shutil.which(tool) is None:
-            pytest.skip(f"{tool} is not installed")
-    read_fd, write_fd = os.pipe()
-    proc = subprocess.Popen(["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
-                            pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    os.close(write_fd)
-    try:
-        with os.fdopen(read_fd) as pipe:
-            number = pipe.readline().strip()
-        if not number:
-            err = proc.stderr.read().decode(errors="replace")[-400:] if proc.poll() is not None else ""
-            pytest.skip(f"Xvfb did not start: {err or 'no display number reported'}")
-        display = f":{number}"
-        monkeypatch.setenv("DISPLAY", display)
-        monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
-        yield display
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            proc.kill()
 
 
 VERT = """
