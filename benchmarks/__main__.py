@@ -73,7 +73,7 @@ def select(modules: list[ModuleType], only: list[str]) -> list[ModuleType]:
     by_name = {m.NAME: m for m in modules}
     unknown = [w for w in wanted if w not in by_name]
     if unknown:
-        raise SystemExit(f"unknown benchmark(s) {', '.join(unknown)}; known: {', '.join(by_name)}")
+        raise ValueError(f"unknown benchmark(s) {', '.join(unknown)}; known: {', '.join(by_name)}")
     return [by_name[w] for w in dict.fromkeys(wanted)]
 
 
@@ -91,6 +91,12 @@ def machine() -> dict[str, Any]:
                            platform.processor())
     except (OSError, subprocess.SubprocessError):
         info["cpu"] = platform.processor()
+    try:
+        info["commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                                        timeout=5).stdout.strip() or None
+    except (OSError, subprocess.SubprocessError):
+        info["commit"] = None
+    info["date"] = time.strftime("%Y-%m-%d %H:%M %Z")
     try:
         from popecs.render import create_headless
 
@@ -131,7 +137,8 @@ def markdown_report(mode: str, rows: list[Row], verdicts: list[Verdict], info: d
     lines = [
         "# Benchmark results",
         "",
-        f"Latest `python -m benchmarks{flag}` run on this machine ({wall_s:.0f} s wall time).",
+        f"Latest `python -m benchmarks{flag}` run on this machine ({wall_s:.0f} s wall time; "
+        f"commit {info.get('commit')}, {info.get('date')}).",
         "",
         "## Machine",
         "",
@@ -173,7 +180,11 @@ def main(argv: list[str] | None = None) -> int:
         for m in modules:
             print(f"{m.NAME:<12} {m.DESCRIPTION}")
         return 0
-    modules = select(modules, args.only)
+    try:
+        modules = select(modules, args.only)
+    except ValueError as exc:
+        print(f"python -m benchmarks: {exc}", file=sys.stderr)
+        return 2
     mode = "tiny" if args.tiny else "quick" if args.quick else "full"
     progress = Progress()
     ctx = BenchContext(quick=args.quick, tiny=args.tiny, progress=progress)

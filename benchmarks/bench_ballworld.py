@@ -145,7 +145,9 @@ def run(ctx: BenchContext) -> list[Row]:
                                          draw_calls=renderer.stats.last_draw_calls,
                                          resolution=f"{WIDTH}x{HEIGHT}"))
         finally:
+            renderer.release()
             renderer.surface.release()
+            game.world.close()
     return rows
 
 
