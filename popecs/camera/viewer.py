@@ -18,9 +18,10 @@ upload them with :func:`gl_bytes`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
+
+from popecs.ecs.border import Border as Rect  # the world border is the camera's rectangle type too
 
 ZOOM_STEP = 1.1
 FOV_MIN = math.pi / 36
@@ -29,35 +30,6 @@ FOV_START = math.pi / 6
 
 #: Pop's world shapes and the axes their viewer tracks.
 TRACK_AXES = {"rect": "xy", "xscroller": "x", "yscroller": "y"}
-
-
-@dataclass(frozen=True)
-class Rect:
-    """An axis-aligned rectangle [xmin, xmax] x [ymin, ymax] in world units."""
-
-    xmin: float
-    ymin: float
-    xmax: float
-    ymax: float
-
-    def __post_init__(self) -> None:
-        if not (self.xmax > self.xmin and self.ymax > self.ymin):
-            raise ValueError(f"rect needs xmax > xmin and ymax > ymin, got {self}")
-
-    @property
-    def width(self) -> float:
-        """xmax - xmin."""
-        return self.xmax - self.xmin
-
-    @property
-    def height(self) -> float:
-        """ymax - ymin."""
-        return self.ymax - self.ymin
-
-    @property
-    def center(self) -> tuple[float, float]:
-        """The midpoint (x, y)."""
-        return (0.5 * (self.xmin + self.xmax), 0.5 * (self.ymin + self.ymax))
 
 
 def gl_bytes(matrix: np.ndarray) -> bytes:

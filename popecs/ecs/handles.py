@@ -122,6 +122,11 @@ def _vector(column: str, doc: str = "") -> property:
     return property(get, put, doc=doc or f"This entity's {column} as a writable (x, y).")
 
 
+def _axis(column: str, axis: str, doc: str) -> property:
+    return property(lambda self: getattr(Vec2View(self._ref, column), axis),
+                    lambda self, value: setattr(Vec2View(self._ref, column), axis, value), doc=doc)
+
+
 def _edge_name(code: Any) -> str:
     return v.EDGE_NAMES[int(code)]
 
@@ -166,10 +171,8 @@ class Velocity(_RowHandle):
     """A body's velocity in world units per second."""
 
     __slots__ = ()
-    x = property(lambda self: Vec2View(self._ref, "vel").x,
-                 lambda self, val: setattr(Vec2View(self._ref, "vel"), "x", val), doc="vx")
-    y = property(lambda self: Vec2View(self._ref, "vel").y,
-                 lambda self, val: setattr(Vec2View(self._ref, "vel"), "y", val), doc="vy")
+    x = _axis("vel", "x", "vx")
+    y = _axis("vel", "y", "vy")
     value = _vector("vel", "The velocity as a writable (x, y).")
 
 
@@ -177,10 +180,8 @@ class Acceleration(_RowHandle):
     """A body's own acceleration (thrust from listeners or rules); forces add to it each step."""
 
     __slots__ = ()
-    x = property(lambda self: Vec2View(self._ref, "acc").x,
-                 lambda self, val: setattr(Vec2View(self._ref, "acc"), "x", val), doc="ax")
-    y = property(lambda self: Vec2View(self._ref, "acc").y,
-                 lambda self, val: setattr(Vec2View(self._ref, "acc"), "y", val), doc="ay")
+    x = _axis("acc", "x", "ax")
+    y = _axis("acc", "y", "ay")
     value = _vector("acc", "The acceleration as a writable (x, y).")
 
 
