@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from games.ballworld.rules import Ball, Hoop, is_jump
-from popecs.ecs import Counters, Health, Player, Score
+from popecs.ecs import Counters, Health, Score
 
 from ballworld_helpers import make_game
 

@@ -9,10 +9,8 @@ import numpy as np
 import pytest
 
 from ballworld_helpers import make_game
-from games.ballworld import CONFIG
 from games.ballworld.autopilot import autopilot
 from games.ballworld.rules import Ball, Hoop
-from popecs.input import ScriptedInput
 from popecs.loop.runner import RunOptions, run_headless
 
 REPO = Path(__file__).resolve().parents[2]

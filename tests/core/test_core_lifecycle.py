@@ -1,5 +1,4 @@
 """Deferred lifecycle, handles, and a property test against a plain dict model."""
-import esper
 import numpy as np
 import pytest
 
