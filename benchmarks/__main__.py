@@ -157,6 +157,8 @@ def markdown_report(mode: str, rows: list[Row], verdicts: list[Verdict], info: d
         "Times are medians after warm-up, in milliseconds; \"vs baseline\" is baseline median / this median.",
         "The ballworld rows are one frame (2 fixed steps + camera + HUD + draw) per category, from",
         "`game.profiler`; \"autopilot\" is the scripted player's planning, taken out of \"input\".",
+        "The machine is a shared 2-core VM: between runs, medians of the memory-bound and GL rows move",
+        "by up to ~2x, so a verdict within that margin of its limit should be rerun before it is trusted.",
         "",
         "## Targets",
         "",
