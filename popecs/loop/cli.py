@@ -29,6 +29,8 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
     p.add_argument("--save", metavar="FILE", help="save the game at the end")
     p.add_argument("--load", metavar="FILE", help="load a saved game at the start")
     p.add_argument("--json", action="store_true", help="print a JSON summary at the end")
+    p.add_argument("--record-input", metavar="FILE", help="save the session's inputs, step by step, to replay later")
+    p.add_argument("--replay", metavar="FILE", help="replay recorded inputs headless (to the end of the recording)")
     p.add_argument("--balls", type=int, default=0, metavar="N", help="add N extra balls (a stress knob)")
     p.add_argument("--size", default="1280x720", help="window or image size, WxH")
     p.add_argument("--profile", action="store_true", help="show per-system timings on the HUD")
@@ -58,7 +60,7 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
     from popecs.config.game import ConfiguredGame
     from popecs.config.loader import load_config
     from popecs.ecs.persist import SaveFileError
-    from popecs.input import ScriptedInput
+    from popecs.input import Recorder, ReplayError, ReplaySource, ScriptedInput
     from popecs.loop.runner import RunOptions, run_headless, run_window
     from popecs.render.context import RenderContextError, display_available
 
@@ -69,15 +71,18 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
         game = ConfiguredGame(cfg, seed=args.seed)
         if args.load:
             game.load(args.load)
-    except (ConfigError, SaveFileError) as exc:
+        replay = None
+        if args.replay:
+            replay = ReplaySource.load(args.replay, game=cfg.game["name"], dt=game.dt, seed=game.world.seed)
+    except (ConfigError, SaveFileError, ReplayError) as exc:
         print(f"{prog}: {exc}", file=sys.stderr)
         return 2
-    headless = args.headless or not display_available()
+    headless = args.headless or not display_available() or replay is not None
     if args.autopilot and autopilot is None:
         print(f"{prog}: this game has no autopilot", file=sys.stderr)
         return 2
     auto_default = headless and not any([args.headless, args.frames, args.record, args.screenshot, args.json,
-                                         args.autopilot, args.save])
+                                         args.autopilot, args.save, args.replay, args.record_input])
     options = RunOptions(headless=headless, frames=args.frames, seconds=args.seconds, size=args.size, record=args.record,
                          screenshot=args.screenshot, profile=args.profile)
     if auto_default:
@@ -95,15 +100,25 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
         except RenderContextError as exc:
             print(f"{prog}: {exc}; running headless instead", file=sys.stderr)
             options.headless = headless = True
+    def recorded(source):
+        if not args.record_input:
+            return source
+        return Recorder(source, game=cfg.game["name"], dt=game.dt, seed=game.world.seed)
+
     if headless:
-        game.input.source = bot
+        if replay is not None:
+            game.input.source = replay
+            if options.frames is None:  # to the end of the recording
+                options.frames = -(-replay.steps // max(1, round(1.0 / (options.fps * game.dt))))
+        else:
+            game.input.source = recorded(bot)
         result = run_headless(game, options)
     else:
         from popecs.input import Bindings
         from popecs.input.sources import glfw_controls
 
         controls = glfw_controls(surface, Bindings.from_config(cfg.bindings, cfg.file))
-        game.input.source = bot or controls
+        game.input.source = recorded(bot or controls)
         try:
             result = run_window(game, surface, options, controls)
         finally:
@@ -111,6 +126,8 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
     if args.save:
         game.save(args.save)
         result["saved"] = args.save
+    if args.record_input:
+        result["input_recording"] = str(game.input.source.save(args.record_input))
     summary = {**result, **game.summary()}
     if args.json:
         print(json.dumps(summary, indent=2, sort_keys=True))

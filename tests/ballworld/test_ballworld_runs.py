@@ -142,3 +142,16 @@ def test_screenshot_shows_player_balls_hoop_and_hud():
     hud = pixels[5:40, 10:300, :3].reshape(-1, 3).astype(int)
     assert (hud.min(axis=1) > 235).sum() > 50, "no HUD text"
     assert renderer.stats.last_draw_calls <= 8
+
+
+def test_recorded_inputs_replay_headless_to_the_same_digest(tmp_path):
+    rec = tmp_path / "run.popin"
+    code, out, err = cli("--headless", "--frames", "300", "--autopilot", "--record-input", str(rec), "--json")
+    assert code == 0, err
+    played = json.loads(out)
+    code, out, err = cli("--replay", str(rec), "--json")
+    assert code == 0, err
+    replayed = json.loads(out)
+    assert replayed["state_digest"] == played["state_digest"] and replayed["steps"] == played["steps"]
+    code, _, err = cli("--replay", str(rec), "--seed", "9")
+    assert code == 2 and "seed" in err
