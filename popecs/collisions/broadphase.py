@@ -30,6 +30,8 @@ import numpy as np
 LARGE_FACTOR = 4.0
 #: at most this many large bodies are split off; beyond it they simply widen the sweep
 MAX_LARGE = 64
+#: at most this many (layer, mask) kinds of body are swept group by group
+MAX_GROUPS = 16
 
 _EMPTY = np.empty(0, dtype=np.intp)
 _ALL_BITS = np.uint32(0xFFFFFFFF)
@@ -63,7 +65,7 @@ class SweepBroadphase:
     """
 
     def __init__(self) -> None:
-        self._orders: list[np.ndarray | None] = [None, None]
+        self._orders: dict[tuple, np.ndarray] = {}
         self.last_candidates = 0
 
     def pairs(self, pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,
@@ -72,6 +74,11 @@ class SweepBroadphase:
 
         ``pos`` is (N, 2), ``radius`` (N,); ``layer`` and ``mask`` are uint32
         (N,) or None for "everything collides". Both results are intp arrays.
+
+        Bodies are grouped by their (layer, mask); only groups that accept
+        each other are swept together, so ten thousand balls that ignore one
+        another cost a sweep of nothing plus one player against them all,
+        not the million overlapping ball pairs a filter-afterwards would see.
         """
         n = len(radius)
         self.last_candidates = 0
@@ -81,33 +88,50 @@ class SweepBroadphase:
             raise ValueError(f"broadphase margin must be finite and >= 0, got {margin!r}")
         half = 0.5 * margin
         r = radius + half if half else radius
-        i_parts, j_parts = [], []
-
-        large = _large_rows(r)
-        if len(large):
-            small = np.ones(n, dtype=bool)
-            small[large] = False
-            small_rows = np.flatnonzero(small)
-            li, lj = _direct_pairs(pos, r, large, n)
-            i_parts.append(li)
-            j_parts.append(lj)
-            si, sj = self._sweep(np.take(pos, small_rows, axis=0), r[small_rows])
-            i_parts.append(small_rows[si])
-            j_parts.append(small_rows[sj])
+        groups = _layer_groups(layer, mask)
+        if groups is None:  # everything collides with everything, or too many kinds to be worth splitting
+            i, j = self._all_pairs(pos, r, "all")
+            i, j = _filter_layers(layer, mask, i, j)
         else:
-            si, sj = self._sweep(pos, r)
-            i_parts.append(si)
-            j_parts.append(sj)
+            i_parts, j_parts = [], []
+            for a, b, rows_a, rows_b in groups:
+                if rows_b is None:
+                    si, sj = self._all_pairs(np.take(pos, rows_a, axis=0), r[rows_a], ("group", a))
+                    i_parts.append(rows_a[si])
+                    j_parts.append(rows_a[sj])
+                elif min(len(rows_a), len(rows_b)) <= MAX_LARGE:
+                    few, many = (rows_a, rows_b) if len(rows_a) <= len(rows_b) else (rows_b, rows_a)
+                    fi, fj = _few_against_many(pos, r, few, many)
+                    i_parts.append(fi)
+                    j_parts.append(fj)
+                else:  # two big groups: sweep them together, keep the pairs across
+                    both = np.concatenate((rows_a, rows_b))
+                    si, sj = self._all_pairs(np.take(pos, both, axis=0), r[both], ("cross", a, b))
+                    across = (si < len(rows_a)) != (sj < len(rows_a))
+                    i_parts.append(both[si[across]])
+                    j_parts.append(both[sj[across]])
+            if not i_parts:
+                return _EMPTY, _EMPTY
+            i, j = np.concatenate(i_parts), np.concatenate(j_parts)
+        return np.minimum(i, j), np.maximum(i, j)
 
-        i = np.concatenate(i_parts) if len(i_parts) > 1 else i_parts[0]
-        j = np.concatenate(j_parts) if len(j_parts) > 1 else j_parts[0]
-        i, j = _filter_layers(layer, mask, i, j)
-        lo = np.minimum(i, j)
-        hi = np.maximum(i, j)
-        return lo, hi
+    def _all_pairs(self, pos: np.ndarray, r: np.ndarray, cache: object) -> tuple[np.ndarray, np.ndarray]:
+        """Every overlapping bounding-square pair among these rows (large discs tested directly)."""
+        n = len(r)
+        if n < 2:
+            return _EMPTY, _EMPTY
+        large = _large_rows(r)
+        if not len(large):
+            return self._sweep(pos, r, cache)
+        small = np.ones(n, dtype=bool)
+        small[large] = False
+        small_rows = np.flatnonzero(small)
+        li, lj = _direct_pairs(pos, r, large, n)
+        si, sj = self._sweep(np.take(pos, small_rows, axis=0), r[small_rows], cache)
+        return np.concatenate((li, small_rows[si])), np.concatenate((lj, small_rows[sj]))
 
     # -- the sweep ---------------------------------------------------------------
-    def _sweep(self, pos: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _sweep(self, pos: np.ndarray, r: np.ndarray, cache: object) -> tuple[np.ndarray, np.ndarray]:
         n = len(r)
         if n < 2:
             return _EMPTY, _EMPTY
@@ -129,7 +153,7 @@ class SweepBroadphase:
             group = (band + parity) >> 1
             key = group * stride
             key += s_rel
-            order, ks = self._sorted_order(parity, key)
+            order, ks = self._sorted_order((cache, parity), key)
             rs = r[order]
             p, q = _window_pairs(ks, rs + rmax)
             if len(p) == 0:
@@ -150,7 +174,7 @@ class SweepBroadphase:
             return _EMPTY, _EMPTY
         return np.concatenate(i_parts), np.concatenate(j_parts)
 
-    def _sorted_order(self, slot: int, key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _sorted_order(self, slot: tuple, key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The stable sort order of ``key`` (ties by row) and the sorted keys, warm-started from last step's order.
 
         The warm start sorts the keys in last step's order, which is nearly
@@ -162,7 +186,7 @@ class SweepBroadphase:
         never on the history: a loaded save steps exactly like the original.
         """
         n = len(key)
-        prev = self._orders[slot]
+        prev = self._orders.get(slot)
         order = None
         if prev is not None:
             if len(prev) > n:
@@ -207,6 +231,47 @@ def _window_pairs(ks: np.ndarray, reach: np.ndarray) -> tuple[np.ndarray, np.nda
         q_parts.append(q[within])
         k += 1
     return np.concatenate(p_parts), np.concatenate(q_parts)
+
+
+def _layer_groups(layer: np.ndarray | None, mask: np.ndarray | None) -> list | None:
+    """The (layer, mask) groups to sweep: ``(a, b, rows_a, rows_b or None)`` for each pair that may collide.
+
+    ``rows_b is None`` means group ``a`` against itself. None when every body
+    accepts every other (one sweep does it all) or there are more than
+    MAX_GROUPS kinds of body (one sweep plus a filter is then simpler).
+    """
+    if layer is None or mask is None:
+        return None
+    if bool((mask == _ALL_BITS).all()) and bool((layer != 0).all()):
+        return None
+    kinds, inverse = np.unique((layer.astype(np.uint64) << np.uint64(32)) | mask, return_inverse=True)
+    if len(kinds) > MAX_GROUPS:
+        return None
+    g_layer = (kinds >> np.uint64(32)).astype(np.uint32)
+    g_mask = (kinds & np.uint64(0xFFFFFFFF)).astype(np.uint32)
+    order = np.argsort(inverse, kind="stable")
+    rows = np.split(order, np.cumsum(np.bincount(inverse, minlength=len(kinds)))[:-1])
+    out = []
+    for a in range(len(kinds)):
+        for b in range(a, len(kinds)):
+            if (g_layer[a] & g_mask[b]) and (g_layer[b] & g_mask[a]):
+                out.append((a, b, rows[a], None if a == b else rows[b]))
+    return out
+
+
+def _few_against_many(pos: np.ndarray, r: np.ndarray, few: np.ndarray, many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding-square pairs between a handful of bodies and a whole group, one column test per body."""
+    p_many, r_many = np.take(pos, many, axis=0), r[many]
+    i_parts, j_parts = [], []
+    for k in few.tolist():
+        d = np.abs(p_many - pos[k])
+        rr = r_many + r[k]
+        hit = np.flatnonzero((d[:, 0] < rr) & (d[:, 1] < rr))
+        i_parts.append(np.full(len(hit), k, dtype=np.intp))
+        j_parts.append(many[hit])
+    if not i_parts:
+        return _EMPTY, _EMPTY
+    return np.concatenate(i_parts), np.concatenate(j_parts)
 
 
 def _large_rows(r: np.ndarray) -> np.ndarray:

@@ -53,27 +53,25 @@ class IntegrateSystem(System):
         pos, vel = cols.pos, cols.vel
         cols.prev_pos[:] = pos
         cols.prev_heading[:] = cols.heading
-        fixed = cols.fixed
-        any_fixed = bool(fixed.any())
-        moving = ~fixed if any_fixed else slice(None)
+        # fixed bodies (usually a few: walls, a hoop) ride along in the bulk update and are put back after
+        fixed_rows = np.flatnonzero(cols.fixed)
+        fixed_vel = vel[fixed_rows] if len(fixed_rows) else None
         dv = np.add(cols.acc, cols.force_acc, out=self._scratch(len(cols)))
         dv *= dt
-        if any_fixed:
-            vel[moving] += dv[moving]
-        else:
-            vel += dv
+        vel += dv
         max_speed = cols.max_speed
         speed2 = np.einsum("ij,ij->i", vel, vel)
         over = speed2 > max_speed * max_speed
         if over.any():
             idx = np.flatnonzero(over)
             vel[idx] *= (max_speed[idx] / np.sqrt(speed2[idx]))[:, None]
-        dx = np.multiply(vel, dt, out=dv)
-        if any_fixed:
-            pos[moving] += dx[moving]
-        else:
-            pos += dx
+        pos += np.multiply(vel, dt, out=dv)
         dead = apply_edges(world.border, pos, vel, cols.radius, cols.bounciness, cols.edge_x, cols.edge_y)
+        if fixed_vel is not None:
+            vel[fixed_rows] = fixed_vel
+            pos[fixed_rows] = cols.prev_pos[fixed_rows]
+            if len(dead):
+                dead = dead[~cols.fixed[dead]]
         if len(dead):
             world.delete_rows_later(dead)
 
