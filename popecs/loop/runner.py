@@ -46,7 +46,7 @@ def hud_update(game: Any, renderer: Any, fps: float | None, profile: bool) -> No
     w, h = renderer.surface.size
     renderer.hud.set_text("status", "   ".join(parts), (14, 10))
     if hud_cfg["show_fps"] and fps is not None:
-        renderer.hud.set_text("fps", f"{fps:5.1f} FPS  {renderer.stats.last_draw_calls} draws", (w - 14, 10),
+        renderer.hud.set_text("fps", f"{fps:5.1f} FPS  {renderer.stats.draw_calls} draws", (w - 14, 10),
                               anchor="rt", size=16)
     message = game.message or ("Paused - press P" if game.paused else "")
     renderer.hud.set_text("message", message, (w // 2, h // 2), anchor="mm", size=36,
@@ -89,6 +89,21 @@ def follow(game: Any, renderer: Any, alpha: float = 1.0, jump: bool = False) -> 
         renderer.camera.track(p)
 
 
+def draw_frame(game: Any, renderer: Any, alpha: float, fps: float | None, profile: bool) -> None:
+    """Camera, HUD and drawing for one frame, each timed into ``game.profiler`` ("camera", "hud", "render")."""
+    record = game.profiler.record
+    t0 = time.perf_counter()
+    follow(game, renderer, alpha)
+    t1 = time.perf_counter()
+    hud_update(game, renderer, fps, profile)
+    t2 = time.perf_counter()
+    renderer.draw(alpha)
+    t3 = time.perf_counter()
+    record("camera", (t1 - t0) * 1000.0)
+    record("hud", (t2 - t1) * 1000.0)
+    record("render", (t3 - t2) * 1000.0)
+
+
 def run_headless(game: Any, options: RunOptions, on_frame: Callable[[int], None] | None = None) -> dict[str, Any]:
     """Run ``options.frames`` frames offscreen; renders only when recording or taking a screenshot."""
     frames = options.frames if options.frames is not None else 600
@@ -109,10 +124,8 @@ def run_headless(game: Any, options: RunOptions, on_frame: Callable[[int], None]
             on_frame(frame)
         last = frame == frames - 1
         if renderer is not None and (last or (recorder is not None and frame % options.record_every == 0)):
-            follow(game, renderer)
             for _ in range(2 if last and renderer.stats.frames == 0 else 1):  # twice: the HUD shows real counts
-                hud_update(game, renderer, options.fps, options.profile)
-                renderer.draw(1.0)
+                draw_frame(game, renderer, 1.0, options.fps, options.profile)
             if recorder is not None and frame % options.record_every == 0:
                 recorder.add(renderer.surface)
     result: dict[str, Any] = {"frames": frames}
@@ -155,13 +168,11 @@ def run_window(game: Any, surface: Any, options: RunOptions, keyboard: Any,
         frame_dt, last = now - last, now
         watcher.poll(game.world)
         alpha = game.advance(frame_dt)
-        follow(game, renderer, alpha)
         fps_window.append(frame_dt)
         if len(fps_window) > 30:
             fps_window.pop(0)
         fps = len(fps_window) / max(1e-9, sum(fps_window))
-        hud_update(game, renderer, fps, options.profile)
-        renderer.draw(alpha)
+        draw_frame(game, renderer, alpha, fps, options.profile)
         if recorder is not None and frames % options.record_every == 0:
             recorder.add(surface)
         surface.swap()
