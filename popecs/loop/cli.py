@@ -112,7 +112,11 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
                 options.frames = -(-replay.steps // max(1, round(1.0 / (options.fps * game.dt))))
         else:
             game.input.source = recorded(bot)
-        result = run_headless(game, options)
+        try:
+            result = run_headless(game, options)
+        except RenderContextError as exc:
+            print(f"{prog}: {exc}", file=sys.stderr)
+            return 2
     else:
         from popecs.input import Bindings
         from popecs.input.sources import glfw_controls
