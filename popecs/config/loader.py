@@ -31,6 +31,7 @@ class GameConfig:
     bindings: dict[str, Any]
     hud: dict[str, Any]
     rules: dict[str, Any]
+    backdrop: dict[str, Any] = field(default_factory=dict)
     rules_module: ModuleType | None = None
     overrides: dict[str, Any] = field(default_factory=dict)
 
@@ -77,8 +78,14 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
         if force not in cfg.forces:
             raise ConfigError(file, f"{where}.forces", f"unknown force {force!r}; [forces] declares: "
                               f"{', '.join(cfg.forces) or '(none)'}")
-    p["layer_bits"] = cfg.layer_bits(p["layer"], f"{where}.layer") if p["layer"] else 1
-    p["mask_bits"] = cfg.layer_bits(p["collides_with"], f"{where}.collides_with") if p["layer"] or p["collides_with"] else 0xFFFFFFFF
+    if cfg.layers:  # declared layers: a prefab is on, and meets, exactly what it names (nothing by default)
+        p["layer_bits"] = cfg.layer_bits(p["layer"], f"{where}.layer")
+        p["mask_bits"] = cfg.layer_bits(p["collides_with"], f"{where}.collides_with")
+    else:  # no layers declared: everything collides with everything
+        for key in ("layer", "collides_with"):
+            if p[key]:
+                cfg.layer_bits(p[key], f"{where}.{key}")  # raises: no layers are declared
+        p["layer_bits"], p["mask_bits"] = 1, 0xFFFFFFFF
     for tag_name in p["tags"]:
         if not tag_name.isidentifier():
             raise ConfigError(file, f"{where}.tags", f"tag names must be identifiers, got {tag_name!r}")
@@ -142,7 +149,10 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Ga
         layers=check_table(top["collision"], m.COLLISION, file, "collision")["layers"],
         forces={}, prefabs={}, spawn=[], spawners={},
         bindings=check_table(top["input"], m.INPUT, file, "input")["bindings"],
-        hud=check_table(top["hud"], m.HUD, file, "hud"), rules={}, overrides=dict(overrides or {}))
+        hud=check_table(top["hud"], m.HUD, file, "hud"), rules={}, overrides=dict(overrides or {}),
+        backdrop=check_table(top["backdrop"], m.BACKDROP, file, "backdrop"))
+    if cfg.backdrop["hills"] < 0 or cfg.backdrop["clouds"] < 0:
+        raise ConfigError(file, "backdrop", "hills and clouds must be >= 0")
     if cfg.game["ground"] is not None:
         check_table({"ground": cfg.game["ground"]}, {"ground": Field("color")}, file, "game")
     if len(cfg.layers) > 32 or len(set(cfg.layers)) != len(cfg.layers):

@@ -73,8 +73,8 @@ PREFAB = {
     "edge": Field("any", "bounce", doc="one of bounce, wrap, clamp, die, or an [x, y] pair of them"),
     "lifetime": Field("nonneg", float("inf")),
     "forces": Field("list[str]", []),
-    "layer": Field("list[str]", [], doc="collision layers this prefab is on"),
-    "collides_with": Field("list[str]", [], doc="collision layers it collides with"),
+    "layer": Field("list[str]", [], doc="collision layers this prefab is on (none: it meets nothing)"),
+    "collides_with": Field("list[str]", [], doc="collision layers it collides with (without [collision].layers, all)"),
     "tags": Field("list[str]", []),
     "velocity": Field("vec2", [0.0, 0.0]),
     "heading": Field("number", 0.0),
@@ -105,6 +105,14 @@ SPAWNER = {
     "colors": Field("any", [], doc="list of [r, g, b(, a)] colours to pick from; empty keeps the prefab's"),
 }
 
+BACKDROP = {
+    "hills": Field("int", 0, doc="flat hills along the ground, drawn behind everything (view only)"),
+    "clouds": Field("int", 0, doc="flat clouds in the upper part of the world (view only)"),
+    "hill_color": Field("color", [0.42, 0.68, 0.35]),
+    "cloud_color": Field("color", [1.0, 1.0, 1.0, 0.85]),
+    "seed": Field("int", 0, doc="where they go (not the game's RNG: scenery never changes the simulation)"),
+}
+
 HUD = {
     "show_fps": Field("bool", True),
     "show_profile": Field("bool", False),
@@ -126,5 +134,6 @@ TOP = {
     "spawners": Field("table", {}),
     "input": Field("table", {}),
     "hud": Field("table", {}),
+    "backdrop": Field("table", {}),
     "rules": Field("table", {}, doc="parameters for the rules module, checked by its RULES_SCHEMA"),
 }

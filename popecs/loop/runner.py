@@ -56,6 +56,7 @@ def hud_update(game: Any, renderer: Any, fps: float | None, profile: bool) -> No
 
 def make_renderer(game: Any, surface: Any) -> Any:
     """A WorldRenderer for ``game`` on ``surface``, with the camera its configuration describes."""
+    from popecs.render.backdrop import Backdrop
     from popecs.render.world_renderer import ModelEntry, WorldRenderer, camera_for
 
     cam_cfg = game.config.camera
@@ -68,8 +69,11 @@ def make_renderer(game: Any, surface: Any) -> Any:
     models = [ModelEntry(m, path, skins.get(path, ""), game.animation.animation_sets[i])
               for i, (m, path) in enumerate(zip(game.models, game.prefabs.model_index))]
     ground = game.config.game["ground"]
+    bd = game.config.backdrop
+    backdrop = Backdrop(game.world.border, hills=bd["hills"], clouds=bd["clouds"], seed=bd["seed"],
+                        hill_color=bd["hill_color"], cloud_color=bd["cloud_color"]) if bd["hills"] or bd["clouds"] else None
     renderer = WorldRenderer(surface, game.world, camera, models, background=tuple(game.config.game["background"]),
-                             ground=tuple(ground) if ground is not None else None)
+                             ground=tuple(ground) if ground is not None else None, backdrop=backdrop)
     follow(game, renderer, jump=True)
     return renderer
 

@@ -17,6 +17,7 @@ import numpy as np
 from popecs.camera import Camera
 from popecs.ecs.world import World
 from popecs.physics.border import WorldShape
+from popecs.render.backdrop import Backdrop
 from popecs.render.components import KIND_CODES
 from popecs.render.hud import Hud
 from popecs.render.md2_renderer import MD2Renderer, scale_for_radius
@@ -65,7 +66,8 @@ class WorldRenderer:
 
     def __init__(self, surface: Any, world: World, camera: Camera, models: list[ModelEntry] | None = None, *,
                  background: tuple[float, ...] = (0.08, 0.09, 0.14), font_size: int = 22,
-                 ground: tuple[float, ...] | None = None, view_turn: float = 0.6) -> None:
+                 ground: tuple[float, ...] | None = None, view_turn: float = 0.6,
+                 backdrop: Backdrop | None = None) -> None:
         self.surface = surface
         self.world = world
         self.camera = camera
@@ -76,6 +78,7 @@ class WorldRenderer:
         self.hud = Hud(ctx, self.stats, font_size=font_size)
         bg = tuple(float(c) for c in background)
         self.background = bg + (1.0,) if len(bg) == 3 else bg
+        self.backdrop = backdrop
         self.view_turn = float(view_turn)  # MD2 critters turn this far toward the viewer (radians)
         self.ground = None if ground is None else tuple(ground) + ((1.0,) if len(ground) == 3 else ())
         b = world.border
@@ -92,6 +95,8 @@ class WorldRenderer:
         surface.use()
         self.camera.resize(*surface.size)
         surface.clear(self.background)
+        if self.backdrop is not None:
+            self.backdrop.draw(self.sprites, self.camera)
         if self.ground is not None:
             self.sprites.draw_mesh(self.camera, self._ground_mesh, np.zeros((1, 2)), np.ones(1),
                                    np.array([self.ground], np.float32), key="ground")
