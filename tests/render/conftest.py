@@ -1,15 +1,11 @@
 """Shared fixtures for the render and camera tests: one EGL context, render targets, Xvfb.
 
 GL tests are marked ``gl`` and skip, saying why, when no EGL context can be
-made; the window test is marked ``xvfb`` and starts its own Xvfb when DISPLAY
-is unset (skipping when Xvfb is not installed).
+made; the window tests are marked ``xvfb`` and use the suite's ``xvfb_display``
+fixture (tests/conftest.py: a private Xvfb, skipping when it is not installed).
 """
 from __future__ import annotations
 
-import os
-import shutil
-import subprocess
-import time
 from pathlib import Path
 
 import numpy as np
@@ -70,34 +66,4 @@ def lit_mask(pixels: np.ndarray) -> np.ndarray:
     """Pixels that differ from the black background."""
     return pixels[..., :3].astype(int).sum(axis=2) > 12
 
-
-@pytest.fixture(scope="session")
-def xvfb_display():
-    """A DISPLAY to open windows on: the existing one, or an Xvfb started for the session."""
-    if os.environ.get("DISPLAY"):
-        yield os.environ["DISPLAY"]
-        return
-    exe = shutil.which("Xvfb")
-    if exe is None:
-        pytest.skip("Xvfb is not installed (Debian package xvfb) and DISPLAY is unset")
-    number = next(n for n in range(90, 200) if not Path(f"/tmp/.X{n}-lock").exists()
-                  and not Path(f"/tmp/.X11-unix/X{n}").exists())
-    proc = subprocess.Popen([exe, f":{number}", "-screen", "0", "1280x720x24", "-nolisten", "tcp"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    socket = Path(f"/tmp/.X11-unix/X{number}")
-    deadline = time.monotonic() + 10
-    while not socket.exists() and time.monotonic() < deadline and proc.poll() is None:
-        time.sleep(0.05)
-    if not socket.exists():
-        proc.kill()
-        pytest.skip(f"Xvfb :{number} did not start")
-    os.environ["DISPLAY"] = f":{number}"
-    try:
-        yield f":{number}"
-    finally:
-        del os.environ["DISPLAY"]
-        proc.terminate()
-        try:
-            proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+# xvfb_display: the suite-wide fixture in tests/conftest.py
