@@ -54,7 +54,7 @@ class MD2Mesh:
     num_vertices: int
     num_frames: int
     index_count: int
-    offset: np.ndarray          # model-space offset that centres the bounding box
+    offset: np.ndarray          # model-space offset that centres the first frame's bounding box
     frames: moderngl.Texture
     skin: moderngl.Texture
     skin_is_checker: bool
@@ -108,8 +108,11 @@ class MD2Renderer:
         skin_tex = ctx.texture((rgba.shape[1], rgba.shape[0]), 4, np.ascontiguousarray(rgba).tobytes())
         skin_tex.filter = (moderngl.NEAREST, moderngl.NEAREST) if is_checker else (moderngl.LINEAR, moderngl.LINEAR)
 
-        lo, hi = model.bounding_box()
-        offset = -(np.asarray(lo, np.float32) + np.asarray(hi, np.float32)) / 2 if center else np.zeros(3, np.float32)
+        # centre on the first frame's box (a standing pose), not all frames': a death fall or a wide
+        # attack would otherwise pull every pose off the critter's position
+        first = np.asarray(model.positions[0], np.float32)
+        lo, hi = first.min(axis=0), first.max(axis=0)
+        offset = -(lo + hi) / 2 if center else np.zeros(3, np.float32)
         uv = ctx.buffer(np.ascontiguousarray(mesh.texcoords, dtype=np.float32).tobytes())
         ibo = ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32).tobytes())
         stream = InstanceBuffer(ctx, ROW_FLOATS, capacity=64)
@@ -124,7 +127,11 @@ class MD2Renderer:
         ctx = self.ctx
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
-        ctx.disable(moderngl.BLEND | moderngl.CULL_FACE)
+        ctx.disable(moderngl.BLEND)
+        # Quake II winds triangles clockwise seen from outside: cull the back faces (half the fill work)
+        ctx.enable(moderngl.CULL_FACE)
+        ctx.front_face = "cw"
+        ctx.cull_face = "back"
         program["u_mvp"].write(_matrix(view))
         program["u_offset"].value = tuple(float(v) for v in mesh.offset)
         program["u_light"].value = tuple(float(v) for v in LIGHT)
