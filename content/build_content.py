@@ -85,7 +85,7 @@ def box(lo, hi, region):
 
 
 def fix_winding(verts, tris, centre):
-    """Flip triangles so cross(c - a, b - a) points away from ``centre``."""
+    """Flip triangles so cross(c - a, b - a) points away from ``centre`` (a point, or one per triangle)."""
     out = tris.copy()
     a, b, c = verts[tris[:, 0]], verts[tris[:, 1]], verts[tris[:, 2]]
     n = np.cross(c - a, b - a)
@@ -188,26 +188,37 @@ def hoop_model():
                 r = 1.0 * pulse + 0.12 * math.cos(w)
                 verts.append((r * math.cos(u), 0.12 * math.sin(w), 1.6 + r * math.sin(u)))
         frames.append(np.array(verts))
-    tris, st = [], []
+    # vertices wrap around both circles; skin coordinates do not (a seam of their own, no squashed stripes)
+    tris, tri_st = [], []
     for i in range(rings):
         for j in range(tube):
             a = i * tube + j
             b = ((i + 1) % rings) * tube + j
             c = i * tube + (j + 1) % tube
             d = ((i + 1) % rings) * tube + (j + 1) % tube
+            sa, sb, sc, sd = (i * (tube + 1) + j, (i + 1) * (tube + 1) + j,
+                              i * (tube + 1) + j + 1, (i + 1) * (tube + 1) + j + 1)
             tris += [(a, c, b), (b, c, d)]
-    for i in range(rings):
-        for j in range(tube):
-            st.append((4 + 120 * i / rings, 4 + 56 * j / tube))
-    ring_tris = fix_winding(frames[0], np.array(tris, np.int32), np.array([0, 0, 1.6]))
+            tri_st += [(sa, sc, sb), (sb, sc, sd)]
+    st = [(4 + 120 * i / rings, 4 + 56 * j / tube) for i in range(rings + 1) for j in range(tube + 1)]
+    # outward on a torus is away from the tube's own centre line (the ring of radius 1 around (0, 0, 1.6))
+    tris, tri_st = np.array(tris, np.int32), np.array(tri_st, np.int32)
+    v0 = frames[0]
+    mid = (v0[tris[:, 0]] + v0[tris[:, 1]] + v0[tris[:, 2]]) / 3 - np.array([0, 0, 1.6])
+    around = mid * np.array([1, 0, 1])
+    tube_centre = around / np.linalg.norm(around, axis=1, keepdims=True) + np.array([0, 0, 1.6])
+    ring_tris = fix_winding(v0, tris, tube_centre)
+    flipped = (ring_tris != tris).any(axis=1)
+    tri_st[flipped] = tri_st[flipped][:, [0, 2, 1]]
     # post under the ring
     pv, pt, ps = box((-0.08, -0.08, 0.0), (0.08, 0.08, 0.62), "torso")
     ps[:] = (64, 96)
     n = len(frames[0])
     all_frames = [(f"glow{k + 1}", np.concatenate([f, pv])) for k, f in enumerate(frames)]
     tris = np.concatenate([ring_tris, pt + n])
+    tri_st = np.concatenate([tri_st, pt + len(st)])
     st = np.concatenate([np.array(st), ps])
-    return build_model(all_frames, tris, st, skin_width=SKIN, skin_height=SKIN, skins=["hoop.pcx"])
+    return build_model(all_frames, tris, st, tri_st, skin_width=SKIN, skin_height=SKIN, skins=["hoop.pcx"])
 
 
 # --------------------------------------------------------------------------- skins
@@ -250,15 +261,19 @@ def save_pcx(img: Image.Image, path: Path) -> None:
     img.convert("P", palette=Image.Palette.ADAPTIVE, colors=255, dither=Image.Dither.NONE).save(path, format="PCX")
 
 
-def main() -> None:
-    """Write every content file."""
-    OUT.mkdir(parents=True, exist_ok=True)
-    save(hopper_model(), OUT / "hopper.md2")
-    save_pcx(hopper_skin(), OUT / "hopper.pcx")
-    save(hoop_model(), OUT / "hoop.md2")
-    save_pcx(hoop_skin(), OUT / "hoop.pcx")
-    for name in ("hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx"):
-        print(f"wrote {OUT / name} ({(OUT / name).stat().st_size:,} bytes)")
+FILES = ("hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx")
+
+
+def main(out: Path = OUT) -> None:
+    """Write every content file into ``out`` (default: content/models)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    save(hopper_model(), out / "hopper.md2")
+    save_pcx(hopper_skin(), out / "hopper.pcx")
+    save(hoop_model(), out / "hoop.md2")
+    save_pcx(hoop_skin(), out / "hoop.pcx")
+    for name in FILES:
+        print(f"wrote {out / name} ({(out / name).stat().st_size:,} bytes)")
 
 
 if __name__ == "__main__":
