@@ -71,8 +71,6 @@ class ConfiguredGame(Game):
             params = {k: tuple(v) if isinstance(v, list) else v for k, v in table.items() if k != "type"}
             world.add_force(name, FORCE_TYPES[table["type"]](**params))
         super().__init__(world, step=g["step"], max_frame=g["max_frame"])
-        self.message = ""
-        self.restarts = 0
         self.prefabs = Prefabs(config, world)
         self.collisions = self.add_system(collision_plugin(world))
         self.input = input_plugin(self, input_source)
@@ -106,14 +104,33 @@ class ConfiguredGame(Game):
         if self.rules is not None and hasattr(self.rules, "populate"):
             self.rules.populate(self)
 
+    # -- game flow (kept in world.resources: saved, and part of the digest) -----
+    @property
+    def message(self) -> str:
+        """The status message shown mid-screen (game over ...), empty for none."""
+        return str(self.world.resources.get("message", ""))
+
+    @message.setter
+    def message(self, text: str) -> None:
+        self.world.resources["message"] = str(text)
+
+    @property
+    def restarts(self) -> int:
+        """How many times the game was restarted."""
+        return int(self.world.resources.get("restarts", 0))
+
     def restart(self) -> None:
-        """Start over (Pop: Enter after game over): a fresh world from the configuration, a new seed."""
-        self.restarts += 1
-        resources = {"input": self.world.resources.get("input", {}), "restarts": self.restarts}
-        self.world.reset(seed=self.world.seed + 1)
-        self.world.resources.update(resources)
-        self.game_over = False
-        self.message = ""
+        """Start over (Pop: Enter after game over): a fresh world from the configuration, a new seed.
+
+        The clock and step count run on (recordings and replays stay step-aligned),
+        and the keys held now stay held.
+        """
+        w = self.world
+        keep = {"input": w.resources.get("input", {}), "restarts": self.restarts + 1}
+        clock = (w.time, w.step_count)
+        w.reset(seed=w.seed + 1)
+        w.time, w.step_count = clock
+        w.resources.update(keep)
         self.populate()
 
     @property
@@ -158,16 +175,9 @@ class ConfiguredGame(Game):
         return out
 
     # -- save / load ----------------------------------------------------------
-    def _game_state(self) -> dict[str, Any]:
-        return {"game_over": self.game_over, "message": self.message, "restarts": self.restarts}
-
     def save_bytes(self) -> bytes:
         """The whole game as save-file bytes."""
-        self.world.resources["game"] = self._game_state()
-        try:
-            return dumps(self.world, game=self.config.game["name"])
-        finally:
-            self.world.resources.pop("game", None)
+        return dumps(self.world, game=self.config.game["name"])
 
     def save(self, path: str | Path) -> None:
         """Save the game to ``path``."""
@@ -177,15 +187,7 @@ class ConfiguredGame(Game):
         """Load a save made by :meth:`save` for this game (SaveFileError otherwise, the game untouched)."""
         from popecs.ecs.persist import load
         load(self.world, path, game=self.config.game["name"])
-        self._restore_game_state()
 
     def load_bytes(self, data: bytes) -> None:
         """Load save-file bytes made by :meth:`save_bytes`."""
         loads(self.world, data, game=self.config.game["name"])
-        self._restore_game_state()
-
-    def _restore_game_state(self) -> None:
-        state = self.world.resources.pop("game", {})
-        self.game_over = bool(state.get("game_over", False))
-        self.message = str(state.get("message", ""))
-        self.restarts = int(state.get("restarts", 0))

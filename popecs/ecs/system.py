@@ -19,6 +19,8 @@ class System(esper.Processor):
 
     priority: int = 0
     name: str = ""
+    #: True: gets the real step even while the game is over (view-side clocks such as animation)
+    keeps_time: bool = False
 
     def __init__(self, world: "World") -> None:
         self.world = world

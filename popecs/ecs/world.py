@@ -69,7 +69,11 @@ class World:
             esper.delete_world(self.name)
 
     def reset(self, seed: int | None = None) -> None:
-        """Remove every entity and queued request, and reseed the RNG (forces, border and columns' schema stay)."""
+        """Start the world afresh: no entities, requests or resources, clock at 0, RNG reseeded.
+
+        Forces, border, the columns' schema and registered systems stay;
+        state hooks are told to forget their state (``put(None)``).
+        """
         self.activate()
         for ref in self._refs.values():
             ref.row = -1
@@ -83,6 +87,9 @@ class World:
         self.rng = np.random.default_rng(self.seed)
         self.time = 0.0
         self.step_count = 0
+        self.resources.clear()
+        for _, put in self._state_hooks.values():
+            put(None)
 
     def add_state_hook(self, name: str, get: Any, put: Any) -> None:
         """Let a system keep part of the simulation state outside the columns and components.

@@ -26,7 +26,6 @@ class Game:
         self.clock = FixedStepClock(step=step, max_frame=max_frame)
         self.profiler = SystemProfiler()
         self.systems: list[System] = []
-        self.game_over = False
         self.on_step: list[Callable[["Game"], None]] = []
         if with_physics:
             for system in physics_systems(world):
@@ -53,6 +52,16 @@ class Game:
         """Remove every system of ``system_type``."""
         self.systems = [s for s in self.systems if not isinstance(s, system_type)]
 
+    # -- game flow (kept in the world, so save files and digests carry it) ------
+    @property
+    def game_over(self) -> bool:
+        """Whether the game is over: the simulation stands still (Pop sets dt = 0) until restart."""
+        return bool(self.world.resources.get("game_over", False))
+
+    @game_over.setter
+    def game_over(self, value: bool) -> None:
+        self.world.resources["game_over"] = bool(value)
+
     # -- time -----------------------------------------------------------------
     @property
     def dt(self) -> float:
@@ -69,17 +78,29 @@ class Game:
         self.clock.paused = bool(value)
 
     def step(self) -> None:
-        """Advance the simulation by exactly one fixed step."""
+        """Advance the simulation by exactly one fixed step.
+
+        While the game is over, systems get dt = 0, except those that keep
+        time (``System.keeps_time``: animation, so a death plays out). If a
+        system raises, the step is still closed (deferred requests applied,
+        clock advanced) before the error goes on, so the world stays consistent.
+        """
         world = self.world
         world.activate()
-        dt = 0.0 if self.game_over else self.clock.step
+        step = self.clock.step
+        dt = 0.0 if self.game_over else step
         record = self.profiler.record
-        for system in self.systems:
-            t0 = time.perf_counter()
-            system.process(dt)
-            record(system.name, (time.perf_counter() - t0) * 1000.0)
-        world.time += dt
-        world.step_count += 1
+        try:
+            for system in self.systems:
+                t0 = time.perf_counter()
+                system.process(step if system.keeps_time else dt)
+                record(system.name, (time.perf_counter() - t0) * 1000.0)
+        except Exception:
+            world.flush()
+            raise
+        finally:
+            world.time += dt
+            world.step_count += 1
         for callback in self.on_step:
             callback(self)
 

@@ -32,6 +32,7 @@ class MD2AnimationSystem(System):
     """
 
     priority = priorities.ANIMATION
+    keeps_time = True  # a death plays out while the game is over
 
     def __init__(self, world, animation_sets: list[AnimationSet], *, auto: bool = True,
                  run_speed: float = 0.2, ground_gap: float = 0.05, pain_time: float = 0.3) -> None:

@@ -183,3 +183,30 @@ def test_extra_balls_stay_correct_at_10000():
     b = game.world.border
     assert (cols.pos[:, 0] >= b.xmin).all() and (cols.pos[:, 0] <= b.xmax).all()
     assert (cols.pos[:, 1] - cols.radius >= b.ymin - 1e-9).all()
+
+
+def test_death_plays_out_and_holds_while_the_game_is_over():
+    game = make_game()
+    w, p = game.world, game.player
+    w.component(p, Health).value = 0
+    game.run_steps(2)
+    assert game.game_over
+    row = w.row_of(p)
+    anims = game.animation.animation_sets[int(w.columns.sprite_layer[row])]
+    assert anims.names[int(w.columns.anim_state[row])] == "death"
+    game.run_steps(int(3 / game.dt))
+    fa, fb, blend = anims.frames(w.columns.anim_state[[row]], w.columns.anim_time[[row]])
+    assert w.columns.anim_time[row] > 2.9
+    assert fa[0] == fb[0] == anims["death"].last and blend[0] == 0  # held on the last frame
+
+
+def test_restart_forgets_the_old_world_but_keeps_the_clock():
+    game = make_game()
+    game.run_steps(100)
+    w = game.world
+    w.resources["spawned"]["ball"] = 999
+    steps = w.step_count
+    game.restart()
+    assert w.step_count == steps and w.resources["restarts"] == 1
+    assert w.resources.get("spawned", {}).get("ball", 0) < 999
+    assert game.collisions.tracker.active.size == 0

@@ -70,3 +70,29 @@ def test_physics_systems_keep_pops_order():
     assert names == ["ForceSystem", "IntegrateSystem", "AgeSystem", "LifecycleSystem"]
     with pytest.raises(ValueError, match="already added"):
         game.add_system(type(game.systems[0])(game.world))
+
+
+def test_a_raising_system_still_closes_the_step():
+    world = World()
+    doomed = world.spawn(body=dict(position=(1, 1)))
+
+    class Faulty(System):
+        priority = priorities.RULES
+
+        def process(self, dt):
+            self.world.delete_later(doomed)
+            raise RuntimeError("rule bug")
+
+    game = Game(world, [Faulty(world)], step=0.01)
+    with pytest.raises(RuntimeError, match="rule bug"):
+        game.step()
+    assert world.step_count == 1 and world.time == pytest.approx(0.01)
+    assert not world.exists(doomed)  # the deferred delete was applied, not left half-done
+
+
+def test_game_over_is_part_of_the_state():
+    from popecs.ecs.persist import state_digest
+
+    a, b = Game(World(seed=1)), Game(World(seed=1))
+    a.game_over = True
+    assert state_digest(a.world) != state_digest(b.world)
