@@ -2,7 +2,9 @@
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import importlib
+import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -33,7 +35,13 @@ class GameConfig:
     rules: dict[str, Any]
     backdrop: dict[str, Any] = field(default_factory=dict)
     rules_module: ModuleType | None = None
-    overrides: dict[str, Any] = field(default_factory=dict)
+    key_bindings: Any = None  # the checked popecs.input.Bindings made from ``bindings``
+
+    @property
+    def actions(self) -> tuple[str, ...]:
+        """Every action name this game's bindings know (popecs' ACTIONS plus any extra ones)."""
+        from popecs.input import ACTIONS
+        return tuple(self.key_bindings.actions) if self.key_bindings is not None else ACTIONS
 
     @property
     def file(self) -> str:
@@ -89,6 +97,8 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
     for tag_name in p["tags"]:
         if not tag_name.isidentifier():
             raise ConfigError(file, f"{where}.tags", f"tag names must be identifiers, got {tag_name!r}")
+    if not p["mass"]:
+        _check_mass(p["density"], p["radius"], file, f"{where}.radius")
     if p["health"]:
         p["health"] = check_table(p["health"], m.HEALTH, file, f"{where}.health")
     if p["sprite"]:
@@ -111,7 +121,82 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
             listener_from_config(p["listener"], "listener")  # checks the type and every setting
         except ComponentValueError as exc:
             raise ConfigError(file, f"{where}.listener", str(exc).removeprefix("listener: ")) from None
+        _check_listener_actions(p["listener"], cfg.actions, file, f"{where}.listener")
     return p
+
+
+def _check_mass(density: float, radius: float, file: str, where: str) -> float:
+    """The mass ``density * radius**3``; ConfigError at ``where`` unless it is a finite number > 0."""
+    try:
+        mass = density * radius ** 3
+    except OverflowError:
+        mass = float("inf")
+    if not (math.isfinite(mass) and mass > 0):
+        raise ConfigError(file, where, f"radius {radius!r} with density {density!r} gives mass density * radius**3 = "
+                          f"{mass!r}; expected a finite mass > 0 (use a smaller radius or density, or set mass)")
+    return mass
+
+
+def _binding_key(mapping: dict[str, Any]) -> str:
+    """The dotted key of the first ``[input.bindings]`` entry that Bindings.from_config refuses."""
+    from popecs.input import BindingError, Bindings
+    for action, names in mapping.items():
+        if action == "gamepad" and isinstance(names, dict):
+            for pad_action, pad_names in names.items():
+                try:
+                    Bindings.from_config({"gamepad": {pad_action: pad_names}})
+                except BindingError:
+                    return f"input.bindings.gamepad.{pad_action}"
+            continue
+        try:
+            Bindings.from_config({action: names})
+        except BindingError:
+            return f"input.bindings.{action}"
+    return "input.bindings"
+
+
+def _check_bindings(cfg: GameConfig) -> Any:
+    """The game's :class:`~popecs.input.Bindings` from ``[input.bindings]``, or a ConfigError naming the entry."""
+    from popecs.input import BindingError, Bindings
+    try:
+        return Bindings.from_config(cfg.bindings, cfg.file)
+    except BindingError as exc:
+        message = str(exc).removeprefix(f"{cfg.file}: ")
+        raise ConfigError(cfg.file, _binding_key(cfg.bindings), message) from None
+
+
+def _check_listener_actions(listener: dict[str, Any], actions: tuple[str, ...], file: str, where: str) -> None:
+    """Every ``*_action`` (one name) and ``*_actions`` (a name or a list of names) setting names a known action."""
+    for key, value in listener.items():
+        if key.endswith("_action"):
+            names, single = [value], True
+        elif key.endswith("_actions"):
+            names, single = ([value] if isinstance(value, str) else value), False
+        else:
+            continue
+        expected = "an action name" if single else "an action name or a list of them"
+        if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+            raise ConfigError(file, f"{where}.{key}", f"must be {expected}, got {value!r}; known actions: "
+                              f"{', '.join(actions)}")
+        for n in names:
+            if n not in actions:
+                close = difflib.get_close_matches(n, actions, n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                raise ConfigError(file, f"{where}.{key}", f"unknown action {n!r}{hint}; known actions: "
+                                  f"{', '.join(actions)}")
+
+
+def check_hud_fields(cfg: GameConfig, status: dict[str, Any]) -> None:
+    """Check ``[hud].fields`` against the keys of a built game's ``status()``; ConfigError ``hud.fields`` otherwise.
+
+    Call it with ``game.status()`` once the game is built (the rules module adds its own fields there).
+    """
+    for name in cfg.hud["fields"]:
+        if name not in status:
+            close = difflib.get_close_matches(name, list(status), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ConfigError(cfg.file, "hud.fields", f"unknown field {name!r}{hint}; available: "
+                              f"{', '.join(sorted(status))}")
 
 
 def _load_rules(cfg: GameConfig, raw_rules: dict[str, Any]) -> None:
@@ -129,7 +214,7 @@ def _load_rules(cfg: GameConfig, raw_rules: dict[str, Any]) -> None:
     cfg.rules_module = module
 
 
-def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> GameConfig:
+def load_config(path: str | Path) -> GameConfig:
     """Read and check a world configuration file; raises ConfigError naming file, key and expectation."""
     path = Path(path)
     file = str(path)
@@ -149,8 +234,9 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Ga
         layers=check_table(top["collision"], m.COLLISION, file, "collision")["layers"],
         forces={}, prefabs={}, spawn=[], spawners={},
         bindings=check_table(top["input"], m.INPUT, file, "input")["bindings"],
-        hud=check_table(top["hud"], m.HUD, file, "hud"), rules={}, overrides=dict(overrides or {}),
+        hud=check_table(top["hud"], m.HUD, file, "hud"), rules={},
         backdrop=check_table(top["backdrop"], m.BACKDROP, file, "backdrop"))
+    cfg.key_bindings = _check_bindings(cfg)
     if cfg.backdrop["hills"] < 0 or cfg.backdrop["clouds"] < 0:
         raise ConfigError(file, "backdrop", "hills and clouds must be >= 0")
     if cfg.game["ground"] is not None:
@@ -175,6 +261,8 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Ga
         raise ConfigError(file, "spawn", "must be an array of tables ([[spawn]] entries)")
     for i, entry in enumerate(spawn):
         s = check_table(entry, m.SPAWN, file, f"spawn[{i}]")
+        if s["velocity"] is not None:
+            check_table({"velocity": s["velocity"]}, {"velocity": Field("vec2")}, file, f"spawn[{i}]")
         if s["prefab"] not in cfg.prefabs:
             raise ConfigError(file, f"spawn[{i}].prefab", f"unknown prefab {s['prefab']!r}; known: {', '.join(cfg.prefabs)}")
         cfg.spawn.append(s)
@@ -182,11 +270,19 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Ga
         s = check_table(table, m.SPAWNER, file, f"spawners.{name}")
         if s["prefab"] not in cfg.prefabs:
             raise ConfigError(file, f"spawners.{name}.prefab", f"unknown prefab {s['prefab']!r}; known: {', '.join(cfg.prefabs)}")
-        if s["max_alive"] < 0 or s["start_count"] < 0:
-            raise ConfigError(file, f"spawners.{name}", "max_alive and start_count must be >= 0")
+        for key in ("x", "y", "vx", "vy"):
+            lo, hi = s[key]
+            if lo > hi:
+                raise ConfigError(file, f"spawners.{name}.{key}", f"must be [min, max] with min <= max, got {s[key]!r}")
         lo, hi = s["radius"]
-        if (lo, hi) != (0.0, 0.0) and not 0 < lo <= hi:
-            raise ConfigError(file, f"spawners.{name}.radius", f"must be [min, max] with 0 < min <= max, got {s['radius']!r}")
+        if (lo, hi) != (0.0, 0.0):
+            if not 0 < lo <= hi:
+                raise ConfigError(file, f"spawners.{name}.radius",
+                                  f"must be [min, max] with 0 < min <= max, got {s['radius']!r}")
+            prefab = cfg.prefabs[s["prefab"]]
+            if not prefab["mass"]:
+                for r in (lo, hi):
+                    _check_mass(prefab["density"], r, file, f"spawners.{name}.radius")
         colors = s["colors"]
         if not isinstance(colors, list):
             raise ConfigError(file, f"spawners.{name}.colors", f"must be a list of colours, got {colors!r}")

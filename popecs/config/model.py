@@ -10,14 +10,17 @@ from popecs.config.schema import Field
 
 EDGES = ("bounce", "wrap", "clamp", "die")
 
+#: the most entities one [[spawn]] entry or spawner may ask for (so a typo can't hang start-up)
+MAX_COUNT = 1_000_000
+
 GAME = {
     "name": Field("str", doc="identifier of the game (save and replay files check it)"),
     "title": Field("str", "popecs game"),
     "seed": Field("int", 0),
-    "step": Field("positive", 1.0 / 120.0, doc="fixed simulation step, seconds"),
+    "step": Field("positive", 1.0 / 120.0, doc="fixed simulation step, seconds (1e-4 to 0.1)", low=1e-4, high=0.1),
     "max_frame": Field("positive", 0.25, doc="longest frame time fed to the clock"),
     "rules": Field("str", "", doc="module with setup(game) and optional step(game)"),
-    "window": Field("vec2", [1280, 720]),
+    "window": Field("vec2", [1280, 720], doc="window size in pixels (each 1 to 16384)", low=1, high=16384),
     "background": Field("color", [0.08, 0.09, 0.14]),
     "ground": Field("any", None, doc="colour of a ground strip along the bottom border (none: no strip)"),
 }
@@ -30,7 +33,8 @@ WORLD = {
 }
 
 CAMERA = {
-    "zoom": Field("positive", 1.0, doc="Pop's zoom: shows 1/zoom of the default 0.75 of the world"),
+    "zoom": Field("positive", 1.0, doc="Pop's zoom: shows 1/zoom of the default 0.75 of the world (0.001 to 1000)",
+                  low=1e-3, high=1e3),
     "projection": Field("str", "ortho", choices=("ortho", "perspective")),
     "track": Field("bool", True, doc="follow the player"),
     "margin": Field("unit", 0.85, doc="the player stays within this central part of the view"),
@@ -62,16 +66,16 @@ HEALTH = {
 }
 
 PREFAB = {
-    "radius": Field("positive", 0.5),
+    "radius": Field("positive", 0.5, doc="body radius; with density, mass = density * radius**3 must be finite"),
     "mass": Field("positive", 0.0),  # 0 here means: density * radius**3
     "density": Field("positive", 1.0),
     "bounciness": Field("unit", 1.0),
-    "max_speed": Field("nonneg", 3.0),
+    "max_speed": Field("nonneg_inf", 3.0, doc="speed limit (inf: none)"),
     "fixed": Field("bool", False),
     "absorber": Field("bool", False),
     "solid": Field("bool", True, doc="false: a sensor that only triggers rule handlers"),
     "edge": Field("any", "bounce", doc="one of bounce, wrap, clamp, die, or an [x, y] pair of them"),
-    "lifetime": Field("nonneg", float("inf")),
+    "lifetime": Field("nonneg_inf", float("inf"), doc="seconds before it dies (inf: forever)"),
     "forces": Field("list[str]", []),
     "layer": Field("list[str]", [], doc="collision layers this prefab is on (none: it meets nothing)"),
     "collides_with": Field("list[str]", [], doc="collision layers it collides with (without [collision].layers, all)"),
@@ -87,20 +91,20 @@ PREFAB = {
 SPAWN = {
     "prefab": Field("str"),
     "position": Field("vec2", [0.0, 0.0]),
-    "velocity": Field("any", None),
-    "count": Field("int", 1),
+    "velocity": Field("any", None, doc="an [vx, vy] pair; absent: the prefab's velocity"),
+    "count": Field("int", 1, doc="how many (0 to 1e6)", low=0, high=MAX_COUNT),
 }
 
 SPAWNER = {
     "prefab": Field("str"),
     "rate": Field("nonneg", 1.0, doc="spawns per second"),
-    "max_alive": Field("int", 100),
+    "max_alive": Field("int", 100, doc="most alive at once (0 to 1e6)", low=0, high=MAX_COUNT),
     "x": Field("vec2", [0.0, 0.0], doc="x range; relative to the target when 'relative_to' is set"),
     "y": Field("vec2", [0.0, 0.0]),
     "vx": Field("vec2", [0.0, 0.0]),
     "vy": Field("vec2", [0.0, 0.0]),
     "relative_to": Field("str", "", choices=("", "player")),
-    "start_count": Field("int", 0, doc="spawned at start"),
+    "start_count": Field("int", 0, doc="spawned at start (0 to 1e6)", low=0, high=MAX_COUNT),
     "radius": Field("vec2", [0.0, 0.0], doc="radius range; [0, 0] keeps the prefab's radius"),
     "colors": Field("any", [], doc="list of [r, g, b(, a)] colours to pick from; empty keeps the prefab's"),
 }

@@ -19,10 +19,12 @@ _MISSING = object()
 class Field:
     """One key of a table: what kind of value it holds and its default (none: required)."""
 
-    kind: str  # "number", "positive", "nonneg", "unit", "int", "bool", "str", "vec2", "color", "list[str]", "table", "any"
+    kind: str  # "number", "positive", "nonneg", "nonneg_inf", "unit", "int", "bool", "str", "vec2", "color", "list[str]", "table", "any"
     default: Any = _MISSING
     choices: tuple[str, ...] = ()
     doc: str = ""
+    low: float | None = None  # smallest allowed number (numbers, ints, and each entry of a vec2); None: no bound
+    high: float | None = None  # largest allowed number; None: no bound beyond the kind's own
 
     @property
     def required(self) -> bool:
@@ -37,7 +39,8 @@ def _num(v: Any) -> bool:
 _CHECKS: dict[str, tuple[Callable[[Any], bool], str]] = {
     "number": (lambda v: _num(v) and math.isfinite(v), "a finite number"),
     "positive": (lambda v: _num(v) and math.isfinite(v) and v > 0, "a number > 0"),
-    "nonneg": (lambda v: _num(v) and (v == math.inf or (math.isfinite(v) and v >= 0)), "a number >= 0"),
+    "nonneg": (lambda v: _num(v) and math.isfinite(v) and v >= 0, "a finite number >= 0"),
+    "nonneg_inf": (lambda v: _num(v) and (v == math.inf or (math.isfinite(v) and v >= 0)), "a number >= 0 (or inf)"),
     "unit": (lambda v: _num(v) and 0 <= v <= 1, "a number in [0, 1]"),
     "int": (lambda v: isinstance(v, int) and not isinstance(v, bool), "an integer"),
     "bool": (lambda v: isinstance(v, bool), "true or false"),
@@ -72,6 +75,7 @@ def check_table(data: Any, schema: dict[str, Field], file: str, where: str) -> d
         ok, expected = _CHECKS[field.kind]
         if not ok(value):
             raise ConfigError(file, path, f"must be {expected}, got {value!r}")
+        _check_bounds(value, field, file, path)
         if field.choices:
             values = value if isinstance(value, list) else [value]
             for item in values:
@@ -79,6 +83,20 @@ def check_table(data: Any, schema: dict[str, Field], file: str, where: str) -> d
                     raise ConfigError(file, path, f"must be one of {', '.join(field.choices)}, got {item!r}")
         out[key] = value
     return out
+
+
+def _check_bounds(value: Any, field: Field, file: str, path: str) -> None:
+    """Raise ConfigError when a number (or an entry of a number list) lies outside ``field.low``..``field.high``."""
+    if field.low is None and field.high is None:
+        return
+    numbers = value if isinstance(value, list) else [value]
+    for x in numbers:
+        if not _num(x):
+            continue
+        if field.low is not None and x < field.low:
+            raise ConfigError(file, path, f"must be at least {field.low:g}, got {value!r}")
+        if field.high is not None and x > field.high:
+            raise ConfigError(file, path, f"must be at most {field.high:g}, got {value!r}")
 
 
 def _join(where: str, key: str) -> str:

@@ -62,7 +62,13 @@ class Hopper:
         self.hop_acceleration = v.non_negative("Hopper.hop_acceleration", self.hop_acceleration)
         self.hop_time = v.non_negative("Hopper.hop_time", self.hop_time)
         self.hop_wait = v.non_negative("Hopper.hop_wait", self.hop_wait)
-        self.hop_actions = tuple(self.hop_actions)
+        actions = self.hop_actions
+        if isinstance(actions, str):  # one action name, not its letters
+            actions = (actions,)
+        if not isinstance(actions, (list, tuple)) or not all(isinstance(x, str) for x in actions):
+            raise v.ComponentValueError(f"Hopper.hop_actions must be an action name or a list of them, "
+                                        f"got {self.hop_actions!r}")
+        self.hop_actions = tuple(actions)
 
     def listen(self, state: InputState, cols: Any, row: int, dt: float, now: float) -> None:
         """Set this step's vx and own acceleration for the body at ``row``."""
