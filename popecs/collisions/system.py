@@ -37,6 +37,7 @@ from popecs.collisions.walls import Wall, Walls
 from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.system import System
+from popecs.physics.border import apply_edges
 
 #: the column that marks physical (True) or sensor (False) bodies
 SOLID = "solid"
@@ -155,6 +156,12 @@ class CollisionSystem(System):
             b = world.border
             stats.wall_hits = self.walls.apply(pos, cols.prev_pos, vel, radius, cols.bounciness, solid & ~fixed,
                                                cols.layer, cols.mask, (0.5 * b.width, 0.5 * b.height))
+        if stats.physical or stats.wall_hits:
+            # pushing apart may have nudged a body past the border: the edge strategies have the last word
+            # (a whole-column check, ~40 us at 10k; only bodies past an edge are touched)
+            dead = apply_edges(world.border, pos, vel, radius, cols.bounciness, cols.edge_x, cols.edge_y)
+            if len(dead):
+                world.delete_rows_later(dead)
         self.last_contacts = contacts
         stats.contacts = int(np.count_nonzero(overlapping))
         if tracking:

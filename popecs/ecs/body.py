@@ -42,8 +42,14 @@ class BodySpec:
             return f"{where}.{name}"
 
         radius = v.positive(f("radius"), self.radius)
-        mass = v.positive(f("mass"), self.mass) if self.mass is not None else \
-            v.positive(f("density"), self.density) * radius**3
+        if self.mass is not None:
+            mass = v.positive(f("mass"), self.mass)
+        else:
+            density = v.positive(f("density"), self.density)
+            mass = density * radius * radius * radius  # float multiplication overflows to inf, never raises
+            if not math.isfinite(mass) or mass <= 0:
+                raise v.ComponentValueError(f"{f('mass')} = density * radius**3 = {density!r} * {radius!r}**3 "
+                                            f"is not a finite positive number; give a smaller radius or a mass")
         if isinstance(self.edge, (str, int)):
             ex = ey = self.edge
         else:

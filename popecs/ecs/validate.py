@@ -75,7 +75,7 @@ def vec2(field: str, value: Any) -> tuple[float, float]:
 
 def edge_code(field: str, value: Any) -> int:
     """The code of an edge strategy given by name ('bounce', 'wrap', 'clamp', 'die')."""
-    if isinstance(value, (int, np.integer)) and 0 <= int(value) < len(EDGE_NAMES):
+    if isinstance(value, (int, np.integer)) and not isinstance(value, bool) and 0 <= int(value) < len(EDGE_NAMES):
         return int(value)
     if isinstance(value, str) and value.lower() in EDGE_CODES:
         return EDGE_CODES[value.lower()]

@@ -19,10 +19,14 @@ from popecs.ecs.components import component
 
 
 class Force:
-    """Base of all forces: ``acceleration(columns, rows)`` returns (k, 2) or a broadcastable (2,)."""
+    """Base of all forces: ``acceleration(columns, rows, dt)`` returns (k, 2) or a broadcastable (2,).
 
-    def acceleration(self, columns: Columns, rows: np.ndarray | slice) -> np.ndarray:
-        """Acceleration this force gives the bodies in ``rows`` (force / mass)."""
+    ``dt`` is the step the acceleration will be applied over, so stiff forces
+    (strong drag on a light body) can stay stable instead of overshooting.
+    """
+
+    def acceleration(self, columns: Columns, rows: np.ndarray | slice, dt: float) -> np.ndarray:
+        """Acceleration this force gives the bodies in ``rows`` over the next ``dt`` seconds (force / mass)."""
         raise NotImplementedError
 
 
@@ -47,14 +51,20 @@ class Gravity(Force):
         self.direction = tuple(v.vec2("Gravity.direction", self.direction))  # kept as given, for save files
         self._acc = np.array(_unit(self.direction, "Gravity.direction")) * self.intensity
 
-    def acceleration(self, columns: Columns, rows) -> np.ndarray:
+    def acceleration(self, columns: Columns, rows: np.ndarray | slice, dt: float) -> np.ndarray:
+        """The same acceleration for every body: intensity along the direction."""
         return self._acc
 
 
 @component
 @dataclass
 class Drag(Force):
-    """Drag toward a wind velocity: force = coefficient * (wind - velocity)."""
+    """Drag toward a wind velocity: force = coefficient * (wind - velocity).
+
+    Integrated exactly over the step (the velocity relaxes toward the wind as
+    exp(-coefficient / mass * t)), so even a huge coefficient on a feather
+    never overshoots: it just reaches the wind.
+    """
 
     coefficient: float = 0.5
     wind: tuple = (0.0, 0.0)
@@ -64,10 +74,14 @@ class Drag(Force):
         self.wind = v.vec2("Drag.wind", self.wind)
         self._wind = np.array(self.wind)
 
-    def acceleration(self, columns: Columns, rows) -> np.ndarray:
+    def acceleration(self, columns: Columns, rows: np.ndarray | slice, dt: float) -> np.ndarray:
+        """The acceleration that moves each velocity as far toward the wind as exact decay would in ``dt``."""
         vel = columns.vel[rows]
-        mass = columns.mass[rows]
-        return (self.coefficient * (self._wind - vel)) / mass[:, None]
+        rate = self.coefficient / columns.mass[rows]
+        if dt > 0:
+            # (1 - exp(-k dt)) / dt, written with expm1 for small k dt; tends to k as dt -> 0
+            rate = -np.expm1(-rate * dt) / dt
+        return (self._wind - vel) * rate[:, None]
 
 
 @component
@@ -86,7 +100,8 @@ class PointGravity(Force):
         self.min_distance = v.positive("PointGravity.min_distance", self.min_distance)
         self._center = np.array(self.center)
 
-    def acceleration(self, columns: Columns, rows) -> np.ndarray:
+    def acceleration(self, columns: Columns, rows: np.ndarray | slice, dt: float) -> np.ndarray:
+        """Toward the centre, falling off with the square of the distance."""
         delta = self._center - columns.pos[rows]
         dist = np.maximum(np.hypot(delta[:, 0], delta[:, 1]), self.min_distance)
         return delta * (self.intensity / dist**3)[:, None]

@@ -28,7 +28,7 @@ class ForceSystem(System):
             if count == 0:
                 continue
             rows = slice(None) if count == n else np.flatnonzero(has)
-            force_acc[rows] += force.acceleration(cols, rows)
+            force_acc[rows] += force.acceleration(cols, rows, dt)
 
 
 class IntegrateSystem(System):
@@ -59,13 +59,20 @@ class IntegrateSystem(System):
         dv = np.add(cols.acc, cols.force_acc, out=self._scratch(len(cols)))
         dv *= dt
         vel += dv
+        if not np.isfinite(vel).all():  # an overflow (absurd forces): stop those bodies rather than spread inf/NaN
+            vel[~np.isfinite(vel)] = 0.0
         max_speed = cols.max_speed
         speed2 = np.einsum("ij,ij->i", vel, vel)
         over = speed2 > max_speed * max_speed
         if over.any():
             idx = np.flatnonzero(over)
-            vel[idx] *= (max_speed[idx] / np.sqrt(speed2[idx]))[:, None]
+            speed = np.hypot(vel[idx, 0], vel[idx, 1])  # hypot: no overflow where speed**2 would
+            vel[idx] *= (max_speed[idx] / speed)[:, None]
         pos += np.multiply(vel, dt, out=dv)
+        if not np.isfinite(pos).all():  # overflowed past any border: put those back where they were
+            bad = ~np.isfinite(pos)
+            pos[bad] = cols.prev_pos[bad]
+            vel[bad] = 0.0
         dead = apply_edges(world.border, pos, vel, cols.radius, cols.bounciness, cols.edge_x, cols.edge_y)
         if fixed_vel is not None:
             vel[fixed_rows] = fixed_vel

@@ -111,3 +111,20 @@ def test_drag_slows_toward_wind():
     e = world.spawn(body=dict(velocity=(10, 0), mass=1.0, max_speed=math.inf, forces=("drag",)))
     Game(world).run_steps(120 * 20)
     assert world.body(e).velocity.x == pytest.approx(1.0, abs=1e-3)
+
+
+def test_collisions_never_push_bodies_out_of_the_border():
+    from popecs.collisions.system import collision_plugin
+    from popecs.physics import Gravity
+
+    world = World(border=Border(0, 0, 10, 10), seed=2)
+    world.add_force("gravity", Gravity(25))
+    rng = np.random.default_rng(2)
+    for i in range(600):
+        world.spawn(body=dict(position=rng.uniform(0.3, 9.7, 2), radius=0.3, bounciness=0.5,
+                              forces=("gravity",), edge=["bounce", "clamp"][i % 2]))
+    game = Game(world, [collision_plugin(world)])
+    for _ in range(120):
+        game.step()
+        pos, r = world.columns.pos, world.columns.radius
+        assert (pos - r[:, None] >= -1e-9).all() and (pos + r[:, None] <= 10 + 1e-9).all()

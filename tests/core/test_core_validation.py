@@ -75,3 +75,23 @@ def test_extreme_values_never_spread_nan():
                 col = world.columns.column(name)
                 assert not np.isnan(col).any(), name
             assert np.isfinite(world.columns.pos).all()
+
+
+def test_overflowing_mass_and_bool_edges_are_named_errors():
+    world = World()
+    with pytest.raises(ComponentValueError, match=r"body.mass = density \* radius\*\*3"):
+        world.spawn(body=dict(radius=1e200))
+    with pytest.raises(ComponentValueError, match="edge must be one of"):
+        world.spawn(body=dict(edge=True))
+
+
+def test_stiff_drag_and_huge_speeds_stay_finite_and_clamped():
+    from popecs.physics import Drag
+    world = World(border=Border(-1e6, -1e6, 1e6, 1e6))
+    world.add_force("drag", Drag(1e3, wind=(2.0, 0.0)))
+    feather = world.spawn(body=dict(velocity=(50.0, 0.0), mass=1e-3, max_speed=math.inf, forces=("drag",)))
+    rocket = world.spawn(body=dict(velocity=(1e200, 1e200), max_speed=3.0))
+    Game(world).run_steps(300)
+    assert world.body(feather).velocity.x == pytest.approx(2.0)  # relaxed to the wind, no blow-up
+    assert world.body(rocket).speed == pytest.approx(3.0)     # clamped, not overflowed to zero
+    assert np.isfinite(world.columns.pos).all() and np.isfinite(world.columns.vel).all()
