@@ -9,6 +9,7 @@ file raises :class:`SaveFileError` and leaves the game as it was.
 """
 from __future__ import annotations
 
+import copy
 import hashlib
 import io
 import itertools
@@ -82,7 +83,6 @@ def _document(world: World) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         "resources": world.resources,
         "entities": entities,
         "pending_deletes": sorted(world._delete_queue),
-        "pending_spawns": len(world._spawn_queue),
         "hooks": {name: get() for name, (get, _) in sorted(world._state_hooks.items())},
     }
     return doc, world.columns.snapshot()
@@ -189,9 +189,19 @@ def _parse(data: bytes, where: str, game: str, world: World) -> _Parsed:
         shape = WorldShape(int(doc["shape"]))
         rng = np.random.default_rng()
         rng.bit_generator.state = doc["rng"]
-        float(doc["time"]), int(doc["step_count"]), int(doc["next_entity"])
+        doc["seed"], doc["step_count"], doc["next_entity"] = (_whole(doc[k], k) for k in ("seed", "step_count",
+                                                                                            "next_entity"))
+        doc["time"] = float(doc["time"])
+        if not np.isfinite(doc["time"]) or doc["time"] < 0:
+            raise ValueError(f"time is {doc['time']!r}")
+        if not isinstance(doc["resources"], dict):
+            raise ValueError(f"resources must be a table, got {type(doc['resources']).__name__}")
+        doc["pending_deletes"] = [_whole(e, "pending delete") for e in doc["pending_deletes"]]
     except Exception as exc:
         raise fail(f"corrupt world document: {type(exc).__name__}: {exc}") from None
+    problem = _column_problem(cols)
+    if problem:
+        raise fail(f"column values out of range: {problem}")
     hooks = doc.get("hooks")
     if not isinstance(hooks, dict) or set(hooks) != set(world._state_hooks):
         raise fail(f"saved system state {sorted(hooks) if isinstance(hooks, dict) else hooks!r} does not match "
@@ -204,9 +214,59 @@ def _parse(data: bytes, where: str, game: str, world: World) -> _Parsed:
     return _Parsed(doc, cols, components, forces)
 
 
+def _whole(value: Any, what: str) -> int:
+    """``value`` as an int when it is one (JSON ints only), else ValueError naming ``what``."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f"{what} must be an integer, got {value!r}")
+    return value
+
+
+#: column -> (check, what it must be): the same rules as where values enter the world
+_COLUMN_RULES = {
+    "radius": (lambda a: np.isfinite(a) & (a > 0), "finite and > 0"),
+    "mass": (lambda a: np.isfinite(a) & (a > 0), "finite and > 0"),
+    "bounciness": (lambda a: (a >= 0) & (a <= 1), "in [0, 1]"),
+    "max_speed": (lambda a: a >= 0, ">= 0"),
+    "lifetime": (lambda a: a >= 0, ">= 0"),
+    "age": (lambda a: np.isfinite(a) & (a >= 0), "finite and >= 0"),
+    "edge_x": (lambda a: (a >= 0) & (a < 4), "an edge code 0..3"),
+    "edge_y": (lambda a: (a >= 0) & (a < 4), "an edge code 0..3"),
+}
+_FINITE = ("pos", "prev_pos", "vel", "acc", "force_acc", "heading", "prev_heading")
+
+
+def _column_problem(cols: dict[str, np.ndarray]) -> str:
+    """A description of the first column value a live world could never hold, or ''."""
+    for name in _FINITE:
+        if name in cols and not np.isfinite(cols[name]).all():
+            return f"{name} holds non-finite values"
+    for name, (ok, expected) in _COLUMN_RULES.items():
+        if name in cols:
+            bad = ~ok(cols[name])
+            if bad.any():
+                return f"{name} must be {expected}, row {int(np.flatnonzero(bad)[0])} is {cols[name][bad][0]!r}"
+    return ""
+
+
 def loads(world: World, data: bytes, game: str = "popecs", where: str = "<bytes>") -> None:
-    """Replace ``world``'s whole state with a save made by :func:`dumps` (checked fully first)."""
+    """Replace ``world``'s whole state with a save made by :func:`dumps`.
+
+    Everything is checked before the world is touched; should restoring a
+    system's own state still fail, the world is put back as it was and the
+    error is a SaveFileError, so a bad file never leaves a half-loaded game.
+    """
     parsed = _parse(bytes(data), where, game, world)
+    backup = _parse(dumps(world, game), "<backup>", game, world) if not world._spawn_queue else None
+    try:
+        _apply(world, parsed)
+    except Exception as exc:
+        if backup is not None:
+            _apply(world, backup)
+        raise SaveFileError(f"{where}: cannot restore the saved state: {type(exc).__name__}: {exc}") from None
+
+
+def _apply(world: World, parsed: _Parsed) -> None:
+    """Make ``world`` hold exactly the parsed state."""
     doc = parsed.doc
     world.activate()
     esper.clear_database()
@@ -226,8 +286,8 @@ def loads(world: World, data: bytes, game: str = "popecs", where: str = "<bytes>
     esper._entity_count = itertools.count(int(doc["next_entity"]))
     world.forces = dict(parsed.forces)
     world.border, world.shape, world.rng = doc["_border"], doc["_shape"], doc["_rng"]
-    world.seed, world.time, world.step_count = int(doc["seed"]), float(doc["time"]), int(doc["step_count"])
-    world.resources = doc["resources"]
+    world.seed, world.time, world.step_count = doc["seed"], doc["time"], doc["step_count"]
+    world.resources = copy.deepcopy(doc["resources"])
     for entity in doc["pending_deletes"]:
         world.delete_later(entity)
     for name, (_, put) in world._state_hooks.items():

@@ -113,3 +113,59 @@ def test_save_to_file_object_and_digest_ignores_world_name():
     assert h.world.name != g.world.name
     assert state_digest(h.world) == state_digest(g.world)
     assert np.array_equal(h.world.columns.pos, g.world.columns.pos)
+
+
+def _forged(data: bytes, edit) -> bytes:
+    """A save whose document was changed and whose checksum was recomputed (SHA-256 is no signature)."""
+    import hashlib
+    import json
+    import struct
+
+    from popecs.ecs.persist import _PREFIX
+
+    magic, version, header_len = _PREFIX.unpack_from(data)
+    header = json.loads(data[_PREFIX.size:_PREFIX.size + header_len])
+    payload = data[_PREFIX.size + header_len:]
+    (body_len,) = struct.unpack_from("<Q", payload)
+    doc = json.loads(payload[8:8 + body_len])
+    npz = payload[8 + body_len:]
+    cols = dict(np.load(io.BytesIO(npz)))
+    edit(doc, cols)
+    buf = io.BytesIO()
+    np.savez(buf, **cols)
+    body = json.dumps(doc).encode()
+    payload = struct.pack("<Q", len(body)) + body + buf.getvalue()
+    header.update(length=len(payload), sha256=hashlib.sha256(payload).hexdigest())
+    h = json.dumps(header).encode()
+    return _PREFIX.pack(magic, version, len(h)) + h + payload
+
+
+@pytest.mark.parametrize("what", ["seed", "nan_position", "negative_radius", "resources", "hook"])
+def test_forged_saves_with_valid_checksums_are_refused_whole(what):
+    from popecs.collisions.system import collision_plugin
+
+    g = make_game()
+    collision_plugin(g.world)
+    g.run_steps(50)
+
+    def edit(doc, cols):
+        if what == "seed":
+            doc["seed"] = "abc"
+        elif what == "nan_position":
+            cols["pos"][0, 0] = np.nan
+        elif what == "negative_radius":
+            cols["radius"][0] = -1.0
+        elif what == "resources":
+            doc["resources"] = 5
+        elif what == "hook":
+            doc["hooks"]["collisions.touching"] = ["not", "keys"]
+
+    data = _forged(dumps(g.world, game="test"), edit)
+    other = make_game(seed=5)
+    collision_plugin(other.world)
+    other.run_steps(20)
+    before, rows = state_digest(other.world), len(other.world.columns)
+    with pytest.raises(SaveFileError, match="forged.sav"):
+        loads(other.world, data, game="test", where="forged.sav")
+    assert state_digest(other.world) == before and len(other.world.columns) == rows
+    other.run_steps(5)
