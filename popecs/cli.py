@@ -7,6 +7,7 @@ Each concern registers its own sub-commands; this module only wires them:
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 
@@ -32,7 +33,11 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the `popecs` console script; returns the exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    return int(args.func(args) or 0)
+    try:
+        return int(args.func(args) or 0)
+    except BrokenPipeError:  # `popecs md2 info x.md2 | head`: the reader left, which is fine
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

@@ -122,6 +122,12 @@ class MD2Model:
         """
         a = self._check_frame(frame_a, "frame_a")
         b = self._check_frame(frame_b, "frame_b")
+        try:
+            t = float(t)
+        except (TypeError, ValueError):
+            raise MD2Error(f"interpolate: t must be a number in 0..1, got {t!r}") from None
+        if not np.isfinite(t):
+            raise MD2Error(f"interpolate: t must be a finite number in 0..1, got {t!r}")
         t = np.float32(t)
         pos = self.positions[a] + (self.positions[b] - self.positions[a]) * t
         nrm = self.normals[a] + (self.normals[b] - self.normals[a]) * t
