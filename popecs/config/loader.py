@@ -100,7 +100,9 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
     if not p["mass"]:
         _check_mass(p["density"], p["radius"], file, f"{where}.radius")
     if p["health"]:
-        p["health"] = check_table(p["health"], m.HEALTH, file, f"{where}.health")
+        p["health"] = h = check_table(p["health"], m.HEALTH, file, f"{where}.health")
+        if h["value"] > h["maximum"]:
+            raise ConfigError(file, f"{where}.health.value", f"must be <= maximum ({h['maximum']!r}), got {h['value']!r}")
     if p["sprite"]:
         s = check_table(p["sprite"], m.SPRITE, file, f"{where}.sprite")
         for key in ("model", "skin", "image"):

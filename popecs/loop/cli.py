@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 import sys
 from pathlib import Path
 from typing import Any, Callable
@@ -21,7 +23,8 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
     p = argparse.ArgumentParser(prog=prog, description=description)
     p.add_argument("--headless", action="store_true", help="run offscreen (default when there is no display)")
     p.add_argument("--frames", type=int, help="stop after N frames (headless default: 600)")
-    p.add_argument("--seconds", type=float, help="window: quit after this many seconds")
+    p.add_argument("--seconds", type=float, help="window: quit after this many seconds; headless (without "
+                   "--frames): run this many seconds of game time")
     p.add_argument("--seed", type=int, help="random seed (default: the configuration's)")
     p.add_argument("--autopilot", action="store_true", help="let a simple bot play")
     p.add_argument("--record", metavar="OUT.gif", help="record the run to an animated GIF")
@@ -31,7 +34,8 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
     p.add_argument("--json", action="store_true", help="print a JSON summary at the end")
     p.add_argument("--record-input", metavar="FILE", help="save the session's inputs, step by step, to replay later")
     p.add_argument("--replay", metavar="FILE", help="replay recorded inputs headless (to the end of the recording)")
-    p.add_argument("--balls", type=int, default=0, metavar="N", help="add N extra balls (a stress knob)")
+    p.add_argument("--balls", type=int, default=0, metavar="N",
+                   help="add N extra balls (a stress knob; games whose rules have extra_balls)")
     p.add_argument("--size", default="1280x720", help="window or image size, WxH")
     p.add_argument("--profile", action="store_true", help="show per-system timings on the HUD")
     p.add_argument("--config", default=str(config), help=f"world configuration (default: {config.name} of {prog})")
@@ -47,7 +51,41 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
         p.error("--frames must be >= 0")
     if args.balls < 0:
         p.error("--balls must be >= 0")
+    if args.seconds is not None and not (math.isfinite(args.seconds) and args.seconds >= 0):
+        p.error(f"--seconds must be a finite number >= 0, got {args.seconds}")
     return args
+
+
+def output_problem(flag: str, path: str | None) -> str | None:
+    """Why ``path`` (given to ``flag``) can't be written at the end of the run, or None when its folder is fine.
+
+    The run must not start only to fail when it writes its output: the
+    folder that will hold the file has to exist and be writable.
+    """
+    if not path:
+        return None
+    folder = Path(path).resolve().parent
+    if not folder.is_dir():
+        return f"{flag} {path}: folder {folder} does not exist"
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return f"{flag} {path}: folder {folder} is not writable"
+    if Path(path).is_dir() and not (flag == "--record" and Path(path).suffix.lower() != ".gif"):
+        return f"{flag} {path}: is a folder, expected a file name"
+    return None
+
+
+def _model_problem(cfg: Any) -> str:
+    """Which prefab's MD2 model is broken (``[prefabs.NAME.sprite.model] path: why``), found by loading each."""
+    from popecs.md2 import load
+    from popecs.md2.errors import MD2Error
+    for name, prefab in cfg.prefabs.items():
+        model = (prefab.get("sprite") or {}).get("model")
+        if model:
+            try:
+                load(model)
+            except MD2Error as exc:
+                return f"[prefabs.{name}.sprite.model] {model}: {exc}"
+    return ""
 
 
 def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: Autopilot | None = None,
@@ -58,30 +96,53 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
     args = parse_args(argv, prog, config, description or f"{prog}, a popecs game.")
     from popecs.config.errors import ConfigError
     from popecs.config.game import ConfiguredGame
-    from popecs.config.loader import load_config
+    from popecs.config.loader import check_hud_fields, load_config
     from popecs.ecs.persist import SaveFileError
+    from popecs.ecs.validate import ComponentValueError
+    from popecs.md2.errors import MD2Error
     from popecs.input import Recorder, ReplayError, ReplaySource, ScriptedInput
     from popecs.loop.runner import RunOptions, run_headless, run_window
     from popecs.render.context import RenderContextError, display_available
 
+    def fail(message: str) -> int:
+        print(f"{prog}: {message}", file=sys.stderr)
+        return 2
+
+    for flag, path in (("--save", args.save), ("--record", args.record), ("--screenshot", args.screenshot),
+                       ("--record-input", args.record_input)):
+        problem = output_problem(flag, path)
+        if problem:
+            return fail(problem)
+    cfg = None
     try:
         cfg = load_config(args.config)
         if args.balls:
+            if "extra_balls" not in cfg.rules:
+                return fail("this game has no --balls (its rules have no extra_balls parameter)")
             cfg.rules["extra_balls"] = args.balls
         game = ConfiguredGame(cfg, seed=args.seed)
+        check_hud_fields(cfg, game.status())
         if args.load:
             game.load(args.load)
         replay = None
         if args.replay:
             replay = ReplaySource.load(args.replay, game=cfg.game["name"], dt=game.dt, seed=game.world.seed)
+            if replay.start_step != game.world.step_count:
+                loaded = f"the loaded save is at step {game.world.step_count}" if args.load else "no save was loaded"
+                return fail(f"{args.replay}: recorded from step {replay.start_step}, but {loaded}; "
+                            "load the same save first (--load)")
     except (ConfigError, SaveFileError, ReplayError) as exc:
-        print(f"{prog}: {exc}", file=sys.stderr)
-        return 2
+        return fail(str(exc))
+    except MD2Error as exc:
+        where = _model_problem(cfg) if cfg is not None else ""
+        return fail(f"{cfg.file}: {where}" if where else f"{args.config}: MD2 model: {exc}")
+    except (ComponentValueError, OverflowError, ValueError) as exc:
+        return fail(f"{args.config}: cannot build the game: {exc}")
     headless = args.headless or not display_available() or replay is not None
     if args.autopilot and autopilot is None:
         print(f"{prog}: this game has no autopilot", file=sys.stderr)
         return 2
-    auto_default = headless and not any([args.headless, args.frames, args.record, args.screenshot, args.json,
+    auto_default = headless and not any([args.headless, args.frames, args.seconds, args.record, args.screenshot, args.json,
                                          args.autopilot, args.save, args.replay, args.record_input])
     options = RunOptions(headless=headless, frames=args.frames, seconds=args.seconds, size=args.size, record=args.record,
                          screenshot=args.screenshot, profile=args.profile)
@@ -106,6 +167,8 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
         return Recorder(source, game=cfg.game["name"], dt=game.dt, seed=game.world.seed)
 
     if headless:
+        if options.frames is None and args.seconds is not None:
+            options.frames = round(args.seconds * options.fps)  # seconds of game time
         if replay is not None:
             game.input.source = replay
             if options.frames is None:  # to the end of the recording
@@ -118,10 +181,9 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
             print(f"{prog}: {exc}", file=sys.stderr)
             return 2
     else:
-        from popecs.input import Bindings
         from popecs.input.sources import glfw_controls
 
-        controls = glfw_controls(surface, Bindings.from_config(cfg.bindings, cfg.file))
+        controls = glfw_controls(surface, cfg.key_bindings)
         game.input.source = recorded(bot or controls)
         try:
             result = run_window(game, surface, options, controls)
