@@ -36,6 +36,7 @@ from popecs.collisions.response import resolve
 from popecs.collisions.walls import Wall, Walls
 from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
+from popecs.ecs.esper_internals import entities_with
 from popecs.ecs.system import System
 from popecs.physics.border import apply_edges
 
@@ -249,24 +250,12 @@ class CollisionSystem(System):
         self.tracker.remember(exits)
 
 
-def _type_members(component_type: type) -> "set[int] | None":
-    """The ids of the entities that have ``component_type`` in esper's current world, or None if unknown.
-
-    Reads esper 3's component index (``esper._components``) to pre-filter
-    events in bulk; without it every event is checked one by one instead.
-    """
-    index = getattr(esper, "_components", None)
-    if not isinstance(index, dict):
-        return None
-    return index.get(component_type, set())
-
-
 def _may_match(rules, keys: np.ndarray) -> np.ndarray:
     """Which pair keys have an entity of the rarer type of at least one rule (a cheap superset of matches)."""
     lo, hi = keys >> 32, keys & 0xFFFFFFFF
     keep = np.zeros(len(keys), dtype=bool)
     for rule in rules:
-        a, b = _type_members(rule.type_a), _type_members(rule.type_b)
+        a, b = entities_with(rule.type_a), entities_with(rule.type_b)  # None: unknown, check one by one
         if a is None or b is None:
             return np.ones(len(keys), dtype=bool)
         rare = a if len(a) <= len(b) else b

@@ -12,7 +12,6 @@ from __future__ import annotations
 import copy
 import hashlib
 import io
-import itertools
 import json
 import struct
 from dataclasses import dataclass
@@ -22,10 +21,11 @@ from typing import IO, Any
 import esper
 import numpy as np
 
+from popecs.ecs.border import Border, WorldShape
 from popecs.ecs.components import COMPONENT_TYPES, component_from_dict, component_to_dict
+from popecs.ecs.esper_internals import next_entity_id, set_next_entity_id
 from popecs.ecs.handles import HANDLE_TYPES, RowRef
 from popecs.ecs.world import World
-from popecs.ecs.border import Border, WorldShape
 
 MAGIC = b"POPECS\x00S"
 FORMAT_VERSION = 1
@@ -38,12 +38,6 @@ class SaveFileError(ValueError):
 
 class StateError(TypeError):
     """The world holds something that cannot be saved or digested (names the entity and type)."""
-
-
-def _next_entity_id() -> int:
-    k = next(esper._entity_count)
-    esper._entity_count = itertools.count(k)
-    return k
 
 
 def _document(world: World) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
@@ -75,7 +69,7 @@ def _document(world: World) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         "seed": world.seed,
         "time": world.time,
         "step_count": world.step_count,
-        "next_entity": _next_entity_id(),
+        "next_entity": next_entity_id(),
         "rng": world.rng.bit_generator.state,
         "border": [b.xmin, b.ymin, b.xmax, b.ymax],
         "shape": int(world.shape),
@@ -275,7 +269,7 @@ def _apply(world: World, parsed: _Parsed) -> None:
     world._delete_queue.clear()
     world.columns.restore(parsed.cols)
     for entity, comps in sorted(parsed.components):
-        esper._entity_count = itertools.count(entity)
+        set_next_entity_id(entity)
         esper.create_entity(*comps)
     rows = {e: r for r, e in enumerate(parsed.cols["entity"].tolist())}
     for entity, row in rows.items():
@@ -283,7 +277,7 @@ def _apply(world: World, parsed: _Parsed) -> None:
         world._refs[entity] = ref
         for handle_type in HANDLE_TYPES:
             esper.add_component(entity, handle_type(ref))
-    esper._entity_count = itertools.count(int(doc["next_entity"]))
+    set_next_entity_id(doc["next_entity"])
     world.forces = dict(parsed.forces)
     world.border, world.shape, world.rng = doc["_border"], doc["_shape"], doc["_rng"]
     world.seed, world.time, world.step_count = doc["seed"], doc["time"], doc["step_count"]

@@ -115,3 +115,17 @@ def test_random_spawn_delete_against_dict_model():
     for e in list(handles):
         if e not in model:
             assert not handles[e].alive
+
+
+def test_esper_internals_choose_and_peek_entity_ids():
+    from popecs.ecs.esper_internals import entities_with, next_entity_id, set_next_entity_id
+
+    world = World()
+    world.activate()
+    peek = next_entity_id()
+    assert next_entity_id() == peek
+    e = world.spawn(Name("a"))
+    assert e == peek
+    set_next_entity_id(500)
+    assert world.spawn(Name("b")) == 500
+    assert entities_with(Name) == {e, 500}
