@@ -78,7 +78,6 @@ class Walls:
         self._bounce = np.empty(0)
         self._layer = np.empty(0, dtype=np.uint32)
         self._mask = np.empty(0, dtype=np.uint32)
-        self.last_hits = 0
 
     def __len__(self) -> int:
         return len(self._walls)
@@ -120,7 +119,6 @@ class Walls:
         ``wrap_span`` is half the border (width, height): a longer step on an
         axis counts as a wrap. Returns the number of (body, wall) hits.
         """
-        self.last_hits = 0
         if not self._walls or len(pos) == 0:
             return 0
         start = prev_pos.copy()
@@ -138,7 +136,6 @@ class Walls:
             moved = self._resolve(body, wall, start, pos, vel, radius, bounciness)
             hits += len(moved)
             rows = np.unique(moved)
-        self.last_hits = hits
         return hits
 
     def _candidates(self, rows, start, pos, radius, layer, mask) -> tuple[np.ndarray, np.ndarray]:
