@@ -40,7 +40,7 @@ def broken(tmp_path, old, new, count=1):
     ("walk_speed = 6.0", "walk_sped = 6.0", "prefabs.player.listener", "has no setting 'walk_sped'"),
     ('prefab = "ball"', 'prefab = "bal"', "spawners.balls.prefab", "unknown prefab 'bal'"),
     ("jump_score = 1", "jump_score = 1.5", "rules.jump_score", "must be an integer, got 1.5"),
-    ("rate = 0.8", "rate = -0.8", "spawners.balls.rate", "must be a finite number >= 0, got -0.8"),
+    ("rate = 0.5", "rate = -0.5", "spawners.balls.rate", "must be a finite number >= 0, got -0.5"),
     # key bindings: checked at load, headless too, with the known names
     ('pause = ["P"]', "pause = 5", "input.bindings.pause", "must list key names, got 5"),
     ('pause = ["P"]', 'paws = ["P"]', "input.bindings.paws", "unknown action 'paws'"),
@@ -54,7 +54,7 @@ def broken(tmp_path, old, new, count=1):
     ("walk_speed = 6.0", "walk_speed = 6.0, right_action = 3", "prefabs.player.listener.right_action",
      "must be an action name, got 3"),
     # numbers: finite where infinity means nothing
-    ("rate = 0.8", "rate = inf", "spawners.balls.rate", "must be a finite number >= 0, got inf"),
+    ("rate = 0.5", "rate = inf", "spawners.balls.rate", "must be a finite number >= 0, got inf"),
     ("value = 5, maximum", "value = inf, maximum", "prefabs.player.health.value", "must be a finite number >= 0"),
     ("safe_wait = 0.3", "safe_wait = inf", "prefabs.player.health.safe_wait", "must be a finite number >= 0"),
     ("radius = 0.4", "radius = 1e200", "prefabs.player.radius", "expected a finite mass > 0"),
@@ -70,7 +70,7 @@ def broken(tmp_path, old, new, count=1):
     ("position = [97.0, 3.2]\n", "position = [97.0, 3.2]\ncount = 10000000\n", "spawn[1].count",
      "must be at most 1e+06"),
     ("start_count = 3", "start_count = 2000000", "spawners.balls.start_count", "must be at most 1e+06"),
-    ("max_alive = 12", "max_alive = -1", "spawners.balls.max_alive", "must be at least 0"),
+    ("max_alive = 8", "max_alive = -1", "spawners.balls.max_alive", "must be at least 0"),
     ("window = [1280, 720]", "window = [0, 720]", "game.window", "must be at least 1"),
     ("step = 0.008333333333333333", "step = 1e-9", "game.step", "must be at least 0.0001"),
     ("step = 0.008333333333333333", "step = 10.0", "game.step", "must be at most 0.1"),
@@ -104,7 +104,7 @@ def test_command_line_stops_with_one_message_and_starts_nothing(tmp_path):
 
 
 def test_infinity_still_means_forever_for_lifetime_and_max_speed(tmp_path):
-    path = broken(tmp_path, "max_speed = 12.0", "max_speed = inf\nlifetime = inf")
+    path = broken(tmp_path, "max_speed = 7.0", "max_speed = inf\nlifetime = inf")
     ball = load_config(path).prefabs["ball"]
     assert ball["max_speed"] == float("inf") and ball["lifetime"] == float("inf")
 
