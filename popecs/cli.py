@@ -1,8 +1,9 @@
-"""The `popecs` command line: tools for game makers (MD2 inspection, viewing, rendering).
+"""The `popecs` command line: tools for game makers (a new game, MD2 inspection, viewing, rendering).
 
 Each concern registers its own sub-commands; this module only wires them:
-``popecs md2 info`` comes from :mod:`popecs.md2.cli`, ``popecs md2 view`` and
-``popecs md2 render`` from :mod:`popecs.render.md2_viewer`.
+``popecs new`` comes from :mod:`popecs.config.scaffold`, ``popecs md2 info``
+from :mod:`popecs.md2.cli`, ``popecs md2 view`` and ``popecs md2 render``
+from :mod:`popecs.render.md2_viewer`.
 """
 from __future__ import annotations
 
@@ -15,6 +16,9 @@ def build_parser() -> argparse.ArgumentParser:
     """The full argument parser, with every concern's sub-commands registered."""
     parser = argparse.ArgumentParser(prog="popecs", description="popecs tools")
     groups = parser.add_subparsers(dest="group", required=True)
+    from popecs.config import scaffold
+
+    scaffold.register(groups)
     md2 = groups.add_parser("md2", help="inspect, view and render Quake II MD2 models")
     md2_commands = md2.add_subparsers(dest="command", required=True)
     from popecs.md2 import cli as md2_cli

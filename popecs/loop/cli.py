@@ -195,13 +195,21 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
     if args.record_input:
         result["input_recording"] = str(game.input.source.save(args.record_input))
     summary = {**result, **game.summary()}
-    if args.json:
-        print(json.dumps(summary, indent=2, sort_keys=True))
-    else:
-        shown = [f"{k} {summary[k]}" for k in ("score", "health", *cfg.hud["fields"]) if k in summary]
-        print(f"{prog}: {', '.join(dict.fromkeys(shown))} after {summary['frames']} frames")
-        if "recording" in summary:
-            print(f"{prog}: recording written to {summary['recording']}")
-        if "screenshot" in summary:
-            print(f"{prog}: screenshot written to {summary['screenshot']}")
+    try:
+        _report(prog, summary, cfg.hud["fields"], as_json=args.json)
+    except BrokenPipeError:  # `... --json | head`: the reader left early, which is fine
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return 0
+
+
+def _report(prog: str, summary: dict[str, Any], fields: list[str], *, as_json: bool) -> None:
+    """Print the run's summary: JSON, or a line of the HUD's figures plus where files went."""
+    if as_json:
+        print(json.dumps(summary, indent=2, sort_keys=True))
+        return
+    shown = [f"{k} {summary[k]}" for k in ("score", "health", *fields) if k in summary]
+    print(f"{prog}: {', '.join(dict.fromkeys(shown))} after {summary['frames']} frames")
+    if "recording" in summary:
+        print(f"{prog}: recording written to {summary['recording']}")
+    if "screenshot" in summary:
+        print(f"{prog}: screenshot written to {summary['screenshot']}")
