@@ -28,7 +28,7 @@ either: a consumed ball just goes).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Literal
+from typing import Callable, Literal, Union
 
 import numpy as np
 
@@ -55,6 +55,8 @@ class Contact:
 
 
 Handler = Callable[["object", Contact], object]
+#: what :meth:`HandlerRegistry.on` returns: the handler, or (called without one) a decorator
+HandlerOrDecorator = Union[Handler, Callable[[Handler], Handler]]
 
 
 class CollisionHandlerError(RuntimeError):
@@ -91,7 +93,8 @@ class HandlerRegistry:
     def __init__(self) -> None:
         self._rules: list[Rule] = []
 
-    def on(self, type_a: type, type_b: type, handler: Handler | None = None, *, phase: Phase = "enter"):
+    def on(self, type_a: type, type_b: type, handler: Handler | None = None, *,
+           phase: Phase = "enter") -> HandlerOrDecorator:
         """Register ``handler(world, contact)`` for contacts of a ``type_a`` with a ``type_b``.
 
         Without ``handler`` returns a decorator. Returns the handler.
@@ -111,15 +114,15 @@ class HandlerRegistry:
         self._rules.append(Rule(type_a, type_b, phase, handler))
         return handler
 
-    def on_enter(self, type_a: type, type_b: type, handler: Handler | None = None):
+    def on_enter(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
         """Register for the first step a pair touches."""
         return self.on(type_a, type_b, handler, phase="enter")
 
-    def on_stay(self, type_a: type, type_b: type, handler: Handler | None = None):
+    def on_stay(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
         """Register for every step a pair keeps touching after its enter."""
         return self.on(type_a, type_b, handler, phase="stay")
 
-    def on_exit(self, type_a: type, type_b: type, handler: Handler | None = None):
+    def on_exit(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
         """Register for the first step a pair no longer touches."""
         return self.on(type_a, type_b, handler, phase="exit")
 

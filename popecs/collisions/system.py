@@ -24,13 +24,14 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass, fields
+from typing import TYPE_CHECKING, Any
 
 import esper
 import numpy as np
 
 from popecs.collisions.broadphase import SweepBroadphase
-from popecs.collisions.handlers import (CollisionHandlerError, Contact, ContactTracker, HandlerRegistry, Phase,
-                                        _name, pair_keys, split_key)
+from popecs.collisions.handlers import (CollisionHandlerError, Contact, ContactTracker, Handler, HandlerOrDecorator,
+                                        HandlerRegistry, Phase, _name, pair_keys, split_key)
 from popecs.collisions.narrowphase import Contacts, circle_contacts
 from popecs.collisions.response import resolve
 from popecs.collisions.walls import Wall, Walls
@@ -39,6 +40,9 @@ from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.esper_internals import entities_with
 from popecs.ecs.system import System
 from popecs.physics.border import apply_edges
+
+if TYPE_CHECKING:
+    from popecs.ecs.world import World
 
 #: the column that marks physical (True) or sensor (False) bodies
 SOLID = "solid"
@@ -78,7 +82,7 @@ class CollisionSystem(System):
 
     priority = priorities.COLLISIONS
 
-    def __init__(self, world, *, skin: float = 0.01, separation: float = 1.0) -> None:
+    def __init__(self, world: World, *, skin: float = 0.01, separation: float = 1.0) -> None:
         super().__init__(world)
         if not (np.isfinite(skin) and skin >= 0):
             raise ValueError(f"CollisionSystem skin must be finite and >= 0, got {skin!r}")
@@ -104,19 +108,20 @@ class CollisionSystem(System):
         self.tracker.active = np.array(sorted(keys or []), dtype=np.int64)
 
     # -- registration shortcuts ------------------------------------------------
-    def on(self, type_a: type, type_b: type, handler=None, *, phase: Phase = "enter"):
+    def on(self, type_a: type, type_b: type, handler: Handler | None = None, *,
+           phase: Phase = "enter") -> HandlerOrDecorator:
         """Register a rule handler (see :meth:`HandlerRegistry.on`)."""
         return self.handlers.on(type_a, type_b, handler, phase=phase)
 
-    def on_enter(self, type_a: type, type_b: type, handler=None):
+    def on_enter(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
         """Register a handler for the first step a pair touches."""
         return self.handlers.on_enter(type_a, type_b, handler)
 
-    def on_stay(self, type_a: type, type_b: type, handler=None):
+    def on_stay(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
         """Register a handler for every later step a pair keeps touching."""
         return self.handlers.on_stay(type_a, type_b, handler)
 
-    def on_exit(self, type_a: type, type_b: type, handler=None):
+    def on_exit(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
         """Register a handler for the step a pair stops touching."""
         return self.handlers.on_exit(type_a, type_b, handler)
 
@@ -266,7 +271,7 @@ def _may_match(rules, keys: np.ndarray) -> np.ndarray:
     return keep
 
 
-def collision_plugin(world, **options) -> CollisionSystem:
+def collision_plugin(world: World, **options: Any) -> CollisionSystem:
     """Give ``world`` its CollisionSystem and return it (calling it again returns the same system).
 
     Run it with the other systems, e.g. ``[*physics_systems(world), collision_plugin(world)]``;
@@ -283,7 +288,7 @@ def collision_plugin(world, **options) -> CollisionSystem:
     return system
 
 
-def collisions_of(world) -> CollisionSystem:
+def collisions_of(world: World) -> CollisionSystem:
     """The collision system :func:`collision_plugin` gave ``world`` (LookupError if none)."""
     system = _SYSTEMS.get(world)
     if system is None:

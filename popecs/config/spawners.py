@@ -11,6 +11,7 @@ from popecs.ecs.system import System
 
 if TYPE_CHECKING:
     from popecs.config.prefabs import Prefabs
+    from popecs.ecs.world import World
 
 #: column holding each body's prefab index (-1: not from a prefab)
 PREFAB_COLUMN = "prefab"
@@ -27,7 +28,7 @@ class SpawnerSystem(System):
 
     priority = priorities.RULES - 10
 
-    def __init__(self, world, spawners: dict[str, dict], prefabs: "Prefabs") -> None:
+    def __init__(self, world: World, spawners: dict[str, dict], prefabs: "Prefabs") -> None:
         super().__init__(world)
         self.spawners = spawners
         self.prefabs = prefabs

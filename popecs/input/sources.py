@@ -76,6 +76,7 @@ class GlfwKeyboard(InputSource):
             self._taps.add(key)
 
     def actions(self, world: Any) -> frozenset[str]:
+        """The actions whose keys are down now or were tapped since the last sample."""
         get_key, handle = self._get_key, self.handle
         down = {code for code in self._codes if get_key(handle, code) == _GLFW_PRESS}
         down |= self._taps
@@ -118,6 +119,7 @@ class GlfwGamepad(InputSource):
         return x * scale, y * scale
 
     def sample(self, world: Any) -> InputSample:
+        """The gamepad's bound actions and left-stick axes now (nothing when no gamepad is connected)."""
         state = self._get_state(self.joystick_id)
         if state is None:  # unplugged or not a gamepad
             return InputSample()
@@ -186,6 +188,7 @@ class ScriptedInput(InputSource):
         return cls(fn=fn)
 
     def sample(self, world: Any) -> InputSample:
+        """The scripted events' actions due at the world's current step or time, plus the autopilot's."""
         step = int(world.step_count)
         if self.unit == "step":
             now, eps = float(step), 0.0
@@ -212,6 +215,7 @@ class CombinedSource(InputSource):
         self.sources = list(sources)
 
     def sample(self, world: Any) -> InputSample:
+        """Every source's actions together, and for each axis the value of largest magnitude."""
         actions: set[str] = set()
         axes: dict[str, float] = {}
         for source in self.sources:

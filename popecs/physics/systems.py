@@ -1,11 +1,16 @@
 """The physics systems: forces, integration with edges, and ageing, all over whole columns."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from popecs.ecs import priorities
 from popecs.ecs.system import System
 from popecs.physics.border import apply_edges
+
+if TYPE_CHECKING:
+    from popecs.ecs.world import World
 
 
 class ForceSystem(System):
@@ -108,6 +113,6 @@ class LifecycleSystem(System):
         self.world.flush()
 
 
-def physics_systems(world) -> list[System]:
+def physics_systems(world: World) -> list[System]:
     """The standard physics and lifecycle systems for ``world``."""
     return [ForceSystem(world), IntegrateSystem(world), AgeSystem(world), LifecycleSystem(world)]

@@ -14,8 +14,13 @@ the state and elapsed columns for N critters when no ECS owns them.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from popecs.md2.model import MD2Model
 
 DEFAULT_FPS = 9.0
 
@@ -37,7 +42,8 @@ STATE_CANDIDATES: dict[str, tuple[str, ...]] = {
 }
 
 
-def frame_pairs(first, last, fps, elapsed, loop) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def frame_pairs(first: npt.ArrayLike, last: npt.ArrayLike, fps: npt.ArrayLike, elapsed: npt.ArrayLike,
+                loop: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(frame_a int32, frame_b int32, blend float32) for N instances at once.
 
     Arguments are (N,) arrays or scalars: the inclusive frame range, frames
@@ -91,7 +97,7 @@ class AnimationSet:
         self.loop = np.array([a.loop for a in animations], dtype=bool)
 
     @classmethod
-    def for_model(cls, model, default_fps: float = DEFAULT_FPS) -> "AnimationSet":
+    def for_model(cls, model: MD2Model, default_fps: float = DEFAULT_FPS) -> "AnimationSet":
         """Game states (stand, run, jump, pain, death ...) plus every named range of ``model``.
 
         Ranges come from ``model.animations`` (derived from frame names);
@@ -137,7 +143,7 @@ class AnimationSet:
     def __getitem__(self, name: str) -> Animation:
         return self.animations[self.index(name)]
 
-    def frames(self, state_ids, elapsed) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def frames(self, state_ids: npt.ArrayLike, elapsed: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(frame_a, frame_b, blend) for (N,) state ids and seconds elapsed in each state."""
         ids = np.asarray(state_ids, dtype=np.int64)
         return frame_pairs(self.first[ids], self.last[ids], self.fps[ids], elapsed, self.loop[ids])
@@ -155,7 +161,7 @@ class AnimationClocks:
         self.state = np.full(count, animations.index(state), dtype=np.int32)
         self.elapsed = np.zeros(count, dtype=np.float64)
 
-    def set_state(self, which, state: str) -> None:
+    def set_state(self, which: npt.ArrayLike, state: str) -> None:
         """Switch the critters selected by ``which`` (index array or mask) to ``state``.
 
         A critter already in that state keeps its clock, so setting "run"

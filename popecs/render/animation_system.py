@@ -11,6 +11,7 @@ they walk.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,6 +20,9 @@ from popecs.ecs.components import Health
 from popecs.ecs.system import System
 from popecs.render.animation import AnimationSet
 from popecs.render.components import KIND_CODES
+
+if TYPE_CHECKING:
+    from popecs.ecs.world import World
 
 MD2 = KIND_CODES["md2"]
 
@@ -34,7 +38,7 @@ class MD2AnimationSystem(System):
     priority = priorities.ANIMATION
     keeps_time = True  # a death plays out while the game is over
 
-    def __init__(self, world, animation_sets: list[AnimationSet], *, auto: bool = True,
+    def __init__(self, world: World, animation_sets: list[AnimationSet], *, auto: bool = True,
                  run_speed: float = 0.2, ground_gap: float = 0.05, pain_time: float = 0.3) -> None:
         super().__init__(world)
         self.animation_sets = animation_sets

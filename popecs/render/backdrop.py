@@ -5,6 +5,8 @@ world's columns or RNG, and so never changes the simulation or its digest.
 """
 from __future__ import annotations
 
+from typing import Sequence
+
 import numpy as np
 
 from popecs.camera import Camera
@@ -18,7 +20,8 @@ class Backdrop:
     """Hills along the bottom of the border and clouds in its upper third."""
 
     def __init__(self, border: Border, *, hills: int = 0, clouds: int = 0, seed: int = 0,
-                 hill_color=(0.42, 0.68, 0.35), cloud_color=(1.0, 1.0, 1.0, 0.85)) -> None:
+                 hill_color: Sequence[float] = (0.42, 0.68, 0.35),
+                 cloud_color: Sequence[float] = (1.0, 1.0, 1.0, 0.85)) -> None:
         rng = np.random.default_rng(seed)
         b = border
         h = b.height

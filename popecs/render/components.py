@@ -7,11 +7,15 @@ animation state) so drawing reads whole columns, never per-entity Python.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.components import component
+
+if TYPE_CHECKING:
+    from popecs.ecs.world import World
 
 SPRITE_KINDS = ("none", "circle", "polygon", "texture", "md2")
 KIND_CODES = {name: code for code, name in enumerate(SPRITE_KINDS)}
@@ -54,7 +58,7 @@ class Sprite:
         self.color = color
 
 
-def add_sprite_columns(world) -> None:
+def add_sprite_columns(world: World) -> None:
     """Give ``world`` the sprite columns (idempotent)."""
     for name, spec in SPRITE_COLUMNS.items():
         world.add_column(name, spec)

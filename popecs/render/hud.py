@@ -12,12 +12,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Sequence, Union
 
 import moderngl
 import numpy as np
 
 from popecs.render.shaders import load_program
 from popecs.render.stats import RenderStats
+
+if TYPE_CHECKING:
+    from PIL import ImageFont
+
+    #: a font Pillow can draw with (a TrueType font, or its built-in bitmap font)
+    Font = Union[ImageFont.FreeTypeFont, ImageFont.ImageFont]
 
 FONT_CANDIDATES = (
     "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf",
@@ -26,7 +33,7 @@ FONT_CANDIDATES = (
 CORNERS = np.array([[0, 0], [1, 0], [0, 1], [1, 1]], dtype=np.float32)
 
 
-def load_font(size: int, path: str | None = None):
+def load_font(size: int, path: str | None = None) -> Font:
     """A Pillow font of ``size`` px: ``path``, else DejaVu Sans when installed, else Pillow's default."""
     from PIL import ImageFont
 
@@ -38,7 +45,8 @@ def load_font(size: int, path: str | None = None):
     return ImageFont.load_default(size)
 
 
-def rasterise(text: str, font, color=(255, 255, 255, 255), shadow=(0, 0, 0, 200)) -> np.ndarray:
+def rasterise(text: str, font: Font, color: Sequence[int] = (255, 255, 255, 255),
+              shadow: tuple[int, int, int, int] = (0, 0, 0, 200)) -> np.ndarray:
     """``text`` (may have several lines) as an (h, w, 4) uint8 RGBA image with a 1 px drop shadow."""
     from PIL import Image, ImageDraw
 

@@ -20,9 +20,11 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import moderngl
 import numpy as np
+import numpy.typing as npt
 
 from popecs.camera import Camera, gl_bytes
 from popecs.render.buffers import InstanceBuffer, vertex_array
@@ -30,13 +32,16 @@ from popecs.render.shaders import load_program
 from popecs.render.skins import resolve_skin
 from popecs.render.stats import RenderStats
 
+if TYPE_CHECKING:
+    from popecs.md2.model import MD2Model
+
 ROW_FLOATS = 8
 INSTANCE_ATTRS = [("3f", "i_pos"), ("1f", "i_yaw"), ("1f", "i_scale"), ("2f", "i_frames"), ("1f", "i_blend")]
 FRAME_TEXTURE_WIDTH = 4096
 LIGHT = np.array([-0.4, 0.6, 0.7], dtype=np.float32) / np.linalg.norm([-0.4, 0.6, 0.7])
 
 
-def scale_for_radius(model, radius: float) -> float:
+def scale_for_radius(model: MD2Model, radius: float) -> float:
     """Pop's cSpriteQuake scale: ``radius / (0.85 * model.mean_radius())``."""
     mean = float(model.mean_radius())
     return float(radius) / (0.85 * mean) if mean > 0 else 1.0
@@ -81,7 +86,7 @@ class MD2Renderer:
         self._cpu_program: moderngl.Program | None = None
 
     # -- upload ----------------------------------------------------------------
-    def upload(self, model, skin: str | os.PathLike | np.ndarray | None = None,
+    def upload(self, model: MD2Model, skin: str | os.PathLike | np.ndarray | None = None,
                model_path: str | os.PathLike | None = None, *, center: bool = True) -> MD2Mesh:
         """Send ``model`` (a popecs.md2.MD2Model) to the GPU once; returns its MD2Mesh.
 
@@ -138,8 +143,8 @@ class MD2Renderer:
         mesh.skin.use(location=0)
         program["u_skin"].value = 0
 
-    def draw(self, mesh: MD2Mesh, view: Camera | np.ndarray, positions: np.ndarray, headings, scales,
-             frame_a, frame_b, blend) -> int:
+    def draw(self, mesh: MD2Mesh, view: Camera | np.ndarray, positions: np.ndarray, headings: npt.ArrayLike,
+             scales: npt.ArrayLike, frame_a: npt.ArrayLike, frame_b: npt.ArrayLike, blend: npt.ArrayLike) -> int:
         """Draw N instances of ``mesh`` in one draw call; returns N.
 
         ``positions`` is (N, 2) world x, y (z = 0) or (N, 3); ``headings``
@@ -173,8 +178,9 @@ class MD2Renderer:
         return n
 
     # -- the CPU baseline ------------------------------------------------------
-    def draw_cpu(self, mesh: MD2Mesh, view: Camera | np.ndarray, positions: np.ndarray, headings, scales,
-                 frame_a, frame_b, blend) -> int:
+    def draw_cpu(self, mesh: MD2Mesh, view: Camera | np.ndarray, positions: np.ndarray, headings: npt.ArrayLike,
+                 scales: npt.ArrayLike, frame_a: npt.ArrayLike, frame_b: npt.ArrayLike,
+                 blend: npt.ArrayLike) -> int:
         """Same arguments as :meth:`draw`; interpolates on the CPU, one upload + draw call per instance."""
         if self._cpu_program is None:
             self._cpu_program = load_program(self.ctx, "md2_cpu")

@@ -9,8 +9,12 @@ from __future__ import annotations
 import logging
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from popecs.md2.model import MD2Model
 
 log = logging.getLogger(__name__)
 
@@ -31,7 +35,7 @@ def _warn_once(key: str, message: str) -> None:
         log.warning(message)
 
 
-def resolve_skin(skin: str | os.PathLike | np.ndarray | None, model=None,
+def resolve_skin(skin: str | os.PathLike | np.ndarray | None, model: MD2Model | None = None,
                  model_path: str | os.PathLike | None = None) -> tuple[np.ndarray, bool]:
     """The skin to draw a model with: (rgba (h, w, 4) uint8, is_checker).
 

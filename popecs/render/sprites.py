@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import moderngl
 import numpy as np
+import numpy.typing as npt
 
 from popecs.camera import Camera, gl_bytes
 from popecs.render.buffers import InstanceBuffer, vertex_array
@@ -39,7 +40,8 @@ INSTANCE_ATTRS = [("2f", "i_pos"), ("1f", "i_size"), ("1f", "i_rot"), ("4f", "i_
 QUAD_CORNERS = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1]], dtype=np.float32)
 
 
-def pack_instances(out: np.ndarray, positions: np.ndarray, sizes, colors, rotations=None, layers=None) -> None:
+def pack_instances(out: np.ndarray, positions: np.ndarray, sizes: npt.ArrayLike, colors: npt.ArrayLike,
+                   rotations: npt.ArrayLike | None = None, layers: npt.ArrayLike | None = None) -> None:
     """Fill an (N, 9) float32 array with instance rows from column arrays (broadcasting scalars)."""
     out[:, 0:2] = positions
     out[:, 2] = sizes
@@ -176,7 +178,8 @@ class SpriteRenderer:
         return n
 
     # -- instanced batches -------------------------------------------------------
-    def draw_circles(self, camera: Camera, positions: np.ndarray, radii, colors, rotations=None) -> int:
+    def draw_circles(self, camera: Camera, positions: np.ndarray, radii: npt.ArrayLike, colors: npt.ArrayLike,
+                     rotations: npt.ArrayLike | None = None) -> int:
         """Shaded balls at ``positions`` (N, 2) with ``radii`` (N,) or scalar; one draw call.
 
         Returns the number of instances drawn. Rotations are accepted for a
@@ -196,14 +199,15 @@ class SpriteRenderer:
         self.stats.record("circles", n)
         return n
 
-    def draw_polygons(self, camera: Camera, sides: int, positions: np.ndarray, radii, colors, rotations=None) -> int:
+    def draw_polygons(self, camera: Camera, sides: int, positions: np.ndarray, radii: npt.ArrayLike,
+                      colors: npt.ArrayLike, rotations: npt.ArrayLike | None = None) -> int:
         """Regular ``sides``-gons (circumradius ``radii``), one draw call for the batch."""
         key = ("ngon", int(sides))
         mesh = None if key in self._meshes else PolygonMesh.regular(int(sides))
         return self.draw_mesh(camera, mesh, positions, radii, colors, rotations, key=key)
 
-    def draw_mesh(self, camera: Camera, mesh: PolygonMesh | None, positions: np.ndarray, sizes, colors,
-                  rotations=None, key: object | None = None) -> int:
+    def draw_mesh(self, camera: Camera, mesh: PolygonMesh | None, positions: np.ndarray, sizes: npt.ArrayLike,
+                  colors: npt.ArrayLike, rotations: npt.ArrayLike | None = None, key: object | None = None) -> int:
         """Custom polygons: ``mesh`` instanced at each position, scaled by ``sizes``; one draw call.
 
         ``key`` caches the mesh's GPU buffers (default: the mesh object's id).
@@ -222,8 +226,9 @@ class SpriteRenderer:
             self.stats.record("polygons", n)
         return n
 
-    def draw_textured(self, camera: Camera, textures: TextureArray, positions: np.ndarray, sizes, layers,
-                      colors=(1.0, 1.0, 1.0, 1.0), rotations=None) -> int:
+    def draw_textured(self, camera: Camera, textures: TextureArray, positions: np.ndarray, sizes: npt.ArrayLike,
+                      layers: npt.ArrayLike, colors: npt.ArrayLike = (1.0, 1.0, 1.0, 1.0),
+                      rotations: npt.ArrayLike | None = None) -> int:
         """Textured quads from ``textures`` (layer per instance), tinted by ``colors``; one draw call."""
         n = self._fill("textured", positions, sizes, colors, rotations, layers)
         if n:
@@ -235,7 +240,8 @@ class SpriteRenderer:
         return n
 
     # -- the per-entity baseline ---------------------------------------------
-    def draw_circles_per_entity(self, camera: Camera, positions: np.ndarray, radii, colors) -> int:
+    def draw_circles_per_entity(self, camera: Camera, positions: np.ndarray, radii: npt.ArrayLike,
+                                colors: npt.ArrayLike) -> int:
         """One uniform update and one draw call per circle: the slow path benchmarks compare against."""
         from popecs.render.shaders import compile_program, shader_source
 
