@@ -80,8 +80,13 @@ class Drag(Force):
         rate = self.coefficient / columns.mass[rows]
         if dt > 0:
             # (1 - exp(-k dt)) / dt, written with expm1 for small k dt; tends to k as dt -> 0
-            rate = -np.expm1(-rate * dt) / dt
-        return (self._wind - vel) * rate[:, None]
+            rate = np.expm1(-rate * dt)
+            rate *= -1.0 / dt
+        out = np.empty(vel.shape)
+        for axis in (0, 1):  # column by column: numpy broadcasts (N, 2) against (2,) slowly
+            np.subtract(self._wind[axis], vel[:, axis], out=out[:, axis])
+            out[:, axis] *= rate
+        return out
 
 
 @component

@@ -33,7 +33,12 @@ class ForceSystem(System):
             if count == 0:
                 continue
             rows = slice(None) if count == n else np.flatnonzero(has)
-            force_acc[rows] += force.acceleration(cols, rows, dt)
+            acc = np.asarray(force.acceleration(cols, rows, dt))
+            if acc.ndim == 1:  # one vector for all: add it column by column (no (N, 2) broadcast)
+                force_acc[rows, 0] += acc[0]
+                force_acc[rows, 1] += acc[1]
+            else:
+                force_acc[rows] += acc
 
 
 class IntegrateSystem(System):
@@ -67,7 +72,10 @@ class IntegrateSystem(System):
         if not np.isfinite(vel).all():  # an overflow (absurd forces): stop those bodies rather than spread inf/NaN
             vel[~np.isfinite(vel)] = 0.0
         max_speed = cols.max_speed
-        speed2 = np.einsum("ij,ij->i", vel, vel)
+        vx, vy = vel[:, 0], vel[:, 1]
+        with np.errstate(over="ignore"):  # a huge speed squares to inf: still "over", and clamped by hypot below
+            speed2 = vx * vx
+            speed2 += vy * vy
         over = speed2 > max_speed * max_speed
         if over.any():
             idx = np.flatnonzero(over)
