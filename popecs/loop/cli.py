@@ -149,6 +149,7 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
     if auto_default:
         # nobody can play without a display: let the bot play and keep a recording
         options.record = str(Path.cwd() / f"{prog}-headless.gif")
+        options.record_scale = 0.5  # a GIF to look at, not a master copy
         args.autopilot = autopilot is not None
         who = "playing itself" if args.autopilot else "running"
         print(f"{prog}: no display found; {who} headless for 600 frames ...", file=sys.stderr)

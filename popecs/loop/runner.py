@@ -28,6 +28,7 @@ class RunOptions:
     size: tuple[int, int] = (1280, 720)
     record: str | None = None         # GIF path (or folder for PNG frames)
     record_every: int = 2             # keep every k-th frame in the recording
+    record_scale: float = 1.0         # recording size relative to the window or image
     screenshot: str | None = None     # PNG of the last frame
     profile: bool = False             # per-system timing overlay
     vsync: bool = True
@@ -119,7 +120,8 @@ def run_headless(game: Any, options: RunOptions, on_frame: Callable[[int], None]
 
         renderer = make_renderer(game, create_headless(*options.size))
         if options.record:
-            recorder = Recorder(options.record, fps=options.fps / max(1, options.record_every), max_frames=10_000)
+            recorder = Recorder(options.record, fps=options.fps / max(1, options.record_every), max_frames=1800,
+                                scale=options.record_scale)
     frame_dt = 1.0 / options.fps
     steps_per_frame = max(1, round(frame_dt / game.dt))
     for frame in range(frames):
@@ -150,7 +152,8 @@ def run_window(game: Any, surface: Any, options: RunOptions, keyboard: Any,
     from popecs.render.capture import Recorder, screenshot
 
     renderer = make_renderer(game, surface)
-    recorder = Recorder(options.record, fps=options.fps / max(1, options.record_every)) if options.record else None
+    recorder = (Recorder(options.record, fps=options.fps / max(1, options.record_every), max_frames=1800,
+                         scale=options.record_scale) if options.record else None)
     shots = Path.cwd()
     handlers = {
         "pause": lambda: setattr(game, "paused", not game.paused),

@@ -28,13 +28,18 @@ class Recorder:
 
     ``path`` ending in ``.gif`` writes one animated GIF at ``fps``; anything
     else is a folder that gets ``frame_00000.png``, ... ``max_frames``
-    bounds memory (frames beyond it are dropped and counted in ``dropped``).
+    bounds memory (frames beyond it are dropped and counted in ``dropped``);
+    ``scale`` < 1 keeps smaller frames (a 0.5 recording of 1280x720 holds
+    640x360 RGB, a sixteenth of the memory of full RGBA).
     """
 
-    def __init__(self, path: str | os.PathLike, fps: float = 30.0, max_frames: int = 600) -> None:
+    def __init__(self, path: str | os.PathLike, fps: float = 30.0, max_frames: int = 600, scale: float = 1.0) -> None:
+        if not 0 < scale <= 1:
+            raise ValueError(f"recording scale must be in (0, 1], got {scale!r}")
         self.path = Path(path)
         self.fps = float(fps)
         self.max_frames = int(max_frames)
+        self.scale = float(scale)
         self.frames: list[np.ndarray] = []
         self.dropped = 0
 
@@ -47,7 +52,14 @@ class Recorder:
         if len(self.frames) >= self.max_frames:
             self.dropped += 1
             return
-        self.frames.append(np.asarray(rgba, dtype=np.uint8))
+        rgb = np.asarray(rgba, dtype=np.uint8)[..., :3]
+        if self.scale != 1.0:
+            from PIL import Image
+
+            h, w = rgb.shape[:2]
+            size = (max(1, round(w * self.scale)), max(1, round(h * self.scale)))
+            rgb = np.asarray(Image.fromarray(np.ascontiguousarray(rgb), "RGB").resize(size, Image.BILINEAR))
+        self.frames.append(np.ascontiguousarray(rgb))
 
     def save(self) -> Path:
         """Write the frames; returns the GIF path or the PNG folder."""
@@ -57,13 +69,13 @@ class Recorder:
             raise ValueError(f"nothing to write to {self.path}: no frames were recorded")
         if self.path.suffix.lower() == ".gif":
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            images = [Image.fromarray(f, "RGBA").convert("RGB") for f in self.frames]
+            images = [Image.fromarray(f, "RGB") for f in self.frames]
             images[0].save(self.path, save_all=True, append_images=images[1:],
                            duration=max(1, round(1000.0 / self.fps)), loop=0)
             return self.path
         self.path.mkdir(parents=True, exist_ok=True)
         for i, f in enumerate(self.frames):
-            Image.fromarray(f, "RGBA").save(self.path / f"frame_{i:05d}.png")
+            Image.fromarray(f, "RGB").save(self.path / f"frame_{i:05d}.png")
         return self.path
 
 
