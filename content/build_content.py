@@ -228,8 +228,8 @@ def hopper_skin() -> Image.Image:
     d = ImageDraw.Draw(img)
     d.rectangle(REGIONS["head"], fill=(236, 188, 150))
     d.rectangle((0, 0, 63, 8), fill=(92, 56, 30))  # hair on top
-    for ex in (27, 36):  # eyes and mouth on the +x side of the head (theta = 0 at the seam)
-        d.ellipse((ex - 2, 12, ex + 2, 16), fill=(30, 30, 60))
+    d.rectangle((22, 0, 42, 22), fill=(92, 56, 30))  # hair at the back of the head (theta = pi mid-region)
+    # the face is at the seam (theta = 0, facing +x): an eye either side of it, and the mouth
     d.ellipse((0, 12, 4, 16), fill=(30, 30, 60))
     d.ellipse((59, 12, 63, 16), fill=(30, 30, 60))
     d.line((0, 22, 5, 22), fill=(160, 60, 60), width=2)
