@@ -88,37 +88,31 @@ def _model_problem(cfg: Any) -> str:
     return ""
 
 
-def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: Autopilot | None = None,
-              prog: str | None = None, description: str = "") -> int:
-    """Run the game configured by ``config`` from the command line; returns the exit code."""
-    config = Path(config)
-    prog = prog or config.parent.name
-    args = parse_args(argv, prog, config, description or f"{prog}, a popecs game.")
+class _Stop(Exception):
+    """A start-up problem: one line for the user, exit code 2."""
+
+
+def _build(args: argparse.Namespace) -> tuple[Any, Any, Any]:
+    """(config, game, replay source or None), or _Stop with the one line that says what is wrong."""
     from popecs.config.errors import ConfigError
     from popecs.config.game import ConfiguredGame
     from popecs.config.loader import check_hud_fields, load_config
     from popecs.ecs.persist import SaveFileError
     from popecs.ecs.validate import ComponentValueError
+    from popecs.input import ReplayError, ReplaySource
     from popecs.md2.errors import MD2Error
-    from popecs.input import Recorder, ReplayError, ReplaySource, ScriptedInput
-    from popecs.loop.runner import RunOptions, run_headless, run_window
-    from popecs.render.context import RenderContextError, display_available
-
-    def fail(message: str) -> int:
-        print(f"{prog}: {message}", file=sys.stderr)
-        return 2
 
     for flag, path in (("--save", args.save), ("--record", args.record), ("--screenshot", args.screenshot),
                        ("--record-input", args.record_input)):
         problem = output_problem(flag, path)
         if problem:
-            return fail(problem)
+            raise _Stop(problem)
     cfg = None
     try:
         cfg = load_config(args.config)
         if args.balls:
             if "extra_balls" not in cfg.rules:
-                return fail("this game has no --balls (its rules have no extra_balls parameter)")
+                raise _Stop("this game has no --balls (its rules have no extra_balls parameter)")
             cfg.rules["extra_balls"] = args.balls
         game = ConfiguredGame(cfg, seed=args.seed)
         check_hud_fields(cfg, game.status())
@@ -129,67 +123,89 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
             replay = ReplaySource.load(args.replay, game=cfg.game["name"], dt=game.dt, seed=game.world.seed)
             if replay.start_step != game.world.step_count:
                 loaded = f"the loaded save is at step {game.world.step_count}" if args.load else "no save was loaded"
-                return fail(f"{args.replay}: recorded from step {replay.start_step}, but {loaded}; "
+                raise _Stop(f"{args.replay}: recorded from step {replay.start_step}, but {loaded}; "
                             "load the same save first (--load)")
     except (ConfigError, SaveFileError, ReplayError) as exc:
-        return fail(str(exc))
+        raise _Stop(str(exc)) from None
     except MD2Error as exc:
         where = _model_problem(cfg) if cfg is not None else ""
-        return fail(f"{cfg.file}: {where}" if where else f"{args.config}: MD2 model: {exc}")
+        raise _Stop(f"{cfg.file}: {where}" if where else f"{args.config}: MD2 model: {exc}") from None
     except (ComponentValueError, OverflowError, ValueError) as exc:
-        return fail(f"{args.config}: cannot build the game: {exc}")
+        raise _Stop(f"{args.config}: cannot build the game: {exc}") from None
+    return cfg, game, replay
+
+
+def _play(args: argparse.Namespace, prog: str, cfg: Any, game: Any, replay: Any,
+          autopilot: Autopilot | None) -> dict[str, Any]:
+    """Run the game as the flags say (window or headless); returns the runner's result."""
+    from popecs.input import Recorder, ScriptedInput
+    from popecs.loop.runner import RunOptions, run_headless, run_window
+    from popecs.render.context import GlfwWindow, RenderContextError, display_available
+
     headless = args.headless or not display_available() or replay is not None
-    if args.autopilot and autopilot is None:
-        print(f"{prog}: this game has no autopilot", file=sys.stderr)
-        return 2
-    auto_default = headless and not any([args.headless, args.frames, args.seconds, args.record, args.screenshot, args.json,
-                                         args.autopilot, args.save, args.replay, args.record_input])
-    options = RunOptions(headless=headless, frames=args.frames, seconds=args.seconds, size=args.size, record=args.record,
-                         screenshot=args.screenshot, profile=args.profile)
+    auto_default = headless and not any([args.headless, args.frames, args.seconds, args.record, args.screenshot,
+                                         args.json, args.autopilot, args.save, args.replay, args.record_input])
+    options = RunOptions(headless=headless, frames=args.frames, seconds=args.seconds, size=args.size,
+                         record=args.record, screenshot=args.screenshot, profile=args.profile)
+    use_bot = args.autopilot
     if auto_default:
         # nobody can play without a display: let the bot play and keep a recording
         options.record = str(Path.cwd() / f"{prog}-headless.gif")
         options.record_scale = 0.5  # a GIF to look at, not a master copy
-        args.autopilot = autopilot is not None
-        who = "playing itself" if args.autopilot else "running"
+        use_bot = autopilot is not None
+        who = "playing itself" if use_bot else "running"
         print(f"{prog}: no display found; {who} headless for 600 frames ...", file=sys.stderr)
-    bot = ScriptedInput.autopilot(autopilot) if args.autopilot else None
+    bot = ScriptedInput.autopilot(autopilot) if use_bot else None
     surface = None
     if not headless:
         try:
-            from popecs.render.context import GlfwWindow
             surface = GlfwWindow(*args.size, title=cfg.game["title"], vsync=True)
         except RenderContextError as exc:
             print(f"{prog}: {exc}; running headless instead", file=sys.stderr)
-            options.headless = headless = True
-    def recorded(source):
+            headless = options.headless = True
+
+    def recorded(source: Any) -> Any:
         if not args.record_input:
             return source
         return Recorder(source, game=cfg.game["name"], dt=game.dt, seed=game.world.seed)
 
-    if headless:
-        if options.frames is None and args.seconds is not None:
-            options.frames = round(args.seconds * options.fps)  # seconds of game time
-        if replay is not None:
-            game.input.source = replay
-            if options.frames is None:  # to the end of the recording
-                options.frames = -(-replay.steps // max(1, round(1.0 / (options.fps * game.dt))))
-        else:
-            game.input.source = recorded(bot)
-        try:
-            result = run_headless(game, options)
-        except RenderContextError as exc:
-            print(f"{prog}: {exc}", file=sys.stderr)
-            return 2
-    else:
+    if not headless:
         from popecs.input.sources import glfw_controls
 
         controls = glfw_controls(surface, cfg.key_bindings)
         game.input.source = recorded(bot or controls)
         try:
-            result = run_window(game, surface, options, controls)
+            return run_window(game, surface, options, controls)
         finally:
             surface.release()
+    if options.frames is None and args.seconds is not None:
+        options.frames = round(args.seconds * options.fps)  # seconds of game time
+    if replay is not None:
+        game.input.source = replay
+        if options.frames is None:  # to the end of the recording
+            options.frames = -(-replay.steps // max(1, round(1.0 / (options.fps * game.dt))))
+    else:
+        game.input.source = recorded(bot)
+    try:
+        return run_headless(game, options)
+    except RenderContextError as exc:
+        raise _Stop(str(exc)) from None
+
+
+def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: Autopilot | None = None,
+              prog: str | None = None, description: str = "") -> int:
+    """Run the game configured by ``config`` from the command line; returns the exit code."""
+    config = Path(config)
+    prog = prog or config.parent.name
+    args = parse_args(argv, prog, config, description or f"{prog}, a popecs game.")
+    try:
+        if args.autopilot and autopilot is None:
+            raise _Stop("this game has no autopilot")
+        cfg, game, replay = _build(args)
+        result = _play(args, prog, cfg, game, replay, autopilot)
+    except _Stop as stop:
+        print(f"{prog}: {stop}", file=sys.stderr)
+        return 2
     if args.save:
         game.save(args.save)
         result["saved"] = args.save
