@@ -12,7 +12,13 @@ import logging
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
+
+if TYPE_CHECKING:
+    from popecs.config.game import ConfiguredGame
+    from popecs.input.sources import InputSource
+    from popecs.render.context import GlfwWindow, Surface
+    from popecs.render.world_renderer import WorldRenderer
 
 log = logging.getLogger(__name__)
 
@@ -34,7 +40,7 @@ class RunOptions:
     vsync: bool = True
 
 
-def hud_update(game: Any, renderer: Any, fps: float | None, profile: bool) -> None:
+def hud_update(game: ConfiguredGame, renderer: WorldRenderer, fps: float | None, profile: bool) -> None:
     """Put the game's status (score, health, ... as its [hud] says), FPS and messages on the HUD."""
     status = game.status()
     hud_cfg = game.config.hud
@@ -55,7 +61,7 @@ def hud_update(game: Any, renderer: Any, fps: float | None, profile: bool) -> No
     renderer.hud.set_timings(game.profiler.medians() if profile or hud_cfg["show_profile"] else None, (14, 44))
 
 
-def make_renderer(game: Any, surface: Any) -> Any:
+def make_renderer(game: ConfiguredGame, surface: Surface) -> WorldRenderer:
     """A WorldRenderer for ``game`` on ``surface``, with the camera its configuration describes."""
     from popecs.render.backdrop import Backdrop
     from popecs.render.world_renderer import ModelEntry, WorldRenderer, camera_for
@@ -79,7 +85,7 @@ def make_renderer(game: Any, surface: Any) -> Any:
     return renderer
 
 
-def follow(game: Any, renderer: Any, alpha: float = 1.0, jump: bool = False) -> None:
+def follow(game: ConfiguredGame, renderer: WorldRenderer, alpha: float = 1.0, jump: bool = False) -> None:
     """Track the player with the camera (``jump``: centre on it at once)."""
     player = game.player
     if player is None or not game.config.camera["track"]:
@@ -94,7 +100,7 @@ def follow(game: Any, renderer: Any, alpha: float = 1.0, jump: bool = False) -> 
         renderer.camera.track(p)
 
 
-def draw_frame(game: Any, renderer: Any, alpha: float, fps: float | None, profile: bool) -> None:
+def draw_frame(game: ConfiguredGame, renderer: WorldRenderer, alpha: float, fps: float | None, profile: bool) -> None:
     """Camera, HUD and drawing for one frame, each timed into ``game.profiler`` ("camera", "hud", "render")."""
     record = game.profiler.record
     t0 = time.perf_counter()
@@ -109,7 +115,7 @@ def draw_frame(game: Any, renderer: Any, alpha: float, fps: float | None, profil
     record("render", (t3 - t2) * 1000.0)
 
 
-def run_headless(game: Any, options: RunOptions, on_frame: Callable[[int], None] | None = None) -> dict[str, Any]:
+def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[int], None] | None = None) -> dict[str, Any]:
     """Run ``options.frames`` frames offscreen; renders only when recording or taking a screenshot."""
     frames = options.frames if options.frames is not None else 600
     need_pixels = bool(options.record or options.screenshot)
@@ -145,7 +151,7 @@ def run_headless(game: Any, options: RunOptions, on_frame: Callable[[int], None]
     return result
 
 
-def run_window(game: Any, surface: Any, options: RunOptions, keyboard: Any,
+def run_window(game: ConfiguredGame, surface: GlfwWindow, options: RunOptions, keyboard: InputSource,
                commands: dict[str, Callable[[], None]] | None = None) -> dict[str, Any]:
     """The real-time loop: poll events, advance the fixed-step clock, track, draw, swap, until closed."""
     from popecs.input.commands import CommandWatcher
