@@ -53,12 +53,35 @@ def component_from_dict(name: str, data: dict[str, Any]) -> Any:
     for f in dataclasses.fields(cls):
         if f.name in data:
             value = data[f.name]
+            _check_plain(name, f, value)
             if isinstance(f.default, tuple) or "tuple" in str(f.type):
                 value = tuple(value) if isinstance(value, list) else value
             if "frozenset" in str(f.type) and isinstance(value, list):
                 value = frozenset(value)
             kwargs[f.name] = value
     return cls(**kwargs)
+
+
+def _check_plain(component: str, f: dataclasses.Field, value: Any) -> None:
+    """Refuse a saved value whose kind differs from the field default's (a number where text was ...)."""
+    default = f.default if f.default is not dataclasses.MISSING else None
+    if default is None or value is None:
+        return
+    kinds: tuple[type, ...]
+    if isinstance(default, bool):
+        kinds = (bool,)
+    elif isinstance(default, (int, float)):
+        kinds = (int, float)
+    elif isinstance(default, str):
+        kinds = (str,)
+    elif isinstance(default, tuple):
+        kinds = (list, tuple)
+    else:
+        return
+    if not isinstance(value, kinds) or (kinds == (int, float) and isinstance(value, bool)):
+        raise TypeError(f"{component}.{f.name} must be like {default!r}, got {value!r}")
+    if isinstance(default, int) and not isinstance(default, bool) and isinstance(value, float) and not value.is_integer():
+        raise TypeError(f"{component}.{f.name} must be a whole number, got {value!r}")
 
 
 _TAGS: dict[str, type] = {}

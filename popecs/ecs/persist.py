@@ -204,6 +204,13 @@ def _parse(data: bytes, where: str, game: str, world: World) -> _Parsed:
     body_ids = cols["entity"].tolist()
     if len(set(ids)) != len(ids) or not set(body_ids) <= set(ids) or len(set(body_ids)) != len(body_ids):
         raise fail("entity table is inconsistent with the columns")
+    if ids and (min(ids) < 1 or doc["next_entity"] <= max(ids)):
+        raise fail(f"entity ids must be >= 1 and below next_entity {doc['next_entity']}, got {min(ids)}..{max(ids)}")
+    if doc["step_count"] < 0 or doc["seed"] < 0:
+        raise fail(f"step_count and seed must be >= 0, got {doc['step_count']} and {doc['seed']}")
+    pending = doc["pending_deletes"]
+    if len(set(pending)) != len(pending) or not set(pending) <= set(ids):
+        raise fail("pending deletes name entities that are not in the save (or name one twice)")
     doc["_border"], doc["_shape"], doc["_rng"] = border, shape, rng
     return _Parsed(doc, cols, components, forces)
 

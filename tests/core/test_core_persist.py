@@ -140,7 +140,8 @@ def _forged(data: bytes, edit) -> bytes:
     return _PREFIX.pack(magic, version, len(h)) + h + payload
 
 
-@pytest.mark.parametrize("what", ["seed", "nan_position", "negative_radius", "resources", "hook"])
+@pytest.mark.parametrize("what", ["seed", "nan_position", "negative_radius", "resources", "hook", "next_entity",
+                                  "health_text", "ghost_delete"])
 def test_forged_saves_with_valid_checksums_are_refused_whole(what):
     from popecs.collisions.system import collision_plugin
 
@@ -159,6 +160,14 @@ def test_forged_saves_with_valid_checksums_are_refused_whole(what):
             doc["resources"] = 5
         elif what == "hook":
             doc["hooks"]["collisions.touching"] = ["not", "keys"]
+        elif what == "next_entity":
+            doc["next_entity"] = 0  # new spawns would reuse live ids
+        elif what == "health_text":
+            healths = [comp for _, comps in doc["entities"] for comp in comps if comp[0] == "Health"]
+            assert healths
+            healths[0][1]["value"] = "x"
+        elif what == "ghost_delete":
+            doc["pending_deletes"] = [999]
 
     data = _forged(dumps(g.world, game="test"), edit)
     other = make_game(seed=5)
