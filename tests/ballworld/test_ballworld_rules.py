@@ -205,6 +205,8 @@ def test_restart_forgets_the_old_world_but_keeps_the_clock():
     game.run_steps(100)
     w = game.world
     w.resources["spawned"]["ball"] = 999
+    # contacts the collision system remembers, between entity ids 1 and 2 (which the new world will reuse)
+    game.collisions.tracker.active = np.array([(1 << 32) | 2], dtype=np.int64)
     steps = w.step_count
     game.restart()
     assert w.step_count == steps and w.resources["restarts"] == 1
