@@ -7,6 +7,7 @@ configuration and the rules from there.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import keyword
 import sys
 from pathlib import Path
@@ -143,6 +144,8 @@ def create_game(name: str, into: str | Path = ".") -> Path:
     folder = into / name
     if folder.exists():
         raise ValueError(f"{folder} already exists; choose another name or remove it")
+    if name in sys.stdlib_module_names or importlib.util.find_spec(name) is not None:
+        raise ValueError(f"{name!r} is already a Python module here (the game would shadow it); choose another name")
     module = f"{into.resolve().name}.{name}" if (into / "__init__.py").exists() else name
     fill = {"name": name, "title": name.replace("_", " ").title(), "module": module}
     folder.mkdir()

@@ -80,7 +80,7 @@ def check_table(data: Any, schema: dict[str, Field], file: str, where: str) -> d
             values = value if isinstance(value, list) else [value]
             for item in values:
                 if item not in field.choices:
-                    raise ConfigError(file, path, f"must be one of {', '.join(field.choices)}, got {item!r}")
+                    raise ConfigError(file, path, f"must be one of {', '.join(repr(c) for c in field.choices)}, got {item!r}")
         out[key] = value
     return out
 

@@ -125,9 +125,9 @@ class MD2Model:
         try:
             t = float(t)
         except (TypeError, ValueError):
-            raise MD2Error(f"interpolate: t must be a number in 0..1, got {t!r}") from None
+            raise MD2Error(f"interpolate: t must be a number (0 gives frame_a, 1 frame_b), got {t!r}") from None
         if not np.isfinite(t):
-            raise MD2Error(f"interpolate: t must be a finite number in 0..1, got {t!r}")
+            raise MD2Error(f"interpolate: t must be a finite number (0 gives frame_a, 1 frame_b), got {t!r}")
         t = np.float32(t)
         pos = self.positions[a] + (self.positions[b] - self.positions[a]) * t
         nrm = self.normals[a] + (self.normals[b] - self.normals[a]) * t

@@ -48,3 +48,9 @@ def test_new_game_rules_work(tmp_path, monkeypatch):
 def test_bad_names_are_refused(tmp_path, name):
     with pytest.raises(ValueError, match="lower-case Python identifier"):
         create_game(name, tmp_path)
+
+
+@pytest.mark.parametrize("name", ["json", "random", "numpy", "popecs"])
+def test_names_that_would_shadow_a_module_are_refused(tmp_path, name):
+    with pytest.raises(ValueError, match="already a Python module"):
+        create_game(name, tmp_path)
