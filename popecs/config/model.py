@@ -16,7 +16,7 @@ MAX_COUNT = 1_000_000
 GAME = {
     "name": Field("str", doc="identifier of the game (save and replay files check it)"),
     "title": Field("str", "popecs game"),
-    "seed": Field("int", 0),
+    "seed": Field("int", 0, low=0, high=2**63 - 1),
     "step": Field("positive", 1.0 / 120.0, doc="fixed simulation step, seconds (1e-4 to 0.1)", low=1e-4, high=0.1),
     "max_frame": Field("positive", 0.25, doc="longest frame time fed to the clock"),
     "rules": Field("str", "", doc="module with setup(game) and optional step(game)"),

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import math
 import os
 import sys
@@ -53,6 +54,12 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
         p.error("--balls must be >= 0")
     if args.seconds is not None and not (math.isfinite(args.seconds) and args.seconds >= 0):
         p.error(f"--seconds must be a finite number >= 0, got {args.seconds}")
+    if args.seed is not None and args.seed < 0:
+        p.error(f"--seed must be >= 0, got {args.seed}")
+    if args.replay and args.record_input:
+        p.error("--replay and --record-input together would record the recording; use one of them")
+    if args.record and args.frames == 0:
+        p.error("--record needs at least one frame (--frames 0 was given)")
     return args
 
 
@@ -198,6 +205,7 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
     config = Path(config)
     prog = prog or config.parent.name
     args = parse_args(argv, prog, config, description or f"{prog}, a popecs game.")
+    logging.basicConfig(level=logging.WARNING, format=f"{prog}: %(message)s")  # e.g. a missing skin's warning
     try:
         if args.autopilot and autopilot is None:
             raise _Stop("this game has no autopilot")
@@ -206,11 +214,19 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
     except _Stop as stop:
         print(f"{prog}: {stop}", file=sys.stderr)
         return 2
-    if args.save:
-        game.save(args.save)
-        result["saved"] = args.save
-    if args.record_input:
-        result["input_recording"] = str(game.input.source.save(args.record_input))
+    except (OSError, ValueError) as exc:  # writing a recording or screenshot failed at the end of the run
+        print(f"{prog}: the run finished but its output could not be written: {exc}", file=sys.stderr)
+        return 1
+    try:
+        if args.save:
+            game.save(args.save)
+            result["saved"] = args.save
+        if args.record_input:
+            result["input_recording"] = str(game.input.source.save(args.record_input))
+    except OSError as exc:
+        print(f"{prog}: the run finished but {exc.filename or 'its output'} could not be written: "
+              f"{exc.strerror or exc}", file=sys.stderr)
+        return 1
     summary = {**result, **game.summary()}
     try:
         _report(prog, summary, cfg.hud["fields"], as_json=args.json)
@@ -228,5 +244,8 @@ def _report(prog: str, summary: dict[str, Any], fields: list[str], *, as_json: b
     print(f"{prog}: {', '.join(dict.fromkeys(shown))} after {summary['frames']} frames")
     if "recording" in summary:
         print(f"{prog}: recording written to {summary['recording']}")
+    if summary.get("recording_dropped"):
+        print(f"{prog}: the recording kept its first frames; {summary['recording_dropped']} later ones were dropped "
+              "(recordings hold at most 1800 frames)")
     if "screenshot" in summary:
         print(f"{prog}: screenshot written to {summary['screenshot']}")

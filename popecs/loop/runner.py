@@ -143,6 +143,8 @@ def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[
     result: dict[str, Any] = {"frames": frames}
     if recorder is not None:
         result["recording"] = str(recorder.save())
+        if recorder.dropped:
+            result["recording_dropped"] = recorder.dropped
     if renderer is not None and options.screenshot:
         result["screenshot"] = str(renderer.screenshot(options.screenshot))
     if renderer is not None:
@@ -199,4 +201,6 @@ def run_window(game: ConfiguredGame, surface: GlfwWindow, options: RunOptions, k
         result["screenshot"] = str(renderer.screenshot(options.screenshot))
     if recorder is not None:
         result["recording"] = str(recorder.save())
+        if recorder.dropped:
+            result["recording_dropped"] = recorder.dropped
     return result

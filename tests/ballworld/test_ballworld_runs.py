@@ -155,3 +155,12 @@ def test_recorded_inputs_replay_headless_to_the_same_digest(tmp_path):
     assert replayed["state_digest"] == played["state_digest"] and replayed["steps"] == played["steps"]
     code, _, err = cli("--replay", str(rec), "--seed", "9")
     assert code == 2 and "seed" in err
+
+
+def test_flag_conflicts_and_late_write_failures_are_one_line():
+    code, _, err = cli("--replay", "x.popin", "--record-input", "y.popin")
+    assert code == 2 and "--replay and --record-input" in err
+    code, _, err = cli("--headless", "--frames", "0", "--record", "/tmp/never.gif")
+    assert code == 2 and "at least one frame" in err
+    code, _, err = cli("--headless", "--frames", "3", "--save", "/proc/popecs-test.sav")
+    assert code == 1 and "could not be written" in err and "Traceback" not in err
