@@ -34,6 +34,7 @@ class GameConfig:
     hud: dict[str, Any]
     rules: dict[str, Any]
     backdrop: dict[str, Any] = field(default_factory=dict)
+    extra_actions: list[str] = field(default_factory=list)  # the game's own action names ([input].actions)
     rules_module: ModuleType | None = None
     key_bindings: Any = None  # the checked popecs.input.Bindings made from ``bindings``
 
@@ -139,19 +140,19 @@ def _check_mass(density: float, radius: float, file: str, where: str) -> float:
     return mass
 
 
-def _binding_key(mapping: dict[str, Any]) -> str:
+def _binding_key(mapping: dict[str, Any], extra: tuple[str, ...] = ()) -> str:
     """The dotted key of the first ``[input.bindings]`` entry that Bindings.from_config refuses."""
     from popecs.input import BindingError, Bindings
     for action, names in mapping.items():
         if action == "gamepad" and isinstance(names, dict):
             for pad_action, pad_names in names.items():
                 try:
-                    Bindings.from_config({"gamepad": {pad_action: pad_names}})
+                    Bindings.from_config({"gamepad": {pad_action: pad_names}}, extra_actions=extra)
                 except BindingError:
                     return f"input.bindings.gamepad.{pad_action}"
             continue
         try:
-            Bindings.from_config({action: names})
+            Bindings.from_config({action: names}, extra_actions=extra)
         except BindingError:
             return f"input.bindings.{action}"
     return "input.bindings"
@@ -160,11 +161,15 @@ def _binding_key(mapping: dict[str, Any]) -> str:
 def _check_bindings(cfg: GameConfig) -> Any:
     """The game's :class:`~popecs.input.Bindings` from ``[input.bindings]``, or a ConfigError naming the entry."""
     from popecs.input import BindingError, Bindings
+    extra = tuple(cfg.extra_actions)
+    for name in extra:
+        if not name.isidentifier():
+            raise ConfigError(cfg.file, "input.actions", f"action names must be identifiers, got {name!r}")
     try:
-        return Bindings.from_config(cfg.bindings, cfg.file)
+        return Bindings.from_config(cfg.bindings, cfg.file, extra_actions=extra)
     except BindingError as exc:
         message = str(exc).removeprefix(f"{cfg.file}: ")
-        raise ConfigError(cfg.file, _binding_key(cfg.bindings), message) from None
+        raise ConfigError(cfg.file, _binding_key(cfg.bindings, extra), message) from None
 
 
 def _check_listener_actions(listener: dict[str, Any], actions: tuple[str, ...], file: str, where: str) -> None:
@@ -229,13 +234,14 @@ def load_config(path: str | Path) -> GameConfig:
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(file, "", f"cannot read configuration: {exc}") from None
     top = check_table(raw, m.TOP, file, "")
+    input_table = check_table(top["input"], m.INPUT, file, "input")
     cfg = GameConfig(
         path=path.resolve(), game=check_table(top["game"], m.GAME, file, "game"),
         world=check_table(top["world"], m.WORLD, file, "world"),
         camera=check_table(top["camera"], m.CAMERA, file, "camera"),
         layers=check_table(top["collision"], m.COLLISION, file, "collision")["layers"],
         forces={}, prefabs={}, spawn=[], spawners={},
-        bindings=check_table(top["input"], m.INPUT, file, "input")["bindings"],
+        bindings=input_table["bindings"], extra_actions=list(input_table["actions"]),
         hud=check_table(top["hud"], m.HUD, file, "hud"), rules={},
         backdrop=check_table(top["backdrop"], m.BACKDROP, file, "backdrop"))
     cfg.key_bindings = _check_bindings(cfg)

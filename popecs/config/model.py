@@ -125,6 +125,7 @@ HUD = {
 
 INPUT = {
     "bindings": Field("table", {}),
+    "actions": Field("list[str]", [], doc="the game's own action names, beyond popecs' (e.g. \"dash\")"),
 }
 
 TOP = {

@@ -154,3 +154,12 @@ def test_load_config_takes_no_overrides():
     import inspect
     assert list(inspect.signature(load_config).parameters) == ["path"]
     assert not hasattr(load_config(CONFIG), "overrides")
+
+
+def test_a_game_can_declare_its_own_actions(tmp_path):
+    path = broken(tmp_path, "[input.bindings]", '[input]\nactions = ["dash"]\n\n[input.bindings]\ndash = ["LEFT_SHIFT"]')
+    cfg = load_config(path)
+    assert "dash" in cfg.actions and "dash" in cfg.key_bindings.actions
+    bad = broken(tmp_path / "b", "[input.bindings]", '[input.bindings]\ndash = ["LEFT_SHIFT"]')
+    with pytest.raises(ConfigError, match=r"\[input.bindings.dash\]"):
+        load_config(bad)
