@@ -94,6 +94,10 @@ def run_render(args: argparse.Namespace) -> int:
     from popecs.render.context import RenderContextError, create_headless
     from popecs.render.md2_renderer import MD2Renderer
 
+    folder = Path(args.output).resolve().parent
+    if not folder.is_dir():
+        print(f"{PROG} render: -o {args.output}: folder {folder} does not exist", file=sys.stderr)
+        return 2
     model = _load(args.file, "render")
     if model is None:
         return 2
