@@ -8,6 +8,7 @@ when the discs overlap). Coincident centres (distance 0) get the normal
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -46,16 +47,21 @@ class Contacts:
 
 
 def circle_contacts(pos: np.ndarray, radius: np.ndarray, i: np.ndarray, j: np.ndarray,
-                    *, skin: float = 0.0) -> Contacts:
+                    *, skin: float = 0.0, shorten: Callable[[np.ndarray, np.ndarray, np.ndarray], None] | None = None
+                    ) -> Contacts:
     """The pairs among (i, j) whose discs overlap, or come within ``skin`` of touching.
 
     ``pos`` is (N, 2) and ``radius`` (N,); ``i`` and ``j`` index rows.
     Touching exactly (distance == r_i + r_j) is not overlapping.
+    ``shorten(d, i, j)``, when given, may change the deltas ``pos[j] - pos[i]``
+    in place (pairs across a wrapping edge measure the short way round).
     """
     if len(i) == 0:
         return Contacts.empty()
     d = np.take(pos, j, axis=0)  # np.take: much faster than pos[j] for (N, 2) rows
     d -= np.take(pos, i, axis=0)
+    if shorten is not None:
+        shorten(d, i, j)
     dist2 = np.einsum("ij,ij->i", d, d)
     reach = radius[i] + radius[j]
     limit = reach + skin if skin > 0 else reach

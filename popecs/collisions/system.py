@@ -35,11 +35,12 @@ from popecs.collisions.handlers import (CollisionHandlerError, Contact, ContactT
 from popecs.collisions.narrowphase import Contacts, circle_contacts
 from popecs.collisions.response import resolve
 from popecs.collisions.walls import Wall, Walls
+from popecs.collisions.wrap import minimum_image, real_pairs, with_ghosts
 from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.esper_internals import entities_with
 from popecs.ecs.system import System
-from popecs.physics.border import apply_edges
+from popecs.physics.border import WRAP, apply_edges
 
 if TYPE_CHECKING:
     from popecs.ecs.world import World
@@ -146,10 +147,10 @@ class CollisionSystem(System):
         skin = self.skin if tracking else 0.0
         pos, vel, radius = cols.pos, cols.vel, cols.radius
 
-        i, j = self.broadphase.pairs(pos, radius, cols.layer, cols.mask, margin=skin)
+        i, j, shorten = self._candidates(pos, radius, skin)
         stats.candidates = self.broadphase.last_candidates
         stats.pairs = len(i)
-        contacts = circle_contacts(pos, radius, i, j, skin=skin)
+        contacts = circle_contacts(pos, radius, i, j, skin=skin, shorten=shorten)
         overlapping = contacts.depth > 0
         solid = cols.column(SOLID)
         physical = overlapping & solid[contacts.i] & solid[contacts.j]
@@ -172,6 +173,27 @@ class CollisionSystem(System):
         stats.contacts = int(np.count_nonzero(overlapping))
         if tracking:
             self._dispatch(contacts, overlapping)
+
+    def _candidates(self, pos: np.ndarray, radius: np.ndarray, skin: float):
+        """Broadphase pairs, including pairs that meet across a wrapping edge (then with a delta shortener)."""
+        world = self.world
+        cols = world.columns
+        ghosts = None
+        if len(radius) > 1:
+            reach = 2.0 * float(radius.max()) + skin
+            ghosts = with_ghosts(world.border, pos, radius, cols.edge_x, cols.edge_y, reach)
+        if ghosts is None:
+            i, j = self.broadphase.pairs(pos, radius, cols.layer, cols.mask, margin=skin)
+            return i, j, None
+        gpos, source = ghosts
+        gi, gj = self.broadphase.pairs(gpos, radius[source], cols.layer[source], cols.mask[source], margin=skin)
+        i, j = real_pairs(source, gi, gj)
+        border, ex, ey = world.border, cols.edge_x, cols.edge_y
+
+        def shorten(d: np.ndarray, a: np.ndarray, b: np.ndarray) -> None:
+            minimum_image(border, d, (ex[a] == WRAP) & (ex[b] == WRAP), (ey[a] == WRAP) & (ey[b] == WRAP))
+
+        return i, j, shorten
 
     # -- handlers -----------------------------------------------------------------
     def _dispatch(self, contacts: Contacts, overlapping: np.ndarray) -> None:
