@@ -35,12 +35,12 @@ from popecs.collisions.handlers import (CollisionHandlerError, Contact, ContactT
 from popecs.collisions.narrowphase import Contacts, circle_contacts
 from popecs.collisions.response import resolve
 from popecs.collisions.walls import Wall, Walls
-from popecs.collisions.wrap import minimum_image, real_pairs, with_ghosts
+from popecs.collisions.wrap import minimum_image, real_pairs
 from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.esper_internals import entities_with
 from popecs.ecs.system import System
-from popecs.physics.border import WRAP, apply_edges
+from popecs.physics.border import WRAP, apply_edges, wrap_ghosts
 
 if TYPE_CHECKING:
     from popecs.ecs.world import World
@@ -181,7 +181,7 @@ class CollisionSystem(System):
         ghosts = None
         if len(radius) > 1:
             reach = 2.0 * float(radius.max()) + skin
-            ghosts = with_ghosts(world.border, pos, radius, cols.edge_x, cols.edge_y, reach)
+            ghosts = wrap_ghosts(world.border, pos, cols.edge_x, cols.edge_y, reach)
         if ghosts is None:
             i, j = self.broadphase.pairs(pos, radius, cols.layer, cols.mask, margin=skin)
             return i, j, None

@@ -13,38 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from popecs.ecs.border import Border
-from popecs.physics.border import WRAP
+from popecs.physics.border import wrap_ghosts
 
-
-def with_ghosts(border: Border, pos: np.ndarray, radius: np.ndarray, edge_x: np.ndarray, edge_y: np.ndarray,
-                reach: float) -> tuple[np.ndarray, np.ndarray] | None:
-    """(positions, source rows) of the rows plus ghosts of the wrapping bodies within ``reach`` of their border.
-
-    None when no body wraps near an edge (the usual case: nothing to add).
-    """
-    wrap_x, wrap_y = edge_x == WRAP, edge_y == WRAP
-    if not (wrap_x.any() or wrap_y.any()):
-        return None
-    n = len(radius)
-    rows = [np.arange(n)]
-    points = [pos]
-    for axis, codes, lo, hi in ((0, edge_x, border.xmin, border.xmax), (1, edge_y, border.ymin, border.ymax)):
-        span = hi - lo
-        all_pos, all_rows = np.concatenate(points), np.concatenate(rows)
-        wraps = codes[all_rows] == WRAP
-        if not wraps.any():
-            continue
-        c = all_pos[:, axis]
-        for near, shift in ((wraps & (c - lo < reach), span), (wraps & (hi - c < reach), -span)):
-            idx = np.flatnonzero(near)
-            if len(idx):
-                ghost = all_pos[idx].copy()
-                ghost[:, axis] += shift
-                points.append(ghost)
-                rows.append(all_rows[idx])
-    if len(rows) == 1:
-        return None
-    return np.concatenate(points), np.concatenate(rows)
+__all__ = ["minimum_image", "real_pairs", "wrap_ghosts"]
 
 
 def real_pairs(source: np.ndarray, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -13,7 +13,7 @@ import numpy as np
 from popecs.ecs import validate as v
 from popecs.ecs.border import Border, WorldShape
 
-__all__ = ["BOUNCE", "CLAMP", "DIE", "WRAP", "Border", "WorldShape", "apply_edges"]
+__all__ = ["BOUNCE", "CLAMP", "DIE", "WRAP", "Border", "WorldShape", "apply_edges", "wrap_ghosts"]
 
 BOUNCE, WRAP, CLAMP, DIE = (v.EDGE_CODES[n] for n in ("bounce", "wrap", "clamp", "die"))
 
@@ -69,3 +69,37 @@ def apply_edges(border: Border, pos: np.ndarray, vel: np.ndarray, radius: np.nda
     if not parts:
         return np.empty(0, dtype=np.intp)
     return np.unique(np.concatenate(parts))
+
+
+def wrap_ghosts(border: Border, pos: np.ndarray, edge_x: np.ndarray, edge_y: np.ndarray,
+                reach: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """(positions, source rows): every row, plus a copy shifted by the border's size of each body that wraps
+    and lies within ``reach`` of its border (corners get both shifts).
+
+    Collisions use the copies to meet bodies across the edge; drawing uses
+    them to show a straddling body on both sides, as Pop did. None when no
+    body wraps near an edge (the usual case: nothing to add).
+    """
+    wrap_x, wrap_y = edge_x == WRAP, edge_y == WRAP
+    if not (wrap_x.any() or wrap_y.any()):
+        return None
+    n = len(pos)
+    rows = [np.arange(n)]
+    points = [pos]
+    for axis, codes, lo, hi in ((0, edge_x, border.xmin, border.xmax), (1, edge_y, border.ymin, border.ymax)):
+        span = hi - lo
+        all_pos, all_rows = np.concatenate(points), np.concatenate(rows)
+        wraps = codes[all_rows] == WRAP
+        if not wraps.any():
+            continue
+        c = all_pos[:, axis]
+        for near, shift in ((wraps & (c - lo < reach), span), (wraps & (hi - c < reach), -span)):
+            idx = np.flatnonzero(near)
+            if len(idx):
+                ghost = all_pos[idx].copy()
+                ghost[:, axis] += shift
+                points.append(ghost)
+                rows.append(all_rows[idx])
+    if len(rows) == 1:
+        return None
+    return np.concatenate(points), np.concatenate(rows)

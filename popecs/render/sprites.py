@@ -189,10 +189,22 @@ class SpriteRenderer:
         if not n:
             return 0
         pixel = camera.pixel_size()
-        if 2.0 * (float(np.max(radii)) + 1.5 * pixel) / pixel <= self.max_point_size:
+        size_px = 2.0 * (float(np.max(radii)) + 1.5 * pixel) / pixel
+        if size_px <= self.max_point_size:
             self._begin(self._point, camera)
             self.ctx.enable(moderngl.PROGRAM_POINT_SIZE)
-            self._point_vao.render(moderngl.POINTS, vertices=n)
+            # Points are clipped by their centre: a ball whose centre is just off screen would vanish while
+            # part of it should show. Draw through a viewport grown by half a point on every side (a guard
+            # band), with the projection shrunk to match; the framebuffer keeps only what is on screen.
+            x, y, w, h = self.ctx.viewport
+            m = int(np.ceil(size_px / 2)) + 1
+            grow = np.diag([w / (w + 2.0 * m), h / (h + 2.0 * m), 1.0, 1.0])
+            self._point["u_mvp"].write(gl_bytes(grow @ camera.view_projection()))
+            self.ctx.viewport = (x - m, y - m, w + 2 * m, h + 2 * m)
+            try:
+                self._point_vao.render(moderngl.POINTS, vertices=n)
+            finally:
+                self.ctx.viewport = (x, y, w, h)
         else:
             self._begin(self._circle, camera)
             self._circle_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=n)

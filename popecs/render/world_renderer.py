@@ -16,7 +16,7 @@ import numpy as np
 
 from popecs.camera import Camera
 from popecs.ecs.world import World
-from popecs.physics.border import WorldShape
+from popecs.physics.border import WorldShape, wrap_ghosts
 from popecs.render.backdrop import Backdrop
 from popecs.render.components import KIND_CODES
 from popecs.render.hud import Hud
@@ -103,42 +103,50 @@ class WorldRenderer:
         cols = world.columns
         if len(cols):
             pos = interpolated_positions(world, alpha)
-            kind = cols.sprite_kind
             radius = cols.radius * cols.sprite_scale
-            self._draw_circles(pos, radius, kind)
-            self._draw_polygons(pos, radius, kind)
-            self._draw_md2(pos, kind)
+            # a wrapping body that straddles the border is drawn on both sides, as Pop did
+            ghosts = wrap_ghosts(world.border, pos, cols.edge_x, cols.edge_y, float(radius.max()))
+            pos, src = ghosts if ghosts is not None else (pos, np.arange(len(cols)))
+            kind = cols.sprite_kind[src]
+            self._draw_circles(pos, src, kind == CIRCLE)
+            self._draw_polygons(pos, src, kind == POLYGON)
+            self._draw_md2(pos, src, kind == MD2)
         self.hud.draw(surface.size)
         return self.stats
 
-    def _draw_circles(self, pos: np.ndarray, radius: np.ndarray, kind: np.ndarray) -> None:
-        rows = np.flatnonzero(kind == CIRCLE)
-        if len(rows):
-            self.sprites.draw_circles(self.camera, pos[rows], radius[rows], self.world.columns.color[rows],
-                                      self.world.columns.heading[rows])
+    # Each batch gets instance positions ``pos`` and, for every instance, the column row it shows (``src``).
+    def _draw_circles(self, pos: np.ndarray, src: np.ndarray, mine: np.ndarray) -> None:
+        idx = np.flatnonzero(mine)
+        if len(idx):
+            cols, rows = self.world.columns, src[idx]
+            self.sprites.draw_circles(self.camera, pos[idx], cols.radius[rows] * cols.sprite_scale[rows],
+                                      cols.color[rows], cols.heading[rows])
 
-    def _draw_polygons(self, pos: np.ndarray, radius: np.ndarray, kind: np.ndarray) -> None:
-        rows = np.flatnonzero(kind == POLYGON)
-        if not len(rows):
+    def _draw_polygons(self, pos: np.ndarray, src: np.ndarray, mine: np.ndarray) -> None:
+        idx = np.flatnonzero(mine)
+        if not len(idx):
             return
         cols = self.world.columns
-        sides = cols.sprite_sides[rows]
+        sides = cols.sprite_sides[src[idx]]
         for n in np.unique(sides).tolist():
-            sel = rows[sides == n]
-            self.sprites.draw_polygons(self.camera, int(n), pos[sel], radius[sel], cols.color[sel], cols.heading[sel])
+            sel = idx[sides == n]
+            rows = src[sel]
+            self.sprites.draw_polygons(self.camera, int(n), pos[sel], cols.radius[rows] * cols.sprite_scale[rows],
+                                       cols.color[rows], cols.heading[rows])
 
-    def _draw_md2(self, pos: np.ndarray, kind: np.ndarray) -> None:
-        rows = np.flatnonzero(kind == MD2)
-        if not len(rows) or not self.meshes:
+    def _draw_md2(self, pos: np.ndarray, src: np.ndarray, mine: np.ndarray) -> None:
+        idx = np.flatnonzero(mine)
+        if not len(idx) or not self.meshes:
             return
         cols = self.world.columns
-        layer = cols.sprite_layer[rows]
+        layer = cols.sprite_layer[src[idx]]
         for index in np.unique(layer).tolist():
-            sel = rows[layer == index]
+            sel = idx[layer == index]
+            rows = src[sel]
             entry, mesh = self.models[index], self.meshes[index]
-            scale = cols.radius[sel] * cols.sprite_scale[sel] * scale_for_radius(entry.model, 1.0)
-            fa, fb, blend = entry.animations.frames(cols.anim_state[sel], cols.anim_time[sel])
-            heading = cols.heading[sel]
+            scale = cols.radius[rows] * cols.sprite_scale[rows] * scale_for_radius(entry.model, 1.0)
+            fa, fb, blend = entry.animations.frames(cols.anim_state[rows], cols.anim_time[rows])
+            heading = cols.heading[rows]
             yaw = heading + np.where(np.cos(heading) >= 0, -self.view_turn, self.view_turn)
             self.md2.draw(mesh, self.camera, pos[sel], yaw, scale, fa, fb, blend)
 
