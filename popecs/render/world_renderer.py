@@ -122,27 +122,28 @@ class WorldRenderer:
             self.sprites.draw_circles(self.camera, pos[idx], cols.radius[rows] * cols.sprite_scale[rows],
                                       cols.color[rows], cols.heading[rows])
 
-    def _draw_polygons(self, pos: np.ndarray, src: np.ndarray, mine: np.ndarray) -> None:
+    @staticmethod
+    def _batches(key: np.ndarray, src: np.ndarray, mine: np.ndarray):
+        """(key value, instance indices, their column rows) for each value of ``key`` among ``mine``'s instances."""
         idx = np.flatnonzero(mine)
         if not len(idx):
             return
+        values = key[src[idx]]
+        for value in np.unique(values).tolist():
+            sel = idx[values == value]
+            yield int(value), sel, src[sel]
+
+    def _draw_polygons(self, pos: np.ndarray, src: np.ndarray, mine: np.ndarray) -> None:
         cols = self.world.columns
-        sides = cols.sprite_sides[src[idx]]
-        for n in np.unique(sides).tolist():
-            sel = idx[sides == n]
-            rows = src[sel]
-            self.sprites.draw_polygons(self.camera, int(n), pos[sel], cols.radius[rows] * cols.sprite_scale[rows],
+        for sides, sel, rows in self._batches(cols.sprite_sides, src, mine):  # one draw per polygon shape
+            self.sprites.draw_polygons(self.camera, sides, pos[sel], cols.radius[rows] * cols.sprite_scale[rows],
                                        cols.color[rows], cols.heading[rows])
 
     def _draw_md2(self, pos: np.ndarray, src: np.ndarray, mine: np.ndarray) -> None:
-        idx = np.flatnonzero(mine)
-        if not len(idx) or not self.meshes:
+        if not self.meshes:
             return
         cols = self.world.columns
-        layer = cols.sprite_layer[src[idx]]
-        for index in np.unique(layer).tolist():
-            sel = idx[layer == index]
-            rows = src[sel]
+        for index, sel, rows in self._batches(cols.sprite_layer, src, mine):  # one draw per model
             entry, mesh = self.models[index], self.meshes[index]
             scale = cols.radius[rows] * cols.sprite_scale[rows] * scale_for_radius(entry.model, 1.0)
             fa, fb, blend = entry.animations.frames(cols.anim_state[rows], cols.anim_time[rows])
