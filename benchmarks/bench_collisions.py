@@ -22,7 +22,6 @@ from __future__ import annotations
 import math
 import os
 import sys
-from dataclasses import dataclass
 
 if __package__ in (None, ""):
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -30,6 +29,7 @@ if __package__ in (None, ""):
 import esper
 import numpy as np
 
+from benchmarks.bench_physics import PlainBody  # the same plain per-entity component as the physics baseline
 from benchmarks.harness import BenchContext, Row, compare, timed_row
 from popecs.collisions import CollisionSystem, brute_force_pairs, circle_contacts, collision_plugin, resolve
 from popecs.ecs import World
@@ -75,19 +75,6 @@ def brute_force_step(cols) -> None:
     resolve(cols.pos, cols.vel, cols.mass, cols.bounciness, cols.fixed | cols.absorber, c.select(c.depth > 0))
 
 
-@dataclass
-class PlainDisc:
-    """The per-entity baseline's component: every field a Python attribute."""
-
-    x: float
-    y: float
-    vx: float
-    vy: float
-    radius: float
-    mass: float
-    bounciness: float
-
-
 class PlainCollisionProcessor(esper.Processor):
     """Collisions one entity at a time, as a straightforward esper game would write them."""
 
@@ -96,7 +83,7 @@ class PlainCollisionProcessor(esper.Processor):
 
     def process(self, dt: float) -> None:
         cell = self.cell
-        bodies = [b for _, b in esper.get_component(PlainDisc)]
+        bodies = [b for _, b in esper.get_component(PlainBody)]
         grid: dict[tuple[int, int], list[int]] = {}
         for k, b in enumerate(bodies):
             grid.setdefault((int(b.x // cell), int(b.y // cell)), []).append(k)
@@ -130,14 +117,14 @@ class PlainCollisionProcessor(esper.Processor):
                         b.y += push * wb * ny
 
 
-def plain_world(n: int, seed: int = 0) -> tuple[PlainCollisionProcessor, list[PlainDisc], dict]:
-    """An esper world of ``n`` PlainDisc entities (the same scene), made current."""
+def plain_world(n: int, seed: int = 0) -> tuple[PlainCollisionProcessor, list[PlainBody], dict]:
+    """An esper world of ``n`` PlainBody entities (the same scene), made current."""
     s = scene(n, seed)
     esper.switch_world(f"bench-plain-collisions-{n}")
     esper.clear_database()
     discs = []
     for (x, y), (vx, vy), r, m in zip(s["pos"].tolist(), s["vel"].tolist(), s["radius"].tolist(), s["mass"].tolist()):
-        d = PlainDisc(x, y, vx, vy, r, m, 0.9)
+        d = PlainBody(x, y, vx, vy, r, m, 0.9)
         esper.create_entity(d)
         discs.append(d)
     return PlainCollisionProcessor(), discs, s

@@ -45,7 +45,7 @@ class PlainBody:
     radius: float
     mass: float
     bounciness: float
-    max_speed: float
+    max_speed: float = math.inf
     age: float = 0.0
 
 

@@ -115,19 +115,32 @@ def draw_frame(game: ConfiguredGame, renderer: WorldRenderer, alpha: float, fps:
     record("render", (t3 - t2) * 1000.0)
 
 
+def _recorder(options: RunOptions) -> Any:
+    """The Recorder for ``options.record`` (every ``record_every``-th frame, at most 1800 kept)."""
+    from popecs.render.capture import Recorder
+
+    return Recorder(options.record, fps=options.fps / max(1, options.record_every), max_frames=1800,
+                    scale=options.record_scale)
+
+
+def _save_recording(recorder: Any, result: dict[str, Any]) -> None:
+    """Write the recording and say in ``result`` where it went (and how many frames it had to drop)."""
+    result["recording"] = str(recorder.save())
+    if recorder.dropped:
+        result["recording_dropped"] = recorder.dropped
+
+
 def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[int], None] | None = None) -> dict[str, Any]:
     """Run ``options.frames`` frames offscreen; renders only when recording or taking a screenshot."""
     frames = options.frames if options.frames is not None else 600
     need_pixels = bool(options.record or options.screenshot)
     renderer = recorder = None
     if need_pixels:
-        from popecs.render.capture import Recorder
         from popecs.render.context import create_headless
 
         renderer = make_renderer(game, create_headless(*options.size))
         if options.record:
-            recorder = Recorder(options.record, fps=options.fps / max(1, options.record_every), max_frames=1800,
-                                scale=options.record_scale)
+            recorder = _recorder(options)
     frame_dt = 1.0 / options.fps
     steps_per_frame = max(1, round(frame_dt / game.dt))
     for frame in range(frames):
@@ -142,9 +155,7 @@ def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[
                 recorder.add(renderer.surface)
     result: dict[str, Any] = {"frames": frames}
     if recorder is not None:
-        result["recording"] = str(recorder.save())
-        if recorder.dropped:
-            result["recording_dropped"] = recorder.dropped
+        _save_recording(recorder, result)
     if renderer is not None and options.screenshot:
         result["screenshot"] = str(renderer.screenshot(options.screenshot))
     if renderer is not None:
@@ -157,11 +168,10 @@ def run_window(game: ConfiguredGame, surface: GlfwWindow, options: RunOptions, k
                commands: dict[str, Callable[[], None]] | None = None) -> dict[str, Any]:
     """The real-time loop: poll events, advance the fixed-step clock, track, draw, swap, until closed."""
     from popecs.input.commands import CommandWatcher
-    from popecs.render.capture import Recorder, screenshot
+    from popecs.render.capture import screenshot
 
     renderer = make_renderer(game, surface)
-    recorder = (Recorder(options.record, fps=options.fps / max(1, options.record_every), max_frames=1800,
-                         scale=options.record_scale) if options.record else None)
+    recorder = _recorder(options) if options.record else None
     shots = Path.cwd()
     handlers = {
         "pause": lambda: setattr(game, "paused", not game.paused),
@@ -200,7 +210,5 @@ def run_window(game: ConfiguredGame, surface: GlfwWindow, options: RunOptions, k
     if options.screenshot:
         result["screenshot"] = str(renderer.screenshot(options.screenshot))
     if recorder is not None:
-        result["recording"] = str(recorder.save())
-        if recorder.dropped:
-            result["recording_dropped"] = recorder.dropped
+        _save_recording(recorder, result)
     return result
