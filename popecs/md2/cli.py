@@ -65,7 +65,7 @@ def run_info(args: argparse.Namespace) -> int:
     for name, value in h.items():
         print(f"  {name:12} {value}")
     print(f"skins: {len(info['skins'])}" + "".join(f"\n  {s}" for s in info["skins"]))
-    print(f"skin found beside the model: {info['skin_found'] or 'none'}")
+    print(f"skin found beside the model: {info['skin_found'] or 'none (render and view draw it untextured)'}")
     print(f"frames: {info['frames']}, vertices: {info['vertices']}, triangles: {info['triangles']}, "
           f"glcmds: {info['glcmds']['strips']} strips, {info['glcmds']['fans']} fans")
     print(f"animations: {len(info['animations'])}")

@@ -1,9 +1,10 @@
-"""Skins: reading PCX / BMP / PNG images into RGBA arrays and finding a model's skin on disk.
+"""Skins: reading PCX / BMP / PNG / JPEG / TGA images into RGBA arrays and finding a model's skin on disk.
 
-Quake tools wrote 8-bit paletted RLE PCX and 8- or 24-bit BMP; Pillow
-decodes those (and PNG). Stored skin paths are usually stale
-(``players\\male\\weapon.pcx``), so :func:`find_skin` searches beside the
-model, case-insensitively.
+Quake tools wrote 8-bit paletted RLE PCX and 8- or 24-bit BMP; later tools
+PNG, JPEG and TGA. Pillow decodes all of them. Stored skin paths are usually
+stale (``players\\male\\weapon.pcx``), so :func:`find_skin` searches beside
+the model by the header's names and the model's stem, case-insensitively,
+and finds nothing rather than a neighbour's skin.
 """
 from __future__ import annotations
 
@@ -19,7 +20,7 @@ if TYPE_CHECKING:
     from popecs.md2.model import MD2Model
 
 #: Image suffixes a skin may have, in order of preference.
-SKIN_SUFFIXES = (".pcx", ".bmp", ".png")
+SKIN_SUFFIXES = (".pcx", ".bmp", ".png", ".jpg", ".jpeg", ".tga")
 
 #: Refuse images with more pixels than this (a 16k x 16k skin is already absurd).
 MAX_SKIN_PIXELS = 16384 * 16384
@@ -29,7 +30,7 @@ def load_skin(path: str | os.PathLike) -> np.ndarray:
     """The image at ``path`` as an (h, w, 4) uint8 RGBA array, row 0 at the top.
 
     Raises :class:`SkinError` naming the file when it is missing or is not
-    a readable PCX, BMP or PNG image.
+    a readable PCX, BMP, PNG, JPEG or TGA image.
     """
     from PIL import Image  # Pillow is only needed for skins
 
@@ -45,18 +46,25 @@ def load_skin(path: str | os.PathLike) -> np.ndarray:
     except FileNotFoundError as exc:
         raise SkinError(f"skin {str(path)!r} does not exist") from exc
     except Exception as exc:  # Pillow raises many types for corrupt images
-        raise SkinError(f"skin {str(path)!r} cannot be read as PCX, BMP or PNG: {exc}") from exc
+        raise SkinError(f"skin {str(path)!r} cannot be read as PCX, BMP, PNG, JPEG or TGA: {exc}") from exc
 
 
 def find_skin(model_path: str | os.PathLike, model: MD2Model | None = None) -> Path | None:
-    """The skin image for the model at ``model_path``, or None when nothing fits.
+    """The skin image for the model at ``model_path``, or None when no image there is its skin.
 
-    Tried in order, comparing names case-insensitively among the images
-    beside the model: each stored skin path relative to the model's folder;
-    the stored name's basename; any image with the stored name's stem; an
-    image with the model's stem (``sydney.bmp`` for ``sydney.md2``, also
-    for models with zero skins); an image whose stem starts with the
-    model's stem or ends with a stored skin's stem; the only image there.
+    Names are compared case-insensitively among the images beside the model
+    (any of :data:`SKIN_SUFFIXES`), in this order:
+
+    1. each skin path stored in the model's header, relative to the model's folder;
+    2. each stored name's basename (``players\\male\\weapon.pcx`` finds ``WEAPON.PCX``),
+       then its stem with any image suffix (``weapon.png``);
+    3. an image with the model's own stem (``sydney.bmp`` for ``sydney.md2``);
+    4. a renamed copy: a stored skin's stem after a prefix and a separator
+       (``q2_abm_WEAPON.pcx`` for ``weapon.pcx``), or the model's stem with a
+       number (``faerie2.bmp`` for ``faerie.md2``).
+
+    Any other image is *not* this model's skin (it may be a neighbour's), so
+    None means "draw it untextured".
     """
     model_path = Path(model_path)
     folder = model_path.parent
@@ -64,30 +72,38 @@ def find_skin(model_path: str | os.PathLike, model: MD2Model | None = None) -> P
         images = sorted(p for p in folder.iterdir() if p.suffix.lower() in SKIN_SUFFIXES and p.is_file())
     except OSError:
         return None
-    stored = [s.replace("\\", "/") for s in (model.skins if model is not None else [])]
+    stored = [s.replace("\\", "/").strip() for s in (model.skins if model is not None else [])]
+    stored = [s for s in stored if s]
     for name in stored:
         direct = folder / name
-        if direct.is_file():
+        if direct.is_file() and direct.suffix.lower() in SKIN_SUFFIXES:
             return direct
     by_name = {p.name.lower(): p for p in images}
     by_stem: dict[str, list[Path]] = {}
     for p in images:
         by_stem.setdefault(p.stem.lower(), []).append(p)
-    skin_stems = [Path(n.rsplit("/", 1)[-1]).stem.lower() for n in stored]
-    for name in stored:
-        hit = by_name.get(name.rsplit("/", 1)[-1].lower())
-        if hit is not None:
-            return hit
+    basenames = [name.rsplit("/", 1)[-1].lower() for name in stored]
+    for base in basenames:
+        if base in by_name:
+            return by_name[base]
+    skin_stems = [Path(base).stem for base in basenames if Path(base).stem]
     model_stem = model_path.stem.lower()
     for stem in [*skin_stems, model_stem]:
         if stem in by_stem:
             return _preferred(by_stem[stem])
-    loose = [p for p in images if p.stem.lower().startswith(model_stem)
-             or any(s and p.stem.lower().endswith(s) for s in skin_stems)]
-    if loose:
-        return _preferred(loose)
-    return images[0] if len(images) == 1 else None
+    renamed = [p for p in images if _is_renamed_copy(p.stem.lower(), skin_stems, model_stem)]
+    return _preferred(renamed) if renamed else None
+
+
+def _is_renamed_copy(stem: str, skin_stems: list[str], model_stem: str) -> bool:
+    """Whether an image stem is a stored skin's stem behind a prefix (``q2_abm_weapon``) or the model's with a number."""
+    for skin in skin_stems:
+        if stem.endswith(skin) and len(stem) > len(skin) and stem[-len(skin) - 1] in "_-. ":
+            return True
+    rest = stem[len(model_stem):] if model_stem and stem.startswith(model_stem) else ""
+    return rest.lstrip("_- ").isdigit()
 
 
 def _preferred(paths: list[Path]) -> Path:
+    """The first of ``paths`` by suffix preference (.pcx first), then by name."""
     return min(paths, key=lambda p: (SKIN_SUFFIXES.index(p.suffix.lower()), p.name))

@@ -83,6 +83,29 @@ def _load(path: str, command: str):
         return None
 
 
+#: the flat light grey an untextured model is drawn in (the lighting still shows its shape)
+UNTEXTURED_RGBA = (190, 190, 190, 255)
+
+
+def pick_skin(skin: str | None, model, model_path: str, command: str) -> str | Path | np.ndarray:
+    """The skin to draw with: ``--skin``, else the one popecs.md2.find_skin finds, else an untextured grey.
+
+    When no image beside the model is its skin, one line on stderr says the
+    model is drawn untextured (an unrelated image in the folder is never used).
+    """
+    if skin is not None:
+        return skin
+    from popecs.md2 import find_skin
+
+    found = find_skin(model_path, model)
+    if found is not None:
+        return found
+    names = ", ".join(model.skins) or "none"
+    print(f"{PROG} {command}: {model_path}: no skin found (header names: {names}; nor an image named after "
+          f"the model); drawing it untextured", file=sys.stderr)
+    return np.full((1, 1, 4), UNTEXTURED_RGBA, dtype=np.uint8)
+
+
 def _draw_model(renderer, mesh, matrix, scale, frame_a, frame_b, blend) -> None:
     renderer.draw(mesh, matrix, np.zeros((1, 3)), 0.0, scale, frame_a, frame_b, blend)
 
@@ -123,7 +146,7 @@ def run_render(args: argparse.Namespace) -> int:
         print(f"{PROG} render: {exc}", file=sys.stderr)
         return 1
     renderer = MD2Renderer(target.ctx)
-    mesh = renderer.upload(model, skin=args.skin, model_path=args.file)
+    mesh = renderer.upload(model, skin=pick_skin(args.skin, model, args.file, "render"), model_path=args.file)
     target.clear((0.15, 0.15, 0.2, 1.0))
     scale = 1.0 / max(model.mean_radius(), 1e-6)
     _draw_model(renderer, mesh, orbit_matrix(math.radians(args.yaw), 0.15, 3.0, width / height), scale,
@@ -177,7 +200,7 @@ def run_view(args: argparse.Namespace) -> int:
         print(f"{PROG} view: {exc}", file=sys.stderr)
         return 1
     renderer = MD2Renderer(window.ctx)
-    mesh = renderer.upload(model, skin=args.skin, model_path=args.file)
+    mesh = renderer.upload(model, skin=pick_skin(args.skin, model, args.file, "view"), model_path=args.file)
     hud = Hud(window.ctx, renderer.stats, font_size=18)
     state = _ViewerState(anims.names, start)
     scale = 1.0 / max(model.mean_radius(), 1e-6)

@@ -119,7 +119,7 @@ def test_find_skin_by_stale_basename(tmp_path):
     (tmp_path / "WEAPON.PCX").unlink()
     assert find_skin(tmp_path / "w_bfg.md2", model) is None  # neither other image matches
     (tmp_path / "more.png").unlink()
-    assert find_skin(tmp_path / "w_bfg.md2", model) == tmp_path / "other.pcx"  # the only image there
+    assert find_skin(tmp_path / "w_bfg.md2", model) is None  # the only image there is still not its skin
 
 
 def test_broken_skin_names_the_file(tmp_path):
