@@ -1,42 +1,42 @@
-"""`python -m benchmarks`: run every benchmark, print a table and the targets, optionally write JSON and a plot.
+"""`python -m benchmarks`: run every benchmark, print a table and the targets, write the plot (and JSON, Markdown).
 
     python -m benchmarks                  # every benchmark, full sizes
     python -m benchmarks --quick          # fewer sizes and runs (under two minutes on 2 cores)
     python -m benchmarks --tiny           # smallest sizes, for the smoke test
     python -m benchmarks --only physics --only sprites,md2_load
     python -m benchmarks --quick --json out.json --plot out.png --markdown RESULTS.md
+    python -m benchmarks --quick --readme # rewrite README.md's benchmark section from this run
 
-The exit status is 1 when any benchmark raised (the others still run and
-are reported), 2 for a bad command line.
+The plot is written by default (to benchmarks/out/benchmarks.png, or
+benchmarks/results.png with --readme); its path is printed. Progress goes to
+stderr when it is a terminal, unless --quiet. The exit status is 1 when any
+benchmark raised (the others still run and are reported), 2 for a bad
+command line or a README without the section's markers.
 """
 from __future__ import annotations
 
 import argparse
 import json
-import platform
-import subprocess
 import sys
 import time
 from pathlib import Path
 from types import ModuleType
-from typing import Any, TextIO
+from typing import Any
 
 from benchmarks.harness import BenchContext, Outcome, Row, discover, run_benchmark
-from benchmarks.report import format_table, markdown_table, plot_loglog
+from benchmarks.machine import REPO, machine, machine_lines
+from benchmarks.plot import plot_loglog
+from benchmarks.progress import BenchProgress, wants_progress
+from benchmarks.readme import command_line, readme_section, replace_section
+from benchmarks.report import format_table, markdown_table
 from benchmarks.targets import Verdict, evaluate, format_targets, markdown_targets
 
-
-class Progress:
-    """The progress line on stderr: elapsed time, which benchmark, what it is measuring."""
-
-    def __init__(self, stream: TextIO = sys.stderr) -> None:
-        self.stream = stream
-        self.start = time.perf_counter()
-        self.prefix = ""
-
-    def __call__(self, message: str) -> None:
-        elapsed = time.perf_counter() - self.start
-        print(f"[{elapsed:6.1f}s] {self.prefix}{message}", file=self.stream, flush=True)
+#: where the plot goes when neither --plot nor --readme names a place (relative to the working directory)
+DEFAULT_PLOT = Path("benchmarks") / "out" / "benchmarks.png"
+#: the README --readme rewrites, and the plot and results file its section shows
+README = REPO / "README.md"
+README_PLOT = REPO / "benchmarks" / "results.png"
+README_RESULTS = REPO / "benchmarks" / "RESULTS.md"
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -50,8 +50,15 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="run only this benchmark (repeatable, or a comma list)")
     p.add_argument("--list", action="store_true", help="list the benchmarks and exit")
     p.add_argument("--json", metavar="FILE", help="write every row, the targets and failures as JSON")
-    p.add_argument("--plot", metavar="FILE.png", help="cost vs N on log-log axes, one panel per benchmark")
+    plot = p.add_mutually_exclusive_group()
+    plot.add_argument("--plot", metavar="FILE.png",
+                      help=f"where to write the log-log plot of cost vs N (default {DEFAULT_PLOT})")
+    plot.add_argument("--no-plot", action="store_true", help="do not write the plot")
     p.add_argument("--markdown", metavar="FILE.md", help="write the table, targets and machine as Markdown")
+    p.add_argument("--readme", nargs="?", const=str(README), metavar="README.md",
+                   help="rewrite the benchmark section of the README (default the repository's) between its "
+                        "<!-- benchmarks:start/end --> markers, and write benchmarks/results.png and RESULTS.md")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr (it is off anyway when not a terminal)")
     return p.parse_args(argv)
 
 
@@ -75,37 +82,6 @@ def select(modules: list[ModuleType], only: list[str]) -> list[ModuleType]:
     if unknown:
         raise ValueError(f"unknown benchmark(s) {', '.join(unknown)}; known: {', '.join(by_name)}")
     return [by_name[w] for w in dict.fromkeys(wanted)]
-
-
-def machine() -> dict[str, Any]:
-    """What ran the benchmarks: CPU model, core count, Python, numpy, GL renderer."""
-    import os
-
-    import numpy
-
-    info: dict[str, Any] = {"cores": os.cpu_count(), "python": platform.python_version(),
-                            "numpy": numpy.__version__, "platform": platform.platform()}
-    try:
-        out = subprocess.run(["lscpu"], capture_output=True, text=True, timeout=5).stdout
-        info["cpu"] = next((ln.split(":", 1)[1].strip() for ln in out.splitlines() if ln.startswith("Model name")),
-                           platform.processor())
-    except (OSError, subprocess.SubprocessError):
-        info["cpu"] = platform.processor()
-    try:
-        info["commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                                        timeout=5).stdout.strip() or None
-    except (OSError, subprocess.SubprocessError):
-        info["commit"] = None
-    info["date"] = time.strftime("%Y-%m-%d %H:%M %Z")
-    try:
-        from popecs.render import create_headless
-
-        target = create_headless(8, 8)
-        info["gl"] = f"{target.ctx.info['GL_RENDERER']} ({target.ctx.info['GL_VERSION']})"
-        target.release()
-    except Exception as exc:  # noqa: BLE001 - the description is best effort
-        info["gl"] = f"unavailable: {exc}"
-    return info
 
 
 def _jsonable(value: Any) -> Any:
@@ -142,16 +118,14 @@ def markdown_report(mode: str, rows: list[Row], verdicts: list[Verdict], info: d
         "",
         "## Machine",
         "",
-        f"- CPU: {info.get('cpu')} — {info.get('cores')} cores, no GPU",
-        f"- GL: {info.get('gl')} (Mesa llvmpipe software rendering, headless EGL)",
-        f"- Python {info.get('python')}, numpy {info.get('numpy')}, {info.get('platform')}",
+        *machine_lines(info),
         "",
         "## How to rerun",
         "",
         "```sh",
-        "python -m benchmarks --quick --markdown benchmarks/RESULTS.md --json results.json --plot results.png",
-        "python -m benchmarks --only collisions        # one benchmark, full sizes",
-        "python -m benchmarks                          # everything, full sizes and runs",
+        f"{command_line('quick'):<40}  # this file, the README's section, benchmarks/results.png",
+        f"{'python -m benchmarks --only collisions':<40}  # one benchmark, full sizes",
+        f"{'python -m benchmarks':<40}  # everything, full sizes and runs",
         "```",
         "",
         "Times are medians after warm-up, in milliseconds; \"vs baseline\" is baseline median / this median.",
@@ -174,6 +148,42 @@ def markdown_report(mode: str, rows: list[Row], verdicts: list[Verdict], info: d
     return "\n".join(lines)
 
 
+def plot_path(args: argparse.Namespace) -> Path | None:
+    """Where this run writes its plot: --plot, else results.png for --readme, else DEFAULT_PLOT; None with --no-plot."""
+    if args.no_plot:
+        return None
+    if args.plot:
+        return Path(args.plot)
+    return README_PLOT if args.readme else DEFAULT_PLOT
+
+
+def check_readme(path: str) -> str | None:
+    """Why ``path`` cannot take the benchmark section (unreadable, markers wrong), or None when it can."""
+    try:
+        replace_section(Path(path).read_text(), "")
+    except OSError as exc:
+        return f"--readme {path}: cannot read it: {exc.strerror or exc}"
+    except ValueError as exc:
+        return f"--readme {path}: {exc}"
+    return None
+
+
+def run_all(modules: list[ModuleType], ctx: BenchContext, progress: BenchProgress) -> list[Outcome]:
+    """Run ``modules`` in order, showing each and its N on ``progress``; failures are reported, not raised."""
+    outcomes: list[Outcome] = []
+    for module in modules:
+        progress.start(f"{module.NAME}")
+        outcome = run_benchmark(module, ctx)
+        outcomes.append(outcome)
+        if outcome.failed:
+            progress.write(outcome.traceback or "")
+            if not progress.enabled:
+                print(outcome.traceback, file=sys.stderr)
+        progress.done()
+    progress.close()
+    return outcomes
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the selected benchmarks; returns the exit status."""
     args = parse_args(argv)
@@ -187,22 +197,20 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f"python -m benchmarks: {exc}", file=sys.stderr)
         return 2
+    if args.readme and (problem := check_readme(args.readme)):
+        print(f"python -m benchmarks: {problem}", file=sys.stderr)
+        return 2
+    plot = plot_path(args)
+    if plot is not None and not plot.resolve().parent.is_dir() and plot != DEFAULT_PLOT:
+        print(f"python -m benchmarks: --plot {plot}: folder {plot.resolve().parent} does not exist", file=sys.stderr)
+        return 2
     mode = "tiny" if args.tiny else "quick" if args.quick else "full"
-    progress = Progress()
+    info = machine() if (args.json or args.markdown or args.readme) else {}  # before the run: the commit measured
+    start = time.perf_counter()
+    progress = BenchProgress(len(modules), enabled=wants_progress(sys.stderr, args.quiet))
     ctx = BenchContext(quick=args.quick, tiny=args.tiny, progress=progress)
-    outcomes: list[Outcome] = []
-    for k, module in enumerate(modules, 1):
-        progress.prefix = f"{k}/{len(modules)} "
-        progress(f"{module.NAME}: {module.DESCRIPTION}")
-        outcome = run_benchmark(module, ctx)
-        outcomes.append(outcome)
-        if outcome.failed:
-            print(outcome.traceback, file=sys.stderr)
-            progress(f"{module.NAME} FAILED: {outcome.error}")
-        else:
-            progress(f"{module.NAME} done in {outcome.seconds:.1f} s ({len(outcome.rows)} rows)")
-    progress.prefix = ""
-    wall_s = time.perf_counter() - progress.start
+    outcomes = run_all(modules, ctx, progress)
+    wall_s = time.perf_counter() - start
     rows = [r for o in outcomes for r in o.rows]
     verdicts = evaluate(rows)
 
@@ -214,16 +222,32 @@ def main(argv: list[str] | None = None) -> int:
         print(f"FAILED {o.name}: {o.error}")
     print(f"\n{len(modules)} benchmarks, {len(rows)} rows, {len(failed)} failed, {wall_s:.1f} s ({mode} mode)")
 
-    info = machine() if (args.json or args.markdown) else {}
     if args.json:
         write_json(args.json, mode, outcomes, verdicts, info)
-    if args.plot:
-        subtitles = {m.NAME: m.DESCRIPTION[:90] for m in modules}
-        plot_loglog(rows, args.plot, title=f"popecs benchmarks ({mode}): median ms vs N, log-log",
-                    subtitles=subtitles)
-    if args.markdown:
-        Path(args.markdown).write_text(markdown_report(mode, rows, verdicts, info, wall_s, outcomes))
+    if plot is not None:
+        plot.parent.mkdir(parents=True, exist_ok=True)
+        plot_loglog(rows, str(plot), title=f"popecs benchmarks ({mode}): median ms vs N, log-log",
+                    subtitles={m.NAME: m.DESCRIPTION for m in modules})
+        print(f"plot: {plot}")
+    markdown = args.markdown or (str(README_RESULTS) if args.readme else None)
+    if markdown:
+        Path(markdown).write_text(markdown_report(mode, rows, verdicts, info, wall_s, outcomes))
+        print(f"markdown: {markdown}")
+    if args.readme:
+        readme = Path(args.readme)
+        plot_link = _relative(plot, readme.resolve().parent) if plot is not None else None
+        section = readme_section(mode, rows, verdicts, info, wall_s, plot_link, [(o.name, o.error) for o in failed])
+        readme.write_text(replace_section(readme.read_text(), section))
+        print(f"readme: {readme} (benchmark section, commit {info.get('commit')})")
     return 1 if failed else 0
+
+
+def _relative(path: Path, folder: Path) -> str:
+    """``path`` relative to ``folder`` in forward slashes (a Markdown link), absolute when it is elsewhere."""
+    try:
+        return path.resolve().relative_to(folder).as_posix()
+    except ValueError:
+        return path.resolve().as_posix()
 
 
 if __name__ == "__main__":
