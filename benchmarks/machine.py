@@ -90,9 +90,11 @@ def machine() -> dict[str, Any]:
 def machine_lines(info: dict[str, Any]) -> list[str]:
     """The machine as Markdown bullet lines (shared by RESULTS.md and the README's section)."""
     ram = f", {info['ram_gib']:g} GiB RAM" if info.get("ram_gib") else ""
+    gl = str(info.get("gl", "")).lower()
+    soft = ", software rendering (no GPU)" if any(name in gl for name in ("llvmpipe", "softpipe", "swrast")) else ""
     return [
         f"- CPU: {info.get('cpu')}, {info.get('cores')} cores{ram}",
-        f"- GL: {info.get('gl')}",
+        f"- GL: {info.get('gl')}{soft}",
         f"- OS: {info.get('os')}",
         f"- Python {info.get('python')}, numpy {info.get('numpy')}",
     ]
