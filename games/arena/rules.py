@@ -34,8 +34,8 @@ def setup(game: Any) -> None:
     def rock_hits_ship(world, contact: Contact) -> None:
         world.component(contact.entity_a, Health).damage(rules["rock_damage"], world.time)
 
-    game.collisions.handlers.on(Player, Gem, take_gem)
-    game.collisions.handlers.on(Player, Rock, rock_hits_ship)
+    game.collisions.on(Player, Gem, take_gem)
+    game.collisions.on(Player, Rock, rock_hits_ship)
 
 
 def summary(game: Any) -> dict[str, Any]:

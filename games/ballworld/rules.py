@@ -62,8 +62,8 @@ def setup(game: Any) -> None:
         body.velocity = (0.0, 0.0)
         world.columns.prev_pos[body.row] = body.position  # a teleport, not a motion: no smearing when drawn
 
-    game.collisions.handlers.on(Player, Ball, player_meets_ball)
-    game.collisions.handlers.on(Player, Hoop, player_reaches_hoop)
+    game.collisions.on(Player, Ball, player_meets_ball)
+    game.collisions.on(Player, Hoop, player_reaches_hoop)
 
 
 def replace_ball(game: Any) -> None:

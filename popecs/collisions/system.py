@@ -31,7 +31,7 @@ import numpy as np
 
 from popecs.collisions.broadphase import SweepBroadphase
 from popecs.collisions.handlers import (CollisionHandlerError, Contact, ContactTracker, Handler, HandlerOrDecorator,
-                                        HandlerRegistry, Phase, _name, pair_keys, split_key)
+                                        HandlerRegistry, Phase, Rule, _name, pair_keys, split_key)
 from popecs.collisions.narrowphase import Contacts, circle_contacts
 from popecs.collisions.response import resolve
 from popecs.collisions.walls import Wall, Walls
@@ -76,8 +76,12 @@ class CollisionStats:
 class CollisionSystem(System):
     """Collisions for one world: bulk physical response plus typed rule handlers and static walls.
 
-    ``handlers`` is the rule registry (also reachable as :meth:`on`,
-    :meth:`on_enter`, :meth:`on_stay`, :meth:`on_exit`), ``walls`` the
+    Rules are registered on the system itself, the one spelling::
+
+        game.collisions.on(Player, Coin, pick_up)            # enter (the default)
+        game.collisions.on(Player, Hoop, leave, phase="exit")  # or on_enter / on_stay / on_exit
+
+    :attr:`rules` lists them, :meth:`remove` takes one back; ``walls`` are the
     static walls, ``stats`` the last step's :class:`CollisionStats`.
     """
 
@@ -92,7 +96,7 @@ class CollisionSystem(System):
         world.add_column(SOLID, SOLID_SPEC)
         self.skin = float(skin)
         self.separation = float(separation)
-        self.handlers = HandlerRegistry()
+        self._registry = HandlerRegistry()  # internal: register through on() / on_enter() / ...
         self.walls = Walls()
         self.broadphase = SweepBroadphase()
         self.tracker = ContactTracker()
@@ -108,23 +112,47 @@ class CollisionSystem(System):
         self.tracker = ContactTracker()
         self.tracker.active = np.array(sorted(keys or []), dtype=np.int64)
 
-    # -- registration shortcuts ------------------------------------------------
+    # -- registration ------------------------------------------------------------
     def on(self, type_a: type, type_b: type, handler: Handler | None = None, *,
            phase: Phase = "enter") -> HandlerOrDecorator:
-        """Register a rule handler (see :meth:`HandlerRegistry.on`)."""
-        return self.handlers.on(type_a, type_b, handler, phase=phase)
+        """Call ``handler(world, contact)`` when a ``type_a`` entity and a ``type_b`` entity touch.
+
+        ``contact.entity_a`` has ``type_a``, ``contact.entity_b`` has ``type_b``.
+        ``phase`` is "enter" (the first step they touch; the default), "stay"
+        (every later step) or "exit" (the step they part). The two kinds only
+        ever meet if each one's ``collides_with`` names a layer the other is on;
+        a configured game checks that at start-up. Without ``handler`` returns
+        a decorator; otherwise returns ``handler``.
+        """
+        return self._registry.on(type_a, type_b, handler, phase=phase)
 
     def on_enter(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
         """Register a handler for the first step a pair touches."""
-        return self.handlers.on_enter(type_a, type_b, handler)
+        return self._registry.on_enter(type_a, type_b, handler)
 
     def on_stay(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
         """Register a handler for every later step a pair keeps touching."""
-        return self.handlers.on_stay(type_a, type_b, handler)
+        return self._registry.on_stay(type_a, type_b, handler)
 
     def on_exit(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
         """Register a handler for the step a pair stops touching."""
-        return self.handlers.on_exit(type_a, type_b, handler)
+        return self._registry.on_exit(type_a, type_b, handler)
+
+    @property
+    def rules(self) -> tuple[Rule, ...]:
+        """Every registered rule (type_a, type_b, phase, handler), in registration order."""
+        return self._registry.rules
+
+    def remove(self, handler: Handler) -> int:
+        """Unregister every rule calling ``handler``; returns how many were removed."""
+        return self._registry.remove(handler)
+
+    def __getattr__(self, name: str) -> Any:
+        if name == "handlers":  # the old second spelling: say what to write instead
+            raise AttributeError("CollisionSystem has no 'handlers': register rules with "
+                                 "collisions.on(TypeA, TypeB, handler) (or on_enter / on_stay / on_exit); "
+                                 "collisions.rules lists them")
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def add_wall(self, xmin: float, ymin: float, xmax: float, ymax: float, **kwargs) -> int:
         """Add a static box wall (see :class:`~popecs.collisions.walls.Wall`); returns its index."""
@@ -141,7 +169,7 @@ class CollisionSystem(System):
         cols = world.columns
         stats = CollisionStats(bodies=len(cols))
         self.stats = stats
-        tracking = len(self.handlers) > 0
+        tracking = len(self._registry) > 0
         if not tracking:
             self.tracker = ContactTracker()
         skin = self.skin if tracking else 0.0
@@ -207,7 +235,7 @@ class CollisionSystem(System):
         entered, stayed, exited = self.tracker.update(keys[idx])
         entered, stayed = idx[entered], idx[stayed]
         stats.enters, stats.stays, stats.exits = len(entered), len(stayed), len(exited)
-        by_phase = {p: self.handlers.for_phase(p) for p in ("enter", "stay", "exit")}
+        by_phase = {p: self._registry.for_phase(p) for p in ("enter", "stay", "exit")}
         world.activate()
         # (phase, key, contact index or -1) in a fixed order: exits, enters, stays, each by pair key;
         # only pairs that some rule of the phase may match reach Python

@@ -4,7 +4,10 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import importlib
+import importlib.resources
+import importlib.util
 import math
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -108,10 +111,7 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
         s = check_table(p["sprite"], m.SPRITE, file, f"{where}.sprite")
         for key in ("model", "skin", "image"):
             if s[key]:
-                path = (cfg.path.parent / s[key]).resolve()
-                if not path.is_file():
-                    raise ConfigError(file, f"{where}.sprite.{key}", f"file not found: {path}")
-                s[key] = str(path)
+                s[key] = str(resolve_content(s[key], cfg.path.parent, file, f"{where}.sprite.{key}"))
         if s["kind"] == "md2" and not s["model"]:
             raise ConfigError(file, f"{where}.sprite.model", "is required for kind = \"md2\"")
         if s["kind"] == "polygon" and s["sides"] < 3:
@@ -126,6 +126,61 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
             raise ConfigError(file, f"{where}.listener", str(exc).removeprefix("listener: ")) from None
         _check_listener_actions(p["listener"], cfg.actions, file, f"{where}.listener")
     return p
+
+
+#: ``package:path/inside/it`` (a dotted package name of two or more characters, so ``C:/...`` stays a path)
+_PACKAGE_REF = re.compile(r"^(?P<package>[A-Za-z_]\w+(?:\.[A-Za-z_]\w*)*):(?P<path>[^:].*)$")
+
+
+def _listing(folder: Any) -> str:
+    """The names in a folder (a Path or an importlib Traversable), for error messages."""
+    try:
+        names = sorted(item.name + ("/" if item.is_dir() else "") for item in folder.iterdir()
+                       if not item.name.startswith((".", "__")))
+    except (OSError, AttributeError):
+        return "(cannot list it)"
+    if len(names) > 12:
+        names = names[:12] + [f"... ({len(names) - 12} more)"]
+    return ", ".join(names) or "(nothing)"
+
+
+def resolve_content(ref: str, base: Path, file: str = "", where: str = "") -> Path:
+    """The file a configuration's ``model`` / ``skin`` / ``image`` reference names; ConfigError if none.
+
+    Two forms: ``"content:models/hopper.md2"`` is a file inside an importable
+    package (here the ``content`` package popecs ships, found with
+    :mod:`importlib.resources`, so the reference works from any folder, an
+    editable install or site-packages); anything else is a path relative to
+    the configuration's folder ``base`` (or absolute).
+    """
+    match = _PACKAGE_REF.match(ref)
+    if match is None:
+        path = (base / ref).resolve()
+        if not path.is_file():
+            parent = path.parent
+            there = f"; {parent} has: {_listing(parent)}" if parent.is_dir() else f"; no folder {parent}"
+            raise ConfigError(file, where, f"file not found: {path} (from {ref!r}, relative to {base}){there}; "
+                              "bundled content is referenced as \"content:models/NAME\"")
+        return path
+    package, inner = match["package"], match["path"]
+    try:
+        spec = importlib.util.find_spec(package)
+    except (ImportError, ValueError):
+        spec = None
+    if spec is None or spec.submodule_search_locations is None:
+        raise ConfigError(file, where, f"{ref!r} names package {package!r}, which is not an importable package "
+                          "(bundled models are \"content:models/NAME\")")
+    root = importlib.resources.files(package)
+    target = root.joinpath(*inner.split("/"))
+    if not target.is_file():
+        folder = root.joinpath(*inner.split("/")[:-1])
+        there = f"{'/'.join(inner.split('/')[:-1]) or '.'} has: {_listing(folder)}" if folder.is_dir() else \
+            f"the package has: {_listing(root)}"
+        raise ConfigError(file, where, f"no file {inner!r} in package {package!r} (from {ref!r}); {there}")
+    path = Path(str(target))
+    if not path.is_file():
+        raise ConfigError(file, where, f"{ref!r} is inside a zipped package; install {package!r} unzipped")
+    return path.resolve()
 
 
 def _check_mass(density: float, radius: float, file: str, where: str) -> float:

@@ -199,5 +199,5 @@ def test_registry_validates_what_it_is_given(make_sim):
     def decorated(world, contact):
         pass
 
-    assert sim.collisions.handlers.rules[-1].handler is decorated
-    assert sim.collisions.handlers.remove(decorated) == 1
+    assert sim.collisions.rules[-1].handler is decorated
+    assert sim.collisions.remove(decorated) == 1
