@@ -8,13 +8,14 @@ hooks: ``setup(game)`` once (register collision handlers, add systems),
 """
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from popecs.collisions.system import collision_plugin
-from popecs.config.loader import GameConfig, load_config
+from popecs.config.loader import GameConfig, check_collision_rules, load_config
 from popecs.config.prefabs import Prefabs
 from popecs.config.spawners import PREFAB_COLUMN, SpawnerSystem
 from popecs.ecs import priorities
@@ -31,6 +32,8 @@ from popecs.physics.forces import FORCE_TYPES
 from popecs.render.animation import AnimationSet
 from popecs.render.animation_system import MD2AnimationSystem
 from popecs.render.components import add_sprite_columns
+
+log = logging.getLogger("popecs.config")
 
 
 class GameStateSystem(System):
@@ -81,12 +84,24 @@ class ConfiguredGame(Game):
         self.rules = config.rules_module
         if self.rules is not None and hasattr(self.rules, "setup"):
             self.rules.setup(self)
+        self.check_collision_rules()
         self.populate()
 
     @classmethod
     def from_file(cls, path: str | Path, **kwargs: Any) -> "ConfiguredGame":
         """Load the configuration at ``path`` and build its game."""
         return cls(load_config(path), **kwargs)
+
+    def check_collision_rules(self) -> list[str]:
+        """Refuse collision rules whose two kinds can never touch (ConfigError); warn about unchecked ones.
+
+        Run once the rules' ``setup`` has registered its handlers; run it
+        again after registering more. Returns the warnings (also logged).
+        """
+        warnings = check_collision_rules(self.config, self.collisions.rules)
+        for line in warnings:
+            log.warning(line)
+        return warnings
 
     # -- content --------------------------------------------------------------
     def _load_models(self) -> list[Any]:

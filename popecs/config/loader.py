@@ -261,6 +261,88 @@ def check_hud_fields(cfg: GameConfig, status: dict[str, Any]) -> None:
                               f"{', '.join(sorted(status))}")
 
 
+def _prefabs_with(cfg: GameConfig, kind: type) -> list[str] | None:
+    """The prefabs whose entities get component type ``kind``, or None when the configuration can't tell.
+
+    Tags (``tag("Coin")``, ``Player``) come from ``tags``; ``Health`` from
+    ``health``; ``Score`` and ``Counters`` from ``score = true``. Any other
+    component type is added by the rules' own code, which a configuration
+    does not know.
+    """
+    from popecs.ecs.components import _TAGS, Counters, Health, Name, Player, Score
+    name = kind.__name__
+    if kind is Player or _TAGS.get(name) is kind:
+        return [p for p, table in cfg.prefabs.items() if name in table["tags"]]
+    if kind is Health:
+        return [p for p, table in cfg.prefabs.items() if table["health"]]
+    if kind in (Score, Counters):
+        return [p for p, table in cfg.prefabs.items() if table["score"]]
+    if kind is Name:
+        return list(cfg.prefabs)
+    return None
+
+
+def prefabs_meet(cfg: GameConfig, a: str, b: str) -> bool:
+    """Whether a prefab ``a`` entity and a prefab ``b`` entity can touch: each one's
+    ``collides_with`` names a layer the other is on (the broadphase's ``layers_match``)."""
+    pa, pb = cfg.prefabs[a], cfg.prefabs[b]
+    return bool(pa["layer_bits"] & pb["mask_bits"]) and bool(pb["layer_bits"] & pa["mask_bits"])
+
+
+def _what_to_add(cfg: GameConfig, a: str, b: str) -> str:
+    """How to make prefabs ``a`` and ``b`` meet, in configuration words."""
+    fixes = []
+    for x, y in ((a, b), (b, a)):
+        px, py = cfg.prefabs[x], cfg.prefabs[y]
+        if not py["layer_bits"] & px["mask_bits"]:
+            if py["layer"]:
+                fixes.append(f"add {py['layer'][0]!r} to [prefabs.{x}].collides_with")
+            else:
+                fixes.append(f"give [prefabs.{y}] a layer (it has none) and add it to [prefabs.{x}].collides_with")
+        if x == y:
+            break
+    return " and ".join(dict.fromkeys(fixes))
+
+
+def check_collision_rules(cfg: GameConfig, rules: Any) -> list[str]:
+    """Check each collision rule's two kinds against the prefabs: can they ever touch?
+
+    ``rules`` are :class:`~popecs.collisions.handlers.Rule` objects (a game's
+    ``collisions.rules``). A rule whose two kinds both have prefabs but no
+    prefab of the one meets a prefab of the other (neither ``collides_with``
+    names the other's layer) would silently never fire: that is a
+    ConfigError naming both kinds, the prefabs and what to add to
+    ``collides_with``. A kind no prefab has (only the rules spawn it) can't be
+    checked here: that gives a warning, returned as one line per rule.
+    """
+    warnings: list[str] = []
+    seen: set[tuple[type, type]] = set()
+    for rule in rules:
+        pair = (rule.type_a, rule.type_b)
+        if pair in seen:
+            continue
+        seen.add(pair)
+        a_name, b_name = rule.type_a.__name__, rule.type_b.__name__
+        handler = getattr(rule.handler, "__name__", repr(rule.handler))
+        found_a, found_b = _prefabs_with(cfg, rule.type_a), _prefabs_with(cfg, rule.type_b)
+        if found_a is None or found_b is None:
+            continue  # a component the rules add themselves: nothing to check against
+        missing = [n for n, found in ((a_name, found_a), (b_name, found_b)) if not found]
+        if missing:
+            warnings.append(f"{cfg.file}: collision rule {a_name} with {b_name} ({handler}): no prefab has "
+                            f"{' or '.join(dict.fromkeys(missing))} (tags = [...]); it fires only for entities "
+                            "the rules spawn themselves, on layers that collide")
+            continue
+        if any(prefabs_meet(cfg, pa, pb) for pa in found_a for pb in found_b):
+            continue
+        pa, pb = found_a[0], found_b[0]
+        raise ConfigError(cfg.file, f"prefabs.{pa}.collides_with",
+                          f"collision rule {a_name} with {b_name} ({handler}) can never fire: no {a_name} prefab "
+                          f"({', '.join(found_a)}) collides with a {b_name} prefab ({', '.join(found_b)}); "
+                          f"{_what_to_add(cfg, pa, pb)}")
+    return warnings
+
+
 def _load_rules(cfg: GameConfig, raw_rules: dict[str, Any]) -> None:
     module_name = cfg.game["rules"]
     if not module_name:

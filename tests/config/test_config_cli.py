@@ -39,7 +39,7 @@ def test_unknown_hud_field_names_the_available_ones(tmp_path):
 def test_corrupt_model_file_is_one_line_naming_the_prefab(tmp_path):
     bad = tmp_path / "bad.md2"
     bad.write_bytes(b"IDP2" + b"\x00" * 40)
-    path = broken(tmp_path, "../../content/models/hopper.md2", str(bad))
+    path = broken(tmp_path, "content:models/hopper.md2", str(bad))
     line = one_line(run("--headless", "--frames", 5, "--config", path))
     assert str(path) in line and "[prefabs.player.sprite.model]" in line and str(bad) in line
 

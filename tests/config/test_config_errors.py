@@ -31,7 +31,7 @@ def broken(tmp_path, old, new, count=1):
     ("width = 100.0", 'width = "wide"', "world.width", "must be a number > 0, got 'wide'"),
     ("height = 12.0", "height = -12.0", "world.height", "must be a number > 0, got -12.0"),
     ('shape = "xscroller"', 'shape = "spiral"', "world.shape", "must be one of 'rect', 'xscroller', 'yscroller'"),
-    ("hopper.md2", "nobody.md2", "prefabs.player.sprite.model", "file not found"),
+    ("hopper.md2", "nobody.md2", "prefabs.player.sprite.model", "no file 'models/nobody.md2' in package 'content'"),
     ("radius = 0.4", "radius = -0.4", "prefabs.player.radius", "must be a number > 0, got -0.4"),
     ("bounciness = 0.9\n", "bounciness = 1.9\n", "prefabs.ball.bounciness", "must be a number in [0, 1], got 1.9"),
     ('edge = "clamp"', 'edge = "sticky"', "prefabs.player.edge", "must be one of bounce, wrap, clamp, die, got 'sticky'"),
