@@ -103,6 +103,18 @@ class ConfiguredGame(Game):
             log.warning(line)
         return warnings
 
+    def prefab_rows(self, name: str) -> np.ndarray:
+        """The column rows of every live entity made from prefab ``name``, as an index array.
+
+        For systems that work on whole columns: ``cols.acc[game.prefab_rows("enemy")] = ...``
+        touches every enemy at once, with no per-entity loop. Rows change when
+        entities are deleted, so ask again each step rather than keeping them.
+        """
+        names = self.prefabs.names
+        if name not in names:
+            raise KeyError(f"unknown prefab {name!r}; {self.config.file} declares: {', '.join(names)}")
+        return np.flatnonzero(self.world.columns.column(PREFAB_COLUMN) == names.index(name))
+
     # -- content --------------------------------------------------------------
     def _load_models(self) -> list[Any]:
         from popecs.md2 import load

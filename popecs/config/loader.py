@@ -289,19 +289,20 @@ def prefabs_meet(cfg: GameConfig, a: str, b: str) -> bool:
     return bool(pa["layer_bits"] & pb["mask_bits"]) and bool(pb["layer_bits"] & pa["mask_bits"])
 
 
-def _what_to_add(cfg: GameConfig, a: str, b: str) -> str:
-    """How to make prefabs ``a`` and ``b`` meet, in configuration words."""
-    fixes = []
+def _what_to_add(cfg: GameConfig, a: str, b: str) -> tuple[str, str]:
+    """How to make prefabs ``a`` and ``b`` meet: the first key to change, and every change in words."""
+    fixes: list[tuple[str, str]] = []
     for x, y in ((a, b), (b, a)):
         px, py = cfg.prefabs[x], cfg.prefabs[y]
         if not py["layer_bits"] & px["mask_bits"]:
             if py["layer"]:
-                fixes.append(f"add {py['layer'][0]!r} to [prefabs.{x}].collides_with")
+                fixes.append((f"prefabs.{x}.collides_with", f"add {py['layer'][0]!r} to [prefabs.{x}].collides_with"))
             else:
-                fixes.append(f"give [prefabs.{y}] a layer (it has none) and add it to [prefabs.{x}].collides_with")
+                fixes.append((f"prefabs.{y}.layer",
+                              f"give [prefabs.{y}] a layer (it has none) and add it to [prefabs.{x}].collides_with"))
         if x == y:
             break
-    return " and ".join(dict.fromkeys(fixes))
+    return fixes[0][0], " and ".join(dict.fromkeys(text for _, text in fixes))
 
 
 def check_collision_rules(cfg: GameConfig, rules: Any) -> list[str]:
@@ -336,10 +337,10 @@ def check_collision_rules(cfg: GameConfig, rules: Any) -> list[str]:
         if any(prefabs_meet(cfg, pa, pb) for pa in found_a for pb in found_b):
             continue
         pa, pb = found_a[0], found_b[0]
-        raise ConfigError(cfg.file, f"prefabs.{pa}.collides_with",
+        key, fix = _what_to_add(cfg, pa, pb)
+        raise ConfigError(cfg.file, key,
                           f"collision rule {a_name} with {b_name} ({handler}) can never fire: no {a_name} prefab "
-                          f"({', '.join(found_a)}) collides with a {b_name} prefab ({', '.join(found_b)}); "
-                          f"{_what_to_add(cfg, pa, pb)}")
+                          f"({', '.join(found_a)}) collides with a {b_name} prefab ({', '.join(found_b)}); {fix}")
     return warnings
 
 

@@ -76,18 +76,20 @@ def pick_up(world, contact):
 
 
 # -- a rule whose two kinds can never meet --------------------------------------------------------------
-@pytest.mark.parametrize("me_sees, coin_sees, fix", [
-    ('"coin"', "", "add 'me' to [prefabs.coin].collides_with"),
-    ("", '"me"', "add 'coin' to [prefabs.me].collides_with"),
-    ("", "", "add 'coin' to [prefabs.me].collides_with and add 'me' to [prefabs.coin].collides_with"),
+@pytest.mark.parametrize("me_sees, coin_sees, key, fix", [
+    ('"coin"', "", "prefabs.coin.collides_with", "add 'me' to [prefabs.coin].collides_with"),
+    ("", '"me"', "prefabs.me.collides_with", "add 'coin' to [prefabs.me].collides_with"),
+    ("", "", "prefabs.me.collides_with",
+     "add 'coin' to [prefabs.me].collides_with and add 'me' to [prefabs.coin].collides_with"),
 ])
-def test_a_rule_whose_kinds_never_meet_is_a_start_up_error_naming_both(tmp_path, monkeypatch, me_sees, coin_sees, fix):
+def test_a_rule_whose_kinds_never_meet_is_a_start_up_error_naming_both(tmp_path, monkeypatch, me_sees, coin_sees,
+                                                                        key, fix):
     name = rules_module(monkeypatch, "trap_rules_never", lambda game: game.collisions.on(Player, Coin, pick_up))
     path = write_world(tmp_path, name, me_sees, coin_sees)
     with pytest.raises(ConfigError) as err:
         ConfiguredGame(path)
     message = str(err.value)
-    assert "\n" not in message
+    assert "\n" not in message and err.value.key == key
     assert "Player with Coin" in message and "pick_up" in message and "can never fire" in message
     assert "(me)" in message and "(coin)" in message and fix in message
 
