@@ -198,3 +198,49 @@ def test_fragments_merge_key_by_key(fragment, expected):
     merged = merge_toml(base, fragment)
     assert expected <= {line.strip() for line in merged.splitlines()}
     assert tomllib.loads(merged)["hud"] == {"fields": []}
+
+
+# -- docs/keys.md ---------------------------------------------------------------------------------------
+KEYS = (REPO / "docs" / "keys.md").read_text()
+
+
+def key_table(section: str) -> dict[tuple[str, ...], tuple[set[str], set[str]]]:
+    """The table under ``## section``: actions -> (key names, gamepad names)."""
+    body = KEYS.split(f"## {section}\n", 1)[1].split("\n## ", 1)[0]
+    rows = {}
+    for line in body.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) != 4 or not cells[0].startswith("`"):
+            continue
+        names = [set(re.findall(r"`(\w+)`", c)) for c in (cells[0], cells[2], cells[3])]
+        rows[tuple(sorted(names[0]))] = (names[1], names[2])
+    assert rows, f"docs/keys.md has no table under {section!r}"
+    return rows
+
+
+def bound(cfg, actions) -> tuple[set[str], set[str]]:
+    keys = {k for a in actions for k in cfg.key_bindings.keys.get(a, ())}
+    buttons = {b for a in actions for b in cfg.key_bindings.buttons.get(a, ())}
+    return keys, buttons
+
+
+@pytest.mark.parametrize("game, moves", [
+    ("ballworld", {("left",), ("right",), ("hop", "up")}),
+    ("arena", {("left",), ("right",), ("up",), ("down",)}),
+])
+def test_the_keys_page_says_what_each_game_binds(game, moves):
+    from popecs.input import COMMAND_ACTIONS
+    cfg = load_config(REPO / "games" / game / "world.toml")
+    table = key_table(game.title())
+    assert set(table) == moves
+    commands = key_table("Every game (the runner's keys)")
+    assert {a for row in commands for a in row} == set(COMMAND_ACTIONS)
+    for actions, listed in {**table, **commands}.items():
+        assert listed == bound(cfg, actions), f"docs/keys.md {game} {actions}: {listed} != {bound(cfg, actions)}"
+    listener = next(p["listener"] for p in cfg.prefabs.values() if p["listener"])
+    if listener["type"] == "hopper":  # the actions the hopper reads are the rows
+        read = {listener.get("left_action", "left"), listener.get("right_action", "right"),
+                *listener.get("hop_actions", ("hop", "up"))}
+        assert read == {a for row in table for a in row}
+    else:
+        assert listener["type"] == "scooter"

@@ -50,3 +50,30 @@ def test_library_snippet_runs():
     world, ball = namespace["world"], namespace["ball"]
     assert world.step_count == 120
     assert world.body(ball).velocity.x == 3
+
+
+def making_a_game_section():
+    return README.split("## Making a game of your own\n", 1)[1].split("\n## ", 1)[0]
+
+
+def test_making_a_game_points_to_the_guide_and_uses_one_spelling():
+    section = making_a_game_section()
+    assert "(docs/guide.md)" in section and "(docs/keys.md)" in section
+    assert (REPO / "docs" / "guide.md").is_file() and (REPO / "docs" / "keys.md").is_file()
+    assert "game.collisions.on(" in section and "collisions.handlers" not in README
+    assert "from popecs.input import InputState" in section
+
+
+def test_the_readme_md2_sprite_line_works_from_any_folder(tmp_path):
+    from popecs.config.loader import load_config
+    sprite = re.search(r'`(sprite = \{ kind = "md2".*?\})`', making_a_game_section().replace("\n", " "), re.S)
+    assert sprite, "the README names no md2 sprite line"
+    line = re.sub(r"\s+", " ", sprite.group(1))
+    toml = block("toml", "[prefabs.me]").replace('rules = "games.mygame.rules"\n', "")
+    toml = re.sub(r"^sprite = \{ kind = \"polygon\".*$", line, toml, count=1, flags=re.M)
+    path = tmp_path / "anywhere" / "world.toml"
+    path.parent.mkdir()
+    path.write_text(toml)
+    cfg = load_config(path)
+    model = Path(cfg.prefabs["me"]["sprite"]["model"])
+    assert model.is_file() and model.name == "hopper.md2"
