@@ -1,11 +1,16 @@
 """Typed collision rule handlers with enter / stay / exit semantics.
 
 A game says what happens when two kinds of entity touch by registering a
-handler for a pair of component types::
+handler for a pair of component types on its collision system (the one
+spelling; ``game.collisions`` in a configured game)::
 
-    collisions.on(Player, Ball, eat_ball)            # on enter (the default)
-    collisions.on_exit(Player, Hoop, leave_hoop)
-    collisions.on_stay(Ball, tag("Ground"), roll)
+    game.collisions.on(Player, Ball, eat_ball)            # on enter (the default)
+    game.collisions.on_exit(Player, Hoop, leave_hoop)
+    game.collisions.on_stay(Ball, tag("Ground"), roll)
+
+The two kinds only ever touch when each one's layer mask accepts the
+other's layers (a configuration's ``collides_with``); a configured game
+refuses, at start-up, a rule whose kinds can never meet.
 
 ``handler(world, contact)`` gets a :class:`Contact` naming both entities in
 the registered order (``contact.entity_a`` has ``TypeA``, ``entity_b`` has
@@ -40,9 +45,13 @@ PHASES: tuple[str, ...] = ("enter", "stay", "exit")
 class Contact:
     """One contact as a handler sees it: ``entity_a`` has the rule's first type, ``entity_b`` the second.
 
+    For ``game.collisions.on(Player, Coin, pick_up)``, ``pick_up(world, contact)``
+    gets the player as ``contact.entity_a`` and the coin as ``contact.entity_b``
+    (entity ids: ``world.body(contact.entity_b)``, ``world.component(contact.entity_a, Score)``).
     ``normal`` is the unit vector from a's centre to b's; ``depth`` the
     overlap ``r_a + r_b - distance`` when the contact was found (negative:
-    a gap, as on exit, or within the contact skin).
+    a gap, as on exit, or within the contact skin); ``phase`` is "enter",
+    "stay" or "exit"; ``type_a`` / ``type_b`` the rule's two types.
     """
 
     entity_a: int
@@ -88,7 +97,11 @@ def _name(obj: object) -> str:
 
 
 class HandlerRegistry:
-    """The rules of a world's collision system, in registration order."""
+    """The rules of a world's collision system, in registration order.
+
+    Internal to :class:`~popecs.collisions.system.CollisionSystem`: games
+    register through ``collisions.on(...)`` and read ``collisions.rules``.
+    """
 
     def __init__(self) -> None:
         self._rules: list[Rule] = []

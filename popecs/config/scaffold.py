@@ -30,7 +30,7 @@ shape = "rect"                 # or "xscroller" / "yscroller"
 zoom = 1.3
 
 [collision]
-layers = ["player", "coin", "hazard"]
+layers = ["player", "coin", "hazard"]   # two bodies touch only if each one's collides_with names the other's layer
 
 [forces.drag]
 type = "drag"
@@ -48,6 +48,7 @@ score = true
 health = {{ value = 3, maximum = 3 }}
 listener = {{ type = "arrow", speed = 7.0 }}
 sprite = {{ kind = "polygon", sides = 5, color = [0.3, 0.8, 1.0] }}
+# sprite = {{ kind = "md2", model = "content:models/hopper.md2", skin = "content:models/hopper.pcx" }}  # a bundled model
 
 [prefabs.coin]
 tags = ["Coin"]
@@ -94,7 +95,7 @@ start_count = 2
 fields = ["score", "health", "coins"]
 '''
 
-RULES = '''"""{title}'s rules: what the world configuration can't say."""
+RULES = '''"""{title}'s rules: what the world configuration can't say (popecs' docs/guide.md walks through more)."""
 from popecs.ecs import Counters, Health, Player, Score, tag
 
 Coin = tag("Coin")

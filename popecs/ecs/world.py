@@ -252,7 +252,17 @@ class World:
         return esper.try_component(entity, component_type)
 
     def query(self, *component_types: type) -> Iterator[tuple[int, Any]]:
-        """esper's get_component / get_components on this world."""
+        """The entities that have every one of ``component_types``, with those components.
+
+        One type gives ``(entity, component)`` pairs, several give
+        ``(entity, (component_a, component_b, ...))``::
+
+            for entity, (arrow, _player) in world.query(Arrow, Player): ...
+
+        Tags work too (``world.query(tag("Enemy"))``). It is a Python loop over
+        matching entities: fine for a few, slow for thousands; bulk systems use
+        the columns instead (``world.columns.pos[rows]``).
+        """
         self.activate()
         if len(component_types) == 1:
             return iter(esper.get_component(component_types[0]))

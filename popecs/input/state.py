@@ -42,6 +42,13 @@ def _fresh() -> dict[str, Any]:
 class InputState:
     """A view over the plain input data of one world (see the module docstring).
 
+    ``from popecs.input import InputState``; in a rule or a System,
+    ``InputState.of(world)`` is this step's input: ``is_down("left")``,
+    ``pressed("dash")`` (went down this step), ``released(...)``,
+    ``held_for(...)``. Action names are popecs' (``left``, ``right``, ``up``,
+    ``down``, ``hop``, ``fire``, ``pause``, ``restart``, ...) plus a game's own
+    (``[input] actions = ["dash"]``).
+
     ``down`` maps each held action to the simulation time it was pressed;
     ``pressed`` / ``released`` are the actions whose state changed at the
     latest sample; ``last_hold`` keeps how long each action was held when it

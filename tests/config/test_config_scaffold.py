@@ -54,3 +54,18 @@ def test_bad_names_are_refused(tmp_path, name):
 def test_names_that_would_shadow_a_module_are_refused(tmp_path, name):
     with pytest.raises(ValueError, match="already a Python module"):
         create_game(name, tmp_path)
+
+
+def test_the_template_offers_a_bundled_md2_model_that_loads_from_the_new_folder(tmp_path, monkeypatch):
+    monkeypatch.syspath_prepend(str(tmp_path))
+    folder = create_game("modelland", tmp_path)
+    world = folder / "world.toml"
+    lines = world.read_text().splitlines()
+    md2 = next(i for i, line in enumerate(lines) if line.startswith('# sprite = { kind = "md2"'))
+    assert lines[md2 - 1].startswith('sprite = { kind = "polygon"')
+    lines[md2 - 1], lines[md2] = lines[md2][2:], "# " + lines[md2 - 1]
+    world.write_text("\n".join(lines) + "\n")
+    game = ConfiguredGame(world)
+    assert [Path(m).name for m in game.prefabs.model_index] == ["hopper.md2"]
+    game.run_steps(10)
+    assert game.world.step_count == 10
