@@ -331,8 +331,8 @@ def check_collision_rules(cfg: GameConfig, rules: Any) -> list[str]:
         missing = [n for n, found in ((a_name, found_a), (b_name, found_b)) if not found]
         if missing:
             warnings.append(f"{cfg.file}: collision rule {a_name} with {b_name} ({handler}): no prefab has "
-                            f"{' or '.join(dict.fromkeys(missing))} (tags = [...]); it fires only for entities "
-                            "the rules spawn themselves, on layers that collide")
+                            f"{' or '.join(dict.fromkeys(missing))} (in its tags, health or score); it fires only "
+                            "for entities the rules spawn themselves, on layers that collide")
             continue
         if any(prefabs_meet(cfg, pa, pb) for pa in found_a for pb in found_b):
             continue

@@ -108,6 +108,13 @@ def test_the_guide_has_its_sections_and_starts_with_popecs_new():
         "says `../../content/models/hopper.md2`", "")
 
 
+def test_the_chaser_works_on_whole_columns():
+    chaser = next(b.body for b in BLOCKS if b.file == "chase/chaser.py")
+    process = chaser.split("def process(self, dt):", 1)[1]
+    assert "for " not in process and "while " not in process  # no per-entity loop
+    assert "prefab_rows" in process and "cols.acc[rows] =" in process
+
+
 def test_only_a_few_blocks_are_not_run_and_each_says_why():
     skipped = [b for b in BLOCKS if b.norun is not None]
     assert len(skipped) <= 2 and all(len(b.norun) > 10 for b in skipped)
