@@ -1,4 +1,4 @@
-"""The traps a game maker fell into (issue #11): silent never-firing rules, folder-bound content paths, two spellings."""
+"""Issue #11's traps: rules that silently never fire, content paths bound to one folder, two spellings of one call."""
 import json
 import logging
 import os
@@ -111,12 +111,10 @@ def test_the_error_reaches_the_command_line_as_one_line_and_exit_2(tmp_path):
     """))
     path = write_world(tmp_path / "trapgame", "trapgame.rules", coin_sees="")
     env = dict(os.environ, PYTHONPATH=f"{REPO}{os.pathsep}{tmp_path}")
-    proc = subprocess.run([sys.executable, "-m", "popecs", "run", str(path), "--headless", "--frames", "2"],
-                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
-    if "invalid choice" in proc.stderr:  # no `popecs run`: go through the game's own entry point
-        script = f"import sys; from popecs.loop.cli import game_main; sys.exit(game_main({str(path)!r}, argv=['--headless', '--frames', '2'], prog='trap'))"
-        proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, env=env, capture_output=True, text=True,
-                              timeout=120)
+    script = ("import sys; from popecs.loop.cli import game_main; "
+              "sys.exit(game_main(sys.argv[1], ['--headless', '--frames', '2'], prog='trap'))")
+    proc = subprocess.run([sys.executable, "-c", script, str(path)], cwd=tmp_path, env=env, capture_output=True,
+                          text=True, timeout=120)
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr

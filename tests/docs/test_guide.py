@@ -1,9 +1,10 @@
 """docs/guide.md runs as written: every block, in order, builds the guide's game in a fresh folder and tests it.
 
 Blocks whose first line is ``# path/to/file`` are files to write; other python blocks run here (a
-``text`` block right after one is its exact output, less the folder's path); bash blocks run in a shell with ``popecs`` and
-``python`` on the PATH; a toml block without a file line is a fragment, merged into the game's
-world.toml and loaded; the one untagged block is the folder's layout, checked against the folder.
+``text`` block right after one is its exact output, less the folder's path); bash blocks run in a
+shell with ``popecs`` and ``python`` on the PATH; a toml block without a file line is a fragment,
+merged into the game's world.toml and loaded; the one untagged block is the folder's layout, checked
+against the folder.
 Only blocks marked ``<!-- norun: why -->`` (a window that waits for a player) are skipped.
 """
 from __future__ import annotations
@@ -97,9 +98,9 @@ def run_bash(body: str, cwd: Path, env: dict[str, str]) -> subprocess.CompletedP
 
 def test_the_guide_has_its_sections_and_starts_with_popecs_new():
     text = GUIDE.read_text()
-    for heading in ("popecs new", "shape of a game folder", "world.toml", "collides_with", "Rules and collision handlers",
-                    "InputState", "A System of your own", "pickup", "sound-free rule", "camera", "Running and recording",
-                    "A test of your own"):
+    for heading in ("popecs new", "shape of a game folder", "world.toml", "collides_with",
+                    "Rules and collision handlers", "InputState", "A System of your own", "pickup", "sound-free rule",
+                    "camera", "Running and recording", "A test of your own"):
         assert re.search(rf"^#+ .*{re.escape(heading)}", text, re.M | re.I), f"guide has no section on {heading!r}"
     first = next(b for b in BLOCKS if b.lang == "bash")
     assert first.body.startswith("popecs new chase\n")
