@@ -4,17 +4,23 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import importlib
+import importlib.resources
+import importlib.util
 import math
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
-from typing import Any
+from typing import TYPE_CHECKING, Any, Iterable
 
 from popecs.config import model as m
 from popecs.config.errors import ConfigError
 from popecs.config.schema import Field, check_table
 from popecs.physics.forces import FORCE_TYPES
+
+if TYPE_CHECKING:
+    from popecs.collisions.handlers import Rule
 
 
 @dataclass
@@ -108,10 +114,7 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
         s = check_table(p["sprite"], m.SPRITE, file, f"{where}.sprite")
         for key in ("model", "skin", "image"):
             if s[key]:
-                path = (cfg.path.parent / s[key]).resolve()
-                if not path.is_file():
-                    raise ConfigError(file, f"{where}.sprite.{key}", f"file not found: {path}")
-                s[key] = str(path)
+                s[key] = str(resolve_content(s[key], cfg.path.parent, file, f"{where}.sprite.{key}"))
         if s["kind"] == "md2" and not s["model"]:
             raise ConfigError(file, f"{where}.sprite.model", "is required for kind = \"md2\"")
         if s["kind"] == "polygon" and s["sides"] < 3:
@@ -126,6 +129,61 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
             raise ConfigError(file, f"{where}.listener", str(exc).removeprefix("listener: ")) from None
         _check_listener_actions(p["listener"], cfg.actions, file, f"{where}.listener")
     return p
+
+
+#: ``package:path/inside/it`` (a dotted package name of two or more characters, so ``C:/...`` stays a path)
+_PACKAGE_REF = re.compile(r"^(?P<package>[A-Za-z_]\w+(?:\.[A-Za-z_]\w*)*):(?P<path>[^:].*)$")
+
+
+def _listing(folder: Any) -> str:
+    """The names in a folder (a Path or an importlib Traversable), for error messages."""
+    try:
+        names = sorted(item.name + ("/" if item.is_dir() else "") for item in folder.iterdir()
+                       if not item.name.startswith((".", "__")))
+    except (OSError, AttributeError):
+        return "(cannot list it)"
+    if len(names) > 12:
+        names = names[:12] + [f"... ({len(names) - 12} more)"]
+    return ", ".join(names) or "(nothing)"
+
+
+def resolve_content(ref: str, base: Path, file: str = "", where: str = "") -> Path:
+    """The file a configuration's ``model`` / ``skin`` / ``image`` reference names; ConfigError if none.
+
+    Two forms: ``"content:models/hopper.md2"`` is a file inside an importable
+    package (here the ``content`` package popecs ships, found with
+    :mod:`importlib.resources`, so the reference works from any folder, an
+    editable install or site-packages); anything else is a path relative to
+    the configuration's folder ``base`` (or absolute).
+    """
+    match = _PACKAGE_REF.match(ref)
+    if match is None:
+        path = (base / ref).resolve()
+        if not path.is_file():
+            parent = path.parent
+            there = f"; {parent} has: {_listing(parent)}" if parent.is_dir() else f"; no folder {parent}"
+            raise ConfigError(file, where, f"file not found: {path} (from {ref!r}, relative to {base}){there}; "
+                              "bundled content is referenced as \"content:models/NAME\"")
+        return path
+    package, inner = match["package"], match["path"]
+    try:
+        spec = importlib.util.find_spec(package)
+    except (ImportError, ValueError):
+        spec = None
+    if spec is None or spec.submodule_search_locations is None:
+        raise ConfigError(file, where, f"{ref!r} names package {package!r}, which is not an importable package "
+                          "(bundled models are \"content:models/NAME\")")
+    root = importlib.resources.files(package)
+    target = root.joinpath(*inner.split("/"))
+    if not target.is_file():
+        folder = root.joinpath(*inner.split("/")[:-1])
+        there = f"{'/'.join(inner.split('/')[:-1]) or '.'} has: {_listing(folder)}" if folder.is_dir() else \
+            f"the package has: {_listing(root)}"
+        raise ConfigError(file, where, f"no file {inner!r} in package {package!r} (from {ref!r}); {there}")
+    path = Path(str(target))
+    if not path.is_file():
+        raise ConfigError(file, where, f"{ref!r} is inside a zipped package; install {package!r} unzipped")
+    return path.resolve()
 
 
 def _check_mass(density: float, radius: float, file: str, where: str) -> float:
@@ -204,6 +262,89 @@ def check_hud_fields(cfg: GameConfig, status: dict[str, Any]) -> None:
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             raise ConfigError(cfg.file, "hud.fields", f"unknown field {name!r}{hint}; available: "
                               f"{', '.join(sorted(status))}")
+
+
+def _prefabs_with(cfg: GameConfig, kind: type) -> list[str] | None:
+    """The prefabs whose entities get component type ``kind``, or None when the configuration can't tell.
+
+    Tags (``tag("Coin")``, ``Player``) come from ``tags``; ``Health`` from
+    ``health``; ``Score`` and ``Counters`` from ``score = true``. Any other
+    component type is added by the rules' own code, which a configuration
+    does not know.
+    """
+    from popecs.ecs.components import _TAGS, Counters, Health, Name, Player, Score
+    name = kind.__name__
+    if kind is Player or _TAGS.get(name) is kind:
+        return [p for p, table in cfg.prefabs.items() if name in table["tags"]]
+    if kind is Health:
+        return [p for p, table in cfg.prefabs.items() if table["health"]]
+    if kind in (Score, Counters):
+        return [p for p, table in cfg.prefabs.items() if table["score"]]
+    if kind is Name:
+        return list(cfg.prefabs)
+    return None
+
+
+def prefabs_meet(cfg: GameConfig, a: str, b: str) -> bool:
+    """Whether a prefab ``a`` entity and a prefab ``b`` entity can touch: each one's
+    ``collides_with`` names a layer the other is on (the broadphase's ``layers_match``)."""
+    pa, pb = cfg.prefabs[a], cfg.prefabs[b]
+    return bool(pa["layer_bits"] & pb["mask_bits"]) and bool(pb["layer_bits"] & pa["mask_bits"])
+
+
+def _what_to_add(cfg: GameConfig, a: str, b: str) -> tuple[str, str]:
+    """How to make prefabs ``a`` and ``b`` meet: the first key to change, and every change in words."""
+    fixes: list[tuple[str, str]] = []
+    for x, y in ((a, b), (b, a)):
+        px, py = cfg.prefabs[x], cfg.prefabs[y]
+        if not py["layer_bits"] & px["mask_bits"]:
+            if py["layer"]:
+                fixes.append((f"prefabs.{x}.collides_with", f"add {py['layer'][0]!r} to [prefabs.{x}].collides_with"))
+            else:
+                fixes.append((f"prefabs.{y}.layer",
+                              f"give [prefabs.{y}] a layer (it has none) and add it to [prefabs.{x}].collides_with"))
+        if x == y:
+            break
+    return fixes[0][0], " and ".join(dict.fromkeys(text for _, text in fixes))
+
+
+def check_collision_rules(cfg: GameConfig, rules: Iterable["Rule"]) -> list[str]:
+    """Check each collision rule's two kinds against the prefabs: can they ever touch?
+
+    ``rules`` are :class:`~popecs.collisions.handlers.Rule` objects (a game's
+    ``collisions.rules``). A rule whose two kinds both have prefabs but no
+    prefab of the one meets a prefab of the other (neither ``collides_with``
+    names the other's layer) would silently never fire: that is a
+    ConfigError naming both kinds, the prefabs and what to add to
+    ``collides_with``. A kind no prefab has (only the rules spawn it) can't be
+    checked here: that gives a warning, returned as one line per rule.
+    """
+    warnings: list[str] = []
+    seen: set[tuple[type, type]] = set()
+    for rule in rules:
+        pair = (rule.type_a, rule.type_b)
+        if pair in seen:
+            continue
+        seen.add(pair)
+        a_name, b_name = rule.type_a.__name__, rule.type_b.__name__
+        handler = getattr(rule.handler, "__name__", repr(rule.handler))
+        found_a, found_b = _prefabs_with(cfg, rule.type_a), _prefabs_with(cfg, rule.type_b)
+        if found_a is None or found_b is None:
+            continue  # a component the rules add themselves: nothing to check against
+        missing = [n for n, found in ((a_name, found_a), (b_name, found_b)) if not found]
+        if missing:
+            warnings.append(f"{cfg.file}: collision rule {a_name} with {b_name} ({handler}): no prefab has "
+                            f"{' or '.join(dict.fromkeys(missing))} (in its tags, health or score); it fires only "
+                            "for entities the rules spawn themselves, on layers that collide")
+            continue
+        if any(prefabs_meet(cfg, pa, pb) for pa in found_a for pb in found_b):
+            continue
+        pa, pb = found_a[0], found_b[0]
+        key, fix = _what_to_add(cfg, pa, pb)
+        raise ConfigError(cfg.file, key,
+                          f"collision rule {a_name} with {b_name} ({handler}) can never fire: no {a_name} prefab "
+                          f"({', '.join(found_a)}) collides with a {b_name} prefab ({', '.join(found_b)}); {fix}")
+    return warnings
 
 
 def _load_rules(cfg: GameConfig, raw_rules: dict[str, Any]) -> None:
