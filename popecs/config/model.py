@@ -37,8 +37,14 @@ CAMERA = {
                   low=1e-3, high=1e3),
     "projection": Field("str", "ortho", choices=("ortho", "perspective")),
     "track": Field("bool", True, doc="follow the player"),
-    "margin": Field("unit", 0.85, doc="the player stays within this central part of the view"),
-    "lead": Field("vec2", [0.0, 0.0], doc="track this far ahead of the player (see what is coming)"),
+    "margin": Field("unit", 0.85, doc="the player's body (and the lead point) stay within this central part of "
+                                       "the view, where the world's border allows"),
+    "lead": Field("vec2", [0.0, 0.0], doc="track this far ahead of the player (see what is coming); shrinks "
+                                          "when the view is too small for it, the player always stays in view"),
+    "anchor": Field("str", "auto", choices=("auto", "ground", "center"),
+                    doc="where the axis that does not track rests: ground = the world's bottom (y-scroller: left) "
+                        "on the screen's edge, center = the world's middle; auto = ground in an x-scroller, "
+                        "else center. The view still moves along it to keep the player in"),
 }
 
 COLLISION = {

@@ -68,7 +68,7 @@ def make_renderer(game: ConfiguredGame, surface: Surface) -> WorldRenderer:
 
     cam_cfg = game.config.camera
     camera = camera_for(game.world, surface.size, zoom=cam_cfg["zoom"], projection=cam_cfg["projection"],
-                        margin=cam_cfg["margin"])
+                        margin=cam_cfg["margin"], anchor=cam_cfg["anchor"])
     skins: dict[str, str] = {}
     for p in game.config.prefabs.values():
         if p["sprite"] and p["sprite"]["model"]:
@@ -86,18 +86,27 @@ def make_renderer(game: ConfiguredGame, surface: Surface) -> WorldRenderer:
 
 
 def follow(game: ConfiguredGame, renderer: WorldRenderer, alpha: float = 1.0, jump: bool = False) -> None:
-    """Track the player with the camera (``jump``: centre on it at once)."""
+    """Track the player (plus the configured lead) with the camera, keeping the player's body in view.
+
+    The view snaps (``jump``, or on its own after a restart or a teleport:
+    see :meth:`Camera.track`) instead of moving just enough. The camera is
+    sized to the surface first, so a resized window never shows one frame
+    with the player out of view.
+    """
     player = game.player
     if player is None or not game.config.camera["track"]:
         return
+    camera = renderer.camera
+    camera.resize(*renderer.surface.size)
     cols = game.world.columns
     row = game.world.row_of(player)
-    p = cols.prev_pos[row] + (cols.pos[row] - cols.prev_pos[row]) * alpha + game.config.camera["lead"]
-    if jump:
-        # centre on the player once (the locked axis of a scroller then stays put: the ground stays in view)
-        renderer.camera.look_at(float(p[0]), float(p[1]))
-    else:
-        renderer.camera.track(p)
+    pos, prev = cols.pos[row], cols.prev_pos[row]
+    b = game.world.border
+    delta = pos - prev
+    wrapped = abs(delta[0]) > 0.5 * b.width or abs(delta[1]) > 0.5 * b.height  # as drawn: no smearing a jump
+    p = pos if wrapped or alpha >= 1.0 else prev + delta * alpha
+    radius = float(cols.radius[row] * cols.sprite_scale[row])
+    camera.track(p + game.config.camera["lead"], subject=p, radius=radius, key=(player, game.restarts), snap=jump)
 
 
 def draw_frame(game: ConfiguredGame, renderer: WorldRenderer, alpha: float, fps: float | None, profile: bool) -> None:

@@ -23,7 +23,7 @@ class Backdrop:
                  hill_color: Sequence[float] = (0.42, 0.68, 0.35),
                  cloud_color: Sequence[float] = (1.0, 1.0, 1.0, 0.85)) -> None:
         rng = np.random.default_rng(seed)
-        b = border
+        self.border = b = border
         h = b.height
         hill_r = rng.uniform(0.18, 0.4, hills) * h
         self.hills = (np.stack([rng.uniform(b.xmin, b.xmax, hills), b.ymin - hill_r * rng.uniform(0.35, 0.7, hills)],
@@ -47,8 +47,24 @@ class Backdrop:
             out[:, :3] = np.clip(out[:, :3] * rng.uniform(1 - jitter, 1 + jitter, (n, 1)), 0, 1)
         return out
 
-    def draw(self, sprites: SpriteRenderer, camera: Camera) -> None:
-        """Draw the clouds, then the hills (at most two draw calls)."""
-        for pos, radius, colors in (self.clouds, self.hills):
-            if len(radius):
-                sprites.draw_polygons(camera, SIDES, pos, radius, colors)
+    def draw(self, sprites: SpriteRenderer, camera: Camera, floor: float | None = None) -> None:
+        """Draw the clouds, then the hills (at most two draw calls), none of it below ``floor``.
+
+        ``floor`` is the world y of the ground line (default: the border's
+        bottom); what lies under it is cut off with a scissor, so scenery never
+        shows beneath the ground whatever the zoom or window size.
+        """
+        floor = self.border.ymin if floor is None else float(floor)
+        ctx = sprites.ctx
+        x, y, w, h = ctx.viewport
+        rows_below = int(round(h - float(camera.world_to_screen((0.0, floor))[1])))  # pixel rows under the floor
+        if rows_below >= h:
+            return  # the whole view is under the ground
+        previous = ctx.scissor
+        ctx.scissor = (x, y + max(0, rows_below), w, h - max(0, rows_below))
+        try:
+            for pos, radius, colors in (self.clouds, self.hills):
+                if len(radius):
+                    sprites.draw_polygons(camera, SIDES, pos, radius, colors)
+        finally:
+            ctx.scissor = previous

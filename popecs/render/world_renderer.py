@@ -38,12 +38,25 @@ class ModelEntry:
 
 
 def camera_for(world: World, viewport: tuple[int, int], *, zoom: float = 1.0, projection: str = "ortho",
-               margin: float = 0.85) -> Camera:
-    """A Pop viewer for ``world``: scrollers track along one axis only."""
+               margin: float = 0.85, anchor: str = "auto") -> Camera:
+    """A Pop viewer for ``world``: scrollers track along one axis only and rest the other at ``anchor``."""
     b = world.border
     axes = {WorldShape.RECT: "xy", WorldShape.XSCROLLER: "x", WorldShape.YSCROLLER: "y"}[world.shape]
     return Camera((b.xmin, b.ymin, b.xmax, b.ymax), viewport, zoom=zoom, track_axes=axes, track_fraction=margin,
-                  projection="perspective" if projection == "perspective" else "orthographic")
+                  projection="perspective" if projection == "perspective" else "orthographic", anchor=anchor)
+
+
+class FlatMesh(PolygonMesh):
+    """A polygon mesh drawn in one flat colour (no bevel shading toward the rim)."""
+
+    def vertex_rows(self) -> np.ndarray:
+        """(k, 3) float32 rows of x, y and a shade of 1 everywhere."""
+        return np.column_stack([self.vertices, np.ones(len(self.vertices))]).astype(np.float32)
+
+
+#: The ground in unit space: a square whose top edge is y = 0, placed at the ground line and scaled to cover
+#: everything on screen below it (two triangles).
+GROUND_MESH = FlatMesh(np.array([(-1, -1), (1, -1), (1, 0), (-1, 0)], np.float32), np.array([(0, 1, 2), (0, 2, 3)], np.uint32))
 
 
 def interpolated_positions(world: World, alpha: float) -> np.ndarray:
@@ -81,10 +94,7 @@ class WorldRenderer:
         self.backdrop = backdrop
         self.view_turn = float(view_turn)  # MD2 critters turn this far toward the viewer (radians)
         self.ground = None if ground is None else tuple(ground) + ((1.0,) if len(ground) == 3 else ())
-        b = world.border
-        strip = 0.012 * b.height
-        self._ground_mesh = PolygonMesh.from_outline(np.array(
-            [(b.xmin, b.ymin), (b.xmax, b.ymin), (b.xmax, b.ymin + strip), (b.xmin, b.ymin + strip)]))
+        self.ground_line = world.border.ymin + 0.012 * world.border.height  # the top of the ground strip
         self.models = list(models or [])
         self.meshes = [self.md2.upload(m.model, m.skin or None, m.path) for m in self.models]
 
@@ -96,10 +106,9 @@ class WorldRenderer:
         self.camera.resize(*surface.size)
         surface.clear(self.background)
         if self.backdrop is not None:
-            self.backdrop.draw(self.sprites, self.camera)
+            self.backdrop.draw(self.sprites, self.camera, floor=self.world.border.ymin)
         if self.ground is not None:
-            self.sprites.draw_mesh(self.camera, self._ground_mesh, np.zeros((1, 2)), np.ones(1),
-                                   np.array([self.ground], np.float32), key="ground")
+            self._draw_ground()
         cols = world.columns
         if len(cols):
             pos = interpolated_positions(world, alpha)
@@ -113,6 +122,16 @@ class WorldRenderer:
             self._draw_md2(pos, src, kind == MD2)
         self.hud.draw(surface.size)
         return self.stats
+
+    def _draw_ground(self) -> None:
+        """Ground from the ground line down to the bottom of the screen, across the whole view (one draw)."""
+        view = self.camera.view_rect()
+        if view.ymin >= self.ground_line:
+            return
+        # the unit square's top edge on the ground line, big enough to reach past every edge of the view
+        size = max(view.width, self.ground_line - view.ymin) + 1.0
+        self.sprites.draw_mesh(self.camera, GROUND_MESH, np.array([[view.center[0], self.ground_line]]),
+                               np.array([size]), np.array([self.ground], np.float32), key="ground")
 
     # Each batch gets instance positions ``pos`` and, for every instance, the column row it shows (``src``).
     def _draw_circles(self, pos: np.ndarray, src: np.ndarray, mine: np.ndarray) -> None:

@@ -31,7 +31,7 @@ def test_configuration_builds_the_lecture_world(game):
     w = game.world
     assert (w.border.width, w.border.height) == (100.0, 12.0)
     assert w.shape.name == "XSCROLLER"
-    assert game.config.camera["zoom"] == 4.0
+    assert game.config.camera["zoom"] == 3.5
     p = game.player
     assert w.body(p).position.x < 5  # starts at the left
     assert w.body(p).radius == 0.4

@@ -74,8 +74,8 @@ def broken(tmp_path, old, new, count=1):
     ("window = [1280, 720]", "window = [0, 720]", "game.window", "must be at least 1"),
     ("step = 0.008333333333333333", "step = 1e-9", "game.step", "must be at least 0.0001"),
     ("step = 0.008333333333333333", "step = 10.0", "game.step", "must be at most 0.1"),
-    ("zoom = 4.0", "zoom = 1e9", "camera.zoom", "must be at most 1000"),
-    ("zoom = 4.0", "zoom = 1e-9", "camera.zoom", "must be at least 0.001"),
+    ("zoom = 3.5", "zoom = 1e9", "camera.zoom", "must be at most 1000"),
+    ("zoom = 3.5", "zoom = 1e-9", "camera.zoom", "must be at least 0.001"),
     ("value = 5, maximum", "value = 9, maximum", "prefabs.player.health.value", "must be <= maximum (5), got 9"),
 ])
 def test_broken_configuration_names_file_key_and_expectation(tmp_path, old, new, key, expected):
