@@ -68,9 +68,9 @@ def test_tracking_keeps_target_in_the_central_part():
     hw, _ = cam.half_extents()
     cam.track((10 + hw * 0.5, 6))           # inside the central part: no move
     assert cam.center[0] == pytest.approx(10)
-    cam.track((30, 6))                      # outside: view moves just enough
-    assert cam.center[0] == pytest.approx(30 - 0.85 * hw)
-    x = cam.world_to_screen((30, 6))[0]
+    cam.track((10 + hw, 6))                 # outside: view moves just enough
+    assert cam.center[0] == pytest.approx(10 + hw - 0.85 * hw)
+    x = cam.world_to_screen((10 + hw, 6))[0]
     assert x == pytest.approx(1280 * (0.5 + 0.85 / 2))
 
 
@@ -78,24 +78,33 @@ def test_xscroller_tracks_x_only_and_clamps_to_world():
     world = Rect(0, 0, 100, 12)
     cam = Camera(world, (1280, 720), zoom=4, track_axes="x")
     y0 = cam.center[1]
-    cam.track((50, 11.9))
-    assert cam.center[1] == pytest.approx(y0)
-    cam.track((99.9, 0))
+    cam.track((2, 0.4))
+    for x, y in ((4, 2.0), (6, 3.5), (8, 0.4)):  # hops: the view never bobs
+        cam.track((x, y))
+        assert cam.center[1] == pytest.approx(y0)
+    for x in [*range(8, 100, 5), 100]:
+        cam.track((x, 0.4))
     assert cam.view_rect().xmax == pytest.approx(100)
-    cam.track((-5, 0))
+    for x in range(100, -1, -5):
+        cam.track((x, 0.4))
     assert cam.view_rect().xmin == pytest.approx(0)
+    cam.track((-1.5, 0.4), radius=0.4)         # a subject outside the world still stays in view
+    assert cam.contains((-1.5, 0.4), 0.4) and cam.view_rect().xmin == pytest.approx(-1.9)
 
 
 def test_yscroller_tracks_y_only():
     cam = Camera((0, 0, 12, 100), (720, 1280), zoom=4, track_axes="y")
     x0 = cam.center[0]
-    cam.track((0.5, 80))
-    assert cam.center[0] == pytest.approx(x0)
+    for y in range(50, 83, 5):
+        cam.track((6.5, y))
+    assert cam.center[0] == pytest.approx(x0) == pytest.approx(6.0)  # y-scroller: x rests at the middle
     assert cam.view_rect().ymax >= 80
 
 
 def test_bad_arguments_say_what_was_expected():
     with pytest.raises(ValueError, match="projection"):
         Camera((0, 0, 1, 1), projection="fisheye")
+    with pytest.raises(ValueError, match="anchor must be one of auto, ground, center, got 'top'"):
+        Camera((0, 0, 1, 1), anchor="top")
     with pytest.raises(ValueError, match="xmax > xmin"):
         Rect(1, 0, 0, 1)
