@@ -19,11 +19,11 @@ GROUND = (0.1, 0.6, 0.1)
 HILLS = (0.9, 0.1, 0.1)  # red hills: easy to tell from sky and ground
 
 
-def render(make_target, size, zoom, ground=GROUND):
+def render(make_target, size, zoom, ground=GROUND, projection="orthographic"):
     """An empty 100 x 12 x-scroller world with red hills drawn at ``zoom`` into a ``size`` target."""
     world = World(seed=1, border=Border.sized(100, 12))
     target = make_target(*size)
-    camera = Camera((0, 0, 100, 12), size, zoom=zoom, track_axes="x")
+    camera = Camera((0, 0, 100, 12), size, zoom=zoom, track_axes="x", projection=projection)
     camera.track((30.0, 0.4), subject=(30.0, 0.4), radius=0.4)
     backdrop = Backdrop(world.border, hills=30, clouds=4, seed=2, hill_color=HILLS)
     renderer = WorldRenderer(target, world, camera, background=SKY, ground=ground, backdrop=backdrop)
@@ -37,10 +37,12 @@ def near(pixels, rgb, tol):
     return np.abs(pixels - np.array(rgb) * 255).max(axis=-1) <= tol
 
 
-@pytest.mark.parametrize("size,zoom", [((320, 480), 4.0), ((320, 180), 0.5), ((480, 160), 0.3), ((200, 400), 1.0)],
-                         ids=["tall", "zoomed-out", "wide-zoomed-out", "tall-zoom-1"])
-def test_every_row_under_the_ground_line_is_ground(make_target, size, zoom):
-    pixels, line, stats, _ = render(make_target, size, zoom)
+@pytest.mark.parametrize("size,zoom,projection", [((320, 480), 4.0, "orthographic"), ((320, 180), 0.5, "orthographic"),
+                                                  ((480, 160), 0.3, "orthographic"), ((200, 400), 1.0, "orthographic"),
+                                                  ((320, 480), 2.0, "perspective")],
+                         ids=["tall", "zoomed-out", "wide-zoomed-out", "tall-zoom-1", "tall-perspective"])
+def test_every_row_under_the_ground_line_is_ground(make_target, size, zoom, projection):
+    pixels, line, stats, _ = render(make_target, size, zoom, projection=projection)
     h = pixels.shape[0]
     first = int(np.ceil(line)) + 1
     assert first < h - 10, f"the test needs ground on screen (ground line at row {line:.1f} of {h})"

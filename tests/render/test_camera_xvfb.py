@@ -1,0 +1,42 @@
+"""End to end: zooming Ballworld in with real key presses in a real window keeps the player and the ground in view."""
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+REPO = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.xvfb
+
+
+def test_pressing_plus_many_times_zooms_in_on_the_player_standing_on_the_ground(xvfb_display, tmp_path):
+    shot = tmp_path / "zoomed.png"
+    game = subprocess.Popen(
+        [sys.executable, "-m", "games.ballworld", "--seconds", "8", "--size", "800x450", "--screenshot", str(shot)],
+        cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        found = subprocess.run(["xdotool", "search", "--sync", "--name", "Ballworld", "windowfocus", "--sync"],
+                               capture_output=True, text=True, timeout=30)
+        assert found.returncode == 0, f"no Ballworld window: {found.stderr} {game.poll()}"
+        time.sleep(0.5)
+        keys = subprocess.run(["xdotool", "key", "--delay", "60"] + ["equal"] * 20, capture_output=True,
+                              text=True, timeout=60)
+        assert keys.returncode == 0, keys.stderr
+        out, err = game.communicate(timeout=90)
+    finally:
+        if game.poll() is None:
+            game.kill()
+    assert game.returncode == 0, err
+    image = np.asarray(Image.open(shot).convert("RGB")).astype(int)
+    ground = np.array([0.25, 0.55, 0.2]) * 255
+    sky = np.array([0.55, 0.78, 0.95]) * 255
+    shirt = np.abs(image - np.array([240, 140, 20])).max(axis=2) < 60
+    jeans = np.abs(image - np.array([40, 70, 150])).max(axis=2) < 50
+    # 1.1 ** 20 = 6.7x closer: the player is big on screen, not off in the sky above it
+    assert (shirt | jeans).mean() > 0.01, "the zoomed-in view does not show the player"
+    bottom = image[-3:]
+    assert (np.abs(bottom - ground).max(axis=2) < 12).mean() > 0.5, "the zoomed-in view lost the ground"
+    assert (np.abs(image - sky).max(axis=2) < 12).mean() < 0.9, "the zoomed-in view shows only sky"
