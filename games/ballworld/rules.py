@@ -81,7 +81,9 @@ def populate(game: Any) -> None:
     b = game.world.border
     spec["x"] = [b.xmin + 1.0, b.xmax - 1.0]
     spec["y"] = [b.ymin + 1.0, b.ymax - 1.0]
-    for _ in range(n):
+    from popecs.loop.progress import progress
+
+    for _ in progress(range(n), desc="spawning balls", unit="ball"):  # a bar when it takes over ~2 s
         game.spawners.spawn_one(spec, later=False)
 
 

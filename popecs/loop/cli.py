@@ -18,6 +18,9 @@ from typing import Any, Callable
 
 Autopilot = Callable[[Any, int], Any]
 
+#: the most --balls a run may ask for (a million take about two minutes to spawn on a laptop core)
+MAX_BALLS = 1_000_000
+
 
 def parse_args(argv: list[str] | None, prog: str, config: Path, description: str) -> argparse.Namespace:
     """The command line."""
@@ -28,17 +31,20 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
                    "--frames): run this many seconds of game time")
     p.add_argument("--seed", type=int, help="random seed (default: the configuration's)")
     p.add_argument("--autopilot", action="store_true", help="let a simple bot play")
-    p.add_argument("--record", metavar="OUT.gif", help="record the run to an animated GIF")
-    p.add_argument("--screenshot", metavar="OUT.png", help="save the last frame as a PNG")
+    p.add_argument("--record", metavar="OUT", help="record the run: OUT.gif, OUT.webp (animated WebP), OUT.png "
+                   "(animated PNG), or OUT/ (a folder of PNG frames); the format is the extension")
+    p.add_argument("--screenshot", metavar="OUT", help="save the last frame as OUT.png, OUT.jpg or OUT.webp")
     p.add_argument("--save", metavar="FILE", help="save the game at the end")
     p.add_argument("--load", metavar="FILE", help="load a saved game at the start")
     p.add_argument("--json", action="store_true", help="print a JSON summary at the end")
     p.add_argument("--record-input", metavar="FILE", help="save the session's inputs, step by step, to replay later")
     p.add_argument("--replay", metavar="FILE", help="replay recorded inputs headless (to the end of the recording)")
     p.add_argument("--balls", type=int, default=0, metavar="N",
-                   help="add N extra balls (a stress knob; games whose rules have extra_balls)")
+                   help=f"add N extra balls, at most {MAX_BALLS:,} (a stress knob; games whose rules have extra_balls)")
     p.add_argument("--size", default="1280x720", help="window or image size, WxH")
     p.add_argument("--profile", action="store_true", help="show per-system timings on the HUD")
+    p.add_argument("--quiet", action="store_true", help="no progress bars on stderr (they show only on a terminal, "
+                   "for work that takes more than about two seconds)")
     p.add_argument("--config", default=str(config), help=f"world configuration (default: {config.name} of {prog})")
     args = p.parse_args(argv)
     try:
@@ -52,6 +58,8 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
         p.error("--frames must be >= 0")
     if args.balls < 0:
         p.error("--balls must be >= 0")
+    if args.balls > MAX_BALLS:
+        p.error(f"--balls {args.balls:,} is more than the limit of {MAX_BALLS:,}")
     if args.seconds is not None and not (math.isfinite(args.seconds) and args.seconds >= 0):
         p.error(f"--seconds must be a finite number >= 0, got {args.seconds}")
     if args.seed is not None and args.seed < 0:
@@ -64,21 +72,43 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
 
 
 def output_problem(flag: str, path: str | None) -> str | None:
-    """Why ``path`` (given to ``flag``) can't be written at the end of the run, or None when its folder is fine.
+    """Why ``path`` (given to ``flag``) can't be written at the end of the run, or None when it can.
 
     The run must not start only to fail when it writes its output: the
-    folder that will hold the file has to exist and be writable.
+    format (``--record``, ``--screenshot``: the extension) must be one that
+    can be written, and the folder that will hold the file has to exist and
+    be writable.
     """
     if not path:
         return None
+    from popecs.render.capture import record_problem, screenshot_problem
+
+    format_problem = {"--record": record_problem, "--screenshot": screenshot_problem}.get(flag)
+    if format_problem is not None and format_problem(path):
+        return f"{flag} {path}: {format_problem(path)}"
     folder = Path(path).resolve().parent
     if not folder.is_dir():
         return f"{flag} {path}: folder {folder} does not exist"
     if not os.access(folder, os.W_OK | os.X_OK):
         return f"{flag} {path}: folder {folder} is not writable"
-    if Path(path).is_dir() and not (flag == "--record" and Path(path).suffix.lower() != ".gif"):
+    if Path(path).is_dir() and not (flag == "--record" and path.endswith(("/", os.sep))):
         return f"{flag} {path}: is a folder, expected a file name"
+    if flag == "--record" and path.endswith(("/", os.sep)) and Path(path).exists() and not Path(path).is_dir():
+        return f"{flag} {path}: is a file, expected a folder for the PNG frames"
     return None
+
+
+def _skin_problem(cfg: Any) -> str:
+    """``[prefabs.NAME.sprite.skin] why`` for the first skin the configuration names that can't be read, or ''."""
+    from popecs.render.skins import skin_problem
+
+    for name, prefab in cfg.prefabs.items():
+        skin = (prefab.get("sprite") or {}).get("skin")
+        if skin:
+            problem = skin_problem(skin)
+            if problem:
+                return f"[prefabs.{name}.sprite.skin] {problem}"
+    return ""
 
 
 def _model_problem(cfg: Any) -> str:
@@ -117,6 +147,9 @@ def _build(args: argparse.Namespace) -> tuple[Any, Any, Any]:
     cfg = None
     try:
         cfg = load_config(args.config)
+        skin = _skin_problem(cfg)
+        if skin:
+            raise _Stop(f"{cfg.file}: {skin}")
         if args.balls:
             if "extra_balls" not in cfg.rules:
                 raise _Stop("this game has no --balls (its rules have no extra_balls parameter)")
@@ -147,13 +180,14 @@ def _play(args: argparse.Namespace, prog: str, cfg: Any, game: Any, replay: Any,
     """Run the game as the flags say (window or headless); returns the runner's result."""
     from popecs.input import Recorder, ScriptedInput
     from popecs.loop.runner import RunOptions, run_headless, run_window
-    from popecs.render.context import GlfwWindow, RenderContextError, display_available
+    from popecs.render.context import GlfwWindow, RenderContextError, SurfaceSizeError, display_available
 
     headless = args.headless or not display_available() or replay is not None
     auto_default = headless and not any([args.headless, args.frames, args.seconds, args.record, args.screenshot,
                                          args.json, args.autopilot, args.save, args.replay, args.record_input])
     options = RunOptions(headless=headless, frames=args.frames, seconds=args.seconds, size=args.size,
-                         record=args.record, screenshot=args.screenshot, profile=args.profile)
+                         record=args.record, screenshot=args.screenshot, profile=args.profile,
+                         progress=False if args.quiet else None)
     use_bot = args.autopilot
     if auto_default:
         # nobody can play without a display: let the bot play and keep a recording
@@ -167,6 +201,8 @@ def _play(args: argparse.Namespace, prog: str, cfg: Any, game: Any, replay: Any,
     if not headless:
         try:
             surface = GlfwWindow(*args.size, title=cfg.game["title"], vsync=True)
+        except SurfaceSizeError as exc:
+            raise _Stop(_size_message(exc)) from None
         except RenderContextError as exc:
             print(f"{prog}: {exc}; running headless instead", file=sys.stderr)
             headless = options.headless = True
@@ -195,8 +231,16 @@ def _play(args: argparse.Namespace, prog: str, cfg: Any, game: Any, replay: Any,
         game.input.source = recorded(bot)
     try:
         return run_headless(game, options)
+    except SurfaceSizeError as exc:
+        raise _Stop(_size_message(exc)) from None
     except RenderContextError as exc:
         raise _Stop(str(exc)) from None
+
+
+def _size_message(exc: Any) -> str:
+    """The one line for a --size beyond what GL allows."""
+    (w, h), (mw, mh) = exc.size, exc.largest
+    return f"--size {w}x{h} is too large: this OpenGL allows at most {mw}x{mh}"
 
 
 def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: Autopilot | None = None,
@@ -205,6 +249,9 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
     config = Path(config)
     prog = prog or config.parent.name
     args = parse_args(argv, prog, config, description or f"{prog}, a popecs game.")
+    from popecs.loop.progress import set_quiet
+
+    set_quiet(args.quiet)
     logging.basicConfig(level=logging.WARNING, format=f"{prog}: %(message)s")  # e.g. a missing skin's warning
     try:
         if args.autopilot and autopilot is None:

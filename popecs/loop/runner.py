@@ -32,12 +32,39 @@ class RunOptions:
     seconds: float | None = None      # window runs: stop after this much real time
     fps: float = 60.0                 # frames per second of game time in headless runs
     size: tuple[int, int] = (1280, 720)
-    record: str | None = None         # GIF path (or folder for PNG frames)
+    record: str | None = None         # .gif / .webp / .png (APNG) path, or a folder ending in "/"
     record_every: int = 2             # keep every k-th frame in the recording
     record_scale: float = 1.0         # recording size relative to the window or image
-    screenshot: str | None = None     # PNG of the last frame
+    screenshot: str | None = None     # image of the last frame (.png, .jpg, .webp)
     profile: bool = False             # per-system timing overlay
     vsync: bool = True
+    progress: bool | None = None      # headless progress bar on stderr (None: when a terminal, not --quiet)
+    clock: Callable[[], float] = time.perf_counter  # real time, for the measured FPS
+
+
+#: frames over which the HUD's FPS is measured
+FPS_WINDOW = 30
+
+
+class FrameRate:
+    """Frames per real second over the last ``window`` frames, measured with ``clock``."""
+
+    def __init__(self, clock: Callable[[], float] = time.perf_counter, window: int = FPS_WINDOW) -> None:
+        from collections import deque
+
+        self.clock = clock
+        self.stamps: deque[float] = deque([clock()], maxlen=window + 1)
+
+    def tick(self) -> None:
+        """One more frame finished now."""
+        self.stamps.append(self.clock())
+
+    @property
+    def fps(self) -> float | None:
+        """The measured rate, or None before the first frame finished."""
+        if len(self.stamps) < 2:
+            return None
+        return (len(self.stamps) - 1) / max(1e-9, self.stamps[-1] - self.stamps[0])
 
 
 def hud_update(game: ConfiguredGame, renderer: WorldRenderer, fps: float | None, profile: bool) -> None:
@@ -52,8 +79,9 @@ def hud_update(game: ConfiguredGame, renderer: WorldRenderer, fps: float | None,
         parts.append(f"{key.capitalize()} {value}")
     w, h = renderer.surface.size
     renderer.hud.set_text("status", "   ".join(parts), (14, 10))
-    if hud_cfg["show_fps"] and fps is not None:
-        renderer.hud.set_text("fps", f"{fps:5.1f} FPS  {renderer.stats.draw_calls} draws", (w - 14, 10),
+    if hud_cfg["show_fps"]:
+        rate = f"{fps:5.1f}" if fps is not None else "  --"
+        renderer.hud.set_text("fps", f"{rate} FPS  {renderer.stats.draw_calls} draws", (w - 14, 10),
                               anchor="rt", size=16)
     message = game.message or ("Paused - press P" if game.paused else "")
     renderer.hud.set_text("message", message, (w // 2, h // 2), anchor="mm", size=36,
@@ -101,10 +129,17 @@ def follow(game: ConfiguredGame, renderer: WorldRenderer, alpha: float = 1.0, ju
 
 
 def draw_frame(game: ConfiguredGame, renderer: WorldRenderer, alpha: float, fps: float | None, profile: bool) -> None:
-    """Camera, HUD and drawing for one frame, each timed into ``game.profiler`` ("camera", "hud", "render")."""
+    """Camera, HUD and drawing for one frame, each timed into ``game.profiler`` ("camera", "hud", "render").
+
+    The HUD shows the draw calls of the frame before; the very first frame
+    is drawn once unseen first, so its HUD counts real draws too (not 0).
+    """
     record = game.profiler.record
     t0 = time.perf_counter()
     follow(game, renderer, alpha)
+    if renderer.stats.frames == 0:
+        hud_update(game, renderer, fps, profile)
+        renderer.draw(alpha)
     t1 = time.perf_counter()
     hud_update(game, renderer, fps, profile)
     t2 = time.perf_counter()
@@ -123,15 +158,24 @@ def _recorder(options: RunOptions) -> Any:
                     scale=options.record_scale)
 
 
-def _save_recording(recorder: Any, result: dict[str, Any]) -> None:
-    """Write the recording and say in ``result`` where it went (and how many frames it had to drop)."""
-    result["recording"] = str(recorder.save())
+def _save_recording(recorder: Any, result: dict[str, Any], end: float, progress: bool | None = None) -> None:
+    """Write the recording (lasting until ``end`` seconds) and say in ``result`` where it went."""
+    result["recording"] = str(recorder.save(end=end, progress=progress))
+    result["recording_seconds"] = round(recorder.duration(end), 3)
     if recorder.dropped:
         result["recording_dropped"] = recorder.dropped
 
 
 def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[int], None] | None = None) -> dict[str, Any]:
-    """Run ``options.frames`` frames offscreen; renders only when recording or taking a screenshot."""
+    """Run ``options.frames`` frames offscreen; renders only when recording or taking a screenshot.
+
+    Frame k shows game time k*t to (k+1)*t (t: the steps of one frame), so a recording's frame
+    durations add up to the game time run. The HUD's FPS is frames per real
+    second, measured; a progress bar (frames, game time, fps, ETA) shows on
+    stderr as ``options.progress`` says.
+    """
+    from popecs.loop.progress import progress
+
     frames = options.frames if options.frames is not None else 600
     need_pixels = bool(options.record or options.screenshot)
     renderer = recorder = None
@@ -143,30 +187,47 @@ def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[
             recorder = _recorder(options)
     frame_dt = 1.0 / options.fps
     steps_per_frame = max(1, round(frame_dt / game.dt))
-    for frame in range(frames):
-        game.run_steps(steps_per_frame)
-        if on_frame is not None:
-            on_frame(frame)
-        last = frame == frames - 1
-        if renderer is not None and (last or (recorder is not None and frame % options.record_every == 0)):
-            for _ in range(2 if last and renderer.stats.frames == 0 else 1):  # twice: the HUD shows real counts
-                draw_frame(game, renderer, 1.0, options.fps, options.profile)
-            if recorder is not None and frame % options.record_every == 0:
-                recorder.add(renderer.surface)
+    frame_dt = steps_per_frame * game.dt  # the game time one frame really advances
+    rate = FrameRate(options.clock)
+    bar = progress(total=frames, desc="running", unit="frame", enabled=options.progress)
+    try:
+        for frame in range(frames):
+            game.run_steps(steps_per_frame)
+            if on_frame is not None:
+                on_frame(frame)
+            last = frame == frames - 1
+            grab = recorder is not None and frame % options.record_every == 0
+            if renderer is not None and (last or grab):
+                draw_frame(game, renderer, 1.0, rate.fps, options.profile)
+                if grab:
+                    recorder.add(renderer.surface, at=frame * frame_dt)
+            rate.tick()
+            bar.update(1)
+            if frame % 30 == 0 or last:
+                bar.set_postfix_str(f"game time {(frame + 1) * frame_dt:.1f}s", refresh=False)
+    finally:
+        bar.close()
     result: dict[str, Any] = {"frames": frames}
+    if rate.fps is not None:
+        result["fps_measured"] = round(rate.fps, 1)
     if recorder is not None:
-        _save_recording(recorder, result)
+        _save_recording(recorder, result, end=frames * frame_dt, progress=options.progress)
     if renderer is not None and options.screenshot:
         result["screenshot"] = str(renderer.screenshot(options.screenshot))
     if renderer is not None:
-        result["draw_calls"] = renderer.stats.last_draw_calls or renderer.stats.draw_calls
+        result["draw_calls"] = renderer.stats.draw_calls
         renderer.surface.release()
     return result
 
 
 def run_window(game: ConfiguredGame, surface: GlfwWindow, options: RunOptions, keyboard: InputSource,
                commands: dict[str, Callable[[], None]] | None = None) -> dict[str, Any]:
-    """The real-time loop: poll events, advance the fixed-step clock, track, draw, swap, until closed."""
+    """The real-time loop: poll events, advance the fixed-step clock, track, draw, swap, until closed.
+
+    F12 saves ``screenshot-<date>-<time>.png`` in the current folder, never
+    overwriting one (a second in the same second gets ``-2``); a recording's
+    frames last the real time they were shown.
+    """
     from popecs.input.commands import CommandWatcher
     from popecs.render.capture import screenshot
 
@@ -178,37 +239,35 @@ def run_window(game: ConfiguredGame, surface: GlfwWindow, options: RunOptions, k
         "zoom_in": renderer.camera.zoom_in,
         "zoom_out": renderer.camera.zoom_out,
         "fullscreen": surface.toggle_fullscreen,
-        "screenshot": lambda: log.warning("screenshot saved to %s",
-                                          screenshot(surface, shots / f"screenshot-{int(time.time())}.png")),
+        "screenshot": lambda: log.warning("screenshot saved to %s", screenshot(surface, folder=shots)),
         "quit": surface.close,
     }
     handlers.update(commands or {})
     watcher = CommandWatcher(keyboard, handlers)
-    frames, fps, last = 0, None, time.perf_counter()
+    clock = options.clock
+    frames, start = 0, clock()
+    last = start
     stop_at = None if options.seconds is None else last + options.seconds
-    fps_window: list[float] = []
+    rate = FrameRate(clock)
     while not surface.should_close:
         surface.poll()
-        now = time.perf_counter()
+        now = clock()
         frame_dt, last = now - last, now
         watcher.poll(game.world)
         alpha = game.advance(frame_dt)
-        fps_window.append(frame_dt)
-        if len(fps_window) > 30:
-            fps_window.pop(0)
-        fps = len(fps_window) / max(1e-9, sum(fps_window))
-        draw_frame(game, renderer, alpha, fps, options.profile)
+        draw_frame(game, renderer, alpha, rate.fps, options.profile)
         if recorder is not None and frames % options.record_every == 0:
-            recorder.add(surface)
+            recorder.add(surface, at=now - start)
         surface.swap()
+        rate.tick()
         frames += 1
         if options.frames is not None and frames >= options.frames:
             break
-        if stop_at is not None and time.perf_counter() >= stop_at:
+        if stop_at is not None and clock() >= stop_at:
             break
     result: dict[str, Any] = {"frames": frames}
     if options.screenshot:
         result["screenshot"] = str(renderer.screenshot(options.screenshot))
     if recorder is not None:
-        _save_recording(recorder, result)
+        _save_recording(recorder, result, end=clock() - start, progress=options.progress)
     return result

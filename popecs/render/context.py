@@ -30,6 +30,35 @@ class RenderContextError(RuntimeError):
     """No OpenGL context could be made; the message names the missing piece."""
 
 
+class SurfaceSizeError(RenderContextError):
+    """A surface bigger than this OpenGL can make; ``largest`` is the (width, height) it allows."""
+
+    def __init__(self, size: tuple[int, int], largest: tuple[int, int]) -> None:
+        self.size, self.largest = tuple(size), tuple(largest)
+        super().__init__(f"size {size[0]}x{size[1]} is larger than this OpenGL allows "
+                         f"(at most {largest[0]}x{largest[1]})")
+
+
+def max_surface_size(ctx: moderngl.Context) -> tuple[int, int]:
+    """The largest (width, height) a framebuffer on ``ctx`` can have.
+
+    The smallest of GL_MAX_RENDERBUFFER_SIZE, GL_MAX_TEXTURE_SIZE and
+    GL_MAX_VIEWPORT_DIMS (per axis), as the driver reports them.
+    """
+    info = ctx.info
+    limits = [int(info[k]) for k in ("GL_MAX_RENDERBUFFER_SIZE", "GL_MAX_TEXTURE_SIZE") if info.get(k)]
+    side = min(limits) if limits else 16384
+    dims = info.get("GL_MAX_VIEWPORT_DIMS") or (side, side)
+    return min(side, int(dims[0])), min(side, int(dims[1]))
+
+
+def check_surface_size(ctx: moderngl.Context, width: int, height: int) -> None:
+    """Raise SurfaceSizeError when ``width`` x ``height`` is beyond what ``ctx`` allows."""
+    largest = max_surface_size(ctx)
+    if width > largest[0] or height > largest[1]:
+        raise SurfaceSizeError((width, height), largest)
+
+
 class Surface:
     """Something to draw into: a moderngl context plus a framebuffer of a size.
 
@@ -63,14 +92,13 @@ class Surface:
         data = self.fbo.read(viewport=(0, 0, w, h), components=4, alignment=1)
         return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4)[::-1].copy()
 
-    def save_png(self, path: str | os.PathLike) -> Path:
-        """Write the framebuffer to a PNG file and return its path."""
-        from PIL import Image
+    def save_image(self, path: str | os.PathLike) -> Path:
+        """Write the framebuffer to ``path`` (.png, .jpg/.jpeg as RGB, .webp) and return the path."""
+        from popecs.render.capture import save_image
 
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        Image.fromarray(self.read_pixels(), "RGBA").save(path)
-        return path
+        return save_image(self.read_pixels(), path)
+
+    save_png = save_image  # the older name: it writes whatever format the extension names
 
     def release(self) -> None:
         """Free the GL objects this surface owns."""
@@ -84,12 +112,14 @@ class RenderTarget(Surface):
             raise ValueError(f"render target size must be positive, got {width}x{height}")
         self.ctx = ctx
         self._owns_context = owns_context
+        check_surface_size(ctx, width, height)
         self._color = ctx.renderbuffer((width, height), components=4)
         self._depth = ctx.depth_renderbuffer((width, height))
         self.fbo = ctx.framebuffer(color_attachments=[self._color], depth_attachment=self._depth)
 
     def resize(self, width: int, height: int) -> None:
         """Reallocate the framebuffer at a new size (contents are lost)."""
+        check_surface_size(self.ctx, width, height)
         self._release_buffers()
         self._color = self.ctx.renderbuffer((width, height), components=4)
         self._depth = self.ctx.depth_renderbuffer((width, height))
@@ -110,7 +140,8 @@ class RenderTarget(Surface):
 def create_headless(width: int = 1280, height: int = 720) -> RenderTarget:
     """A headless EGL context with an offscreen framebuffer of the given size.
 
-    Raises RenderContextError when EGL (libEGL, a Mesa driver) is missing.
+    Raises RenderContextError when EGL (libEGL, a Mesa driver) is missing,
+    and SurfaceSizeError (naming the largest allowed) when the size is too big.
     """
     try:
         ctx = moderngl.create_standalone_context(require=GL_VERSION, backend="egl")
@@ -119,7 +150,11 @@ def create_headless(width: int = 1280, height: int = 720) -> RenderTarget:
             "could not create a headless OpenGL context through EGL "
             f"(is libEGL with a Mesa driver installed? needs OpenGL {GL_VERSION // 100}.{GL_VERSION % 100 // 10}): {exc}"
         ) from exc
-    return RenderTarget(ctx, width, height, owns_context=True)
+    try:
+        return RenderTarget(ctx, width, height, owns_context=True)
+    except Exception:
+        ctx.release()
+        raise
 
 
 def display_available() -> bool:
@@ -170,6 +205,13 @@ class GlfwWindow(Surface):
             glfw.destroy_window(self.window)
             glfw.terminate()
             raise RenderContextError(f"the window's OpenGL context is unusable: {exc}") from exc
+        try:
+            check_surface_size(self.ctx, int(width), int(height))
+        except SurfaceSizeError:
+            self.ctx.release()
+            glfw.destroy_window(self.window)
+            glfw.terminate()
+            raise
         self.fbo = self.ctx.detect_framebuffer()
         self.key_callback: KeyCallback | None = None
         self._windowed_geometry = (0, 0, int(width), int(height))

@@ -1,8 +1,10 @@
 """Skin images for MD2 models: load the skin, or fall back to a visible checker.
 
-A missing or unreadable skin must not stop a game: the model is drawn with a
-magenta/black checker and one warning names the file (once per file, however
-many models or critters use it).
+For the MD2 tools (``popecs md2 view/render``) a missing or unreadable skin
+does not stop the model being shown: it is drawn with a magenta/black
+checker and one warning names the file (once per file, however many models
+use it). A game configuration is stricter: the game's command line checks
+every skin it names with :func:`skin_problem` at start-up and stops there.
 """
 from __future__ import annotations
 
@@ -33,6 +35,17 @@ def _warn_once(key: str, message: str) -> None:
     if key not in _warned:
         _warned.add(key)
         log.warning(message)
+
+
+def skin_problem(path: str | os.PathLike) -> str | None:
+    """Why the skin image at ``path`` can't be used (missing, corrupt, too big), or None when it loads."""
+    import popecs.md2 as md2
+
+    try:
+        md2.load_skin(path)
+    except Exception as exc:  # SkinError names the file; anything else Pillow raises means the same
+        return str(exc)
+    return None
 
 
 def resolve_skin(skin: str | os.PathLike | np.ndarray | None, model: MD2Model | None = None,
