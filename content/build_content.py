@@ -264,17 +264,28 @@ def save_pcx(img: Image.Image, path: Path) -> None:
 FILES = ("hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx")
 
 
-def main(out: Path = OUT) -> None:
-    """Write every content file into ``out`` (default: content/models)."""
+def main(out: Path = OUT, progress: bool | None = None) -> None:
+    """Write every content file into ``out`` (default: content/models).
+
+    A progress bar shows on stderr while building, when it is a terminal
+    (``progress`` True/False forces it on/off; ``--quiet`` turns it off).
+    """
+    from popecs.loop.progress import progress as bar
+
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    save(hopper_model(), out / "hopper.md2")
-    save_pcx(hopper_skin(), out / "hopper.pcx")
-    save(hoop_model(), out / "hoop.md2")
-    save_pcx(hoop_skin(), out / "hoop.pcx")
+    steps = (("hopper.md2", lambda: save(hopper_model(), out / "hopper.md2")),
+             ("hopper.pcx", lambda: save_pcx(hopper_skin(), out / "hopper.pcx")),
+             ("hoop.md2", lambda: save(hoop_model(), out / "hoop.md2")),
+             ("hoop.pcx", lambda: save_pcx(hoop_skin(), out / "hoop.pcx")))
+    with bar(total=len(steps), desc="building content", unit="file", enabled=progress) as building:
+        for name, build in steps:
+            building.set_postfix_str(name, refresh=False)
+            build()
+            building.update(1)
     for name in FILES:
         print(f"wrote {out / name} ({(out / name).stat().st_size:,} bytes)")
 
 
 if __name__ == "__main__":
-    main()
+    main(progress=False if "--quiet" in sys.argv[1:] else None)

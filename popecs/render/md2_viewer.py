@@ -1,4 +1,4 @@
-"""`popecs md2 view` (a window playing a model's animations) and `popecs md2 render` (one PNG, headless).
+"""`popecs md2 view` (a window playing a model's animations) and `popecs md2 render` (one image, headless).
 
 Both load the model first, so a bad file prints its MD2Error message and
 exits with code 2 before any window opens. The model is shown centred,
@@ -32,9 +32,9 @@ def register(commands: argparse._SubParsersAction) -> None:
     view.add_argument("--screenshot", help=argparse.SUPPRESS)
     view.set_defaults(func=run_view)
 
-    render = commands.add_parser("render", help="render one frame of an MD2 model to a PNG, headless")
+    render = commands.add_parser("render", help="render one frame of an MD2 model to an image, headless")
     render.add_argument("file", help="the .md2 file")
-    render.add_argument("-o", "--output", required=True, help="the PNG to write")
+    render.add_argument("-o", "--output", required=True, help="the image to write: .png, .jpg or .webp")
     render.add_argument("--frame", type=int, default=0, help="frame index (default 0)")
     render.add_argument("--anim", help="render the first frame of this animation instead of --frame")
     render.add_argument("--skin", help="skin image (default: the one found beside the model)")
@@ -89,11 +89,16 @@ def _draw_model(renderer, mesh, matrix, scale, frame_a, frame_b, blend) -> None:
 
 # -- render --------------------------------------------------------------------
 def run_render(args: argparse.Namespace) -> int:
-    """Render one frame to ``args.output``; 2 for a bad model or frame, 1 when no GL context."""
+    """Render one frame to ``args.output``; 2 for a bad model, frame, format or size, 1 when no GL context."""
     from popecs.render.animation import AnimationSet
-    from popecs.render.context import RenderContextError, create_headless
+    from popecs.render.capture import screenshot_problem
+    from popecs.render.context import RenderContextError, SurfaceSizeError, create_headless
     from popecs.render.md2_renderer import MD2Renderer
 
+    problem = screenshot_problem(args.output)
+    if problem:
+        print(f"{PROG} render: -o {args.output}: {problem}", file=sys.stderr)
+        return 2
     folder = Path(args.output).resolve().parent
     if not folder.is_dir():
         print(f"{PROG} render: -o {args.output}: folder {folder} does not exist", file=sys.stderr)
@@ -119,6 +124,10 @@ def run_render(args: argparse.Namespace) -> int:
         return 2
     try:
         target = create_headless(width, height)
+    except SurfaceSizeError as exc:
+        print(f"{PROG} render: --size {args.size} is too large: this OpenGL allows at most "
+              f"{exc.largest[0]}x{exc.largest[1]}", file=sys.stderr)
+        return 2
     except RenderContextError as exc:
         print(f"{PROG} render: {exc}", file=sys.stderr)
         return 1
@@ -128,7 +137,7 @@ def run_render(args: argparse.Namespace) -> int:
     scale = 1.0 / max(model.mean_radius(), 1e-6)
     _draw_model(renderer, mesh, orbit_matrix(math.radians(args.yaw), 0.15, 3.0, width / height), scale,
                 frame, frame, 0.0)
-    out = target.save_png(args.output)
+    out = target.save_image(args.output)
     target.release()
     print(f"wrote {out} ({width}x{height}, frame {frame} '{model.frame_names[frame]}')")
     return 0
@@ -155,8 +164,8 @@ def run_view(args: argparse.Namespace) -> int:
     import glfw
 
     from popecs.render.animation import AnimationSet
-    from popecs.render.capture import screenshot
-    from popecs.render.context import GlfwWindow, RenderContextError
+    from popecs.render.capture import screenshot, screenshot_problem
+    from popecs.render.context import GlfwWindow, RenderContextError, SurfaceSizeError
     from popecs.render.hud import Hud
     from popecs.render.md2_renderer import MD2Renderer
 
@@ -170,9 +179,16 @@ def run_view(args: argparse.Namespace) -> int:
             print(f"{PROG} view: no animation {args.anim!r}; {args.file} has {', '.join(anims.names)}", file=sys.stderr)
             return 2
         start = anims.index(args.anim)
+    if args.screenshot and screenshot_problem(args.screenshot):
+        print(f"{PROG} view: --screenshot {args.screenshot}: {screenshot_problem(args.screenshot)}", file=sys.stderr)
+        return 2
     try:
         width, height = parse_size(args.size)
         window = GlfwWindow(width, height, f"popecs md2 view: {Path(args.file).name}")
+    except SurfaceSizeError as exc:
+        print(f"{PROG} view: --size {args.size} is too large: this OpenGL allows at most "
+              f"{exc.largest[0]}x{exc.largest[1]}", file=sys.stderr)
+        return 2
     except (ValueError, RenderContextError) as exc:
         print(f"{PROG} view: {exc}", file=sys.stderr)
         return 1
