@@ -4,11 +4,13 @@ A bar shows only when its stream is a terminal and progress is not turned
 off (``--quiet`` calls :func:`set_quiet`), and only once the work has taken
 longer than :data:`DEFAULT_DELAY` seconds, so short runs print nothing.
 ``POPECS_PROGRESS=1`` forces bars on (even off a terminal), ``POPECS_PROGRESS=0``
-turns them off; ``POPECS_PROGRESS_DELAY`` overrides the delay (tests set 0).
+turns them off; ``POPECS_PROGRESS_DELAY`` overrides the delay (0 also redraws
+the bar at every step, which tests use to see every state it shows).
 """
 from __future__ import annotations
 
 import os
+import shutil
 import sys
 from typing import IO, Any, Iterable
 
@@ -57,5 +59,18 @@ def progress(iterable: Iterable[Any] | None = None, *, total: float | None = Non
     """
     stream = stream if stream is not None else sys.stderr
     show = progress_enabled(stream) if enabled is None else bool(enabled)
-    return tqdm(iterable, total=total, desc=desc, unit=unit, file=stream, disable=not show,
-                delay=_delay() if delay is None else delay, dynamic_ncols=True, leave=False, **tqdm_options)
+    delay = _delay() if delay is None else delay
+    if delay == 0:
+        tqdm_options.setdefault("mininterval", 0)
+    columns, rows = _terminal_size(stream)
+    return tqdm(iterable, total=total, desc=desc, unit=unit, file=stream, disable=not show, delay=delay,
+                ncols=columns, nrows=rows, leave=False, **tqdm_options)
+
+
+def _terminal_size(stream: IO[str]) -> tuple[int, int]:
+    """(columns, rows) of the terminal, 80x24 where it reports 0 (tqdm draws nothing on a 0-row pseudo-terminal)."""
+    try:
+        size = os.get_terminal_size(stream.fileno())
+    except (AttributeError, OSError, ValueError):
+        size = shutil.get_terminal_size()
+    return size.columns or 80, size.lines or 24

@@ -202,9 +202,9 @@ def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[
                 if grab:
                     recorder.add(renderer.surface, at=frame * frame_dt)
             rate.tick()
-            bar.update(1)
             if frame % 30 == 0 or last:
                 bar.set_postfix_str(f"game time {(frame + 1) * frame_dt:.1f}s", refresh=False)
+            bar.update(1)
     finally:
         bar.close()
     result: dict[str, Any] = {"frames": frames}

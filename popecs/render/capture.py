@@ -225,22 +225,37 @@ class Recorder:
             kept, durations = np.arange(len(self.frames)), millisecond_durations(times, stop)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         encoding = bar(total=len(kept), desc=f"encoding {self.path.name}", unit="frame", enabled=progress)
-        images = (Image.fromarray(self.frames[i], "RGB") for i in kept)
-
-        def counted():
-            for image in images:
-                encoding.update(1)
-                yield image
-
-        frames = counted()
-        first = next(frames)
+        frames = _EncodingFrames(self.frames, kept[1:], encoding)
         options = {"lossless": False, "quality": 80} if fmt == "WEBP" else {}
         try:
-            first.save(self.path, format=fmt, save_all=True, append_images=frames,
-                       duration=[int(d) for d in durations], loop=0, **options)
+            Image.fromarray(self.frames[kept[0]], "RGB").save(
+                self.path, format=fmt, save_all=True, append_images=frames,
+                duration=[int(d) for d in durations], loop=0, **options)
         finally:
             encoding.close()
         return self.path
+
+
+class _EncodingFrames:
+    """The frames after the first as Pillow images, made as the encoder asks for them, moving ``bar`` along.
+
+    Re-iterable (Pillow's APNG writer walks the frames twice): each walk
+    sets the bar to the position of the frame the encoder is on.
+    """
+
+    def __init__(self, frames: list[np.ndarray], indices: np.ndarray, bar) -> None:
+        self.frames, self.indices, self.bar = frames, indices, bar
+
+    def __len__(self) -> int:
+        return len(self.indices)
+
+    def __iter__(self):
+        from PIL import Image
+
+        for done, i in enumerate(self.indices, 1):  # frame 0 (the first) is written before these
+            self.bar.update(done - self.bar.n)  # back to the start on a second walk
+            yield Image.fromarray(self.frames[i], "RGB")
+        self.bar.update(self.bar.total - self.bar.n)
 
 
 def record(surface: Surface, draw_frame: Callable[[int], None], frames: int, path: str | os.PathLike,
