@@ -207,9 +207,7 @@ def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[
             bar.update(1)
     finally:
         bar.close()
-    result: dict[str, Any] = {"frames": frames}
-    if rate.fps is not None:
-        result["fps_measured"] = round(rate.fps, 1)
+    result: dict[str, Any] = {"frames": frames}  # the same every run: no measured rates in it
     if recorder is not None:
         _save_recording(recorder, result, end=frames * frame_dt, progress=options.progress)
     if renderer is not None and options.screenshot:

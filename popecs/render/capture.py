@@ -128,8 +128,10 @@ def millisecond_durations(times: np.ndarray, end: float) -> np.ndarray:
 class Recorder:
     """Frames grabbed from a Surface, written as an animated GIF, WebP, APNG or a folder of PNGs.
 
-    The format is ``path``'s extension (see :data:`RECORDING_FORMATS`; a path
-    ending in ``/`` is a folder of ``frame_00000.png`` ...). ``add(surface,
+    The format is ``path``'s extension (see :data:`RECORDING_FORMATS`); a path
+    ending in ``/`` (or, from Python, one without an extension, or
+    ``folder=True``) is a folder of ``frame_00000.png`` ... The command line
+    is stricter (:func:`record_problem`: a folder must end in ``/``). ``add(surface,
     at=seconds)`` stamps each frame with the time it appears; ``save(end=)``
     gives the last frame the time up to ``end``. Without stamps frames are
     ``1/fps`` apart. ``max_frames`` bounds memory (later frames are dropped
@@ -138,13 +140,16 @@ class Recorder:
     holds 640x360 RGB, a sixteenth of the memory of full RGBA).
     """
 
-    def __init__(self, path: str | os.PathLike, fps: float = 30.0, max_frames: int = 600, scale: float = 1.0) -> None:
+    def __init__(self, path: str | os.PathLike, fps: float = 30.0, max_frames: int = 600, scale: float = 1.0, *,
+                 folder: bool | None = None) -> None:
         if not 0 < scale <= 1:
             raise ValueError(f"recording scale must be in (0, 1], got {scale!r}")
-        problem = record_problem(path)
+        if folder is None:  # a Path can't end in "/": from Python, a name without an extension is a folder too
+            folder = str(path).endswith(("/", os.sep)) or not Path(path).suffix
+        problem = None if folder else record_problem(path)
         if problem:
             raise ValueError(f"{path}: {problem}")
-        self.is_folder = str(path).endswith(("/", os.sep))
+        self.is_folder = bool(folder)
         self.path = Path(path)
         self.fps = float(fps)
         self.max_frames = int(max_frames)

@@ -98,8 +98,7 @@ def test_headless_hud_shows_the_measured_frame_rate(tmp_path, fps_texts):
     # the headless loop reads the clock once per finished frame: 0.05 s apart is 20 FPS
     options = RunOptions(frames=40, record=str(tmp_path / "r.gif"), size=(96, 54), progress=False,
                          clock=fake_clock(0.05))
-    result = run_headless(make_game(), options)
-    assert result["fps_measured"] == pytest.approx(20.0)
+    run_headless(make_game(), options)
     assert fps_texts[0].startswith("  -- FPS")  # nothing measured before the first frame finished
     assert fps_texts[-1].startswith(" 20.0 FPS"), fps_texts[-1]  # not the nominal 60
 
