@@ -78,11 +78,15 @@ def hud_update(game: ConfiguredGame, renderer: WorldRenderer, fps: float | None,
             value = int(value)
         parts.append(f"{key.capitalize()} {value}")
     w, h = renderer.surface.size
-    renderer.hud.set_text("status", "   ".join(parts), (14, 10))
+    hud = renderer.hud
+    status_text = "   ".join(parts)
+    hud.set_text("status", status_text, (14, 10))
     if hud_cfg["show_fps"]:
         rate = f"{fps:5.1f}" if fps is not None else "  --"
-        renderer.hud.set_text("fps", f"{rate} FPS  {renderer.stats.draw_calls} draws", (w - 14, 10),
-                              anchor="rt", size=16)
+        fps_text = f"{rate} FPS  {renderer.stats.draw_calls} draws"
+        status_w, status_h = hud.text_size(status_text)
+        y = 10 if 14 + status_w + 24 + hud.text_size(fps_text, 16)[0] <= w - 14 else 10 + status_h + 4
+        hud.set_text("fps", fps_text, (w - 14, y), anchor="rt", size=16)  # below the status when both don't fit
     message = game.message or ("Paused - press P" if game.paused else "")
     renderer.hud.set_text("message", message, (w // 2, h // 2), anchor="mm", size=36,
                           color=(255, 240, 200, 255))

@@ -107,6 +107,15 @@ class Hud:
         else:
             item.text, item.pos, item.color, item.size, item.anchor = text, tuple(pos), tuple(color), size, anchor
 
+    def text_size(self, text: str, size: int | None = None) -> tuple[int, int]:
+        """(width, height) in pixels that ``text`` takes at font ``size`` (default: the HUD's), shadow included."""
+        from PIL import Image, ImageDraw
+
+        font = self._font(int(size or self.font_size))
+        left, top, right, bottom = ImageDraw.Draw(Image.new("RGBA", (1, 1))).multiline_textbbox(
+            (0, 0), text or " ", font=font)
+        return max(1, right - left + 3), max(1, bottom - top + 3)
+
     def remove(self, key: str) -> None:
         """Stop showing ``key``."""
         item = self._items.pop(key, None)

@@ -236,3 +236,27 @@ def test_skin_problem_names_the_file(tmp_path):
     bad.write_bytes(b"\x89PNG broken")
     assert str(bad) in skin_problem(bad)
     assert skin_problem(CONFIG.parent.parent.parent / "content" / "models" / "hopper.pcx") is None
+
+
+@pytest.mark.parametrize("size", [(480, 270), (1280, 720)])
+def test_fps_and_status_never_overlap(tmp_path, monkeypatch, size):
+    placed = {}
+    set_text = Hud.set_text
+
+    def spy(self, key, text, pos=(10, 10), **kwargs):
+        placed[key] = (self, text, pos, kwargs.get("size"), kwargs.get("anchor", "lt"))
+        return set_text(self, key, text, pos, **kwargs)
+
+    monkeypatch.setattr(Hud, "set_text", spy)
+    run_headless(make_game(), RunOptions(frames=3, screenshot=str(tmp_path / "s.png"), size=size, progress=False))
+    hud, status, (sx, sy), _, _ = placed["status"]
+    _, fps, (fx, fy), fsize, anchor = placed["fps"]
+    sw, sh = hud.text_size(status)
+    fw, fh = hud.text_size(fps, fsize)
+    assert anchor == "rt"
+    apart_x = fx - fw >= sx + sw
+    apart_y = fy >= sy + sh
+    assert apart_x or apart_y, (status, fps)
+    assert fx <= size[0] and fy + fh <= size[1]
+    if size[0] >= 1280:
+        assert fy == sy  # side by side when there is room
