@@ -3,7 +3,9 @@
 A game's ``__main__`` is one call: ``sys.exit(game_main(CONFIG, autopilot=...))``.
 With no display (or --headless) the same game runs offscreen; with no flags
 and no display it plays itself (when it has an autopilot) for 600 frames and
-records a GIF, saying where it went.
+records a GIF, saying where it went. Every output (its format, its folder)
+and the --size are checked before the run starts; a bad one is one line on
+stderr and exit code 2.
 """
 from __future__ import annotations
 

@@ -4,7 +4,9 @@ Both share one renderer and camera; the window samples the keyboard (and a
 gamepad) once per fixed step, handles Pop's frame-level commands (pause,
 restart, zoom, fullscreen, screenshot, quit) and shows a HUD. Headless
 runs advance exactly 1/fps of game time per frame, so the same seed and
-flags give the same result, and can record a GIF or take a screenshot.
+flags give the same result, and can record (GIF, WebP, APNG, PNG frames) or
+take a screenshot (PNG, JPEG, WebP). The HUD's FPS is measured, never
+nominal; long headless runs show a progress bar on a terminal.
 """
 from __future__ import annotations
 
