@@ -100,6 +100,32 @@ def output_problem(flag: str, path: str | None) -> str | None:
     return None
 
 
+def _headless_size_problem(args: argparse.Namespace) -> str | None:
+    """The --size line when an offscreen run will draw (a recording, a screenshot) at a size GL can't make.
+
+    Checked before the game is built, which can take long (``--balls``). A
+    window run is checked when its window opens instead: on Mesa a process
+    that made an EGL context can't then make the window's GLX one.
+    """
+    from popecs.render.context import display_available, max_surface_size
+
+    if not (args.record or args.screenshot) or not (args.headless or args.replay or not display_available()):
+        return None
+    try:
+        import moderngl
+
+        ctx = moderngl.create_standalone_context(require=330, backend="egl")
+    except Exception:  # no EGL: the run itself says so when it makes its surface
+        return None
+    try:
+        (mw, mh), (w, h) = max_surface_size(ctx), args.size
+    finally:
+        ctx.release()
+    if w > mw or h > mh:
+        return f"--size {w}x{h} is too large: this OpenGL allows at most {mw}x{mh}"
+    return None
+
+
 def _skin_problem(cfg: Any) -> str:
     """``[prefabs.NAME.sprite.skin] why`` for the first skin the configuration names that can't be read, or ''."""
     from popecs.render.skins import skin_problem
@@ -146,6 +172,9 @@ def _build(args: argparse.Namespace) -> tuple[Any, Any, Any]:
         problem = output_problem(flag, path)
         if problem:
             raise _Stop(problem)
+    problem = _headless_size_problem(args)
+    if problem:
+        raise _Stop(problem)
     cfg = None
     try:
         cfg = load_config(args.config)

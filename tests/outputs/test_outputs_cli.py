@@ -244,3 +244,16 @@ def test_spawning_many_balls_shows_progress(monkeypatch):
                           env=dict(os.environ, POPECS_PROGRESS="1", POPECS_PROGRESS_DELAY="0"))
     assert proc.returncode == 0, proc.stderr
     assert "spawning balls" in proc.stderr and "300/300" in proc.stderr
+
+
+def test_size_is_checked_before_the_game_is_built(tmp_path, capsys, monkeypatch):
+    import popecs.config.game
+
+    def never(self, *args, **kwargs):
+        raise AssertionError("the game was built before --size was checked")
+
+    monkeypatch.setattr(popecs.config.game.ConfiguredGame, "__init__", never)
+    mw, mh = gl_largest()
+    line = refused(capsys, "--frames", 3, "--balls", 1000, "--size", f"{mw}x{mh * 2}", "--record",
+                   tmp_path / "r.gif")
+    assert line == f"ballworld: --size {mw}x{mh * 2} is too large: this OpenGL allows at most {mw}x{mh}"
