@@ -127,15 +127,29 @@ def _headless_size_problem(args: argparse.Namespace) -> str | None:
 
 
 def _skin_problem(cfg: Any) -> str:
-    """``[prefabs.NAME.sprite.skin] why`` for the first skin the configuration names that can't be read, or ''."""
+    """``[prefabs.NAME.sprite.KEY] why`` for the first skin of the configuration that can't be read, or ''.
+
+    A skin the configuration names must load; so must the skin found beside
+    a model when it names none (a prefab with no skin at all is drawn
+    untextured, which is fine).
+    """
+    import popecs.md2 as md2
     from popecs.render.skins import skin_problem
 
     for name, prefab in cfg.prefabs.items():
-        skin = (prefab.get("sprite") or {}).get("skin")
-        if skin:
-            problem = skin_problem(skin)
+        sprite = prefab.get("sprite") or {}
+        if sprite.get("skin"):
+            problem = skin_problem(sprite["skin"])
             if problem:
                 return f"[prefabs.{name}.sprite.skin] {problem}"
+        elif sprite.get("model"):
+            try:
+                found = md2.find_skin(sprite["model"], md2.load(sprite["model"]))
+            except Exception:  # a broken model is reported by the build, naming its prefab
+                continue
+            problem = skin_problem(found) if found is not None else None
+            if problem:
+                return f"[prefabs.{name}.sprite.model] the skin found beside {sprite['model']}: {problem}"
     return ""
 
 

@@ -257,3 +257,24 @@ def test_size_is_checked_before_the_game_is_built(tmp_path, capsys, monkeypatch)
     line = refused(capsys, "--frames", 3, "--balls", 1000, "--size", f"{mw}x{mh * 2}", "--record",
                    tmp_path / "r.gif")
     assert line == f"ballworld: --size {mw}x{mh * 2} is too large: this OpenGL allows at most {mw}x{mh}"
+
+
+def test_broken_skin_found_beside_the_model_stops_at_start_up(tmp_path, capsys):
+    import shutil
+
+    models = tmp_path / "models"
+    models.mkdir()
+    shutil.copy(REPO / "content" / "models" / "hopper.md2", models / "hopper.md2")
+    (models / "hopper.pcx").write_bytes(b"\x0a\x05\x01\x08 not a picture either")
+    text = CONFIG.read_text().replace('model = "../../content/models/hopper.md2", skin = "../../content/models/hopper.pcx"',
+                                      f'model = "{models / "hopper.md2"}"')
+    assert str(models) in text
+    path = tmp_path / "world.toml"
+    path.write_text(text.replace("../../content", str(REPO / "content")))
+    code = game_main(path, ["--headless", "--frames", "3"], prog="ballworld")
+    out, err = capsys.readouterr()
+    assert code == 2 and out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith(f"ballworld: {path}: [prefabs.player.sprite.model] the skin found beside "
+                               f"{models / 'hopper.md2'}: skin '{models / 'hopper.pcx'}' cannot be read")
