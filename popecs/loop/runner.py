@@ -175,8 +175,8 @@ def _save_recording(recorder: Any, result: dict[str, Any], end: float, progress:
 def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[int], None] | None = None) -> dict[str, Any]:
     """Run ``options.frames`` frames offscreen; renders only when recording or taking a screenshot.
 
-    Frame k shows game time k*t to (k+1)*t (t: the steps of one frame), so a recording's frame
-    durations add up to the game time run. The HUD's FPS is frames per real
+    Frame k shows game time k*t to (k+1)*t (t: the steps of one frame), so
+    a recording's frame durations add up to the game time run. The HUD's FPS is frames per real
     second, measured; a progress bar (frames, game time, fps, ETA) shows on
     stderr as ``options.progress`` says.
     """

@@ -100,7 +100,8 @@ def screenshot(surface: Surface, path: str | os.PathLike | None = None, folder: 
     return save_image(surface.read_pixels(), path)
 
 
-def centisecond_durations(times: np.ndarray, end: float, minimum: int = GIF_MIN_CENTISECONDS) -> tuple[np.ndarray, np.ndarray]:
+def centisecond_durations(times: np.ndarray, end: float,
+                          minimum: int = GIF_MIN_CENTISECONDS) -> tuple[np.ndarray, np.ndarray]:
     """(indices of frames to keep, their durations in centiseconds) for frames shown from ``times`` to ``end``.
 
     Each frame's start is rounded to the centisecond on the running total, so

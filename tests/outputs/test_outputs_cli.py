@@ -266,8 +266,8 @@ def test_broken_skin_found_beside_the_model_stops_at_start_up(tmp_path, capsys):
     models.mkdir()
     shutil.copy(REPO / "content" / "models" / "hopper.md2", models / "hopper.md2")
     (models / "hopper.pcx").write_bytes(b"\x0a\x05\x01\x08 not a picture either")
-    text = CONFIG.read_text().replace('model = "../../content/models/hopper.md2", skin = "../../content/models/hopper.pcx"',
-                                      f'model = "{models / "hopper.md2"}"')
+    named = 'model = "../../content/models/hopper.md2", skin = "../../content/models/hopper.pcx"'
+    text = CONFIG.read_text().replace(named, f'model = "{models / "hopper.md2"}"')
     assert str(models) in text
     path = tmp_path / "world.toml"
     path.write_text(text.replace("../../content", str(REPO / "content")))
