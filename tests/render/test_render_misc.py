@@ -141,9 +141,12 @@ def test_animation_set_from_frame_names_and_clocks():
     clocks = AnimationClocks(anims, 3)
     clocks.set_state([1], "death")
     clocks.step(100.0)
-    clocks.set_state([0, 1], "death")     # already dying: clock kept
-    fa, fb, _ = clocks.frames()
-    assert fa.tolist() == [2, 2, 0] or fa[1] == 2
+    clocks.set_state([0, 1], "death")     # 0 starts dying; 1 is already dying: its clock is kept
+    fa, fb, blend = clocks.frames()
+    death, stand = anims.index("death"), anims.index("stand")
+    assert clocks.state.tolist() == [death, death, stand], "both selected critters die, the third stands"
+    assert fa.tolist() == [2, 2, 0] and fb.tolist() == [2, 2, 0], "death01 held by both dying, stand01 by the third"
+    assert blend.tolist() == [0.0, 0.0, 0.0]
     assert clocks.elapsed[1] == 100.0 and clocks.elapsed[0] == 0.0
 
 
