@@ -52,9 +52,24 @@ def test_ball_is_shaded_not_flat(make_target, sprites):
     (cx, cy) = cam.world_to_screen((5, 5)).astype(int)
     upper_left = px[cy - 40, cx - 30].astype(int)
     lower_right = px[cy + 50, cx + 50].astype(int)
+    assert lit_mask(px)[[cy - 40, cy + 50], [cx - 30, cx + 50]].all(), "both samples lie on the ball, not the background"
     assert upper_left[0] > lower_right[0] + 40, "light from the upper left"
-    edge = px[cy, cx + 79:cx + 82, 0]
-    assert 0 < edge.min() < 200 or edge.max() < 255, "the rim is antialiased"
+
+
+def test_ball_rim_is_antialiased(make_target, sprites):
+    """A rim pixel the disc's edge cuts through its centre is about half covered: between ball and background."""
+    target = make_target(200, 200)
+    cam = Camera((0, 0, 10, 10), target.size, show_fraction=1.0)  # 20 px per unit, centre on a pixel corner
+    radius_px = 80.5  # the edge passes through the centres of the pixels 80 right (and 81 left) of the centre
+    draw_red_circle(target, sprites, cam, (5, 5), radius_px * cam.pixel_size())
+    px = target.read_pixels()[..., :3].astype(int)
+    cx, cy = cam.world_to_screen((5, 5)).astype(int)
+    for fringe, inward in ((cx + 80, -1), (cx - 81, +1)):
+        inner, rim, outer = px[cy, fringe + inward], px[cy, fringe], px[cy, fringe - inward]
+        assert outer.tolist() == [0, 0, 0], f"the pixel past the rim at x={fringe - inward} is background"
+        assert inner[0] > 60 and red_mask(inner[None, :]).all(), f"x={fringe + inward} is on the ball: {inner}"
+        assert 0.25 * inner[0] < rim[0] < 0.8 * inner[0], \
+            f"the rim pixel x={fringe} ({rim}) is partly covered, between its neighbours {inner} and {outer}"
 
 
 def test_zoom_moves_and_grows_the_circle_as_computed(make_target, sprites):
