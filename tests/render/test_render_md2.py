@@ -96,13 +96,24 @@ def test_missing_skin_draws_a_checker_and_warns_once(make_target, md2r, box, tmp
     assert magenta.mean() > 0.2, f"checker colour {CHECKER_COLORS[0]} is visible"
 
 
-def test_skin_file_is_loaded(make_target, md2r, box, tmp_path):
+def test_skin_file_is_loaded_and_drawn(make_target, md2r, box, tmp_path):
     from PIL import Image
 
+    skin = two_colour_skin()
+    skin[:, :64, :3] = (220, 110, 0)  # the half the box samples: orange, a colour no default texture has
     path = tmp_path / "box.png"
-    Image.fromarray(two_colour_skin(), "RGBA").save(path)
+    Image.fromarray(skin, "RGBA").save(path)
     mesh = md2r.upload(box, skin=path)
     assert not mesh.skin_is_checker
+    target = make_target(320, 180)
+    target.clear((0, 0, 0, 1))
+    empty = target.read_pixels()
+    px = render_box(target, md2r, mesh, 0, 0, 0.0)[0]
+    drawn = lit_mask(px)
+    assert drawn.sum() > 100 and not lit_mask(empty).any(), "the box is drawn over an empty frame"
+    rgb = px[drawn][:, :3].astype(float)
+    orange = (rgb[:, 0] > 40) & (np.abs(rgb[:, 1] / np.maximum(rgb[:, 0], 1) - 0.5) < 0.1) & (rgb[:, 2] < 0.1 * rgb[:, 0] + 4)
+    assert orange.mean() > 0.95, f"the file's orange (r = 2 g, no blue) is drawn; mean colour {rgb.mean(axis=0)}"
 
 
 def test_one_draw_call_for_1000_instances_and_gpu_matches_cpu(make_target, md2r, box):
