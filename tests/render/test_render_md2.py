@@ -160,3 +160,77 @@ def test_real_sydney_model_is_skinned_and_animates(make_target, md2r):
             seen = px[masks[-1]][:, :3].mean(axis=0)
             assert np.allclose(seen / seen.sum(), skin / skin.sum(), atol=0.08), "the skin's colours"
     assert (masks[0] ^ masks[1]).sum() > 0.3 * masks[0].sum(), "death pose differs from stand"
+
+
+FACING_WORLD = """
+[game]
+name = "facing"
+title = "Facing"
+background = [0.0, 0.0, 0.0]
+
+[world]
+width = 16.0
+height = 9.0
+
+[camera]
+track = false
+
+[forces.gravity]
+type = "gravity"
+intensity = 25.0
+direction = [0.0, -1.0]
+
+[prefabs.critter]
+tags = ["Player"]
+radius = 2.0
+max_speed = 40.0
+edge = "clamp"
+forces = ["gravity"]
+listener = { type = "hopper", walk_speed = 3.0 }
+sprite = { kind = "md2", model = "critter.md2", skin = "critter.png" }
+
+[[spawn]]
+prefab = "critter"
+position = [8.0, 2.0]
+"""
+
+
+def lean_px(mask: np.ndarray) -> float:
+    """How far right (pixels) the top of a silhouette lies from its bottom."""
+    rows = np.nonzero(mask.any(axis=1))[0]
+    return top_row_centre(mask) - float(np.nonzero(mask[rows.max() - 2])[0].mean())
+
+
+def test_md2_critter_faces_the_way_it_walks_in_the_world(make_target, tmp_path):
+    """Walking left turns a configured MD2 critter to face -x (animation system + world renderer), and it stays so."""
+    from PIL import Image
+
+    from popecs.config.game import ConfiguredGame
+    from popecs.input import ScriptedInput
+    from popecs.loop.runner import make_renderer
+    from popecs.md2 import save
+    from popecs.md2.builder import build_model
+    from tests.render.md2_fixtures import BOX_TRIANGLES, box_frame
+
+    uv = np.tile([[16, 16], [48, 16], [48, 48], [16, 48]], (2, 1))
+    leaning = build_model([("stand01", box_frame(LEAN))], BOX_TRIANGLES, texcoords_px=uv, skin_width=128,
+                          skin_height=64)  # its only pose leans toward the way it faces
+    (tmp_path / "critter.md2").write_bytes(save(leaning))
+    Image.fromarray(two_colour_skin(), "RGBA").save(tmp_path / "critter.png")
+    (tmp_path / "world.toml").write_text(FACING_WORLD)
+    game = ConfiguredGame(tmp_path / "world.toml")
+    game.input.source = ScriptedInput.steps([(0, "right", 30), (30, "left", 30)])  # then nothing: it stands
+    renderer = make_renderer(game, make_target(320, 180))
+    leans, headings = [], []
+    for _ in range(3):  # after walking right, after walking left, after standing still
+        game.run_steps(30)
+        headings.append(float(game.world.columns.heading[game.world.row_of(game.player)]))
+        renderer.draw(1.0)
+        mask = lit_mask(renderer.surface.read_pixels())
+        assert mask.sum() > 200, "the critter is drawn"
+        leans.append(lean_px(mask))
+    assert headings == [0.0, pytest.approx(np.pi), pytest.approx(np.pi)]
+    right, left, standing = leans
+    assert right > 10, f"walking right it faces +x (top {right:.1f} px right of its feet)"
+    assert left == pytest.approx(-right, abs=3.0), f"walking left it faces -x: lean {left:.1f} px, mirrored {right:.1f}"
+    assert standing == pytest.approx(left, abs=0.5), "standing still it keeps facing left"
