@@ -60,6 +60,25 @@ def test_absorber_keeps_its_velocity():
     assert vel[0, 0] == pytest.approx(-2.0)  # reflected off an infinite mass moving at -0.5
 
 
+def test_absorber_keeps_its_velocity_in_a_real_world(make_sim):
+    """Through the collision system: an absorber (BodySpec.absorber) is not slowed, yet it still moves."""
+    sim = make_sim()
+    ball = sim.world.spawn(body=BodySpec(position=(-1, 0), velocity=(1, 0), radius=0.5, mass=1, max_speed=10))
+    wall = sim.world.spawn(body=BodySpec(position=(1, 0), velocity=(-0.5, 0), radius=0.5, mass=1, max_speed=10,
+                                         absorber=True))
+    for _ in range(200):
+        sim.step()
+        if sim.collisions.stats.physical:
+            break
+    assert sim.collisions.stats.physical == 1
+    # equal masses would swap velocities (the ball -0.5, the absorber +1); an absorber counts as infinite mass
+    assert sim.world.velocity(wall).x == pytest.approx(-0.5)
+    assert sim.world.velocity(ball).x == pytest.approx(-2.0)
+    x0 = sim.world.body(wall).position.x
+    sim.step(12)
+    assert sim.world.body(wall).position.x == pytest.approx(x0 - 0.5 * 12 / 120), "an absorber is not fixed: it moves on"
+
+
 def test_two_immovable_bodies_do_nothing():
     pos, vel, m, b, imm = two_bodies(fixed=(True, True))
     before = pos.copy(), vel.copy()
