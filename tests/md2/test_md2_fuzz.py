@@ -1,23 +1,93 @@
-"""Fuzzing: thousands of mutated and truncated files each load or raise MD2Error, quickly and in bounded memory."""
+"""Fuzzing: thousands of mutated and truncated files each load or raise MD2Error, with bounded work and memory.
+
+The work a load may do is bounded by counting, not by the clock (a busy
+machine must not fail the suite): lines of popecs.md2 code executed
+(``sys.settrace``) and the peak of memory allocated (``tracemalloc``), both
+at most a constant plus a multiple of the input's size. A header that claims
+more than the file holds (2**31 frames, say) must be refused before anything
+of the claimed size is allocated or looped over.
+"""
 from __future__ import annotations
 
-import time
+import sys
 import tracemalloc
+from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import popecs.md2
 from md2_testdata import REAL_MODELS, small_model
 from popecs.md2 import MD2Error, load, save
 from popecs.md2 import format as fmt
 
-PER_FILE_SECONDS = 0.5
-PEAK_BYTES = 64 * 2**20
+PEAK_BYTES = 64 * 2**20          # the whole fuzz run
+LINES_BASE, LINES_PER_BYTE = 300, 1.0      # at most this many popecs.md2 lines per load (~0.3 per byte measured)
+MEMORY_BASE, MEMORY_PER_BYTE = 256 * 2**10, 32  # at most this many bytes allocated at the peak (~10 per byte measured)
 
 INTERESTING = [0, 1, -1, 2, 3, 4, 67, 68, 69, 255, 256, 511, 512, 513, 2047, 2048, 2049, 4095, 4096, 4097,
                2**15, 2**16, 2**31 - 1, -2**31, 844121161]
+
+MD2_CODE = str(Path(popecs.md2.__file__).resolve().parent)
+
+
+@dataclass
+class Work:
+    """What one load cost: lines of popecs.md2 executed and the peak bytes allocated above the start."""
+
+    lines: int = 0
+    peak_bytes: int = 0
+
+    def within(self, size: int) -> bool:
+        """Whether this is no more than a load of a ``size``-byte input may do."""
+        return (self.lines <= LINES_BASE + LINES_PER_BYTE * size
+                and self.peak_bytes <= MEMORY_BASE + MEMORY_PER_BYTE * size)
+
+
+def measured_load(data: bytes) -> tuple[str, Work]:
+    """('ok' or 'error', the work done) for loading ``data``; any exception but MD2Error propagates."""
+    work = Work()
+
+    def count_lines(frame, event, arg):
+        if event == "line":
+            work.lines += 1
+        return count_lines
+
+    def only_md2(frame, event, arg):  # trace popecs.md2's own frames, not numpy's or the test's
+        return count_lines if frame.f_code.co_filename.startswith(MD2_CODE) else None
+
+    started = tracemalloc.is_tracing()
+    if not started:
+        tracemalloc.start()
+    tracemalloc.reset_peak()
+    base = tracemalloc.get_traced_memory()[0]
+    previous = sys.gettrace()
+    sys.settrace(only_md2)
+    try:
+        load(data)
+        outcome = "ok"
+    except MD2Error as exc:
+        assert str(exc)
+        outcome = "error"
+    finally:
+        sys.settrace(previous)
+        work.peak_bytes = tracemalloc.get_traced_memory()[1] - base
+        if not started:
+            tracemalloc.stop()
+    return outcome, work
+
+
+def load_or_md2error(data: bytes) -> str:
+    """'ok' or 'error', after checking the load's work stayed within the bound for the input's size."""
+    outcome, work = measured_load(data)
+    assert work.within(len(data)), (
+        f"a {len(data)}-byte input ran {work.lines} lines of popecs.md2 and allocated {work.peak_bytes} bytes "
+        f"at the peak; allowed {LINES_BASE + LINES_PER_BYTE * len(data):.0f} lines and "
+        f"{MEMORY_BASE + MEMORY_PER_BYTE * len(data):.0f} bytes")
+    return outcome
 
 
 def bases() -> list[bytes]:
@@ -52,34 +122,23 @@ def mutate(data: bytes, rng: np.random.Generator) -> bytes:
     return bytes(buf)
 
 
-def load_or_md2error(data: bytes) -> str:
-    """'ok' or 'error'; any other exception fails the test with the input's size."""
-    start = time.perf_counter()
-    try:
-        load(data)
-        outcome = "ok"
-    except MD2Error as exc:
-        assert str(exc)
-        outcome = "error"
-    elapsed = time.perf_counter() - start
-    assert elapsed < PER_FILE_SECONDS, f"a {len(data)}-byte input took {elapsed:.2f}s"
-    return outcome
-
-
 def test_seeded_mutations_load_or_raise_md2error():
     rng = np.random.default_rng(20240601)
     outcomes = {"ok": 0, "error": 0}
-    tracemalloc.start()
+    peak = 0
+    tracemalloc.start()  # once for the run (measured_load then only resets its peak)
     try:
         for base in bases():
             for _ in range(1200):
                 data = mutate(base, rng)
                 try:
-                    outcomes[load_or_md2error(data)] += 1
+                    outcome, work = measured_load(data)
+                    assert work.within(len(data)), f"{work} is beyond the bound for {len(data)} bytes"
                 except Exception as exc:  # report the input that broke the contract
                     header = np.frombuffer(data[:68].ljust(68, b"\0"), "<i4").tolist()
                     pytest.fail(f"{type(exc).__name__}: {exc} (input of {len(data)} bytes, header {header})")
-        peak = tracemalloc.get_traced_memory()[1]
+                outcomes[outcome] += 1
+                peak = max(peak, work.peak_bytes)
     finally:
         tracemalloc.stop()
     assert peak < PEAK_BYTES, f"peak allocation {peak / 2**20:.1f} MiB"
@@ -102,3 +161,47 @@ def test_hypothesis_int32_overwrites(edits):
     for at, value in edits:
         buf[at: at + 4] = np.int32(value).tobytes()
     load_or_md2error(bytes(buf))
+
+
+def _header(data: bytes) -> dict[str, int]:
+    return dict(zip(fmt.HEADER_FIELDS, np.frombuffer(data[:fmt.HEADER_BYTES], "<i4").tolist()))
+
+
+def _with(data: bytes, **fields: int) -> bytes:
+    buf = bytearray(data)
+    for name, value in fields.items():
+        at = 4 * fmt.HEADER_FIELDS.index(name)
+        buf[at: at + 4] = np.int32(value).tobytes()
+    return bytes(buf)
+
+
+CLAIMS = {
+    "2**31-1 frames": {"num_frames": 2**31 - 1},
+    "the most frames allowed, unbacked": {"num_frames": fmt.MAX_FRAMES},
+    "the most vertices allowed, unbacked": {"num_xyz": fmt.MAX_VERTICES, "framesize": fmt.framesize_for(fmt.MAX_VERTICES)},
+    "both, unbacked": {"num_frames": fmt.MAX_FRAMES, "num_xyz": fmt.MAX_VERTICES,
+                       "framesize": fmt.framesize_for(fmt.MAX_VERTICES)},
+    "2**31-1 texcoords (no engine limit)": {"num_st": 2**31 - 1},
+    "2**31-1 glcmd words (no engine limit)": {"num_glcmds": 2**31 - 1},
+    "2**31-1 triangles": {"num_tris": 2**31 - 1},
+    "2**31-1 skins": {"num_skins": 2**31 - 1},
+    "ofs_end 2**31-1": {"ofs_end": 2**31 - 1},
+}
+
+
+@pytest.mark.parametrize("claim", CLAIMS.values(), ids=list(CLAIMS))
+def test_a_header_claiming_more_than_the_file_holds_is_refused_before_any_work(claim):
+    data = _with(save(small_model(6, 3, stand=2, run=1)), **claim)
+    outcome, work = measured_load(data)
+    assert outcome == "error", f"{_header(data)} was accepted"
+    # refused from the header alone: a few hundred lines, and nothing allocated beyond a copy of the input
+    assert work.lines <= LINES_BASE, f"{work.lines} lines of popecs.md2 ran before refusing {claim}"
+    assert work.peak_bytes <= 64 * 2**10 + 2 * len(data), f"{work.peak_bytes} bytes allocated before refusing {claim}"
+
+
+def test_the_work_bound_holds_for_every_real_model():
+    """The bound is not so tight that a real model breaks it (the reference models, where ../shared has them)."""
+    models = sorted(REAL_MODELS.glob("*.md2")) if REAL_MODELS.is_dir() else []
+    datas = [save(small_model()), save(small_model(6, 3, stand=2, run=1)), *(p.read_bytes() for p in models)]
+    for data in datas:
+        assert load_or_md2error(data) == "ok"
