@@ -1,43 +1,111 @@
-"""End to end: Ballworld in a real glfw window under Xvfb, played with real key presses from xdotool."""
+"""End to end: Ballworld in a real glfw window under Xvfb, played with real key presses from xdotool.
+
+The game runs through its own command line (``games.ballworld`` main, with
+``--record-input``) in a process of its own. The keys are paced by the
+game's steps, not by sleeps (tests/key_script.py): Right is held until the
+game has seen it for WALK_STEPS steps, Up for a whole hop, so what is
+asserted holds at any frame rate: the player walked exactly as far as the
+steps it saw Right allow, the hop rose, and replaying the recorded inputs
+headless reproduces the window's final state bit for bit.
+"""
 import json
-import subprocess
-import sys
-import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image
 
-REPO = Path(__file__).resolve().parents[2]
-pytestmark = pytest.mark.xvfb
+from games.ballworld import CONFIG
+from tests.key_script import StepKeyScript, focus_window
+
+pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
+
+WALK_STEPS = 240      # steps the game sees Right down (2 s of game time at 120 steps/s)
+HOP_AT = 60           # after this many steps of Right, Up is pressed
+HOP_STEPS = 30        # steps Up is held: longer than the hopper's whole thrust (0.2 s = 24 steps)
+STAND_STEPS = 30      # steps with no key at the end
+WALK_SPEED = 6.0      # the player's hopper walk_speed in world.toml
+DT = 1.0 / 120.0
 
 
-def test_play_a_few_seconds_with_real_keys(xvfb_display, tmp_path):
-    shot = tmp_path / "window.png"
-    game = subprocess.Popen(
-        [sys.executable, "-m", "games.ballworld", "--seconds", "7", "--size", "960x540", "--json",
-         "--screenshot", str(shot)],
-        cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        found = subprocess.run(["xdotool", "search", "--sync", "--name", "Ballworld", "windowfocus", "--sync"],
-                               capture_output=True, text=True, timeout=30)
-        assert found.returncode == 0, f"no Ballworld window: {found.stderr} {game.poll()}"
-        time.sleep(0.5)
-        keys = subprocess.run(["xdotool", "keydown", "Right", "sleep", "1.5", "key", "--delay", "120", "Up",
-                               "sleep", "0.6", "key", "Up", "sleep", "1.2", "keyup", "Right"],
-                              capture_output=True, text=True, timeout=30)
-        assert keys.returncode == 0, keys.stderr
-        out, err = game.communicate(timeout=60)
-    finally:
-        if game.poll() is None:
-            game.kill()
-    assert game.returncode == 0, err
+def script(keys):
+    keys.down("Right")
+    yield keys.seen("right", HOP_AT)
+    keys.down("Up")
+    yield keys.seen("hop", HOP_STEPS)
+    keys.up("Up")
+    yield keys.released("hop")
+    yield keys.seen("right", WALK_STEPS)
+    keys.up("Right")
+    yield keys.released("right")
+    yield keys.steps(STAND_STEPS)
+
+
+def test_play_with_real_keys_paced_by_steps(xvfb_display, tmp_path, monkeypatch, capsys):
+    import games.ballworld.__main__ as ballworld_main
+    import popecs.loop.runner as runner
+    from popecs.config.game import ConfiguredGame
+    from popecs.input import ReplaySource
+
+    shot, recording = tmp_path / "window.png", tmp_path / "inputs.json"
+    real_run_window = runner.run_window
+    seen: dict = {"walking": 0, "max_y": -np.inf}
+
+    def run_window_with_keys(game, surface, options, keyboard, commands=None):
+        """The real window loop, with the key script between the keyboard and the input recorder."""
+        recorder = game.input.source
+        player = game.player
+        seen["start"] = tuple(game.world.body(player).position)
+
+        def observe(world, actions):
+            body = world.body(player)
+            seen["max_y"] = max(seen["max_y"], body.position.y)
+            if "right" in actions and "left" not in actions and not game.game_over:
+                seen["walking"] += 1  # steps this sample makes the player walk right
+
+        keys = StepKeyScript(recorder.source, script, on_done=surface.close, observe=observe)
+        recorder.source = keys
+        seen["keys"] = keys
+        focus_window(surface_title(game))
+        try:
+            return real_run_window(game, surface, options, keyboard, commands)
+        finally:
+            keys.release_all()
+
+    monkeypatch.setattr(runner, "run_window", run_window_with_keys)
+    code = ballworld_main.main(["--size", "960x540", "--json", "--screenshot", str(shot),
+                                "--record-input", str(recording)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    keys = seen["keys"]
+    assert keys.stalled is None, keys.stalled
+    assert keys.done
     summary = json.loads(out)
-    start_x = 2.0
-    # real time, real balls: the player may get bumped (even to game over), but it walked right
-    assert summary["player"][0] > start_x + 3.0, f"the player did not walk right: {summary['player']}"
-    assert summary["frames"] > 30
+
+    # what the game saw: Right for WALK_STEPS steps (a few more while the release travels), a whole hop
+    assert WALK_STEPS <= keys.counts["right"] < WALK_STEPS + 120
+    assert keys.counts["hop"] >= HOP_STEPS
+    start = seen["start"]
+    end = summary["player"]
+    # the player walks WALK_SPEED * dt per step it sees Right (balls only bump it: it is not solid)
+    walked = WALK_SPEED * DT * seen["walking"]
+    assert seen["walking"] >= WALK_STEPS or summary["game_over"], seen
+    assert end[0] - start[0] == pytest.approx(walked, abs=2 * WALK_SPEED * DT), \
+        f"the player went from {start} to {end}; {seen['walking']} steps of Right walk {walked:.2f}"
+    assert end[0] - start[0] > 3.0 or summary["game_over"], "the player did not walk right"
+    assert seen["max_y"] > start[1] + 1.0, f"holding Up for a whole hop rose only to y = {seen['max_y']:.2f}"
+    # every frame does at most max_frame (0.25 s = 30 steps) of game time
+    assert summary["steps"] >= WALK_STEPS + STAND_STEPS
+    assert summary["frames"] >= summary["steps"] / 30
+
+    # the recorded inputs, replayed headless, end in the very state the window run ended in
+    replayed = ConfiguredGame(CONFIG)
+    replayed.input.source = ReplaySource.load(recording, game="ballworld", dt=replayed.dt, seed=replayed.world.seed)
+    replayed.run_steps(summary["steps"])
+    again = replayed.summary()
+    assert again["state_digest"] == summary["state_digest"], "the replay differs from the window run"
+    assert again["player"] == end and again["score"] == summary["score"]
+
+    # the picture: sky, scenery and the orange-shirted player
     image = np.asarray(Image.open(shot).convert("RGB")).astype(int)
     assert image.shape == (540, 960, 3)
     sky = np.array([0.55, 0.78, 0.95]) * 255
@@ -45,3 +113,8 @@ def test_play_a_few_seconds_with_real_keys(xvfb_display, tmp_path):
     assert drawn.mean() > 0.005, "the window shows nothing but sky"
     shirt = (np.abs(image - np.array([240, 140, 20])).max(axis=2) < 60).sum()
     assert shirt > 5, "the player is not in the window"
+
+
+def surface_title(game) -> str:
+    """The window's title (the configuration's game.title)."""
+    return game.config.game["title"]
