@@ -1,14 +1,15 @@
 """End to end under Xvfb: a real glfw window, real key presses from xdotool, the hopper player moves.
 
 Skipped (with the reason) when Xvfb or xdotool is missing or no OpenGL
-window can be opened. The framebuffer before and after is saved as PNG
+window can be opened. The keys are paced by the steps the game has seen
+(tests/key_script.py), not by sleeps, so the assertions hold at any frame
+rate. The framebuffer before and after is saved as PNG
 (``tmp_path``; also copied to $POPECS_ARTIFACTS when that is set).
 """
 from __future__ import annotations
 
 import os
 import shutil
-import subprocess
 import time
 from pathlib import Path
 
@@ -16,6 +17,8 @@ import numpy as np
 import pytest
 
 from popecs.input import GlfwKeyboard
+from tests.input.conftest import DT, GROUND
+from tests.key_script import StepKeyScript, focus_window
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -79,10 +82,35 @@ def open_window():
         pytest.skip(f"no OpenGL window under Xvfb: {exc}")
 
 
+WALK_STEPS = 60     # steps the game sees Right down
+HOP_AT = 20         # after this many steps of Right, Up is pressed
+HOP_STEPS = 30      # steps Up is held: more than the hopper's whole thrust (0.2 s = 24 steps)
+MAX_FRAMES = 100_000  # a hang guard in frames only; the key script gives up first (max_steps, in steps)
+
+
+def script(keys):
+    keys.down("Right")
+    yield keys.seen("right", HOP_AT)
+    keys.down("Up")
+    yield keys.seen("hop", HOP_STEPS)
+    keys.up("Up")
+    yield keys.seen("right", WALK_STEPS)
+    keys.up("Right")
+    yield keys.released("right")
+    yield keys.released("hop")
+
+
 def test_real_key_presses_move_the_player(xvfb_display, rig_factory, tmp_path):
     window = open_window()
     try:
-        rig = rig_factory(GlfwKeyboard(window, latch_taps=True))
+        trace = {"walk": 0, "max_y": -np.inf}
+
+        def observe(world, actions):
+            trace["max_y"] = max(trace["max_y"], rig.body.position.y)
+            trace["walk"] += ("right" in actions and "left" not in actions)
+
+        keys = StepKeyScript(GlfwKeyboard(window, latch_taps=True), script, observe=observe, max_steps=3000)
+        rig = rig_factory(keys)
         drawer = SquareDrawer(window.ctx)
         start = tuple(rig.body.position)
 
@@ -97,26 +125,25 @@ def test_real_key_presses_move_the_player(xvfb_display, rig_factory, tmp_path):
         window.swap()
         assert lit(before, start)
 
-        found = subprocess.run(["xdotool", "search", "--sync", "--name", TITLE, "windowfocus", "--sync"],
-                               capture_output=True, text=True, timeout=10)
-        assert found.returncode == 0, f"xdotool could not focus the window: {found.stderr}"
-        keys = subprocess.Popen(["xdotool", "keydown", "Right", "sleep", "0.6", "keydown", "Up",
-                                 "sleep", "0.15", "keyup", "Up", "sleep", "0.1", "keyup", "Right"])
-        max_y, last = start[1], time.perf_counter()
-        deadline = last + 10.0
-        settle_until = None
-        while time.perf_counter() < deadline:
-            now = time.perf_counter()
-            frame(now - last)
-            last = now
-            max_y = max(max_y, rig.body.position.y)
-            window.swap()
-            if settle_until is None and keys.poll() is not None:
-                settle_until = now + 1.0  # let the hop land
-            if settle_until is not None and now > settle_until:
-                break
-            time.sleep(0.005)
-        assert keys.wait(timeout=5) == 0
+        focus_window(TITLE)
+        # a real-time loop (frame time from the clock, as a game does); the script is paced by the steps
+        last = time.perf_counter()
+        frames = 0
+        try:
+            while not keys.done and frames < MAX_FRAMES:
+                now = time.perf_counter()
+                frame(now - last)
+                last = now
+                window.swap()
+                frames += 1
+        finally:
+            keys.release_all()
+        assert keys.stalled is None, keys.stalled
+        assert keys.done, f"the key script did not finish in {frames} frames ({keys.stage})"
+        landed = 0
+        while rig.body.bottom > GROUND + 1e-9 and landed < 240:  # let the hop land: bounded by steps
+            rig.game.step()
+            landed += 1
 
         end = tuple(rig.body.position)
         frame(0.0)
@@ -128,10 +155,12 @@ def test_real_key_presses_move_the_player(xvfb_display, rig_factory, tmp_path):
             shutil.copy(tmp_path / "before.png", out / "input_e2e_before.png")
             shutil.copy(shot, out / "input_e2e_after.png")
 
-        # state: held Right for ~0.85 s at walk speed 6, then stopped; the Up press hopped
-        assert end[0] - start[0] > 2.0, f"player did not move right: {start} -> {end}"
+        # state: the player walked walk_speed (6) * dt per step the keyboard reported Right, then stopped
+        assert keys.counts["right"] >= WALK_STEPS and keys.counts["hop"] >= HOP_STEPS
+        assert end[0] - start[0] == pytest.approx(6.0 * DT * trace["walk"], abs=2 * 6.0 * DT), \
+            f"player went {start} -> {end} for {trace['walk']} steps of Right"
         assert rig.body.velocity.x == 0.0
-        assert max_y > start[1] + 0.3, "the Up key press did not hop"
+        assert trace["max_y"] > start[1] + 1.0, "holding Up through a whole hop did not rise"
         assert end[1] == pytest.approx(start[1], abs=1e-9)
         # picture: the square left its start and is drawn where the player now is
         assert not lit(after, start)
