@@ -5,6 +5,11 @@ glfw (GLX) window cannot be made in a process that already made an EGL
 context (the X server refuses the GLX MakeCurrent and the process exits),
 and headless GL tests make EGL contexts all over the suite; so every test
 that opens a real window asks for a process of its own.
+
+Nothing here may depend on how busy the machine is: Hypothesis gets no
+per-example deadline and no "too slow" health check (both are wall-clock
+limits), and the subprocess timeouts are hang guards, generous enough
+that only a hung child reaches them.
 """
 from __future__ import annotations
 
@@ -14,8 +19,14 @@ import subprocess
 import sys
 
 import pytest
+from hypothesis import HealthCheck, settings
 
 CHILD_ENV = "POPECS_FRESH_PROCESS_TEST"
+HANG_GUARD_S = 900  # seconds a child process may take before it counts as hung (never reached when it works)
+
+# loaded before any test module is imported, so every @settings(...) inherits it
+settings.register_profile("popecs", deadline=None, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile("popecs")
 
 
 def pytest_configure(config: pytest.Config) -> None:
@@ -29,7 +40,7 @@ def pytest_pyfunc_call(pyfuncitem: pytest.Function):
     env = dict(os.environ, **{CHILD_ENV: pyfuncitem.nodeid})
     proc = subprocess.run([sys.executable, "-m", "pytest", "-o", "addopts=", "-q", "-rs", "-p", "no:cacheprovider",
                            pyfuncitem.nodeid],
-                          cwd=str(pyfuncitem.config.rootpath), env=env, capture_output=True, text=True, timeout=300)
+                          cwd=str(pyfuncitem.config.rootpath), env=env, capture_output=True, text=True, timeout=HANG_GUARD_S)
     out = proc.stdout + proc.stderr
     if proc.returncode == 0 and " passed" in out:
         return True
