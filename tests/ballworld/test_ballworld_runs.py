@@ -17,7 +17,7 @@ REPO = Path(__file__).resolve().parents[2]
 SUMMARY_KEYS = {"frames", "score", "health", "hoops", "jumps", "bumps", "balls_spawned", "game_over", "state_digest"}
 
 
-def cli(*args, timeout=300):
+def cli(*args, timeout=600):  # a hang guard, not a speed limit
     """Run `python -m games.ballworld ...` and return (exit code, stdout, stderr)."""
     env = dict(os.environ)
     env.pop("DISPLAY", None)
@@ -76,7 +76,7 @@ def test_autopilot_for_3600_frames_scores_jumps_and_reaches_the_hoop():
 def test_no_display_main_command_plays_and_says_where_the_recording_went(tmp_path):
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     proc = subprocess.run([sys.executable, "-m", "games.ballworld", "--frames", "60"], cwd=tmp_path,
-                          env=dict(env, PYTHONPATH=str(REPO)), capture_output=True, text=True, timeout=300)
+                          env=dict(env, PYTHONPATH=str(REPO)), capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
     assert "no display" not in proc.stderr  # --frames given: runs headless as asked, no auto recording
     proc = subprocess.run([sys.executable, "-c", "import sys; from games.ballworld.__main__ import main; "

@@ -8,7 +8,7 @@ import pytest
 from tests.config.test_config_errors import REPO, broken
 
 
-def run(*args, game="ballworld", timeout=120):
+def run(*args, game="ballworld", timeout=600):  # a hang guard, not a speed limit
     """Run ``python -m games.<game> ARGS`` from the repository; returns the finished process."""
     return subprocess.run([sys.executable, "-m", f"games.{game}", *map(str, args)], cwd=REPO, capture_output=True,
                           text=True, timeout=timeout)

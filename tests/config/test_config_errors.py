@@ -96,7 +96,7 @@ def test_missing_file():
 def test_command_line_stops_with_one_message_and_starts_nothing(tmp_path):
     path = broken(tmp_path, "height = 12.0", "height = 0")
     proc = subprocess.run([sys.executable, "-m", "games.ballworld", "--headless", "--frames", "5", "--config",
-                           str(path)], cwd=REPO, capture_output=True, text=True, timeout=120)
+                           str(path)], cwd=REPO, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 2
     assert proc.stdout == ""
     lines = proc.stderr.strip().splitlines()

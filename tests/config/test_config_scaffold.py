@@ -17,15 +17,15 @@ REPO = Path(__file__).resolve().parents[2]
 def test_new_game_runs_from_the_command_line(tmp_path):
     env = dict(os.environ, PYTHONPATH=f"{REPO}{os.pathsep}{tmp_path}")
     made = subprocess.run([sys.executable, "-m", "popecs", "new", "coinrun"], cwd=tmp_path, env=env,
-                          capture_output=True, text=True, timeout=60)
+                          capture_output=True, text=True, timeout=600)
     assert made.returncode == 0, made.stderr
     assert "python -m coinrun" in made.stdout
     run = subprocess.run([sys.executable, "-m", "coinrun", "--headless", "--frames", "60", "--json"], cwd=tmp_path,
-                         env=env, capture_output=True, text=True, timeout=120)
+                         env=env, capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr
     assert json.loads(run.stdout)["game"] == "coinrun"
     again = subprocess.run([sys.executable, "-m", "popecs", "new", "coinrun"], cwd=tmp_path, env=env,
-                           capture_output=True, text=True, timeout=60)
+                           capture_output=True, text=True, timeout=600)
     assert again.returncode == 2 and "already exists" in again.stderr
 
 

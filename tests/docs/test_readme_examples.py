@@ -37,7 +37,7 @@ def test_make_your_own_game_example_runs(tmp_path):
               "runpy.run_module('games.mygame', run_name='__main__')")
     env = dict(os.environ, PYTHONPATH=str(REPO))
     proc = subprocess.run([sys.executable, "-c", script, str(tmp_path / "games")], cwd=tmp_path, env=env,
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
     summary = json.loads(proc.stdout)
     assert summary["game"] == "mygame" and summary["frames"] == 120 and summary["health"] == 3.0

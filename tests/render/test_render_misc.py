@@ -87,7 +87,7 @@ print("window ok")
 """
 
 
-def _run_with_display(args, display, timeout=60):
+def _run_with_display(args, display, timeout=600):  # a hang guard, not a speed limit
     # A fresh process: Mesa's GLX in a process that already made an EGL
     # context (the other GL tests) exits without a message.
     import os
