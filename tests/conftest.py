@@ -40,7 +40,8 @@ def pytest_pyfunc_call(pyfuncitem: pytest.Function):
     env = dict(os.environ, **{CHILD_ENV: pyfuncitem.nodeid})
     proc = subprocess.run([sys.executable, "-m", "pytest", "-o", "addopts=", "-q", "-rs", "-p", "no:cacheprovider",
                            pyfuncitem.nodeid],
-                          cwd=str(pyfuncitem.config.rootpath), env=env, capture_output=True, text=True, timeout=HANG_GUARD_S)
+                          cwd=str(pyfuncitem.config.rootpath), env=env, capture_output=True, text=True,
+                          timeout=HANG_GUARD_S)
     out = proc.stdout + proc.stderr
     if proc.returncode == 0 and " passed" in out:
         return True

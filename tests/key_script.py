@@ -103,7 +103,8 @@ class StepKeyScript:
                 self._finish()
                 return
         if self.steps_run >= self.max_steps:
-            self.stalled = f"the key script stalled after {self.steps_run} steps, {self.stage} (seen: {dict(self.counts)})"
+            self.stalled = (f"the key script stalled after {self.steps_run} steps, {self.stage} "
+                            f"(seen: {dict(self.counts)})")
             self._finish()
 
     def _finish(self) -> None:

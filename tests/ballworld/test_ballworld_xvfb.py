@@ -65,7 +65,7 @@ def test_play_with_real_keys_paced_by_steps(xvfb_display, tmp_path, monkeypatch,
         keys = StepKeyScript(recorder.source, script, on_done=surface.close, observe=observe)
         recorder.source = keys
         seen["keys"] = keys
-        focus_window(surface_title(game))
+        focus_window(game.config.game["title"])
         try:
             return real_run_window(game, surface, options, keyboard, commands)
         finally:
@@ -113,8 +113,3 @@ def test_play_with_real_keys_paced_by_steps(xvfb_display, tmp_path, monkeypatch,
     assert drawn.mean() > 0.005, "the window shows nothing but sky"
     shirt = (np.abs(image - np.array([240, 140, 20])).max(axis=2) < 60).sum()
     assert shirt > 5, "the player is not in the window"
-
-
-def surface_title(game) -> str:
-    """The window's title (the configuration's game.title)."""
-    return game.config.game["title"]

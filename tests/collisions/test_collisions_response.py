@@ -76,7 +76,7 @@ def test_absorber_keeps_its_velocity_in_a_real_world(make_sim):
     assert sim.world.velocity(ball).x == pytest.approx(-2.0)
     x0 = sim.world.body(wall).position.x
     sim.step(12)
-    assert sim.world.body(wall).position.x == pytest.approx(x0 - 0.5 * 12 / 120), "an absorber is not fixed: it moves on"
+    assert sim.world.body(wall).position.x == pytest.approx(x0 - 0.5 * 12 / 120), "an absorber is not fixed: it moves"
 
 
 def test_two_immovable_bodies_do_nothing():

@@ -178,7 +178,8 @@ def _with(data: bytes, **fields: int) -> bytes:
 CLAIMS = {
     "2**31-1 frames": {"num_frames": 2**31 - 1},
     "the most frames allowed, unbacked": {"num_frames": fmt.MAX_FRAMES},
-    "the most vertices allowed, unbacked": {"num_xyz": fmt.MAX_VERTICES, "framesize": fmt.framesize_for(fmt.MAX_VERTICES)},
+    "the most vertices allowed, unbacked": {"num_xyz": fmt.MAX_VERTICES,
+                                            "framesize": fmt.framesize_for(fmt.MAX_VERTICES)},
     "both, unbacked": {"num_frames": fmt.MAX_FRAMES, "num_xyz": fmt.MAX_VERTICES,
                        "framesize": fmt.framesize_for(fmt.MAX_VERTICES)},
     "2**31-1 texcoords (no engine limit)": {"num_st": 2**31 - 1},

@@ -112,7 +112,8 @@ def test_skin_file_is_loaded_and_drawn(make_target, md2r, box, tmp_path):
     drawn = lit_mask(px)
     assert drawn.sum() > 100 and not lit_mask(empty).any(), "the box is drawn over an empty frame"
     rgb = px[drawn][:, :3].astype(float)
-    orange = (rgb[:, 0] > 40) & (np.abs(rgb[:, 1] / np.maximum(rgb[:, 0], 1) - 0.5) < 0.1) & (rgb[:, 2] < 0.1 * rgb[:, 0] + 4)
+    r, g, b = rgb[:, 0], rgb[:, 1], rgb[:, 2]
+    orange = (r > 40) & (np.abs(g / np.maximum(r, 1) - 0.5) < 0.1) & (b < 0.1 * r + 4)
     assert orange.mean() > 0.95, f"the file's orange (r = 2 g, no blue) is drawn; mean colour {rgb.mean(axis=0)}"
 
 

@@ -1,5 +1,4 @@
 """Shaders, contexts, animation clocks, HUD, capture and the md2 CLI commands."""
-import logging
 
 import numpy as np
 import pytest

@@ -52,7 +52,7 @@ def test_ball_is_shaded_not_flat(make_target, sprites):
     (cx, cy) = cam.world_to_screen((5, 5)).astype(int)
     upper_left = px[cy - 40, cx - 30].astype(int)
     lower_right = px[cy + 50, cx + 50].astype(int)
-    assert lit_mask(px)[[cy - 40, cy + 50], [cx - 30, cx + 50]].all(), "both samples lie on the ball, not the background"
+    assert lit_mask(px)[[cy - 40, cy + 50], [cx - 30, cx + 50]].all(), "both samples are on the ball, not background"
     assert upper_left[0] > lower_right[0] + 40, "light from the upper left"
 
 
