@@ -65,6 +65,7 @@ def test_play_with_real_keys_paced_by_steps(xvfb_display, tmp_path, monkeypatch,
         keys = StepKeyScript(recorder.source, script, on_done=surface.close, observe=observe)
         recorder.source = keys
         seen["keys"] = keys
+        options.frames = 100_000  # a hang guard only: the key script closes the window long before
         focus_window(game.config.game["title"])
         try:
             return real_run_window(game, surface, options, keyboard, commands)
