@@ -165,7 +165,7 @@ def test_recording_into_an_existing_file_as_a_folder_is_refused(tmp_path, capsys
 def test_broken_skin_named_by_the_configuration_stops_at_start_up(tmp_path, capsys):
     bad = tmp_path / "bad.pcx"
     bad.write_bytes(b"\x0a\x05\x01\x08 this is not a picture")
-    path = broken(tmp_path, "../../content/models/hopper.pcx", str(bad))
+    path = broken(tmp_path, "content:models/hopper.pcx", str(bad))
     code = game_main(path, ["--headless", "--frames", "3"], prog="ballworld")
     out, err = capsys.readouterr()
     assert code == 2 and out == ""
@@ -175,7 +175,7 @@ def test_broken_skin_named_by_the_configuration_stops_at_start_up(tmp_path, caps
 
 
 def test_configuration_naming_no_skin_still_runs(tmp_path, capsys):
-    path = broken(tmp_path, ', skin = "../../content/models/hopper.pcx"', "")
+    path = broken(tmp_path, ', skin = "content:models/hopper.pcx"', "")
     code = game_main(path, ["--headless", "--frames", "3", "--screenshot", str(tmp_path / "s.png")], prog="ballworld")
     out, err = capsys.readouterr()
     assert code == 0, err
@@ -266,7 +266,7 @@ def test_broken_skin_found_beside_the_model_stops_at_start_up(tmp_path, capsys):
     models.mkdir()
     shutil.copy(REPO / "content" / "models" / "hopper.md2", models / "hopper.md2")
     (models / "hopper.pcx").write_bytes(b"\x0a\x05\x01\x08 not a picture either")
-    named = 'model = "../../content/models/hopper.md2", skin = "../../content/models/hopper.pcx"'
+    named = 'model = "content:models/hopper.md2", skin = "content:models/hopper.pcx"'
     text = CONFIG.read_text().replace(named, f'model = "{models / "hopper.md2"}"')
     assert str(models) in text
     path = tmp_path / "world.toml"
