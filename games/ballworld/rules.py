@@ -5,6 +5,14 @@
   (-1 health, with Pop's 0.3 s safe-wait). Either way the ball goes and a
   new one comes in to the right of the player.
 - Player reaches the hoop: hoop score, and back to the left end.
+- A grace period: for ``grace`` s after each (re)start no new balls come,
+  and the ``first_balls`` start ``first_balls_x`` to the right of the
+  player, too far for any ball to reach a player standing at the start
+  before the grace period ends (checked at start-up).
+- Difficulty rises with the score: the ball spawner's rate, max_alive and
+  ball speed are scaled by ``1 + k * score`` (``k``: ``rate_per_point``,
+  ``alive_per_point``, ``speed_per_point``) up to the score
+  ``difficulty_cap``; see :func:`difficulty`.
 - ``extra_balls``: stress balls spread over the world (``--balls N``).
 """
 from __future__ import annotations
@@ -12,8 +20,11 @@ from __future__ import annotations
 from typing import Any
 
 from popecs.collisions.handlers import Contact
+from popecs.config.errors import ConfigError
 from popecs.config.schema import Field
+from popecs.ecs import priorities
 from popecs.ecs.components import Counters, Health, Player, Score, tag
+from popecs.ecs.system import System
 
 Ball = tag("Ball")
 Hoop = tag("Hoop")
@@ -26,7 +37,47 @@ RULES_SCHEMA = {
     "start": Field("vec2", [2.0, 0.4]),
     "extra_balls": Field("int", 0),
     "game_over_message": Field("str", "Game over - press Enter to play again"),
+    "grace": Field("nonneg", 4.0, doc="seconds after each (re)start before new balls come in"),
+    "first_balls": Field("int", 3, low=0, high=1000, doc="balls placed at each (re)start"),
+    "first_balls_x": Field("vec2", [32.0, 44.0], low=0.0,
+                           doc="how far right of the player the first balls start (must outrun the grace period)"),
+    "rate_per_point": Field("nonneg", 0.03, doc="ball rate x (1 + this * score)"),
+    "alive_per_point": Field("nonneg", 0.03, doc="most balls alive x (1 + this * score)"),
+    "speed_per_point": Field("nonneg", 0.01, doc="ball speed x (1 + this * score)"),
+    "difficulty_cap": Field("nonneg", 40.0, doc="the score beyond which difficulty rises no more"),
 }
+
+#: where the game time of the latest (re)start is kept in world.resources
+ROUND_START = "round_start"
+
+
+def difficulty(rules: dict[str, Any], score: float) -> dict[str, float]:
+    """The ball spawner's factors at ``score``: rate, max_alive and speed, each ``1 + k * min(score, cap)``."""
+    level = min(max(float(score), 0.0), rules["difficulty_cap"])
+    return {"rate": 1.0 + rules["rate_per_point"] * level,
+            "max_alive": 1.0 + rules["alive_per_point"] * level,
+            "speed": 1.0 + rules["speed_per_point"] * level}
+
+
+class BallworldPaceSystem(System):
+    """Each step, before the spawner: no new balls during the grace period, then balls as hard as the score says."""
+
+    priority = priorities.RULES - 5  # after the collision rules have scored, before the SpawnerSystem (RULES - 10)
+
+    def __init__(self, world: Any, game: Any) -> None:
+        super().__init__(world)
+        self.game = game
+
+    def process(self, dt: float) -> None:
+        game, world = self.game, self.world
+        rules = game.config.rules
+        player = game.player
+        score_component = world.try_component(player, Score) if player is not None else None
+        score = score_component.value if score_component is not None else 0
+        factors = difficulty(rules, score)
+        if world.time - float(world.resources.get(ROUND_START, 0.0)) < rules["grace"] - 1e-9:
+            factors["rate"] = 0.0
+        game.spawners.tune("balls", **factors)
 
 
 def is_jump(player_bottom: float, ball_center_y: float) -> bool:
@@ -38,8 +89,9 @@ def setup(game: Any) -> None:
     """Register the collision rules (called once when the game is built)."""
     rules = game.config.rules
     if rules["extra_balls"] < 0:
-        from popecs.config.errors import ConfigError
         raise ConfigError(game.config.file, "rules.extra_balls", f"must be >= 0, got {rules['extra_balls']}")
+    _check_grace(game)
+    game.add_system(BallworldPaceSystem(game.world, game))
 
     def player_meets_ball(world, contact: Contact) -> None:
         player, ball = contact.entity_a, contact.entity_b
@@ -72,9 +124,30 @@ def replace_ball(game: Any) -> None:
     game.spawners.spawn_one(spec, x_range=tuple(game.config.rules["replacement_offset"]))
 
 
+def _check_grace(game: Any) -> None:
+    """Refuse first balls that could reach a player standing at the start before the grace period ends."""
+    cfg, rules = game.config, game.config.rules
+    lo, hi = rules["first_balls_x"]
+    if lo > hi:
+        raise ConfigError(cfg.file, "rules.first_balls_x", f"must be [min, max] with min <= max, got {[lo, hi]!r}")
+    spec = cfg.spawners["balls"]
+    ball = cfg.prefabs[spec["prefab"]]
+    player_radius = max((p["radius"] for p in cfg.prefabs.values() if "Player" in p["tags"]), default=0.0)
+    radius = max(spec["radius"][1], ball["radius"]) + player_radius
+    reach = ball["max_speed"] * rules["grace"] + radius
+    if rules["first_balls"] and lo < reach:
+        raise ConfigError(cfg.file, "rules.first_balls_x",
+                          f"starts at {lo:g}, but a ball at {ball['max_speed']:g}/s covers {reach:g} "
+                          f"(touching included) in the {rules['grace']:g} s grace period: start at {reach:g} or more")
+
+
 def populate(game: Any) -> None:
-    """After (re)start: the stress balls, spread over the whole world."""
-    n = game.config.rules["extra_balls"]
+    """After (re)start: the grace period's clock, the first balls far to the right, and the stress balls."""
+    rules = game.config.rules
+    game.world.resources[ROUND_START] = float(game.world.time)
+    for _ in range(rules["first_balls"]):
+        game.spawners.spawn_one(game.config.spawners["balls"], later=False, x_range=tuple(rules["first_balls_x"]))
+    n = rules["extra_balls"]
     if n <= 0:
         return
     spec = dict(game.config.spawners["balls"], relative_to="")

@@ -15,6 +15,9 @@ if TYPE_CHECKING:
 
 #: column holding each body's prefab index (-1: not from a prefab)
 PREFAB_COLUMN = "prefab"
+#: the key in ``world.resources`` of the rules' spawner factors (see SpawnerSystem.tune)
+TUNING = "spawner_tuning"
+_UNTUNED = {"rate": 1.0, "max_alive": 1.0, "speed": 1.0}
 
 
 class SpawnerSystem(System):
@@ -24,6 +27,12 @@ class SpawnerSystem(System):
     with the world's seeded RNG; with ``relative_to = "player"`` the x range
     is measured from the player. The fractional spawn budget lives in
     ``world.resources`` so save files carry it.
+
+    A game's rules can tune a spawner while it runs (difficulty, a grace
+    period) without touching its configuration: :meth:`tune` stores factors
+    in ``world.resources`` (saved, and part of the digest) that scale its
+    ``rate``, its ``max_alive`` and the speed of what it spawns (velocity
+    and the prefab's ``max_speed``).
     """
 
     priority = priorities.RULES - 10
@@ -32,6 +41,20 @@ class SpawnerSystem(System):
         super().__init__(world)
         self.spawners = spawners
         self.prefabs = prefabs
+
+    def tune(self, name: str, *, rate: float = 1.0, max_alive: float = 1.0, speed: float = 1.0) -> None:
+        """Scale spawner ``name``'s rate, its max_alive (rounded down) and its spawns' speed from now on."""
+        if name not in self.spawners:
+            raise KeyError(f"no spawner {name!r}; spawners: {', '.join(self.spawners) or 'none'}")
+        for what, factor in (("rate", rate), ("max_alive", max_alive), ("speed", speed)):
+            if not factor >= 0:
+                raise ValueError(f"spawner {name!r}: the {what} factor must be >= 0, got {factor!r}")
+        tuning = self.world.resources.setdefault(TUNING, {})
+        tuning[name] = {"rate": float(rate), "max_alive": float(max_alive), "speed": float(speed)}
+
+    def tuning(self, name: str) -> dict[str, float]:
+        """The factors :meth:`tune` set for spawner ``name`` (all 1.0 when untuned)."""
+        return dict(self.world.resources.get(TUNING, {}).get(name, _UNTUNED))
 
     def alive(self, prefab: str) -> int:
         """How many live bodies came from ``prefab`` (a column count, no per-entity Python)."""
@@ -53,7 +76,10 @@ class SpawnerSystem(System):
             r = overrides["radius"] = float(rng.uniform(*spec["radius"]))
         x = float(np.clip(x, b.xmin + r, b.xmax - r))
         y = float(np.clip(rng.uniform(*spec["y"]), b.ymin + r, b.ymax - r))
-        velocity = (float(rng.uniform(*spec["vx"])), float(rng.uniform(*spec["vy"])))
+        speed = self._spec_tuning(spec)["speed"]
+        velocity = (speed * float(rng.uniform(*spec["vx"])), speed * float(rng.uniform(*spec["vy"])))
+        if speed != 1.0:
+            overrides["max_speed"] = self.prefabs.config.prefabs[spec["prefab"]]["max_speed"] * speed
         comps, body = self.prefabs.build(spec["prefab"], (x, y), velocity, **overrides)
         if spec["colors"]:
             color = spec["colors"][int(rng.integers(len(spec["colors"])))]
@@ -74,14 +100,22 @@ class SpawnerSystem(System):
     def process(self, dt: float) -> None:
         budget = self.world.resources.setdefault("spawners", {})
         for name, spec in self.spawners.items():
-            credit = float(budget.get(name, 0.0)) + spec["rate"] * dt
+            factors = self.tuning(name)
+            credit = float(budget.get(name, 0.0)) + spec["rate"] * factors["rate"] * dt
             due = int(credit)
             budget[name] = credit - due
             if due <= 0:
                 continue
-            room = spec["max_alive"] - self.alive(spec["prefab"]) - self._queued(spec["prefab"])
+            cap = int(spec["max_alive"] * factors["max_alive"] + 1e-9)
+            room = cap - self.alive(spec["prefab"]) - self._queued(spec["prefab"])
             for _ in range(max(0, min(due, room))):
                 self.spawn_one(spec)
+
+    def _spec_tuning(self, spec: dict) -> dict[str, float]:
+        for name, known in self.spawners.items():
+            if known is spec or known == spec:
+                return self.tuning(name)
+        return dict(_UNTUNED)  # a one-off spec (the rules' own variants): as configured
 
     def _queued(self, prefab: str) -> int:
         index = self.prefabs.names.index(prefab)

@@ -40,14 +40,22 @@ class Hopper:
     at least ``hop_wait`` s passed since the last one: while the key stays
     held, the body's own acceleration is ``hop_acceleration`` upward, for at
     most ``hop_time`` s in all (the last step gets the remaining fraction, so
-    holding longer never adds height). Releasing ends the hop. There is no
-    ground check: a new hop in mid-air adds to the current one, as in Pop.
+    holding longer never adds height). Releasing ends the hop, but not before
+    ``hop_min_time`` s of thrust: a short tap still gives a real hop. There is
+    no ground check: a new hop in mid-air adds to the current one, as in Pop,
+    up to a ``ceiling``: the thrust never makes the body rise (by the
+    ballistic apex under its current forces) with its top above world height
+    ``ceiling`` (inf: no ceiling), so chained hops level off instead of
+    flying away. Gravity is read from the body's ``force_acc`` (the last
+    step's, as listeners run before forces).
     """
 
     walk_speed: float = 6.0
     hop_acceleration: float = 60.0
     hop_time: float = 0.2
     hop_wait: float = 0.4
+    hop_min_time: float = 0.0
+    ceiling: float = math.inf
     left_action: str = "left"
     right_action: str = "right"
     hop_actions: tuple = ("hop", "up")
@@ -56,12 +64,20 @@ class Hopper:
     last_hop: float = -1e9
     thrust_left: float = 0.0
     hops: int = 0
+    forced_left: float = 0.0
 
     def __post_init__(self) -> None:
         self.walk_speed = v.non_negative("Hopper.walk_speed", self.walk_speed)
         self.hop_acceleration = v.non_negative("Hopper.hop_acceleration", self.hop_acceleration)
         self.hop_time = v.non_negative("Hopper.hop_time", self.hop_time)
         self.hop_wait = v.non_negative("Hopper.hop_wait", self.hop_wait)
+        self.hop_min_time = v.non_negative("Hopper.hop_min_time", self.hop_min_time)
+        if self.hop_min_time > self.hop_time:
+            raise v.ComponentValueError(f"Hopper.hop_min_time must be at most hop_time ({self.hop_time}), "
+                                        f"got {self.hop_min_time}")
+        if isinstance(self.ceiling, bool) or not isinstance(self.ceiling, (int, float)) or math.isnan(self.ceiling):
+            raise v.ComponentValueError(f"Hopper.ceiling must be a number (a world height) or inf, got {self.ceiling!r}")
+        self.ceiling = float(self.ceiling)
         actions = self.hop_actions
         if isinstance(actions, str):  # one action name, not its letters
             actions = (actions,)
@@ -78,16 +94,35 @@ class Hopper:
         if held and not self.hop_held and now - self.last_hop >= self.hop_wait - _EPS:
             self.last_hop = now
             self.thrust_left = self.hop_time
+            self.forced_left = self.hop_min_time
             self.hops += 1
-        if not held:
-            self.thrust_left = 0.0
+        if not held:  # released: the hop ends once its minimum thrust is spent
+            self.thrust_left = min(self.thrust_left, self.forced_left)
         ay = 0.0
-        if held and self.thrust_left > _EPS and dt > 0:
+        if self.thrust_left > _EPS and dt > 0:
             used = min(dt, self.thrust_left)
             ay = self.hop_acceleration * used / dt
             self.thrust_left = max(0.0, self.thrust_left - used)
+            self.forced_left = max(0.0, self.forced_left - used)
+            ay = self._under_ceiling(ay, cols, row, dt)
         self.hop_held = held
         cols.acc[row] = (0.0, ay)
+
+    def _under_ceiling(self, ay: float, cols: Any, row: int, dt: float) -> float:
+        """The thrust ``ay`` cut so that the coming rise keeps the body's top at or below ``ceiling``."""
+        if self.ceiling == math.inf:
+            return ay
+        room = self.ceiling - float(cols.pos[row, 1]) - float(cols.radius[row])
+        g = -float(cols.force_acc[row, 1])  # the downward pull
+        vy = float(cols.vel[row, 1])
+        if room <= 0:
+            return 0.0
+        if g <= _EPS:  # nothing pulls down: rise at most to the ceiling in this step
+            return max(0.0, min(ay, (room / dt - vy) / dt))
+        # semi-implicit Euler rises about v^2/(2g) + v dt/2 from speed v: the largest v that stays under
+        gdt = g * dt
+        v_max = (-gdt + math.sqrt(gdt * gdt + 8.0 * g * room)) / 2.0 - gdt
+        return max(0.0, min(ay, (v_max - vy) / dt + g))
 
 
 @component
@@ -176,7 +211,7 @@ class Scooter:
 #: configuration name -> listener component type
 LISTENER_TYPES: dict[str, type] = {"hopper": Hopper, "arrow": Arrow, "scooter": Scooter}
 
-_RUNNING_STATE = {"hop_held", "last_hop", "thrust_left", "hops"}
+_RUNNING_STATE = {"hop_held", "last_hop", "thrust_left", "hops", "forced_left"}
 
 
 def listener_from_config(mapping: Mapping[str, Any], source_name: str = "<config>") -> Any:
