@@ -17,12 +17,15 @@ from popecs.input.listeners import Hopper
 
 from games.ballworld.rules import Hoop
 
-#: (walk direction, start a hop now), in order of preference when scores tie
-PLANS = ((1, False), (1, True), (0, False), (-1, False), (0, True), (-1, True))
+#: (walk direction, seconds until it starts a hop: 0 now, inf never), in order of preference when scores tie.
+#: Hops planned for later only make "walk on, hop in a moment" look as good as it is: the one taken
+#: now is the first step of the best plan (receding horizon).
+PLANS = tuple((walk, hop_at) for walk in (1, 0, -1) for hop_at in (np.inf, 0.0, 0.25, 0.5))
 HORIZON = 0.9      # seconds looked ahead
 PLAN_DT = 1 / 30   # prediction step
 SIGHT = 12.0       # balls farther than this are ignored
 JUMP, BUMP, HOOP, PROGRESS = 1.0, -3.0, 6.0, 0.05
+MARGIN = 0.15      # a coarse prediction step sees a touch late (and higher): count it earlier and lower
 
 
 def _predict(world, player: int, hopper: Hopper) -> np.ndarray:
@@ -34,10 +37,12 @@ def _predict(world, player: int, hopper: Hopper) -> np.ndarray:
     floor = b.ymin + pr
     n_plans = len(PLANS)
     walk = np.array([p[0] for p in PLANS], float)
-    start_hop = np.array([p[1] for p in PLANS], bool)
-    can_start = world.time - hopper.last_hop >= hopper.hop_wait and not hopper.hop_held
-    holding = hopper.hop_held and hopper.thrust_left > 1e-9
-    thrust = np.where(start_hop & can_start, hopper.hop_time, hopper.thrust_left if holding else 0.0)
+    hop_at = np.array([p[1] for p in PLANS], float)
+    thrust = np.full(n_plans, hopper.thrust_left)  # the hop under way goes on: the autopilot holds it
+    since_hop = np.full(n_plans, world.time - hopper.last_hop)
+    chain = np.full(n_plans, 0 if hopper.standing(cols, prow) else hopper.chain)
+    started = np.zeros(n_plans, bool)
+    fresh_press = not hopper.hop_held  # a hop needs a new press: only possible now if the key is up
     px = np.full(n_plans, cols.pos[prow, 0])
     py = np.full(n_plans, cols.pos[prow, 1])
     vy = np.full(n_plans, cols.vel[prow, 1])
@@ -55,17 +60,31 @@ def _predict(world, player: int, hopper: Hopper) -> np.ndarray:
     score = PROGRESS * walk
     touched = np.zeros((n_plans, len(near)), bool)
     hooped = np.zeros(n_plans, bool)
-    for _ in range(int(HORIZON / PLAN_DT)):
+    for k in range(int(HORIZON / PLAN_DT)):
         dt = PLAN_DT
-        # the player
+        # the player: a planned hop starts once the re-hop wait and the chain limit allow it
+        chain_ok = (chain < hopper.max_chain) if hopper.max_chain else np.ones(n_plans, bool)
+        start = (k * dt >= hop_at - 1e-9) & ~started & (since_hop >= hopper.hop_wait - 1e-9) & chain_ok
+        if k == 0 and not fresh_press:
+            start[:] = False
+        thrust = np.where(start, hopper.hop_time, thrust)
+        since_hop = np.where(start, 0.0, since_hop) + dt
+        chain = chain + start
+        started |= start
         used = np.minimum(thrust, dt)
+        coasting = vy + g * dt
         vy = vy + (g + hopper.hop_acceleration * used / dt) * dt
+        if np.isfinite(hopper.ceiling) and g < 0:  # the hopper's ceiling: thrust never lifts the top above it
+            room = np.maximum(hopper.ceiling - py - pr, 0.0)
+            v_max = np.sqrt(2.0 * -g * room)
+            vy = np.where(used > 0, np.maximum(np.minimum(vy, v_max), coasting), vy)
         thrust = thrust - used
         px = np.clip(px + vx * dt, b.xmin + pr, b.xmax - pr)
         py = py + vy * dt
-        landed = py < floor
+        landed = py <= floor
         py = np.where(landed, floor, py)
         vy = np.where(landed, 0.0, vy)
+        chain = np.where(landed, 0, chain)
         # the balls (the same for every plan)
         bvx, bvy = bvx + bax * dt, bvy + bay * dt
         speed = np.hypot(bvx, bvy)
@@ -80,9 +99,9 @@ def _predict(world, player: int, hopper: Hopper) -> np.ndarray:
         # first contacts decide
         if len(near):
             dist = np.hypot(bx[None, :] - px[:, None], by[None, :] - py[:, None])
-            hit = (dist < pr + br[None, :]) & ~touched
+            hit = (dist < pr + br[None, :] + MARGIN) & ~touched
             if hit.any():
-                jumped = (py[:, None] - pr) > by[None, :]
+                jumped = (py[:, None] - pr - MARGIN) > by[None, :]
                 score = score + np.where(hit & jumped, JUMP, 0.0).sum(1) + np.where(hit & ~jumped, BUMP, 0.0).sum(1)
                 touched |= hit
         for hoop in hoops:
@@ -91,6 +110,12 @@ def _predict(world, player: int, hopper: Hopper) -> np.ndarray:
             score = score + np.where(inside & ~hooped, HOOP, 0.0)
             hooped |= inside
     return score
+
+
+def _can_start(world, hopper: Hopper, row: int) -> bool:
+    """Whether pressing hop now starts a hop (the re-hop wait, a fresh press, the chain limit)."""
+    chain_ok = hopper.max_chain == 0 or hopper.chain < hopper.max_chain or hopper.standing(world.columns, row)
+    return world.time - hopper.last_hop >= hopper.hop_wait and not hopper.hop_held and chain_ok
 
 
 def autopilot(world, step: int) -> set[str]:
@@ -102,10 +127,11 @@ def autopilot(world, step: int) -> set[str]:
     if hopper is None:
         return {"right"}
     scores = _predict(world, player, hopper)
-    walk, hop = PLANS[int(np.argmax(scores))]  # argmax keeps the first (preferred) plan on ties
+    walk, hop_at = PLANS[int(np.argmax(scores))]  # argmax keeps the first (preferred) plan on ties
+    hop = hop_at == 0.0
     actions = {"right"} if walk > 0 else {"left"} if walk < 0 else set()
     holding = hopper.hop_held and hopper.thrust_left > 1e-9
-    can_start = world.time - hopper.last_hop >= hopper.hop_wait and not hopper.hop_held
+    can_start = _can_start(world, hopper, world.row_of(player))
     if holding or (hop and can_start):
         actions.add("hop")
     return actions

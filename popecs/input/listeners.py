@@ -47,7 +47,10 @@ class Hopper:
     ballistic apex under its current forces) with its top above world height
     ``ceiling`` (inf: no ceiling), so chained hops level off instead of
     flying away. Gravity is read from the body's ``force_acc`` (the last
-    step's, as listeners run before forces).
+    step's, as listeners run before forces). ``max_chain`` (0: no limit, as
+    in Pop) is how many hops one flight may chain: the count starts again
+    when the body stands on the ``ground`` (a world height; None: the
+    border's bottom, filled in by the ListenerSystem).
     """
 
     walk_speed: float = 6.0
@@ -56,6 +59,8 @@ class Hopper:
     hop_wait: float = 0.4
     hop_min_time: float = 0.0
     ceiling: float = math.inf
+    max_chain: int = 0
+    ground: float | None = None
     left_action: str = "left"
     right_action: str = "right"
     hop_actions: tuple = ("hop", "up")
@@ -65,6 +70,7 @@ class Hopper:
     thrust_left: float = 0.0
     hops: int = 0
     forced_left: float = 0.0
+    chain: int = 0
 
     def __post_init__(self) -> None:
         self.walk_speed = v.non_negative("Hopper.walk_speed", self.walk_speed)
@@ -78,6 +84,12 @@ class Hopper:
         if isinstance(self.ceiling, bool) or not isinstance(self.ceiling, (int, float)) or math.isnan(self.ceiling):
             raise v.ComponentValueError(f"Hopper.ceiling must be a number (a world height) or inf, got {self.ceiling!r}")
         self.ceiling = float(self.ceiling)
+        if isinstance(self.max_chain, bool) or not isinstance(self.max_chain, int) or self.max_chain < 0:
+            raise v.ComponentValueError(f"Hopper.max_chain must be a whole number >= 0 (0: no limit), got {self.max_chain!r}")
+        if self.ground is not None:
+            if isinstance(self.ground, bool) or not isinstance(self.ground, (int, float)) or not math.isfinite(self.ground):
+                raise v.ComponentValueError(f"Hopper.ground must be a finite world height or None, got {self.ground!r}")
+            self.ground = float(self.ground)
         actions = self.hop_actions
         if isinstance(actions, str):  # one action name, not its letters
             actions = (actions,)
@@ -91,8 +103,12 @@ class Hopper:
         x, _ = _direction(state, self.left_action, self.right_action)
         cols.vel[row, 0] = x * self.walk_speed
         held = state.any_down(self.hop_actions)
-        if held and not self.hop_held and now - self.last_hop >= self.hop_wait - _EPS:
+        if self.standing(cols, row):
+            self.chain = 0
+        chain_ok = self.max_chain == 0 or self.chain < self.max_chain
+        if held and not self.hop_held and chain_ok and now - self.last_hop >= self.hop_wait - _EPS:
             self.last_hop = now
+            self.chain += 1
             self.thrust_left = self.hop_time
             self.forced_left = self.hop_min_time
             self.hops += 1
@@ -107,6 +123,13 @@ class Hopper:
             ay = self._under_ceiling(ay, cols, row, dt)
         self.hop_held = held
         cols.acc[row] = (0.0, ay)
+
+    def standing(self, cols: Any, row: int) -> bool:
+        """Whether the body at ``row`` stands on the ground (its bottom there, not rising)."""
+        if self.ground is None:
+            return False
+        bottom = float(cols.pos[row, 1]) - float(cols.radius[row])
+        return bottom <= self.ground + 1e-6 and float(cols.vel[row, 1]) <= _EPS
 
     def _under_ceiling(self, ay: float, cols: Any, row: int, dt: float) -> float:
         """The thrust ``ay`` cut so that the coming rise keeps the body's top at or below ``ceiling``."""
@@ -211,7 +234,7 @@ class Scooter:
 #: configuration name -> listener component type
 LISTENER_TYPES: dict[str, type] = {"hopper": Hopper, "arrow": Arrow, "scooter": Scooter}
 
-_RUNNING_STATE = {"hop_held", "last_hop", "thrust_left", "hops", "forced_left"}
+_RUNNING_STATE = {"hop_held", "last_hop", "thrust_left", "hops", "forced_left", "chain"}
 
 
 def listener_from_config(mapping: Mapping[str, Any], source_name: str = "<config>") -> Any:
@@ -259,4 +282,6 @@ class ListenerSystem(System):
         now = world.time
         for listener_type in self.types:
             for _entity, (listener, body) in world.query(listener_type, Body):
+                if isinstance(listener, Hopper) and listener.ground is None:
+                    listener.ground = float(world.border.ymin)  # a hopper stands on the border's bottom
                 listener.listen(state, cols, body.row, dt, now)
