@@ -132,6 +132,8 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point: parse the options, play every (policy, seed), print the table."""
     parser = argparse.ArgumentParser(prog="python -m games.ballworld.balance", description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=_positive_int, default=50, help="games per policy (seeds 1..N; default 50)")
+    parser.add_argument("--autopilot-seeds", type=_positive_int, default=None,
+                        help="games for the autopilot, which plans every step and is slow (default: --seeds)")
     parser.add_argument("--cap", type=_positive_float, default=120.0, help="game seconds per game at most (default 120)")
     parser.add_argument("--policy", action="append", choices=DEFAULT_POLICIES,
                         help="only this policy (repeatable; default: all)")
@@ -140,7 +142,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     policies = tuple(args.policy or DEFAULT_POLICIES)
     config = load_config(CONFIG)
-    jobs = [(p, s) for p in policies for s in range(1, args.seeds + 1)]
+    autopilot_seeds = args.autopilot_seeds or args.seeds
+    jobs = [(p, s) for p in policies for s in range(1, (autopilot_seeds if p == "autopilot" else args.seeds) + 1)]
     from tqdm import tqdm
     results = []
     for policy, seed in tqdm(jobs, desc="games", unit="game", disable=args.quiet or not sys.stderr.isatty(),

@@ -175,14 +175,45 @@ def test_game_over_at_zero_health_then_enter_restarts():
 
 
 def test_extra_balls_stay_correct_at_10000():
+    """--balls 10000: that many more balls, spread over the whole world, each one rolling, falling and leaving by the rules."""
     game = make_game(extra_balls=10_000)
-    assert len(balls(game)) >= 10_000
-    game.run_steps(60)
-    cols = game.world.columns
+    w, cols = game.world, game.world.columns
+    ball_index = game.prefabs.names.index("ball")
+    is_ball = cols.column("prefab") == ball_index
+    first = game.config.rules["first_balls"]
+    assert int(is_ball.sum()) == 10_000 + first == len(balls(game))
+    b = w.border
+    x, y, r = cols.pos[is_ball, 0], cols.pos[is_ball, 1], cols.radius[is_ball]
+    # spread over the whole world, not bunched near the player like the spawner's own balls
+    counts, _ = np.histogram(x, bins=10, range=(b.xmin, b.xmax))
+    assert counts.min() > 700 and counts.max() < 1300, counts
+    assert (y >= b.ymin + 1.0 - 1e-9).all() and (y <= b.ymax - 1.0 + 1e-9).all()
+    lo, hi = game.config.spawners["balls"]["radius"]
+    assert (r >= lo).all() and (r <= hi).all() and r.std() > 0.1  # the spawner's radius range, varied
+    start_ids = cols.entity[is_ball].copy()
+    start_x = dict(zip(start_ids.tolist(), x.tolist()))
+    high = set(start_ids[y > 6.5].tolist())  # these cannot reach the ground in 0.5 s (at most 7/s)
+
+    game.run_steps(60)  # 0.5 s, inside the grace period: no new balls from the spawner
+    is_ball = cols.column("prefab") == ball_index
+    ids = cols.entity[is_ball]
+    vel, pos, max_speed = cols.vel[is_ball], cols.pos[is_ball], cols.max_speed[is_ball]
     assert np.isfinite(cols.pos).all()
-    b = game.world.border
-    assert (cols.pos[:, 0] >= b.xmin).all() and (cols.pos[:, 0] <= b.xmax).all()
-    assert (cols.pos[:, 1] - cols.radius >= b.ymin - 1e-9).all()
+    # every ball is pulled by the roll force: falling at full speed unless it reached the ground, always leftward
+    up_high = np.isin(ids, list(high))
+    assert up_high.sum() > 3000
+    assert (vel[up_high, 1] < -6.0).all()
+    assert (vel[:, 0] < 0.0).all()
+    assert (np.hypot(vel[:, 0], vel[:, 1]) <= max_speed + 1e-9).all()
+    assert (pos[:, 1] - cols.radius[is_ball] >= b.ymin - 1e-9).all()  # bounced off the ground, none below it
+    # the only balls gone are the ones that rolled out at the left edge or met the player (each replaced)
+    gone = set(start_ids.tolist()) - set(ids.tolist())
+    counters = w.component(game.player, Counters)
+    met = counters["jumps"] + counters["bumps"]
+    assert len([e for e in gone if start_x[e] >= b.xmin + 5.0]) <= met
+    new = set(ids.tolist()) - set(start_ids.tolist())
+    assert len(new) == met
+    assert len(gone) >= 1  # some balls did leave at the left edge
 
 
 def test_death_plays_out_and_holds_while_the_game_is_over():
