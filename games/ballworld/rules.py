@@ -90,6 +90,8 @@ def setup(game: Any) -> None:
     rules = game.config.rules
     if rules["extra_balls"] < 0:
         raise ConfigError(game.config.file, "rules.extra_balls", f"must be >= 0, got {rules['extra_balls']}")
+    if "balls" not in game.config.spawners:
+        raise ConfigError(game.config.file, "spawners.balls", "is required: Ballworld's rules send in the balls from it")
     _check_grace(game)
     game.add_system(BallworldPaceSystem(game.world, game))
 

@@ -69,7 +69,7 @@ def broken(tmp_path, old, new, count=1):
     ("position = [97.0, 3.2]\n", "position = [97.0, 3.2]\ncount = -1\n", "spawn[1].count", "must be at least 0"),
     ("position = [97.0, 3.2]\n", "position = [97.0, 3.2]\ncount = 10000000\n", "spawn[1].count",
      "must be at most 1e+06"),
-    ("start_count = 3", "start_count = 2000000", "spawners.balls.start_count", "must be at most 1e+06"),
+    ("start_count = 0", "start_count = 2000000", "spawners.balls.start_count", "must be at most 1e+06"),
     ("max_alive = 8", "max_alive = -1", "spawners.balls.max_alive", "must be at least 0"),
     ("window = [1280, 720]", "window = [0, 720]", "game.window", "must be at least 1"),
     ("step = 0.008333333333333333", "step = 1e-9", "game.step", "must be at least 0.0001"),
