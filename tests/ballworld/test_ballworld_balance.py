@@ -89,6 +89,23 @@ def test_first_balls_too_close_for_the_grace_period_stop_at_start_up():
     assert "grace period" in message and "start at" in message
 
 
+def test_a_grace_period_the_first_balls_cannot_keep_is_one_line_at_the_command_line(tmp_path, capsys):
+    from pathlib import Path
+
+    from popecs.loop.cli import game_main
+
+    folder = tmp_path / "games" / "ballworld"
+    folder.mkdir(parents=True)
+    (tmp_path / "content").symlink_to(Path(CONFIG).resolve().parents[2] / "content")
+    text = Path(CONFIG).read_text()
+    assert "grace = 4.0\n" in text
+    path = folder / "world.toml"
+    path.write_text(text.replace("grace = 4.0\n", "grace = 9.0\n"))
+    assert game_main(path, ["--headless", "--frames", "1"], prog="ballworld") == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(path) in err[0] and "[rules.first_balls_x]" in err[0] and "9 s grace period" in err[0]
+
+
 # -- a short tap clears a ball -----------------------------------------------------------------
 
 @pytest.mark.parametrize("lead", [0.2, 0.3, 0.4])
