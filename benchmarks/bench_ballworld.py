@@ -41,6 +41,7 @@ CATEGORIES: dict[str, str] = {
     "MD2AnimationSystem": "animation",
     "SpawnerSystem": "rules",
     "GameStateSystem": "rules",
+    "BallworldPaceSystem": "rules",
     "AgeSystem": "lifecycle",
     "LifecycleSystem": "lifecycle",
     "camera": "camera",
