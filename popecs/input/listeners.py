@@ -41,15 +41,16 @@ class Hopper:
     held, the body's own acceleration is ``hop_acceleration`` upward, for at
     most ``hop_time`` s in all (the last step gets the remaining fraction, so
     holding longer never adds height). Releasing ends the hop, but not before
-    ``hop_min_time`` s of thrust: a short tap still gives a real hop. There is
-    no ground check: a new hop in mid-air adds to the current one, as in Pop,
-    up to a ``ceiling``: the thrust never makes the body rise (by the
-    ballistic apex under its current forces) with its top above world height
-    ``ceiling`` (inf: no ceiling), so chained hops level off instead of
-    flying away. Gravity is read from the body's ``force_acc`` (the last
-    step's, as listeners run before forces). ``max_chain`` (0: no limit, as
-    in Pop) is how many hops one flight may chain: the count starts again
-    when the body stands on the ``ground`` (a world height; None: the
+    ``hop_min_time`` s of thrust: a short tap still gives a real hop.
+
+    A new hop in mid-air adds to the current one, as in Pop, up to a
+    ``ceiling``: the thrust never makes the body rise (by the ballistic apex
+    under its current forces) with its top above world height ``ceiling``
+    (inf: no ceiling), so chained hops level off instead of flying away.
+    Gravity is read from the body's ``force_acc`` (the last step's, as
+    listeners run before forces). ``max_chain`` is how many hops one flight
+    may chain (0: no limit and no ground check, as in Pop); the count starts
+    again when the body stands on the ``ground`` (a world height; None: the
     border's bottom, filled in by the ListenerSystem).
     """
 
@@ -143,6 +144,7 @@ class Hopper:
         if g <= _EPS:  # nothing pulls down: rise at most to the ceiling in this step
             return max(0.0, min(ay, (room / dt - vy) / dt))
         # semi-implicit Euler rises about v^2/(2g) + v dt/2 from speed v: the largest v that stays under
+        # (the root of v^2 + g dt v - 2 g room = 0), less one step of gravity as a margin
         gdt = g * dt
         v_max = (-gdt + math.sqrt(gdt * gdt + 8.0 * g * room)) / 2.0 - gdt
         return max(0.0, min(ay, (v_max - vy) / dt + g))
