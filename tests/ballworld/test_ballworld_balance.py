@@ -298,3 +298,21 @@ def test_balance_script_refuses_a_bad_count(capsys):
         balance_main(["--seeds", "0"])
     assert info.value.code == 2
     assert "must be a whole number >= 1, got '0'" in capsys.readouterr().err
+
+
+def test_spawner_tuning_is_checked_and_saved_with_the_game():
+    game = make_game(seed=2)
+    with pytest.raises(KeyError, match=r"no spawner 'coins'; spawners: balls"):
+        game.spawners.tune("coins", rate=2.0)
+    with pytest.raises(ValueError, match=r"spawner 'balls': the speed factor must be >= 0, got -1"):
+        game.spawners.tune("balls", speed=-1.0)
+    game.world.component(game.player, Score).value = 30
+    game.run_steps(int(5 / game.dt))  # past the grace period: tuned from the score
+    assert game.spawners.tuning("balls") == difficulty(game.config.rules, 30)
+    saved = game.save_bytes()
+    other = make_game(seed=2)
+    other.load_bytes(saved)
+    assert other.spawners.tuning("balls") == game.spawners.tuning("balls")
+    game.run_steps(240)
+    other.run_steps(240)
+    assert other.summary()["state_digest"] == game.summary()["state_digest"]
