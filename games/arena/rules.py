@@ -15,8 +15,8 @@ Gem = tag("Gem")
 Rock = tag("Rock")
 
 RULES_SCHEMA = {
-    "gem_score": Field("int", 1),
-    "rock_damage": Field("nonneg", 1.0),
+    "gem_score": Field("int", 1, doc="points for picking up a gem"),
+    "rock_damage": Field("nonneg", 1.0, doc="health a rock takes from the player when they meet"),
 }
 
 

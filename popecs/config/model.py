@@ -15,27 +15,28 @@ MAX_COUNT = 1_000_000
 
 GAME = {
     "name": Field("str", doc="identifier of the game (save and replay files check it)"),
-    "title": Field("str", "popecs game"),
-    "seed": Field("int", 0, low=0, high=2**63 - 1),
+    "title": Field("str", "popecs game", doc="window title"),
+    "seed": Field("int", 0, doc="seed of the world's random numbers (--seed overrides it)", low=0, high=2**63 - 1),
     "step": Field("positive", 1.0 / 120.0, doc="fixed simulation step, seconds (1e-4 to 0.1)", low=1e-4, high=0.1),
-    "max_frame": Field("positive", 0.25, doc="longest frame time fed to the clock"),
+    "max_frame": Field("positive", 0.25, doc="longest frame time fed to the clock, seconds (a slow frame runs at most this much game time)"),
     "rules": Field("str", "", doc="module with setup(game) and optional step(game)"),
     "window": Field("vec2", [1280, 720], doc="window size in pixels (each 1 to 16384)", low=1, high=16384),
-    "background": Field("color", [0.08, 0.09, 0.14]),
+    "background": Field("color", [0.08, 0.09, 0.14], doc="colour behind everything"),
     "ground": Field("any", None, doc="colour of a ground strip along the bottom border (none: no strip)"),
 }
 
 WORLD = {
-    "width": Field("positive"),
-    "height": Field("positive"),
-    "origin": Field("vec2", [0.0, 0.0]),
-    "shape": Field("str", "rect", choices=("rect", "xscroller", "yscroller")),
+    "width": Field("positive", doc="width of the world, world units"),
+    "height": Field("positive", doc="height of the world, world units"),
+    "origin": Field("vec2", [0.0, 0.0], doc="lower-left corner of the world"),
+    "shape": Field("str", "rect", choices=("rect", "xscroller", "yscroller"),
+                   doc="rect: the camera may move both ways; xscroller / yscroller: it follows along that axis only"),
 }
 
 CAMERA = {
     "zoom": Field("positive", 1.0, doc="Pop's zoom: shows 1/zoom of the default 0.75 of the world (0.001 to 1000)",
                   low=1e-3, high=1e3),
-    "projection": Field("str", "ortho", choices=("ortho", "perspective")),
+    "projection": Field("str", "ortho", choices=("ortho", "perspective"), doc="flat (ortho) or perspective view of the same rectangle"),
     "track": Field("bool", True, doc="follow the player"),
     "margin": Field("unit", 0.85, doc="the player stays within this central part of the view"),
     "lead": Field("vec2", [0.0, 0.0], doc="track this far ahead of the player (see what is coming)"),
@@ -45,65 +46,67 @@ COLLISION = {
     "layers": Field("list[str]", [], doc="names of collision layers, in bit order"),
 }
 
-FORCE_COMMON = {"type": Field("str", choices=("gravity", "drag", "point_gravity"))}
+FORCE_COMMON = {"type": Field("str", choices=("gravity", "drag", "point_gravity"),
+                              doc="which force; its settings are listed per type")}
 
 SPRITE = {
-    "kind": Field("str", "circle", choices=("circle", "polygon", "texture", "md2", "none")),
-    "color": Field("color", [1.0, 1.0, 1.0, 1.0]),
-    "sides": Field("int", 0, doc="polygon sides"),
+    "kind": Field("str", "circle", choices=("circle", "polygon", "texture", "md2", "none"),
+                  doc="how it is drawn (none: invisible)"),
+    "color": Field("color", [1.0, 1.0, 1.0, 1.0], doc="fill colour (tints a texture or MD2 skin)"),
+    "sides": Field("int", 0, doc="polygon sides (at least 3 for kind = \"polygon\")"),
     "image": Field("str", "", doc="texture image: a path relative to the configuration, or content:PATH for bundled files"),
     "model": Field("str", "", doc="MD2 model: a path relative to the configuration, or content:models/NAME.md2 (bundled)"),
     "skin": Field("str", "", doc="MD2 skin path; default: found beside the model"),
     "scale": Field("positive", 1.0, doc="drawn size relative to the radius"),
     "offset": Field("vec2", [0.0, 0.0], doc="drawing offset in world units"),
-    "animation": Field("str", "stand"),
+    "animation": Field("str", "stand", doc="MD2 animation to start with (stand, run, jump, pain, death ...)"),
 }
 
 HEALTH = {
-    "value": Field("nonneg", 5.0),
-    "maximum": Field("positive", 5.0),
-    "safe_wait": Field("nonneg", 0.3),
+    "value": Field("nonneg", 5.0, doc="health at spawn (at most maximum)"),
+    "maximum": Field("positive", 5.0, doc="most health it can have"),
+    "safe_wait": Field("nonneg", 0.3, doc="seconds after a hit during which further damage is ignored (Pop's safe-wait)"),
 }
 
 PREFAB = {
     "radius": Field("positive", 0.5, doc="body radius; with density, mass = density * radius**3 must be finite"),
-    "mass": Field("positive", 0.0),  # 0 here means: density * radius**3
-    "density": Field("positive", 1.0),
-    "bounciness": Field("unit", 1.0),
+    "mass": Field("positive", 0.0, doc="mass; absent (0): density * radius**3"),
+    "density": Field("positive", 1.0, doc="mass per radius cubed, used when mass is not given"),
+    "bounciness": Field("unit", 1.0, doc="restitution in collisions and at bouncing edges (1: elastic)"),
     "max_speed": Field("nonneg_inf", 3.0, doc="speed limit (inf: none)"),
-    "fixed": Field("bool", False),
-    "absorber": Field("bool", False),
+    "fixed": Field("bool", False, doc="never moves (walls, pickups): collisions push only the other body"),
+    "absorber": Field("bool", False, doc="keeps its velocity in collisions (the other body takes the whole response)"),
     "solid": Field("bool", True, doc="false: a sensor that only triggers rule handlers"),
     "edge": Field("any", "bounce", doc="one of bounce, wrap, clamp, die, or an [x, y] pair of them"),
     "lifetime": Field("nonneg_inf", float("inf"), doc="seconds before it dies (inf: forever)"),
-    "forces": Field("list[str]", []),
+    "forces": Field("list[str]", [], doc="names of the [forces] that act on it"),
     "layer": Field("list[str]", [], doc="collision layers this prefab is on (none: it meets nothing)"),
     "collides_with": Field("list[str]", [], doc="collision layers it collides with (without [collision].layers, all)"),
-    "tags": Field("list[str]", []),
-    "velocity": Field("vec2", [0.0, 0.0]),
-    "heading": Field("number", 0.0),
-    "health": Field("table", {}),
-    "score": Field("bool", False),
-    "listener": Field("table", {}),
-    "sprite": Field("table", {}),
+    "tags": Field("list[str]", [], doc="tag components it gets (\"Player\", or your own, such as \"Coin\" for tag(\"Coin\")); rules name them"),
+    "velocity": Field("vec2", [0.0, 0.0], doc="velocity at spawn"),
+    "heading": Field("number", 0.0, doc="heading at spawn, radians (0: facing +x)"),
+    "health": Field("table", {}, doc="a Health component: see [prefabs.NAME.health] (absent: none)"),
+    "score": Field("bool", False, doc="gets Score and Counters components (the player's score)"),
+    "listener": Field("table", {}, doc="a listener that moves it from input: see [prefabs.NAME.listener] (absent: none)"),
+    "sprite": Field("table", {}, doc="how it is drawn: see [prefabs.NAME.sprite] (absent: not drawn)"),
 }
 
 SPAWN = {
-    "prefab": Field("str"),
-    "position": Field("vec2", [0.0, 0.0]),
+    "prefab": Field("str", doc="name of the prefab to spawn"),
+    "position": Field("vec2", [0.0, 0.0], doc="where (each of count at the same place)"),
     "velocity": Field("any", None, doc="an [vx, vy] pair; absent: the prefab's velocity"),
     "count": Field("int", 1, doc="how many (0 to 1e6)", low=0, high=MAX_COUNT),
 }
 
 SPAWNER = {
-    "prefab": Field("str"),
+    "prefab": Field("str", doc="name of the prefab it spawns"),
     "rate": Field("nonneg", 1.0, doc="spawns per second"),
     "max_alive": Field("int", 100, doc="most alive at once (0 to 1e6)", low=0, high=MAX_COUNT),
     "x": Field("vec2", [0.0, 0.0], doc="x range; relative to the target when 'relative_to' is set"),
-    "y": Field("vec2", [0.0, 0.0]),
-    "vx": Field("vec2", [0.0, 0.0]),
-    "vy": Field("vec2", [0.0, 0.0]),
-    "relative_to": Field("str", "", choices=("", "player")),
+    "y": Field("vec2", [0.0, 0.0], doc="y range to pick from (uniformly, with the world's RNG)"),
+    "vx": Field("vec2", [0.0, 0.0], doc="x velocity range"),
+    "vy": Field("vec2", [0.0, 0.0], doc="y velocity range"),
+    "relative_to": Field("str", "", choices=("", "player"), doc="\"player\": x is relative to the player's position"),
     "start_count": Field("int", 0, doc="spawned at start (0 to 1e6)", low=0, high=MAX_COUNT),
     "radius": Field("vec2", [0.0, 0.0], doc="radius range; [0, 0] keeps the prefab's radius"),
     "colors": Field("any", [], doc="list of [r, g, b(, a)] colours to pick from; empty keeps the prefab's"),
@@ -112,33 +115,98 @@ SPAWNER = {
 BACKDROP = {
     "hills": Field("int", 0, doc="flat hills along the ground, drawn behind everything (view only)"),
     "clouds": Field("int", 0, doc="flat clouds in the upper part of the world (view only)"),
-    "hill_color": Field("color", [0.42, 0.68, 0.35]),
-    "cloud_color": Field("color", [1.0, 1.0, 1.0, 0.85]),
+    "hill_color": Field("color", [0.42, 0.68, 0.35], doc="colour of the hills"),
+    "cloud_color": Field("color", [1.0, 1.0, 1.0, 0.85], doc="colour of the clouds"),
     "seed": Field("int", 0, doc="where they go (not the game's RNG: scenery never changes the simulation)"),
 }
 
 HUD = {
-    "show_fps": Field("bool", True),
-    "show_profile": Field("bool", False),
-    "fields": Field("list[str]", ["score", "health"]),
+    "show_fps": Field("bool", True, doc="show frames per second"),
+    "show_profile": Field("bool", False, doc="show per-system timings (as --profile does)"),
+    "fields": Field("list[str]", ["score", "health"], doc="status fields shown on the HUD and in the --json summary's report (checked against the game's status())"),
 }
 
 INPUT = {
-    "bindings": Field("table", {}),
+    "bindings": Field("table", {}, doc="keys and gamepad buttons per action: see [input.bindings]"),
     "actions": Field("list[str]", [], doc="the game's own action names, beyond popecs' (e.g. \"dash\")"),
 }
 
 TOP = {
-    "game": Field("table"),
-    "world": Field("table"),
-    "camera": Field("table", {}),
-    "collision": Field("table", {}),
-    "forces": Field("table", {}),
-    "prefabs": Field("table", {}),
-    "spawn": Field("any", []),
-    "spawners": Field("table", {}),
-    "input": Field("table", {}),
-    "hud": Field("table", {}),
-    "backdrop": Field("table", {}),
+    "game": Field("table", doc="the game: name, title, seed, step, rules module"),
+    "world": Field("table", doc="the world's size and shape"),
+    "camera": Field("table", {}, doc="the view"),
+    "collision": Field("table", {}, doc="collision layers"),
+    "forces": Field("table", {}, doc="named forces, one table each: [forces.NAME]"),
+    "prefabs": Field("table", {}, doc="kinds of entity, one table each: [prefabs.NAME]"),
+    "spawn": Field("any", [], doc="entities made at start: [[spawn]] entries"),
+    "spawners": Field("table", {}, doc="entities made while playing: [spawners.NAME]"),
+    "input": Field("table", {}, doc="key bindings and the game's own actions"),
+    "hud": Field("table", {}, doc="the heads-up display"),
+    "backdrop": Field("table", {}, doc="scenery drawn behind everything"),
     "rules": Field("table", {}, doc="parameters for the rules module, checked by its RULES_SCHEMA"),
+}
+
+#: what each force type's settings mean ([forces.NAME] with ``type = ...``); the settings themselves, their
+#: types and defaults are the fields of popecs.physics.FORCE_TYPES, which the loader passes them to
+FORCE_SETTINGS_DOC: dict[str, dict[str, str]] = {
+    "gravity": {
+        "intensity": "acceleration it gives every body, world units / s**2 (mass does not matter)",
+        "direction": "which way it pulls (any non-zero vector; normalised)",
+    },
+    "drag": {
+        "coefficient": "force per unit of relative velocity, coefficient * (wind - velocity) (>= 0)",
+        "wind": "the velocity drag pulls toward",
+    },
+    "point_gravity": {
+        "intensity": "strength: force = intensity * mass / distance**2 toward the centre",
+        "center": "the point it pulls toward",
+        "min_distance": "distances below this count as this (no infinite pull at the centre; > 0)",
+    },
+}
+
+#: what each listener type's settings mean ([prefabs.NAME].listener with ``type = ...``); the settings, their
+#: types and defaults are the fields of popecs.input.LISTENER_TYPES (less their running state)
+LISTENER_SETTINGS_DOC: dict[str, dict[str, str]] = {
+    "hopper": {
+        "walk_speed": "x speed while left or right is held (>= 0)",
+        "hop_acceleration": "upward acceleration while a hop lasts (>= 0; must beat gravity to rise)",
+        "hop_time": "longest a hop pushes, seconds (holding longer adds nothing)",
+        "hop_wait": "seconds between hops (a new hop in mid-air adds to the current one)",
+        "left_action": "the action that walks left",
+        "right_action": "the action that walks right",
+        "hop_actions": "the action or actions that hop",
+    },
+    "arrow": {
+        "speed": "speed along the pressed direction in velocity mode (>= 0)",
+        "mode": "velocity: the keys set the velocity; accelerate: they set the body's own acceleration",
+        "acceleration": "acceleration along the pressed direction in accelerate mode (>= 0)",
+        "stop_when_idle": "velocity mode: stop when no direction is held",
+        "face": "turn the heading toward the direction of travel",
+    },
+    "scooter": {
+        "turn_rate": "radians per second that left / right turn the heading (>= 0)",
+        "thrust": "acceleration along the heading while up is held (>= 0)",
+        "brake": "deceleration while down is held; it stops, never reverses (>= 0)",
+        "align_velocity": "the velocity turns with the heading, like a scooter",
+    },
+}
+
+#: allowed values of listener settings limited to a few (type, setting) -> values
+LISTENER_CHOICES: dict[tuple[str, str], tuple[str, ...]] = {("arrow", "mode"): ("velocity", "accelerate")}
+
+#: what each of popecs' actions does ([input.bindings] keys); a game's own actions come from [input].actions
+ACTION_DOC: dict[str, str] = {
+    "left": "move left (hopper: walk; scooter: turn counter-clockwise)",
+    "right": "move right (hopper: walk; scooter: turn clockwise)",
+    "up": "move up (hopper: hop; scooter: thrust)",
+    "down": "move down (scooter: brake)",
+    "hop": "hop (hopper)",
+    "fire": "fire (read by the game's own rules)",
+    "pause": "pause and resume",
+    "restart": "play again after game over",
+    "fullscreen": "window / fullscreen",
+    "screenshot": "save a screenshot",
+    "zoom_in": "zoom in",
+    "zoom_out": "zoom out",
+    "quit": "quit",
 }
