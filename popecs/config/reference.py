@@ -32,6 +32,9 @@ ANY_TYPES: dict[tuple[str, str], str] = {
 #: allowed values of ``"any"`` keys whose values come from a fixed set
 ANY_CHOICES: dict[tuple[str, str], tuple[str, ...]] = {("prefabs.NAME", "edge"): m.EDGES}
 
+#: defaults that are not a value the key accepts but stand for one worked out from others: (table path, key) -> words
+DERIVED_DEFAULTS: dict[tuple[str, str], str] = {("prefabs.NAME", "mass"): "density * radius**3"}
+
 #: bundled games whose [rules] schemas the reference lists
 BUNDLED_RULES: tuple[str, ...] = ("games.ballworld.rules", "games.arena.rules")
 
@@ -46,6 +49,11 @@ class KeyDoc:
     allowed: tuple[str, ...]
     meaning: str
     required: bool = False
+
+    @property
+    def is_words(self) -> bool:
+        """Whether ``default`` is words (required, absent, worked out from other keys) rather than a TOML value."""
+        return self.required or self.default == "absent" or self.default in DERIVED_DEFAULTS.values()
 
 
 @dataclass(frozen=True)
@@ -115,6 +123,8 @@ def field_doc(table: str, key: str, field: Field) -> KeyDoc:
         kind = _CHECKS[field.kind][1] + _bounds(field)
     if field.required:
         default = "required"
+    elif (table, key) in DERIVED_DEFAULTS:
+        default = DERIVED_DEFAULTS[(table, key)]
     elif field.default is None:
         default = "absent"
     elif field.kind == "table" and field.default == {}:
@@ -248,7 +258,7 @@ def reference_markdown(level: int = 2) -> str:
         out.append("|---|---|---|---|---|")
         for key in table.keys:
             allowed = ", ".join(_code(toml_value(a)) for a in key.allowed)
-            default = key.default if key.default in ("required", "absent") else _code(key.default)
+            default = key.default if key.is_words else _code(key.default)
             out.append(f"| `{key.key}` | {_cell(key.type)} | {_cell(default)} | {_cell(allowed)} | "
                        f"{_cell(key.meaning) or '(undocumented)'} |")
         out.append("")
