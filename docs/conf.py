@@ -46,3 +46,4 @@ autodoc_mock_imports: list[str] = []
 napoleon_google_docstring = False
 napoleon_numpy_docstring = True
 nitpicky = False
+smartquotes = False  # "--seed" stays two hyphens

@@ -14,6 +14,7 @@ import dataclasses
 import importlib
 import json
 import math
+import re
 from dataclasses import dataclass
 from typing import Any
 
@@ -107,12 +108,23 @@ def toml_value(value: Any) -> str:
     raise TypeError(f"toml_value: cannot write {type(value).__name__} {value!r} as TOML")
 
 
-def _bounds(field: Field) -> str:
-    if field.low is None and field.high is None:
-        return ""
+#: the type in words of a number kind when it has bounds of its own (the bounds then say the rest)
+_BOUNDED_NOUNS = {"number": "a number", "positive": "a number", "nonneg": "a number", "nonneg_inf": "a number",
+                  "unit": "a number", "int": "an integer", "vec2": "a pair of numbers, each"}
+
+
+def _number(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() else f"{x:g}"
+
+
+def _type_words(field: Field) -> str:
+    """The type in words: the checker's own phrase, or with bounds ``an integer from 0 to 1000000``."""
+    if field.low is None and field.high is None or field.kind not in _BOUNDED_NOUNS:
+        return _CHECKS[field.kind][1]
+    noun = _BOUNDED_NOUNS[field.kind]
     if field.low is not None and field.high is not None:
-        return f" from {field.low:g} to {field.high:g}"
-    return f" >= {field.low:g}" if field.low is not None else f" <= {field.high:g}"
+        return f"{noun} from {_number(field.low)} to {_number(field.high)}"
+    return f"{noun} >= {_number(field.low)}" if field.low is not None else f"{noun} <= {_number(field.high)}"
 
 
 def field_doc(table: str, key: str, field: Field) -> KeyDoc:
@@ -120,7 +132,7 @@ def field_doc(table: str, key: str, field: Field) -> KeyDoc:
     if field.kind == "any":
         kind = ANY_TYPES.get((table, key), "anything (see its meaning)")
     else:
-        kind = _CHECKS[field.kind][1] + _bounds(field)
+        kind = _type_words(field)
     if field.required:
         default = "required"
     elif (table, key) in DERIVED_DEFAULTS:
@@ -245,10 +257,22 @@ def _code(text: str) -> str:
     return f"`{text}`" if text else ""
 
 
+def _linked(meaning: str, anchors: dict[str, str]) -> str:
+    """``meaning`` with each ``[table.path]`` it names made a link to that table's section."""
+    def link(match: re.Match[str]) -> str:
+        anchor = anchors.get(match[1])
+        return f"{{ref}}`{match[0]} <{anchor}>`" if anchor else match[0]
+    return re.sub(r"\[\[?([a-z_.A-Z]+)\]\]?", link, meaning)
+
+
 def reference_markdown(level: int = 2) -> str:
     """The whole reference as Markdown: one section (heading ``level``) and table per configuration table."""
     out = []
-    for table in reference_tables():
+    tables = reference_tables()
+    anchors: dict[str, str] = {}
+    for table in tables:
+        anchors.setdefault(table.path, table.anchor)
+    for table in tables:
         out.append(f"({table.anchor})=")
         out.append(f"{'#' * level} `{table.heading}`")
         out.append("")
@@ -260,6 +284,6 @@ def reference_markdown(level: int = 2) -> str:
             allowed = ", ".join(_code(toml_value(a)) for a in key.allowed)
             default = key.default if key.is_words else _code(key.default)
             out.append(f"| `{key.key}` | {_cell(key.type)} | {_cell(default)} | {_cell(allowed)} | "
-                       f"{_cell(key.meaning) or '(undocumented)'} |")
+                       f"{_cell(_linked(key.meaning, anchors)) or '(undocumented)'} |")
         out.append("")
     return "\n".join(out)

@@ -98,6 +98,18 @@ def test_every_local_link_resolves(site, pages):
     assert sum(len(p.links) for p in pages.values()) > 500  # the checker saw the site's links
 
 
+def test_every_cross_reference_on_the_written_pages_resolves(site, pages):
+    """A {py:class} or {ref} role that finds no target renders as bare code; on the hand-written pages none may.
+
+    (The API pages are left out: their type hints name numpy and esper types, documented elsewhere.)
+    """
+    xref = re.compile(r'(<a class="reference internal"[^>]*>)?<code class="xref [^"]*"[^>]*>(.*?)</code>', re.S)
+    dangling = [(path.name, re.sub(r"<[^>]+>", "", m[2])) for path in pages
+                if path.parent == site or path.parent.name == "games"
+                for m in xref.finditer(path.read_text()) if not m[1]]
+    assert not dangling, dangling
+
+
 def test_the_site_opens_from_disk_without_a_network(pages):
     """Scripts, styles and images are local files: nothing loads from a CDN."""
     remote = [(path.name, link) for path, page in pages.items() for attribute, link in page.links
