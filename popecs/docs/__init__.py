@@ -15,8 +15,13 @@ DOCS_DIR = Path(__file__).resolve().parents[2] / "docs"
 DEFAULT_OUT = DOCS_DIR / "_build" / "html"
 
 
-def build(out: Path = DEFAULT_OUT, *, quiet: bool = True, fresh: bool = False) -> Path:
-    """Build the HTML site into ``out``; returns the index path. Raises :class:`DocsBuildError` on any warning."""
+def build(out: Path = DEFAULT_OUT, *, quiet: bool = True) -> Path:
+    """Build the HTML site into ``out``; returns the index path. Raises :class:`DocsBuildError` on any warning.
+
+    Every page is read afresh each time (``-E``): the API pages come from the
+    modules' docstrings, which Sphinx does not watch, so an incremental build
+    could show yesterday's API.
+    """
     try:
         from sphinx.cmd.build import build_main
     except ImportError:
@@ -24,11 +29,9 @@ def build(out: Path = DEFAULT_OUT, *, quiet: bool = True, fresh: bool = False) -
     if not (DOCS_DIR / "conf.py").is_file():
         raise DocsBuildError(f"no docs/conf.py at {DOCS_DIR}; run from a popecs checkout")
     out = Path(out)
-    args = ["-W", "--keep-going", "-b", "html", "-d", str(out.parent / ".doctrees" / out.name)]
+    args = ["-W", "--keep-going", "-E", "-b", "html", "-d", str(out.parent / ".doctrees" / out.name)]
     if quiet:
         args.append("-q")
-    if fresh:
-        args.append("-E")
     status = build_main([*args, str(DOCS_DIR), str(out)])
     if status != 0:
         raise DocsBuildError(f"sphinx-build failed (exit {status}): see the warnings above")
@@ -43,11 +46,10 @@ def main(argv: list[str] | None = None) -> int:
     """The command line: build the site and print where its index is; exit 1 if the build warned, 2 if it can't run."""
     parser = argparse.ArgumentParser(prog="python -m popecs.docs", description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help=f"output folder (default: {DEFAULT_OUT})")
-    parser.add_argument("--fresh", action="store_true", help="rebuild every page, not only the changed ones")
     parser.add_argument("--verbose", action="store_true", help="show Sphinx's progress")
     args = parser.parse_args(argv)
     try:
-        index = build(args.out, quiet=not args.verbose, fresh=args.fresh)
+        index = build(args.out, quiet=not args.verbose)
     except DocsBuildError as exc:
         print(f"popecs.docs: {exc}", file=sys.stderr)
         return 2 if "not installed" in str(exc) or "no docs/conf.py" in str(exc) else 1

@@ -53,7 +53,7 @@ def read_page(path: Path) -> Page:
 def site(tmp_path_factory) -> Path:
     """The built site's folder: ``python -m popecs.docs --out DIR`` once (-W: any warning fails it)."""
     out = tmp_path_factory.mktemp("site") / "html"
-    proc = subprocess.run([sys.executable, "-m", "popecs.docs", "--out", str(out), "--fresh"], cwd=REPO,
+    proc = subprocess.run([sys.executable, "-m", "popecs.docs", "--out", str(out)], cwd=REPO,
                           capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, f"the docs build failed:\n{proc.stderr[-4000:]}"
     assert proc.stdout.strip() == str(out / "index.html"), "python -m popecs.docs prints the index's path"
@@ -193,6 +193,14 @@ def test_the_api_reference_covers_every_module(site):
     assert not missing, f"modules without an API page entry (add them to docs/api/): {missing}"
     text = page_text(site, "api/ecs.html")
     assert "popecs.ecs.system.System" in "".join(read_page(site / "api" / "ecs.html").ids) and "process" in text
+
+
+def test_without_sphinx_the_command_says_what_to_install(monkeypatch, capsys):
+    from popecs import docs
+    monkeypatch.setitem(sys.modules, "sphinx.cmd.build", None)  # import fails as if Sphinx were absent
+    assert docs.main(["--out", "unused"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and 'pip install -e ".[docs]"' in err
 
 
 def test_a_warning_fails_the_build(tmp_path, monkeypatch):
