@@ -110,6 +110,24 @@ def test_every_cross_reference_on_the_written_pages_resolves(site, pages):
     assert not dangling, dangling
 
 
+def test_every_code_block_on_the_site_is_one_the_tests_run(site):
+    """Each written page shows exactly the code blocks its source has (which test_pages / test_guide run).
+
+    So an included file (the benchmark results) brings no block that no test runs. Getting started also
+    shows the README's two start commands, which .ci/run runs.
+    """
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_pages import blocks
+    for source in sorted((REPO / "docs").rglob("*.md")):
+        name = source.relative_to(REPO / "docs").as_posix()
+        if "_build" in name or name.startswith(("_readme_snippets", "api/")):
+            continue
+        shown = (site / name).with_suffix(".html").read_text().count('<div class="highlight-')
+        expected = sum(1 for lang, *_ in blocks(name) if lang in ("python", "toml", "bash", "text", ""))
+        expected += 2 if name == "getting-started.md" else 0
+        assert shown == expected, f"{name}: the site shows {shown} code blocks, the source has {expected}"
+
+
 def test_the_site_opens_from_disk_without_a_network(pages):
     """Scripts, styles and images are local files: nothing loads from a CDN."""
     remote = [(path.name, link) for path, page in pages.items() for attribute, link in page.links
