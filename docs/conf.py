@@ -33,7 +33,7 @@ myst_heading_anchors = 3
 
 html_theme = "furo"
 html_title = "popecs"
-html_static_path = ["_static"]
+html_static_path: list[str] = []  # no static files of our own (an empty folder would not survive a clone)
 html_extra_path: list[str] = []
 html_copy_source = False
 html_show_sourcelink = False

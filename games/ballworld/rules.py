@@ -30,13 +30,14 @@ Ball = tag("Ball")
 Hoop = tag("Hoop")
 
 RULES_SCHEMA = {
-    "jump_score": Field("int", 1),
-    "hoop_score": Field("int", 10),
-    "bump_damage": Field("nonneg", 1.0),
-    "replacement_offset": Field("vec2", [10.0, 20.0]),
-    "start": Field("vec2", [2.0, 0.4]),
-    "extra_balls": Field("int", 0),
-    "game_over_message": Field("str", "Game over - press Enter to play again"),
+    "jump_score": Field("int", 1, doc="points for clearing a ball (your lowest point above its centre when you meet)"),
+    "hoop_score": Field("int", 10, doc="points for hopping into the hoop"),
+    "bump_damage": Field("nonneg", 1.0, doc="health lost when a ball bumps the player"),
+    "replacement_offset": Field("vec2", [10.0, 20.0],
+                                 doc="a consumed ball comes back this far (min, max) to the right of the player"),
+    "start": Field("vec2", [2.0, 0.4], doc="where the hoop and a restart put the player back"),
+    "extra_balls": Field("int", 0, doc="extra stress balls spread over the whole world (--balls N)"),
+    "game_over_message": Field("str", "Game over - press Enter to play again", doc="the HUD line at game over"),
     "grace": Field("nonneg", 4.0, doc="seconds after each (re)start before new balls come in"),
     "first_balls": Field("int", 3, low=0, high=1000, doc="balls placed at each (re)start"),
     "first_balls_x": Field("vec2", [32.0, 44.0], low=0.0,

@@ -173,8 +173,11 @@ def _settings_table(path: str, variant: str, cls: type, docs: dict[str, str], sk
         if not f.init or f.name.startswith("_") or f.name in skip:
             continue
         default = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
-        keys.append(KeyDoc(f.name, _dataclass_type(default), toml_value(default), choices.get(f.name, ()),
-                           docs.get(f.name, "")))
+        if default is None:  # an optional setting that is off unless given (e.g. the hopper's ground)
+            kind, shown = ("a number" if "float" in str(f.type) else "a value"), "absent"
+        else:
+            kind, shown = _dataclass_type(default), toml_value(default)
+        keys.append(KeyDoc(f.name, kind, shown, choices.get(f.name, ()), docs.get(f.name, "")))
     type_key = KeyDoc("type", "a string", "required", (variant,), "the listener type" if "listener" in path
                       else "the force type", True)
     return TableDoc(path, intro, (type_key, *keys), ("type", variant))

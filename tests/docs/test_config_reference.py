@@ -88,15 +88,9 @@ def undocumented(tables: dict[str, dict[str, dict[str, str]]]) -> list[str]:
 REFERENCE = parse_reference(reference_markdown())
 
 
-#: bundled rules modules whose RULES_SCHEMA Fields have no ``doc`` yet (their rows exist, marked undocumented)
-RULES_WITHOUT_DOCS = {"games.ballworld.rules"}
-
-
 def test_every_key_the_loader_knows_is_documented_with_a_meaning():
     problems = undocumented(REFERENCE)
-    assert not [p for p in problems if p.endswith("no row")], problems
-    waived = tuple(f'[rules] game.rules = "{module}"' for module in RULES_WITHOUT_DOCS)
-    assert not [p for p in problems if not p.startswith(waived)], problems
+    assert not problems, problems
 
 
 def test_every_documented_table_is_one_the_loader_knows():
@@ -140,6 +134,7 @@ EXAMPLES: dict[tuple[str, str], Any] = {
     ("[[spawn]]", "prefab"): "p",
     ("[[spawn]]", "velocity"): [1.0, 0.0],
     ("[spawners.NAME]", "prefab"): "p",
+    ('[prefabs.NAME.listener] type = "hopper"', "ground"): 0.0,
 }
 #: what else a value needs to be valid: (heading, key, value) -> other keys of the same table
 COMPANIONS: dict[tuple[str, str, Any], dict[str, Any]] = {
