@@ -1,7 +1,6 @@
 """End to end: zooming Ballworld in with real key presses in a real window keeps the player and the ground in view."""
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -12,20 +11,33 @@ REPO = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.xvfb
 
 
+def no_balls_config(tmp_path: Path) -> Path:
+    """Ballworld with no balls: the player stands in its stand pose however long the machine takes."""
+    text = (REPO / "games" / "ballworld" / "world.toml").read_text()
+    for old, new in (("max_alive = 8", "max_alive = 0"), ("first_balls = 3", "first_balls = 0")):
+        assert old in text, old
+        text = text.replace(old, new)
+    path = tmp_path / "world.toml"
+    path.write_text(text)
+    return path
+
+
 def test_pressing_plus_many_times_zooms_in_on_the_player_standing_on_the_ground(xvfb_display, tmp_path):
+    # No wall-clock bound: the game runs until Escape, which X delivers after the 20 zoom presses (in order),
+    # and the last frame is saved. No balls, so the pose does not depend on how long start-up took.
     shot = tmp_path / "zoomed.png"
     game = subprocess.Popen(
-        [sys.executable, "-m", "games.ballworld", "--seconds", "8", "--size", "800x450", "--screenshot", str(shot)],
+        [sys.executable, "-m", "games.ballworld", "--config", str(no_balls_config(tmp_path)), "--size", "800x450",
+         "--screenshot", str(shot)],
         cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         found = subprocess.run(["xdotool", "search", "--sync", "--name", "Ballworld", "windowfocus", "--sync"],
                                capture_output=True, text=True, timeout=30)
         assert found.returncode == 0, f"no Ballworld window: {found.stderr} {game.poll()}"
-        time.sleep(0.5)
-        keys = subprocess.run(["xdotool", "key", "--delay", "60"] + ["equal"] * 20, capture_output=True,
-                              text=True, timeout=60)
+        keys = subprocess.run(["xdotool", "key", "--delay", "60"] + ["equal"] * 20 + ["sleep", "1", "key", "Escape"],
+                              capture_output=True, text=True, timeout=600)
         assert keys.returncode == 0, keys.stderr
-        out, err = game.communicate(timeout=90)
+        out, err = game.communicate(timeout=600)  # a hang guard, not a speed limit
     finally:
         if game.poll() is None:
             game.kill()
