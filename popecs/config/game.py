@@ -170,10 +170,15 @@ class ConfiguredGame(Game):
         p = self.player
         return None if p is None else self.world.try_component(p, Health)
 
-    def summary(self) -> dict[str, Any]:
-        """A JSON-ready report of the run: :meth:`status` plus the state digest."""
+    def summary(self, digest: bool = True) -> dict[str, Any]:
+        """A JSON-ready report of the run: :meth:`status` plus (``digest``) the state digest.
+
+        The digest hashes the whole state (seconds at a million bodies): the
+        command line asks for it only when it prints the JSON summary.
+        """
         out = self.status()
-        out["state_digest"] = state_digest(self.world)
+        if digest:
+            out["state_digest"] = state_digest(self.world)
         return out
 
     def status(self) -> dict[str, Any]:

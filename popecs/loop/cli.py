@@ -73,6 +73,17 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
     return args
 
 
+def _can_create_in(folder: Path) -> bool:
+    """Whether a file can really be made in ``folder`` (permission bits say yes to root, /proc says no)."""
+    import tempfile
+
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".popecs-write-check-"):
+            return True
+    except OSError:
+        return False
+
+
 def output_problem(flag: str, path: str | None) -> str | None:
     """Why ``path`` (given to ``flag``) can't be written at the end of the run, or None when it can.
 
@@ -91,7 +102,7 @@ def output_problem(flag: str, path: str | None) -> str | None:
     folder = Path(path).resolve().parent
     if not folder.is_dir():
         return f"{flag} {path}: folder {folder} does not exist"
-    if not os.access(folder, os.W_OK | os.X_OK):
+    if not os.access(folder, os.W_OK | os.X_OK) or not _can_create_in(folder):
         return f"{flag} {path}: folder {folder} is not writable"
     if Path(path).is_dir() and not (flag == "--record" and path.endswith(("/", os.sep))):
         return f"{flag} {path}: is a folder, expected a file name"
@@ -319,7 +330,7 @@ def game_main(config: str | Path, argv: list[str] | None = None, *, autopilot: A
         print(f"{prog}: the run finished but {exc.filename or 'its output'} could not be written: "
               f"{exc.strerror or exc}", file=sys.stderr)
         return 1
-    summary = {**result, **game.summary()}
+    summary = {**result, **game.summary(digest=args.json)}
     try:
         _report(prog, summary, cfg.hud["fields"], as_json=args.json)
     except BrokenPipeError:  # `... --json | head`: the reader left early, which is fine

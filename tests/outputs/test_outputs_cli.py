@@ -278,3 +278,27 @@ def test_broken_skin_found_beside_the_model_stops_at_start_up(tmp_path, capsys):
     assert len(lines) == 1, err
     assert lines[0].startswith(f"ballworld: {path}: [prefabs.player.sprite.model] the skin found beside "
                                f"{models / 'hopper.md2'}: skin '{models / 'hopper.pcx'}' cannot be read")
+
+
+# -- outputs that cannot be made, and the end of a long run --------------------------------------------------
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="needs /proc (a folder no file can be made in)")
+@pytest.mark.parametrize("flag, name", [("--screenshot", "x.png"), ("--record", "r.gif")])
+def test_a_folder_no_file_can_be_made_in_is_refused_before_the_run(capsys, flag, name):
+    # /proc passes the permission bits for root; only trying to make a file tells
+    line = refused(capsys, "--frames", 3, flag, f"/proc/{name}")
+    assert line == f"ballworld: {flag} /proc/{name}: folder /proc is not writable"
+
+
+def test_the_whole_state_is_hashed_only_when_the_summary_is_printed(capsys, monkeypatch):
+    import popecs.config.game as configured
+
+    def no_hashing(world):
+        raise AssertionError("state_digest ran for a run that prints no JSON")
+
+    monkeypatch.setattr(configured, "state_digest", no_hashing)
+    code, out, err = play(capsys, "--frames", 3)
+    assert code == 0, err
+    assert "after 3 frames" in out
+    monkeypatch.undo()
+    code, out, err = play(capsys, "--frames", 3, "--json")
+    assert code == 0 and '"state_digest"' in out
