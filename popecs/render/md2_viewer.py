@@ -106,6 +106,24 @@ def pick_skin(skin: str | None, model, model_path: str, command: str) -> str | P
     return np.full((1, 1, 4), UNTEXTURED_RGBA, dtype=np.uint8)
 
 
+def skin_arg_problem(skin: str | None, command: str) -> bool:
+    """Say on stderr (one line) and return True when the ``--skin`` the user named can't be read.
+
+    A skin found beside the model that turns out broken only warns (the
+    model is drawn with a checker); a file named on the command line is an
+    error, like every other bad argument.
+    """
+    if skin is None:
+        return False
+    from popecs.render.skins import skin_problem
+
+    problem = skin_problem(skin)
+    if problem is None:
+        return False
+    print(f"{PROG} {command}: --skin {skin}: {problem}", file=sys.stderr)
+    return True
+
+
 def _draw_model(renderer, mesh, matrix, scale, frame_a, frame_b, blend) -> None:
     renderer.draw(mesh, matrix, np.zeros((1, 3)), 0.0, scale, frame_a, frame_b, blend)
 
@@ -127,7 +145,7 @@ def run_render(args: argparse.Namespace) -> int:
         print(f"{PROG} render: -o {args.output}: folder {folder} does not exist", file=sys.stderr)
         return 2
     model = _load(args.file, "render")
-    if model is None:
+    if model is None or skin_arg_problem(args.skin, "render"):
         return 2
     try:
         width, height = parse_size(args.size)
@@ -193,7 +211,7 @@ def run_view(args: argparse.Namespace) -> int:
     from popecs.render.md2_renderer import MD2Renderer
 
     model = _load(args.file, "view")
-    if model is None:
+    if model is None or skin_arg_problem(args.skin, "view"):
         return 2
     anims = AnimationSet.for_model(model)
     start = 0

@@ -302,3 +302,17 @@ def test_the_whole_state_is_hashed_only_when_the_summary_is_printed(capsys, monk
     monkeypatch.undo()
     code, out, err = play(capsys, "--frames", 3, "--json")
     assert code == 0 and '"state_digest"' in out
+
+
+@pytest.mark.parametrize("command", ["render", "view"])
+@pytest.mark.parametrize("broken_skin", ["missing", "corrupt"])
+def test_md2_tools_refuse_a_named_skin_they_cannot_read(tmp_path, command, broken_skin):
+    skin = tmp_path / "skin.pcx"
+    if broken_skin == "corrupt":
+        skin.write_bytes(b"\x0a\x05\x01\x08 not a picture")
+    extra = ["-o", tmp_path / "m.png"] if command == "render" else []
+    proc = run_popecs("md2", command, MODEL, "--skin", skin, *extra)
+    assert proc.returncode == 2 and proc.stdout == ""
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"popecs md2 {command}: --skin {skin}: skin '{skin}'"), lines
+    assert not (tmp_path / "m.png").exists()
