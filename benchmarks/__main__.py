@@ -207,6 +207,10 @@ def main(argv: list[str] | None = None) -> int:
     mode = "tiny" if args.tiny else "quick" if args.quick else "full"
     info = machine() if (args.json or args.markdown or args.readme) else {}  # before the run: the commit measured
     start = time.perf_counter()
+    if args.quiet:  # the engine's own bars (e.g. spawning balls) stay off too
+        from popecs.loop.progress import set_quiet
+
+        set_quiet(True)
     progress = BenchProgress(len(modules), enabled=wants_progress(sys.stderr, args.quiet))
     ctx = BenchContext(quick=args.quick, tiny=args.tiny, progress=progress)
     outcomes = run_all(modules, ctx, progress)

@@ -10,6 +10,8 @@ from typing import TextIO
 
 from tqdm import tqdm
 
+from popecs.loop.progress import terminal_size
+
 
 def wants_progress(stream: TextIO, quiet: bool) -> bool:
     """Whether to show progress on ``stream``: it is a terminal and the run is not quiet."""
@@ -25,8 +27,10 @@ class BenchProgress:
 
     def __init__(self, total: int, *, enabled: bool, stream: TextIO | None = None) -> None:
         self.enabled = enabled
-        self.bar = tqdm(total=total, unit="benchmark", file=stream if stream is not None else sys.stderr,
-                        disable=not enabled, dynamic_ncols=True, leave=True,
+        stream = stream if stream is not None else sys.stderr
+        columns, rows = terminal_size(stream)  # 80x24 where a pseudo-terminal reports 0x0 (tqdm would draw nothing)
+        self.bar = tqdm(total=total, unit="benchmark", file=stream, disable=not enabled, ncols=columns, nrows=rows,
+                        leave=True,
                         bar_format="|{bar:20}| {n_fmt}/{total_fmt} benchmarks done [{elapsed}] {desc}")
 
     def start(self, name: str) -> None:

@@ -62,12 +62,12 @@ def progress(iterable: Iterable[Any] | None = None, *, total: float | None = Non
     delay = _delay() if delay is None else delay
     if delay == 0:
         tqdm_options.setdefault("mininterval", 0)
-    columns, rows = _terminal_size(stream)
+    columns, rows = terminal_size(stream)
     return tqdm(iterable, total=total, desc=desc, unit=unit, file=stream, disable=not show, delay=delay,
                 ncols=columns, nrows=rows, leave=False, **tqdm_options)
 
 
-def _terminal_size(stream: IO[str]) -> tuple[int, int]:
+def terminal_size(stream: IO[str]) -> tuple[int, int]:
     """(columns, rows) of the terminal, 80x24 where it reports 0 (tqdm draws nothing on a 0-row pseudo-terminal)."""
     try:
         size = os.get_terminal_size(stream.fileno())

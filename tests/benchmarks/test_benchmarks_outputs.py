@@ -130,6 +130,39 @@ def test_no_progress_when_quiet_or_not_a_terminal(monkeypatch, capsys, argv, ter
     assert "fake" in capsys.readouterr().out  # the table itself still prints
 
 
+def test_progress_draws_on_a_pseudo_terminal_that_reports_no_size():
+    import os
+    import select
+
+    from benchmarks.progress import BenchProgress
+
+    master, slave = os.openpty()  # a fresh pty reports 0 columns x 0 rows; tqdm alone would draw nothing
+    try:
+        with os.fdopen(slave, "w", closefd=False) as stream:
+            bar = BenchProgress(2, enabled=True, stream=stream)
+            bar.start("physics [bulk] n=1000")
+            bar.done()
+            bar.close()
+            stream.flush()
+        shown = ""  # the pty hands the writes over in pieces: read until the final bar arrived (10 s: a hang guard)
+        while not ("1/2 benchmarks done" in shown and "n=1000" in shown) and select.select([master], [], [], 10)[0]:
+            shown += os.read(master, 65536).decode(errors="replace")
+    finally:
+        os.close(master)
+        os.close(slave)
+    assert "1/2 benchmarks done" in shown and "physics [bulk] n=1000" in shown, shown
+
+
+def test_quiet_silences_the_engines_own_bars_too(monkeypatch, capsys):
+    import popecs.loop.progress as engine_progress
+
+    monkeypatch.setattr(cli, "discover", lambda: [_fake_benchmark(n=4321)])
+    monkeypatch.setattr(engine_progress, "_quiet", False)
+    monkeypatch.setattr(sys, "stderr", _Terminal())
+    assert cli.main(["--tiny", "--no-plot", "--quiet"]) == 0
+    assert not engine_progress.progress_enabled(_Terminal())
+
+
 # -- the README section ------------------------------------------------------------
 INFO = {"commit": "abc1234+dirty", "date": "2026-12-16 07:00 UTC", "cpu": "Test CPU 9000", "cores": 2,
         "ram_gib": 7.8, "os": "Linux-test", "python": "3.11.7", "numpy": "2.4.6", "gl": "llvmpipe (4.5)"}
