@@ -287,5 +287,18 @@ def main(out: Path = OUT, progress: bool | None = None) -> None:
         print(f"wrote {out / name} ({(out / name).stat().st_size:,} bytes)")
 
 
+def cli(argv: list[str] | None = None) -> int:
+    """The command line: ``[--out DIR] [--quiet]`` (``--help`` says so; nothing is built for a bad argument)."""
+    import argparse
+
+    p = argparse.ArgumentParser(prog="python -m content.build_content",
+                                description="Rebuild Ballworld's MD2 models and PCX skins, byte for byte the same.")
+    p.add_argument("--out", type=Path, default=OUT, help=f"folder to write into (default: {OUT})")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = p.parse_args(argv)
+    main(args.out, progress=False if args.quiet else None)
+    return 0
+
+
 if __name__ == "__main__":
-    main(progress=False if "--quiet" in sys.argv[1:] else None)
+    sys.exit(cli())

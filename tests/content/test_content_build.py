@@ -45,3 +45,20 @@ def test_player_has_the_animations_ballworld_plays():
     assert {"stand", "run", "jump", "pain", "death"} <= set(model.animations)
     skin = md2.load_skin(md2.find_skin(CONTENT / "models" / "hopper.md2", model))
     assert skin.shape == (model.skin_height, model.skin_width, 4)
+
+
+def test_help_and_bad_arguments_build_nothing(tmp_path):
+    import subprocess
+    import sys
+
+    repo = CONTENT.parent
+    for argv, code in ((["--help"], 0), (["--bogus"], 2)):
+        proc = subprocess.run([sys.executable, "-m", "content.build_content", *argv, "--out", str(tmp_path / "m")],
+                              cwd=repo, capture_output=True, text=True, timeout=600)
+        assert proc.returncode == code, proc.stderr
+        assert not (tmp_path / "m").exists()
+    proc = subprocess.run([sys.executable, "-m", "content.build_content", "--quiet", "--out", str(tmp_path / "m")],
+                          cwd=repo, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0 and proc.stderr == "", proc.stderr
+    assert sorted(p.name for p in (tmp_path / "m").iterdir()) == sorted(
+        ["hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx"])
