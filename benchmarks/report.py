@@ -1,7 +1,7 @@
 """Tables of benchmark rows (the plot is :mod:`benchmarks.plot`)."""
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 from benchmarks.harness import Row
 

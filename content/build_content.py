@@ -133,7 +133,7 @@ def pose(parts, arm_l=0.0, arm_r=0.0, leg_l=0.0, leg_r=0.0, lean=0.0, lift=0.0, 
         angle = limb.get(p.name, 0.0)
         if angle:
             v = (v - p.joint) @ rot_y(angle).T + p.joint
-        if lean and p.name in ("head", "torso") or (lean and p.name.startswith("arm")):
+        if (lean and p.name in ("head", "torso")) or (lean and p.name.startswith("arm")):
             hip = np.array([0, 0, 0.95])
             v = (v - hip) @ rot_y(lean).T + hip
         if fall:

@@ -18,7 +18,8 @@ import contextlib
 import io
 import sys
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 #: the repository root (this file is docs/pictures.py)
 REPO = Path(__file__).resolve().parent.parent

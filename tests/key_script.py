@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import subprocess
 from collections import Counter
-from typing import Any, Callable, Generator, Iterator
+from typing import Any
+from collections.abc import Callable, Generator, Iterator
 
 Condition = Callable[[], bool]
 Script = Callable[["StepKeyScript"], Generator[Condition, None, None]]

@@ -17,7 +17,8 @@ they keep a little memory (when the next tap is due, when the key goes up).
 """
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 import numpy as np
 

@@ -33,7 +33,8 @@ either: a consumed ball just goes).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Literal, Union
+from typing import Literal, Union
+from collections.abc import Callable
 
 import numpy as np
 

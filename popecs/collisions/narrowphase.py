@@ -8,7 +8,7 @@ when the discs overlap). Coincident centres (distance 0) get the normal
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -34,13 +34,13 @@ class Contacts:
     def __len__(self) -> int:
         return len(self.i)
 
-    def select(self, keep: np.ndarray) -> "Contacts":
+    def select(self, keep: np.ndarray) -> Contacts:
         """The contacts where boolean or index array ``keep`` selects."""
         idx = np.flatnonzero(keep) if keep.dtype == np.bool_ else keep
         return Contacts(self.i[idx], self.j[idx], np.take(self.normal, idx, axis=0), self.depth[idx])
 
     @classmethod
-    def empty(cls) -> "Contacts":
+    def empty(cls) -> Contacts:
         """No contacts."""
         e = np.empty(0, dtype=np.intp)
         return cls(e, e, np.empty((0, 2)), np.empty(0))

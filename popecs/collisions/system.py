@@ -50,7 +50,7 @@ SOLID = "solid"
 SOLID_SPEC = ColumnSpec(np.bool_, (), True)
 
 #: world -> its collision system (not in world.resources, which save files must serialise)
-_SYSTEMS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_SYSTEMS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 @dataclass

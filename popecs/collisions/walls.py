@@ -57,7 +57,7 @@ class Wall:
 
     @classmethod
     def segment(cls, start: tuple[float, float], end: tuple[float, float], thickness: float = 0.1,
-                **kwargs) -> "Wall":
+                **kwargs) -> Wall:
         """A wall along the horizontal or vertical segment ``start``-``end``, ``thickness`` across (Pop's way)."""
         (x0, y0), (x1, y1) = start, end
         half = 0.5 * v.positive("Wall thickness", thickness)

@@ -41,7 +41,7 @@ class GameStateSystem(System):
 
     priority = priorities.RULES - 20
 
-    def __init__(self, world: World, game: "ConfiguredGame") -> None:
+    def __init__(self, world: World, game: ConfiguredGame) -> None:
         super().__init__(world)
         self.game = game
 
@@ -88,7 +88,7 @@ class ConfiguredGame(Game):
         self.populate()
 
     @classmethod
-    def from_file(cls, path: str | Path, **kwargs: Any) -> "ConfiguredGame":
+    def from_file(cls, path: str | Path, **kwargs: Any) -> ConfiguredGame:
         """Load the configuration at ``path`` and build its game."""
         return cls(load_config(path), **kwargs)
 

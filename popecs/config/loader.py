@@ -12,7 +12,8 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
-from typing import TYPE_CHECKING, Any, Iterable
+from typing import TYPE_CHECKING, Any
+from collections.abc import Iterable
 
 from popecs.config import model as m
 from popecs.config.errors import ConfigError
@@ -308,7 +309,7 @@ def _what_to_add(cfg: GameConfig, a: str, b: str) -> tuple[str, str]:
     return fixes[0][0], " and ".join(dict.fromkeys(text for _, text in fixes))
 
 
-def check_collision_rules(cfg: GameConfig, rules: Iterable["Rule"]) -> list[str]:
+def check_collision_rules(cfg: GameConfig, rules: Iterable[Rule]) -> list[str]:
     """Check each collision rule's two kinds against the prefabs: can they ever touch?
 
     ``rules`` are :class:`~popecs.collisions.handlers.Rule` objects (a game's

@@ -1,7 +1,8 @@
 """Prefabs: the kinds of critter a configuration declares, turned into components and body rows."""
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 from popecs.config.loader import GameConfig
 from popecs.ecs.body import BodySpec

@@ -37,7 +37,7 @@ class SpawnerSystem(System):
 
     priority = priorities.RULES - 10
 
-    def __init__(self, world: World, spawners: dict[str, dict], prefabs: "Prefabs") -> None:
+    def __init__(self, world: World, spawners: dict[str, dict], prefabs: Prefabs) -> None:
         super().__init__(world)
         self.spawners = spawners
         self.prefabs = prefabs

@@ -19,7 +19,7 @@ class WorldShape(enum.IntEnum):
     YSCROLLER = 2
 
     @classmethod
-    def parse(cls, value: "str | int | WorldShape") -> "WorldShape":
+    def parse(cls, value: str | int | WorldShape) -> WorldShape:
         """A shape from its name ('rect', 'xscroller', 'yscroller') or number."""
         if isinstance(value, str):
             key = value.upper().replace("-", "").replace("_", "")
@@ -47,7 +47,7 @@ class Border:
                 f"Border needs xmax > xmin and ymax > ymin, got x {self.xmin}..{self.xmax}, y {self.ymin}..{self.ymax}")
 
     @classmethod
-    def sized(cls, width: float, height: float, origin: tuple[float, float] = (0.0, 0.0)) -> "Border":
+    def sized(cls, width: float, height: float, origin: tuple[float, float] = (0.0, 0.0)) -> Border:
         """A border ``width`` x ``height`` whose lower-left corner is ``origin``."""
         w, h = v.positive("border width", width), v.positive("border height", height)
         return cls(origin[0], origin[1], origin[0] + w, origin[1] + h)

@@ -8,7 +8,8 @@ game code goes through the light handles in :mod:`popecs.ecs.handles`.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 import numpy as np
 

@@ -168,7 +168,7 @@ class Score:
     health_every: int = 0
     bought: int = 0
 
-    def add(self, points: int, health: "Health | None" = None) -> None:
+    def add(self, points: int, health: Health | None = None) -> None:
         """Add points; when ``health_every`` is set, each threshold crossed heals 1."""
         self.value += int(points)
         if self.health_every > 0 and health is not None:

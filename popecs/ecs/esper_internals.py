@@ -25,7 +25,7 @@ def set_next_entity_id(entity: int) -> None:
     esper._entity_count = itertools.count(int(entity))
 
 
-def entities_with(component_type: type) -> "set[int] | None":
+def entities_with(component_type: type) -> set[int] | None:
     """The ids of the entities that have ``component_type`` (a live view: don't modify), or None if unknown."""
     index = getattr(esper, "_components", None)
     if not isinstance(index, dict):

@@ -12,7 +12,8 @@ Velocity).x = 3`` or ``world.body(e).velocity.x = 3``.
 """
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 import numpy as np
 
@@ -101,10 +102,10 @@ class Vec2View:
 
 def _scalar(column: str, check: Callable[[str, Any], Any], convert: Callable[[Any], Any] = float,
             doc: str = "") -> property:
-    def get(self: "_RowHandle") -> Any:
+    def get(self: _RowHandle) -> Any:
         return convert(self._ref.columns.raw(column)[self._ref.live_row()])
 
-    def put(self: "_RowHandle", value: Any) -> None:
+    def put(self: _RowHandle, value: Any) -> None:
         row = self._ref.live_row()
         self._ref.columns.raw(column)[row] = check(column, value)
 
@@ -112,11 +113,11 @@ def _scalar(column: str, check: Callable[[str, Any], Any], convert: Callable[[An
 
 
 def _vector(column: str, doc: str = "") -> property:
-    def get(self: "_RowHandle") -> Vec2View:
+    def get(self: _RowHandle) -> Vec2View:
         self._ref.live_row()
         return Vec2View(self._ref, column)
 
-    def put(self: "_RowHandle", value: Any) -> None:
+    def put(self: _RowHandle, value: Any) -> None:
         Vec2View(self._ref, column).set(value)
 
     return property(get, put, doc=doc or f"This entity's {column} as a writable (x, y).")

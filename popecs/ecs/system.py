@@ -38,7 +38,7 @@ class System(esper.Processor):
     #: True: gets the real step even while the game is over (view-side clocks such as animation)
     keeps_time: bool = False
 
-    def __init__(self, world: "World") -> None:
+    def __init__(self, world: World) -> None:
         self.world = world
         if not self.name:
             self.name = type(self).__name__

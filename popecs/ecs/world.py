@@ -13,7 +13,8 @@ tests) never see each other's entities.
 from __future__ import annotations
 
 import itertools
-from typing import TYPE_CHECKING, Any, Iterator
+from typing import TYPE_CHECKING, Any
+from collections.abc import Iterator
 
 import esper
 import numpy as np
@@ -46,7 +47,7 @@ class World:
         self.rng = np.random.default_rng(self.seed)
         self.time = 0.0
         self.step_count = 0
-        self.forces: dict[str, "Force"] = {}
+        self.forces: dict[str, Force] = {}
         self.resources: dict[str, Any] = {}
         self._refs: dict[int, RowRef] = {}
         self._spawn_queue: list[tuple[tuple, BodySpec | None, Any]] = []
@@ -101,7 +102,7 @@ class World:
         self._state_hooks[name] = (get, put)
 
     # -- forces ---------------------------------------------------------------
-    def add_force(self, name: str, force: "Force") -> int:
+    def add_force(self, name: str, force: Force) -> int:
         """Register a force under ``name``; bodies opt in through ``BodySpec.forces``. Returns its bit."""
         from popecs.physics.forces import Force
 

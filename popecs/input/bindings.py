@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass, field
-from typing import Any, Iterable, Mapping
+from typing import Any
+from collections.abc import Iterable, Mapping
 
 from popecs.input.keys import (GAMEPAD_BUTTONS, KEY_CODES, STICK_DIRECTIONS, canonical_button,
                                canonical_key)
@@ -77,13 +78,13 @@ class Bindings:
     actions: tuple[str, ...] = ACTIONS
 
     @classmethod
-    def default(cls) -> "Bindings":
+    def default(cls) -> Bindings:
         """Pop's default controls."""
         return cls()
 
     @classmethod
     def from_config(cls, mapping: Mapping[str, Any] | None, source_name: str = "<config>", *,
-                    base: "Bindings | None" = None, extra_actions: Iterable[str] = ()) -> "Bindings":
+                    base: Bindings | None = None, extra_actions: Iterable[str] = ()) -> Bindings:
         """Bindings from a configuration table: ``{action: [key names]}`` plus an optional ``"gamepad"`` table.
 
         Each listed action replaces that action's bindings in ``base`` (the

@@ -7,7 +7,8 @@ handler of each command action that went down since the previous frame.
 """
 from __future__ import annotations
 
-from typing import Any, Callable, Iterable, Mapping
+from typing import Any
+from collections.abc import Callable, Iterable, Mapping
 
 from popecs.input.bindings import COMMAND_ACTIONS
 

@@ -19,7 +19,8 @@ import hashlib
 import json
 import math
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
+from collections.abc import Iterable
 
 from popecs.input.state import InputSample
 
@@ -121,7 +122,7 @@ class ReplaySource:
 
     @classmethod
     def load(cls, path: str | Path, *, game: str, game_version: str | None = None,
-             dt: float | None = None, seed: int | None = None) -> "ReplaySource":
+             dt: float | None = None, seed: int | None = None) -> ReplaySource:
         """Read and check a recording file (see :meth:`loads`)."""
         where = str(path)
         try:
@@ -136,7 +137,7 @@ class ReplaySource:
 
     @classmethod
     def loads(cls, text: str, *, game: str, game_version: str | None = None, dt: float | None = None,
-              seed: int | None = None, where: str = "<recording>") -> "ReplaySource":
+              seed: int | None = None, where: str = "<recording>") -> ReplaySource:
         """Parse and check recording text; ``game`` (and any of version, dt, seed given) must match."""
         def fail(msg: str) -> ReplayError:
             return ReplayError(f"{where}: {msg}")

@@ -10,7 +10,8 @@ a function of the world each step (the autopilot hook).
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any
+from collections.abc import Callable, Iterable, Sequence
 
 from popecs.input.bindings import Bindings
 from popecs.input.keys import GAMEPAD_AXES, GAMEPAD_BUTTONS
@@ -173,17 +174,17 @@ class ScriptedInput(InputSource):
             self.events.append((start, action, duration))
 
     @classmethod
-    def steps(cls, events: Iterable[Event]) -> "ScriptedInput":
+    def steps(cls, events: Iterable[Event]) -> ScriptedInput:
         """Events timed in simulation steps."""
         return cls(events, unit="step")
 
     @classmethod
-    def timed(cls, events: Iterable[Event]) -> "ScriptedInput":
+    def timed(cls, events: Iterable[Event]) -> ScriptedInput:
         """Events timed in simulation seconds."""
         return cls(events, unit="time")
 
     @classmethod
-    def autopilot(cls, fn: Callable[[Any, int], Any]) -> "ScriptedInput":
+    def autopilot(cls, fn: Callable[[Any, int], Any]) -> ScriptedInput:
         """A source that asks ``fn(world, step)`` for the actions each step."""
         return cls(fn=fn)
 

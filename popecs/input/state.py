@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Iterable, Mapping
+from typing import Any
+from collections.abc import Iterable, Mapping
 
 #: the key of the input state in ``world.resources``
 RESOURCE = "input"
@@ -26,7 +27,7 @@ class InputSample:
     axes: tuple[tuple[str, float], ...] = ()
 
     @classmethod
-    def of(cls, actions: Iterable[str] = (), axes: Mapping[str, float] | None = None) -> "InputSample":
+    def of(cls, actions: Iterable[str] = (), axes: Mapping[str, float] | None = None) -> InputSample:
         """A sample from any iterable of action names and an optional axes mapping (zeros dropped)."""
         clean = tuple(sorted((str(k), float(v)) for k, v in (axes or {}).items() if v))
         for name, value in clean:
@@ -63,7 +64,7 @@ class InputState:
             self.data.setdefault(key, value)
 
     @classmethod
-    def of(cls, world: Any) -> "InputState":
+    def of(cls, world: Any) -> InputState:
         """The input state stored in ``world.resources`` (created empty on first use)."""
         data = world.resources.get(RESOURCE)
         if not isinstance(data, dict):

@@ -16,7 +16,8 @@ import math
 import os
 import sys
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 Autopilot = Callable[[Any, int], Any]
 

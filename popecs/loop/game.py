@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import time
-from typing import Callable, Iterable
+from collections.abc import Callable, Iterable
 
 from popecs.ecs.system import System
 from popecs.ecs.world import World
@@ -26,7 +26,7 @@ class Game:
         self.clock = FixedStepClock(step=step, max_frame=max_frame)
         self.profiler = SystemProfiler()
         self.systems: list[System] = []
-        self.on_step: list[Callable[["Game"], None]] = []
+        self.on_step: list[Callable[[Game], None]] = []
         if with_physics:
             for system in physics_systems(world):
                 self.add_system(system)

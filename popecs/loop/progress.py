@@ -12,7 +12,8 @@ from __future__ import annotations
 import os
 import shutil
 import sys
-from typing import IO, Any, Iterable
+from typing import IO, Any
+from collections.abc import Iterable
 
 from tqdm import tqdm
 

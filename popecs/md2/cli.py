@@ -39,7 +39,7 @@ def describe(path: str | Path) -> dict:
         "skin_found": str(skin) if skin is not None else None,
         "frames": model.num_frames,
         "vertices": model.num_vertices,
-        "triangles": int(len(model.triangles)),
+        "triangles": len(model.triangles),
         "glcmds": {"strips": sum(c.kind == "strip" for c in model.glcmds),
                    "fans": sum(c.kind == "fan" for c in model.glcmds)},
         "animations": {name: {"first": a, "last": b, "frames": b - a + 1, "fps": animation_fps(name)}

@@ -97,7 +97,7 @@ class AnimationSet:
         self.loop = np.array([a.loop for a in animations], dtype=bool)
 
     @classmethod
-    def for_model(cls, model: MD2Model, default_fps: float = DEFAULT_FPS) -> "AnimationSet":
+    def for_model(cls, model: MD2Model, default_fps: float = DEFAULT_FPS) -> AnimationSet:
         """Game states (stand, run, jump, pain, death ...) plus every named range of ``model``.
 
         Ranges come from ``model.animations`` (derived from frame names);

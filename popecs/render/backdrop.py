@@ -5,7 +5,7 @@ world's columns or RNG, and so never changes the simulation or its digest.
 """
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

@@ -7,7 +7,7 @@ Shader sources live beside this module in ``glsl/<name>.vert.glsl`` and
 """
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 
 import moderngl
@@ -34,7 +34,7 @@ def compile_program(ctx: moderngl.Context, name: str, vertex: str, fragment: str
         raise ShaderError(name, str(exc)) from exc
 
 
-@lru_cache(maxsize=None)
+@cache
 def shader_source(filename: str) -> str:
     """The text of ``glsl/<filename>`` shipped with the package, its includes expanded."""
     try:

@@ -63,7 +63,7 @@ class PolygonMesh:
     triangles: np.ndarray
 
     @classmethod
-    def regular(cls, sides: int) -> "PolygonMesh":
+    def regular(cls, sides: int) -> PolygonMesh:
         """A regular ``sides``-gon of circumradius 1, one vertex pointing along +x."""
         if sides < 3:
             raise ValueError(f"a regular polygon needs at least 3 sides, got {sides}")
@@ -72,7 +72,7 @@ class PolygonMesh:
         return cls.from_outline(outline)
 
     @classmethod
-    def from_outline(cls, outline: np.ndarray) -> "PolygonMesh":
+    def from_outline(cls, outline: np.ndarray) -> PolygonMesh:
         """A fan from the centroid over a star-shaped outline of (k, 2) points, in order."""
         outline = np.asarray(outline, dtype=np.float32)
         if outline.ndim != 2 or outline.shape[1] != 2 or len(outline) < 3:

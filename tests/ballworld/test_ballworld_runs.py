@@ -32,7 +32,7 @@ def test_headless_json_is_reproducible_and_complete():
     for code, out, err in runs:
         assert code == 0, err
     a, b = (json.loads(out) for _, out, _ in runs)
-    assert SUMMARY_KEYS <= set(a)
+    assert set(a) >= SUMMARY_KEYS
     assert a == b
     assert a["frames"] == 240 and a["steps"] == 480
     code, out, _ = cli("--headless", "--frames", "240", "--seed", "6", "--autopilot", "--json")

@@ -47,7 +47,7 @@ def tiny_run(tmp_path_factory):
 def test_discovery_finds_every_benchmark_module():
     modules = discover()
     names = {m.NAME for m in modules}
-    assert EXPECTED <= names
+    assert names >= EXPECTED
     for m in modules:
         assert isinstance(m.DESCRIPTION, str) and m.DESCRIPTION
         assert callable(m.run)
@@ -64,7 +64,7 @@ def test_tiny_run_succeeds_with_rows_from_every_benchmark(tiny_run):
 def test_json_rows_have_the_documented_keys_and_positive_finite_times(tiny_run):
     _, doc, _ = tiny_run
     for r in doc["rows"]:
-        assert ROW_KEYS <= set(r), r
+        assert set(r) >= ROW_KEYS, r
         assert isinstance(r["n"], int) and isinstance(r["runs"], int) and r["runs"] >= 1
         for key in ("median_ms", "min_ms", "max_ms"):
             assert math.isfinite(r[key]) and r[key] > 0, (r["name"], r["variant"], key, r[key])

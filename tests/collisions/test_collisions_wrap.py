@@ -7,7 +7,6 @@ from hypothesis import strategies as st
 from popecs.collisions.system import collision_plugin
 from popecs.ecs import World
 from popecs.ecs.components import tag
-from popecs.loop import Game
 from popecs.physics import Border
 
 Rock = tag("Rock")

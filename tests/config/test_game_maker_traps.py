@@ -1,5 +1,4 @@
 """Issue #11's traps: rules that silently never fire, content paths bound to one folder, two spellings of one call."""
-import json
 import logging
 import os
 import shutil

@@ -67,7 +67,7 @@ def test_real_model_arrays_are_sane(name):
     assert m.positions.dtype == np.float32 and np.isfinite(m.positions).all()
     assert np.allclose(np.linalg.norm(m.normals, axis=2), 1, atol=1e-3)
     assert m.triangles.max() < m.num_vertices and m.triangle_texcoords.max() < len(m.texcoords)
-    assert -0.01 <= m.texcoords.min() and m.texcoords.max() <= 1.01
+    assert m.texcoords.min() >= -0.01 and m.texcoords.max() <= 1.01
     lo, hi = m.bounding_box()
     assert np.all(lo < hi) and 0 < m.mean_radius() < np.linalg.norm(hi - lo)
     mesh = m.unwelded()

@@ -149,7 +149,7 @@ def test_missing_path(tmp_path):
 def test_text_mode_file_object(tmp_path):
     path = tmp_path / "t.md2"
     path.write_bytes(b"IDP2")
-    with open(path, "r", encoding="latin-1") as f, pytest.raises(MD2Error, match="binary"):
+    with open(path, encoding="latin-1") as f, pytest.raises(MD2Error, match="binary"):
         load(f)
 
 

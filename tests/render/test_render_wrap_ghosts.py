@@ -1,5 +1,4 @@
 """A wrapping body that straddles the border is drawn on both sides (Pop's WRAP), in the same draw call."""
-import numpy as np
 import pytest
 
 from popecs.camera import Camera
