@@ -142,7 +142,8 @@ def run(ctx: BenchContext) -> list[Row]:
             cats = [c for c in ORDER if c in per_cat] + sorted(c for c in per_cat if c not in ORDER)
             for cat in cats:
                 rows.append(row_from_samples(NAME, cat, n, per_cat[cat], systems="+".join(sorted(members[cat]))))
-            rows.append(row_from_samples(NAME, "frame", n, totals, steps=STEPS_PER_FRAME, bodies=len(game.world.columns),
+            rows.append(row_from_samples(NAME, "frame", n, totals, steps=STEPS_PER_FRAME,
+                                         bodies=len(game.world.columns),
                                          draw_calls=renderer.stats.last_draw_calls,
                                          resolution=f"{WIDTH}x{HEIGHT}"))
         finally:

@@ -123,7 +123,8 @@ def plain_world(n: int, seed: int = 0) -> tuple[PlainCollisionProcessor, list[Pl
     esper.switch_world(f"bench-plain-collisions-{n}")
     esper.clear_database()
     discs = []
-    for (x, y), (vx, vy), r, m in zip(s["pos"].tolist(), s["vel"].tolist(), s["radius"].tolist(), s["mass"].tolist()):
+    for (x, y), (vx, vy), r, m in zip(s["pos"].tolist(), s["vel"].tolist(), s["radius"].tolist(), s["mass"].tolist(),
+                                      strict=True):
         d = PlainBody(x, y, vx, vy, r, m, 0.9)
         esper.create_entity(d)
         discs.append(d)
@@ -169,7 +170,7 @@ def run(ctx: BenchContext) -> list[Row]:
             start = [(d.x, d.y, d.vx, d.vy) for d in discs]
 
             def restore_plain() -> None:
-                for d, (x, y, vx, vy) in zip(discs, start):
+                for d, (x, y, vx, vy) in zip(discs, start, strict=True):
                     d.x, d.y, d.vx, d.vy = x, y, vx, vy
 
             runs = 2 if (ctx.tiny or n >= 100_000) else max(2, ctx.runs() // (4 if n >= 10_000 else 1))

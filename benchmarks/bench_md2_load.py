@@ -29,8 +29,8 @@ def model_bytes(frames: int, segments: int = 64, sides: int = 32) -> bytes:
 
 def per_vertex_load(data: bytes) -> dict[str, np.ndarray]:
     """The baseline: read every field with struct.unpack, one vertex at a time."""
-    (magic, version, skin_w, skin_h, framesize, num_skins, num_xyz, num_st, num_tris, num_glcmds,
-     num_frames, ofs_skins, ofs_st, ofs_tris, ofs_frames, ofs_glcmds, ofs_end) = struct.unpack_from("<17i", data)
+    (magic, version, skin_w, skin_h, framesize, num_skins, num_xyz, num_st, num_tris, _num_glcmds,
+     num_frames, ofs_skins, ofs_st, ofs_tris, ofs_frames, _ofs_glcmds, _ofs_end) = struct.unpack_from("<17i", data)
     if magic != 844121161 or version != 8:
         raise ValueError("not an MD2")
     skins = [data[ofs_skins + 64 * i: ofs_skins + 64 * (i + 1)].split(b"\0")[0].decode("latin-1")

@@ -27,8 +27,8 @@ def build_parser() -> argparse.ArgumentParser:
     try:
         from popecs.render import md2_viewer
     except ImportError:  # the renderer is optional for `info`
-        md2_viewer = None
-    if md2_viewer is not None:
+        pass
+    else:
         md2_viewer.register(md2_commands)
     return parser
 

@@ -10,6 +10,7 @@ from typing import Any
 from popecs.collisions.handlers import Contact
 from popecs.config.schema import Field
 from popecs.ecs.components import Counters, Health, Player, Score, tag
+from popecs.ecs.world import World
 
 Gem = tag("Gem")
 Rock = tag("Rock")
@@ -24,14 +25,14 @@ def setup(game: Any) -> None:
     """Register the two collision rules."""
     rules = game.config.rules
 
-    def take_gem(world, contact: Contact) -> None:
+    def take_gem(world: World, contact: Contact) -> None:
         ship, gem = contact.entity_a, contact.entity_b
         world.component(ship, Score).add(rules["gem_score"])
         world.component(ship, Counters).bump("gems")
         world.delete_later(gem)
         game.spawners.spawn_one(game.config.spawners["gems"])
 
-    def rock_hits_ship(world, contact: Contact) -> None:
+    def rock_hits_ship(world: World, contact: Contact) -> None:
         world.component(contact.entity_a, Health).damage(rules["rock_damage"], world.time)
 
     game.collisions.on(Player, Gem, take_gem)

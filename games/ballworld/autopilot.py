@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from popecs.ecs.components import Player
+from popecs.ecs.world import World
 from popecs.input.listeners import Hopper
 
 from games.ballworld.rules import Hoop
@@ -28,7 +29,7 @@ JUMP, BUMP, HOOP, PROGRESS = 1.0, -3.0, 6.0, 0.05
 MARGIN = 0.15      # a coarse prediction step sees a touch late (and higher): count it earlier and lower
 
 
-def _predict(world, player: int, hopper: Hopper) -> np.ndarray:
+def _predict(world: World, player: int, hopper: Hopper) -> np.ndarray:
     """The score of each plan in PLANS."""
     cols = world.columns
     b = world.border
@@ -90,8 +91,8 @@ def _predict(world, player: int, hopper: Hopper) -> np.ndarray:
         speed = np.hypot(bvx, bvy)
         over = speed > bmax
         if over.any():
-            k = np.where(over, bmax / np.maximum(speed, 1e-12), 1.0)
-            bvx, bvy = bvx * k, bvy * k
+            scale = np.where(over, bmax / np.maximum(speed, 1e-12), 1.0)
+            bvx, bvy = bvx * scale, bvy * scale
         bx, by = bx + bvx * dt, by + bvy * dt
         low = by - br < b.ymin
         by = np.where(low, 2 * (b.ymin + br) - by, by)
@@ -112,13 +113,13 @@ def _predict(world, player: int, hopper: Hopper) -> np.ndarray:
     return score
 
 
-def _can_start(world, hopper: Hopper, row: int) -> bool:
+def _can_start(world: World, hopper: Hopper, row: int) -> bool:
     """Whether pressing hop now starts a hop (the re-hop wait, a fresh press, the chain limit)."""
     chain_ok = hopper.max_chain == 0 or hopper.chain < hopper.max_chain or hopper.standing(world.columns, row)
     return world.time - hopper.last_hop >= hopper.hop_wait and not hopper.hop_held and chain_ok
 
 
-def autopilot(world, step: int) -> set[str]:
+def autopilot(world: World, step: int) -> set[str]:
     """This step's actions for the player."""
     player = world.first(Player)
     if player is None:

@@ -44,12 +44,13 @@ class GameResult:
     top: float           # highest point of the player's top edge
 
 
-def make_policy(name: str, seed: int) -> Callable[[Any, int], set]:
+def make_policy(name: str, seed: int) -> Callable[[Any, int], set[str]]:
     """A fresh policy by table name (``autopilot`` is the planning bot, which needs no seed)."""
     if name == "autopilot":
         return autopilot
     try:
-        return POLICIES[name](seed)
+        policy: Callable[[Any, int], set[str]] = POLICIES[name](seed)
+        return policy
     except KeyError:
         raise ValueError(f"unknown policy {name!r}; known: {', '.join((*POLICIES, 'autopilot'))}") from None
 
@@ -70,6 +71,8 @@ def play(policy: str, seed: int, cap: float = 120.0, config: Any = None, check_e
         if first_bump == float("inf") and world.component(player, Counters)["bumps"] > 0:
             first_bump = float(world.time)
     player = world.first(Player)
+    if player is None:  # the player entity outlives game over; only a broken rule set deletes it
+        raise RuntimeError(f"policy {policy!r}, seed {seed}: the player entity is gone")
     counters = world.component(player, Counters)
     return GameResult(policy, seed, survived=min(float(world.time), cap), alive=not game.game_over,
                       hoops=int(counters["hoops"]), score=int(world.component(player, Score).value),
@@ -135,7 +138,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=_positive_int, default=50, help="games per policy (seeds 1..N; default 50)")
     parser.add_argument("--autopilot-seeds", type=_positive_int, default=None,
                         help="games for the autopilot, which plans every step and is slow (default: --seeds)")
-    parser.add_argument("--cap", type=_positive_float, default=120.0, help="game seconds per game at most (default 120)")
+    parser.add_argument("--cap", type=_positive_float, default=120.0,
+                        help="game seconds per game at most (default 120)")
     parser.add_argument("--policy", action="append", choices=DEFAULT_POLICIES,
                         help="only this policy (repeatable; default: all)")
     parser.add_argument("--markdown", action="store_true", help="print a Markdown table")

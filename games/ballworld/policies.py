@@ -25,7 +25,13 @@ import numpy as np
 from popecs.ecs.components import Player
 
 #: what a policy looks like to the engine
-PolicyFn = Callable[[Any, int], set]
+PolicyFn = Callable[[Any, int], set[str]]
+
+
+def _span(pair: tuple[float, float]) -> tuple[float, float]:
+    """A (low, high) pair of floats for ``Generator.uniform``."""
+    low, high = pair
+    return float(low), float(high)
 
 
 class Idle:
@@ -46,7 +52,7 @@ class _Tapper:
     def __init__(self, seed: int = 0, tap: tuple[float, float] = (0.08, 0.15), walk: bool = True) -> None:
         self.seed = seed
         self.rng = np.random.default_rng(seed)
-        self.tap = tuple(tap)
+        self.tap = _span(tap)
         self.walk = walk
         self.release_at = -1.0  # the Up key is held until this time
 
@@ -68,7 +74,7 @@ class RhythmTapper(_Tapper):
     def __init__(self, seed: int = 0, interval: tuple[float, float] = (0.4, 0.6),
                  tap: tuple[float, float] = (0.08, 0.15)) -> None:
         super().__init__(seed, tap)
-        self.interval = tuple(interval)
+        self.interval = _span(interval)
         self.next_tap = float(self.rng.uniform(*self.interval))
 
     def __call__(self, world: Any, step: int) -> set[str]:
@@ -96,8 +102,8 @@ class ReactiveHuman(_Tapper):
                  aim: tuple[float, float] = (0.25, 0.45), tap: tuple[float, float] = (0.08, 0.15),
                  interval: tuple[float, float] = (0.4, 0.6), sight: float = 12.0) -> None:
         super().__init__(seed, tap)
-        self.reaction, self.jitter, self.aim = reaction, jitter, tuple(aim)
-        self.interval, self.sight = tuple(interval), sight
+        self.reaction, self.jitter, self.aim = reaction, jitter, _span(aim)
+        self.interval, self.sight = _span(interval), sight
         self.press_at = -1.0  # a decided tap, waiting out the reaction delay
         self.next_allowed = 0.0
         self.this_aim = float(self.rng.uniform(*self.aim))
@@ -119,10 +125,10 @@ class ReactiveHuman(_Tapper):
 
     def __call__(self, world: Any, step: int) -> set[str]:
         now = float(world.time)
-        if self.press_at < 0 and now >= self.next_allowed:
-            if self.time_to_contact(world) <= self.this_aim + self.reaction:
-                delay = self.reaction + float(self.rng.uniform(-self.jitter, self.jitter))
-                self.press_at = now + max(0.0, delay)
+        if (self.press_at < 0 and now >= self.next_allowed
+                and self.time_to_contact(world) <= self.this_aim + self.reaction):
+            delay = self.reaction + float(self.rng.uniform(-self.jitter, self.jitter))
+            self.press_at = now + max(0.0, delay)
         if self.press_at >= 0 and now >= self.press_at:
             self._press(now)
             self.press_at = -1.0

@@ -25,6 +25,7 @@ from popecs.config.schema import Field
 from popecs.ecs import priorities
 from popecs.ecs.components import Counters, Health, Player, Score, tag
 from popecs.ecs.system import System
+from popecs.ecs.world import World
 
 Ball = tag("Ball")
 Hoop = tag("Hoop")
@@ -91,11 +92,12 @@ def setup(game: Any) -> None:
     if rules["extra_balls"] < 0:
         raise ConfigError(game.config.file, "rules.extra_balls", f"must be >= 0, got {rules['extra_balls']}")
     if "balls" not in game.config.spawners:
-        raise ConfigError(game.config.file, "spawners.balls", "is required: Ballworld's rules send in the balls from it")
+        raise ConfigError(game.config.file, "spawners.balls",
+                          "is required: Ballworld's rules send in the balls from it")
     _check_grace(game)
     game.add_system(BallworldPaceSystem(game.world, game))
 
-    def player_meets_ball(world, contact: Contact) -> None:
+    def player_meets_ball(world: World, contact: Contact) -> None:
         player, ball = contact.entity_a, contact.entity_b
         counters = world.component(player, Counters)
         if is_jump(world.body(player).bottom, world.body(ball).position.y):
@@ -107,7 +109,7 @@ def setup(game: Any) -> None:
         world.delete_later(ball)
         replace_ball(game)
 
-    def player_reaches_hoop(world, contact: Contact) -> None:
+    def player_reaches_hoop(world: World, contact: Contact) -> None:
         player = contact.entity_a
         world.component(player, Score).add(rules["hoop_score"], world.component(player, Health))
         world.component(player, Counters).bump("hoops")

@@ -191,7 +191,7 @@ class Camera:
         if self._subject is None:
             return
         pos, radius = self._subject
-        for axis, half in zip((0, 1), self.half_extents()):
+        for axis, half in zip((0, 1), self.half_extents(), strict=True):
             band = half * fraction
             lo, hi = pos[axis] + radius - band, pos[axis] - radius + band  # the centres that keep it in the band
             if lo > hi:
@@ -324,7 +324,8 @@ class Camera:
 
     def view_projection(self) -> np.ndarray:
         """projection_matrix() @ view_matrix(): world to clip space, row-major float32."""
-        return (self.projection_matrix() @ self.view_matrix()).astype(np.float32)
+        matrix: np.ndarray = (self.projection_matrix() @ self.view_matrix()).astype(np.float32)
+        return matrix
 
     def pixel_size(self) -> float:
         """World units per pixel at z = 0 (for antialiasing widths, HUD placement)."""

@@ -24,6 +24,8 @@ the pairs whose discs overlap. Bodies do not collide across a wrapping edge.
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 #: a body is "large" (tested directly, outside the sweep) above this multiple of the median radius
@@ -44,7 +46,8 @@ def layers_match(layer: np.ndarray, mask: np.ndarray, i: np.ndarray, j: np.ndarr
     collides with (``mask``); a pair counts only when each accepts the other.
     """
     li, lj = layer[i], layer[j]
-    return ((li & mask[j]) != 0) & ((lj & mask[i]) != 0)
+    match: np.ndarray = ((li & mask[j]) != 0) & ((lj & mask[i]) != 0)
+    return match
 
 
 def _filter_layers(layer: np.ndarray | None, mask: np.ndarray | None,
@@ -65,7 +68,7 @@ class SweepBroadphase:
     """
 
     def __init__(self) -> None:
-        self._orders: dict[tuple, np.ndarray] = {}
+        self._orders: dict[tuple[Any, ...], np.ndarray] = {}
         self.last_candidates = 0
 
     def pairs(self, pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,
@@ -174,7 +177,7 @@ class SweepBroadphase:
             return _EMPTY, _EMPTY
         return np.concatenate(i_parts), np.concatenate(j_parts)
 
-    def _sorted_order(self, slot: tuple, key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _sorted_order(self, slot: tuple[Any, ...], key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The stable sort order of ``key`` (ties by row) and the sorted keys, warm-started from last step's order.
 
         The warm start sorts the keys in last step's order, which is nearly
@@ -233,7 +236,7 @@ def _window_pairs(ks: np.ndarray, reach: np.ndarray) -> tuple[np.ndarray, np.nda
     return np.concatenate(p_parts), np.concatenate(q_parts)
 
 
-def _layer_groups(layer: np.ndarray | None, mask: np.ndarray | None) -> list | None:
+def _layer_groups(layer: np.ndarray | None, mask: np.ndarray | None) -> list[Any] | None:
     """The (layer, mask) groups to sweep: ``(a, b, rows_a, rows_b or None)`` for each pair that may collide.
 
     ``rows_b is None`` means group ``a`` against itself. None when every body
@@ -259,7 +262,8 @@ def _layer_groups(layer: np.ndarray | None, mask: np.ndarray | None) -> list | N
     return out
 
 
-def _few_against_many(pos: np.ndarray, r: np.ndarray, few: np.ndarray, many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _few_against_many(pos: np.ndarray, r: np.ndarray, few: np.ndarray,
+                      many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Bounding-square pairs between a handful of bodies and a whole group, one column test per body."""
     p_many, r_many = np.take(pos, many, axis=0), r[many]
     i_parts, j_parts = [], []

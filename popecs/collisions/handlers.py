@@ -33,7 +33,7 @@ either: a consumed ball just goes).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, Union
+from typing import Literal
 from collections.abc import Callable
 
 import numpy as np
@@ -64,13 +64,16 @@ class Contact:
     type_b: type
 
 
-Handler = Callable[["object", Contact], object]
+Handler = Callable[[object, Contact], object]
 #: what :meth:`HandlerRegistry.on` returns: the handler, or (called without one) a decorator
-HandlerOrDecorator = Union[Handler, Callable[[Handler], Handler]]
+HandlerOrDecorator = Handler | Callable[[Handler], Handler]
 
 
 class CollisionHandlerError(RuntimeError):
-    """A collision handler raised. Names the pair, the types, the phase and the handler; ``__cause__`` is the original."""
+    """A collision handler raised.
+
+    Names the pair, the types, the phase and the handler; ``__cause__`` is the original.
+    """
 
     def __init__(self, message: str, *, entity_a: int, entity_b: int, type_a: type, type_b: type,
                  phase: str, handler: Handler) -> None:
@@ -120,7 +123,8 @@ class HandlerRegistry:
                 raise TypeError(f"collision rule's {label} component type must be a class, got {t!r}")
         if handler is None:
             def decorate(fn: Handler) -> Handler:
-                return self.on(type_a, type_b, fn, phase=phase)
+                self.on(type_a, type_b, fn, phase=phase)
+                return fn
             return decorate
         if not callable(handler):
             raise TypeError(f"collision handler for {type_a.__name__} with {type_b.__name__} must be callable, "
@@ -163,7 +167,8 @@ def pair_keys(entity_i: np.ndarray, entity_j: np.ndarray) -> np.ndarray:
     """One int64 key per unordered entity pair: (low id << 32) | high id."""
     lo = np.minimum(entity_i, entity_j).astype(np.int64)
     hi = np.maximum(entity_i, entity_j).astype(np.int64)
-    return (lo << 32) | hi
+    keys: np.ndarray = (lo << 32) | hi
+    return keys
 
 
 def split_key(key: int) -> tuple[int, int]:

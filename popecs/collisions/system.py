@@ -23,6 +23,7 @@ to exactly touching, does not flicker between exit and enter.
 from __future__ import annotations
 
 import weakref
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, Any
 
@@ -50,7 +51,7 @@ SOLID = "solid"
 SOLID_SPEC = ColumnSpec(np.bool_, (), True)
 
 #: world -> its collision system (not in world.resources, which save files must serialise)
-_SYSTEMS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+_SYSTEMS: weakref.WeakKeyDictionary[World, CollisionSystem] = weakref.WeakKeyDictionary()
 
 
 @dataclass
@@ -154,7 +155,7 @@ class CollisionSystem(System):
                                  "collisions.rules lists them")
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
-    def add_wall(self, xmin: float, ymin: float, xmax: float, ymax: float, **kwargs) -> int:
+    def add_wall(self, xmin: float, ymin: float, xmax: float, ymax: float, **kwargs: Any) -> int:
         """Add a static box wall (see :class:`~popecs.collisions.walls.Wall`); returns its index."""
         return self.walls.add(Wall(xmin, ymin, xmax, ymax, **kwargs))
 
@@ -202,7 +203,8 @@ class CollisionSystem(System):
         if tracking:
             self._dispatch(contacts, overlapping)
 
-    def _candidates(self, pos: np.ndarray, radius: np.ndarray, skin: float):
+    def _candidates(self, pos: np.ndarray, radius: np.ndarray, skin: float) -> tuple[
+            np.ndarray, np.ndarray, Callable[[np.ndarray, np.ndarray, np.ndarray], None] | None]:
         """Broadphase pairs, including pairs that meet across a wrapping edge (then with a delta shortener)."""
         world = self.world
         cols = world.columns
@@ -248,7 +250,7 @@ class CollisionSystem(System):
             keep = _may_match(rules, phase_keys)
             chosen = phase_keys[keep].tolist()
             at = where[keep].tolist() if where is not None else [-1] * len(chosen)
-            events += [(phase, k, c) for k, c in zip(chosen, at)]
+            events += [(phase, k, c) for k, c in zip(chosen, at, strict=True)]
         for n, (phase, key, c) in enumerate(events):
             try:
                 self._deliver(phase, key, c, contacts, ei, by_phase[phase])
@@ -256,7 +258,7 @@ class CollisionSystem(System):
                 self._put_back(events[n + 1:])
                 raise
 
-    def _deliver(self, phase: str, key: int, c: int, contacts: Contacts, ei: np.ndarray, rules) -> None:
+    def _deliver(self, phase: str, key: int, c: int, contacts: Contacts, ei: np.ndarray, rules: list[Rule]) -> None:
         world, stats = self.world, self.stats
         lo, hi = split_key(key)
         if phase == "exit" and not (world.exists(lo) and world.exists(hi)):
@@ -282,7 +284,8 @@ class CollisionSystem(System):
                     entity_a=a, entity_b=b, type_a=rule.type_a, type_b=rule.type_b, phase=phase,
                     handler=rule.handler) from exc
 
-    def _geometry(self, a: int, b: int, c: int, contacts: Contacts, ei: np.ndarray) -> tuple[tuple[float, float], float]:
+    def _geometry(self, a: int, b: int, c: int, contacts: Contacts,
+                  ei: np.ndarray) -> tuple[tuple[float, float], float]:
         """Normal from a to b and depth: from the contact found this step, or (exits) from positions now."""
         if c >= 0:
             nx, ny = contacts.normal[c]
@@ -305,7 +308,7 @@ class CollisionSystem(System):
         self.tracker.remember(exits)
 
 
-def _may_match(rules, keys: np.ndarray) -> np.ndarray:
+def _may_match(rules: Iterable[Rule], keys: np.ndarray) -> np.ndarray:
     """Which pair keys have an entity of the rarer type of at least one rule (a cheap superset of matches)."""
     lo, hi = keys >> 32, keys & 0xFFFFFFFF
     keep = np.zeros(len(keys), dtype=bool)

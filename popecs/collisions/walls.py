@@ -21,7 +21,9 @@ alone: a wall has ``layer`` and ``mask`` bits like a body.
 """
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -50,14 +52,15 @@ class Wall:
             v.finite_scalar(f"{label}.{field}", getattr(self, field))
         if not (self.xmax > self.xmin and self.ymax > self.ymin):
             raise v.ComponentValueError(
-                f"{label} needs xmax > xmin and ymax > ymin, got x {self.xmin}..{self.xmax}, y {self.ymin}..{self.ymax}")
+                f"{label} needs xmax > xmin and ymax > ymin, "
+                f"got x {self.xmin}..{self.xmax}, y {self.ymin}..{self.ymax}")
         v.unit_interval(f"{label}.bounciness", self.bounciness)
         v.bits(f"{label}.layer", self.layer)
         v.bits(f"{label}.mask", self.mask)
 
     @classmethod
     def segment(cls, start: tuple[float, float], end: tuple[float, float], thickness: float = 0.1,
-                **kwargs) -> Wall:
+                **kwargs: Any) -> Wall:
         """A wall along the horizontal or vertical segment ``start``-``end``, ``thickness`` across (Pop's way)."""
         (x0, y0), (x1, y1) = start, end
         half = 0.5 * v.positive("Wall thickness", thickness)
@@ -82,7 +85,7 @@ class Walls:
     def __len__(self) -> int:
         return len(self._walls)
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[Wall]:
         return iter(self._walls)
 
     def add(self, wall: Wall) -> int:
@@ -93,7 +96,7 @@ class Walls:
         self._rebuild()
         return len(self._walls) - 1
 
-    def add_box(self, xmin: float, ymin: float, xmax: float, ymax: float, **kwargs) -> int:
+    def add_box(self, xmin: float, ymin: float, xmax: float, ymax: float, **kwargs: Any) -> int:
         """Add ``Wall(xmin, ymin, xmax, ymax, **kwargs)``; returns its index."""
         return self.add(Wall(xmin, ymin, xmax, ymax, **kwargs))
 
@@ -138,7 +141,8 @@ class Walls:
             rows = np.unique(moved)
         return hits
 
-    def _candidates(self, rows, start, pos, radius, layer, mask) -> tuple[np.ndarray, np.ndarray]:
+    def _candidates(self, rows: np.ndarray, start: np.ndarray, pos: np.ndarray, radius: np.ndarray,
+                    layer: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(body row, wall index) pairs whose swept bounding box meets the wall and whose layers match."""
         p0, p1, r = np.take(start, rows, axis=0), np.take(pos, rows, axis=0), radius[rows][:, None]
         lo = np.minimum(p0, p1) - r
@@ -153,7 +157,8 @@ class Walls:
         ok = ((layer[body] & self._mask[w]) != 0) & ((self._layer[w] & mask[body]) != 0)
         return body[ok], w[ok]
 
-    def _resolve(self, body, wall, start, pos, vel, radius, bounciness) -> np.ndarray:
+    def _resolve(self, body: np.ndarray, wall: np.ndarray, start: np.ndarray, pos: np.ndarray, vel: np.ndarray,
+                 radius: np.ndarray, bounciness: np.ndarray) -> np.ndarray:
         """Resolve the earliest wall each candidate body meets; returns the rows that were moved."""
         r = radius[body][:, None]
         box_lo = self._box[wall, 0:2] - r
@@ -211,4 +216,5 @@ class Walls:
         into = np.where(toward_hi, speed < 0, speed > 0)
         vel[rows, ax] = np.where(into, -speed * e, speed)
         start[rows] = contact
-        return rows
+        moved: np.ndarray = rows
+        return moved

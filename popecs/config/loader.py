@@ -72,14 +72,16 @@ def _dataclass_fields(cls: type, table: dict[str, Any], file: str, where: str, s
     kwargs = {k: v for k, v in table.items() if k not in skip}
     for key in kwargs:
         if key not in names:
-            raise ConfigError(file, f"{where}.{key}", f"unknown key for {cls.__name__}; expected one of: {', '.join(names)}")
+            raise ConfigError(file, f"{where}.{key}",
+                              f"unknown key for {cls.__name__}; expected one of: {', '.join(names)}")
     return kwargs
 
 
 def _check_edge(value: Any, file: str, where: str) -> Any:
     items = [value] if isinstance(value, str) else value
     if not isinstance(items, list) or len(items) not in (1, 2) or not all(isinstance(x, str) for x in items):
-        raise ConfigError(file, where, f"must be an edge name or an [x, y] pair of them ({', '.join(m.EDGES)}), got {value!r}")
+        raise ConfigError(file, where,
+                          f"must be an edge name or an [x, y] pair of them ({', '.join(m.EDGES)}), got {value!r}")
     for item in items:
         if item not in m.EDGES:
             raise ConfigError(file, where, f"must be one of {', '.join(m.EDGES)}, got {item!r}")
@@ -110,7 +112,8 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
     if p["health"]:
         p["health"] = h = check_table(p["health"], m.HEALTH, file, f"{where}.health")
         if h["value"] > h["maximum"]:
-            raise ConfigError(file, f"{where}.health.value", f"must be <= maximum ({h['maximum']!r}), got {h['value']!r}")
+            raise ConfigError(file, f"{where}.health.value",
+                              f"must be <= maximum ({h['maximum']!r}), got {h['value']!r}")
     if p["sprite"]:
         s = check_table(p["sprite"], m.SPRITE, file, f"{where}.sprite")
         for key in ("model", "skin", "image"):
@@ -144,7 +147,7 @@ def _listing(folder: Any) -> str:
     except (OSError, AttributeError):
         return "(cannot list it)"
     if len(names) > 12:
-        names = names[:12] + [f"... ({len(names) - 12} more)"]
+        names = [*names[:12], f"... ({len(names) - 12} more)"]
     return ", ".join(names) or "(nothing)"
 
 
@@ -414,12 +417,14 @@ def load_config(path: str | Path) -> GameConfig:
         if s["velocity"] is not None:
             check_table({"velocity": s["velocity"]}, {"velocity": Field("vec2")}, file, f"spawn[{i}]")
         if s["prefab"] not in cfg.prefabs:
-            raise ConfigError(file, f"spawn[{i}].prefab", f"unknown prefab {s['prefab']!r}; known: {', '.join(cfg.prefabs)}")
+            raise ConfigError(file, f"spawn[{i}].prefab",
+                              f"unknown prefab {s['prefab']!r}; known: {', '.join(cfg.prefabs)}")
         cfg.spawn.append(s)
     for name, table in top["spawners"].items():
         s = check_table(table, m.SPAWNER, file, f"spawners.{name}")
         if s["prefab"] not in cfg.prefabs:
-            raise ConfigError(file, f"spawners.{name}.prefab", f"unknown prefab {s['prefab']!r}; known: {', '.join(cfg.prefabs)}")
+            raise ConfigError(file, f"spawners.{name}.prefab",
+                              f"unknown prefab {s['prefab']!r}; known: {', '.join(cfg.prefabs)}")
         for key in ("x", "y", "vx", "vy"):
             lo, hi = s[key]
             if lo > hi:

@@ -48,7 +48,7 @@ score = true
 health = {{ value = 3, maximum = 3 }}
 listener = {{ type = "arrow", speed = 7.0 }}
 sprite = {{ kind = "polygon", sides = 5, color = [0.3, 0.8, 1.0] }}
-# sprite = {{ kind = "md2", model = "content:models/hopper.md2", skin = "content:models/hopper.pcx" }}  # a bundled model
+# sprite = {{ kind = "md2", model = "content:models/hopper.md2", skin = "content:models/hopper.pcx" }}  # bundled model
 
 [prefabs.coin]
 tags = ["Coin"]
@@ -157,7 +157,7 @@ def create_game(name: str, into: str | Path = ".") -> Path:
     return folder
 
 
-def register(groups: argparse._SubParsersAction) -> None:
+def register(groups: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``popecs new`` to the command line."""
     new = groups.add_parser("new", help="start a new game: a world configuration, rules and __main__")
     new.add_argument("name", help="the game's package name (a lower-case identifier)")
@@ -171,7 +171,8 @@ def _run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         print(f"popecs new: {exc}", file=sys.stderr)
         return 2
-    module = f"{Path(args.into).resolve().name}.{args.name}" if (Path(args.into) / "__init__.py").exists() else args.name
+    in_package = (Path(args.into) / "__init__.py").exists()
+    module = f"{Path(args.into).resolve().name}.{args.name}" if in_package else args.name
     where = Path(args.into).resolve() if module == args.name else Path(args.into).resolve().parent
     print(f"created {folder}: world.toml (the game), rules.py (what it can't say), __main__.py")
     print(f"play it:  cd {where} && python -m {module}")

@@ -20,7 +20,9 @@ _MISSING = object()
 class Field:
     """One key of a table: what kind of value it holds and its default (none: required)."""
 
-    kind: str  # "number", "positive", "nonneg", "nonneg_inf", "unit", "int", "bool", "str", "vec2", "color", "list[str]", "table", "any"
+    #: "number", "positive", "nonneg", "nonneg_inf", "unit", "int", "bool", "str", "vec2", "color", "list[str]",
+    #: "table" or "any"
+    kind: str
     default: Any = _MISSING
     choices: tuple[str, ...] = ()
     doc: str = ""
@@ -81,7 +83,8 @@ def check_table(data: Any, schema: dict[str, Field], file: str, where: str) -> d
             values = value if isinstance(value, list) else [value]
             for item in values:
                 if item not in field.choices:
-                    raise ConfigError(file, path, f"must be one of {', '.join(repr(c) for c in field.choices)}, got {item!r}")
+                    raise ConfigError(file, path,
+                                      f"must be one of {', '.join(repr(c) for c in field.choices)}, got {item!r}")
         out[key] = value
     return out
 

@@ -1,7 +1,7 @@
 """SpawnerSystem: keeps prefabs arriving at a configured rate (Ballworld's incoming balls)."""
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -37,7 +37,7 @@ class SpawnerSystem(System):
 
     priority = priorities.RULES - 10
 
-    def __init__(self, world: World, spawners: dict[str, dict], prefabs: Prefabs) -> None:
+    def __init__(self, world: World, spawners: dict[str, dict[str, Any]], prefabs: Prefabs) -> None:
         super().__init__(world)
         self.spawners = spawners
         self.prefabs = prefabs
@@ -61,7 +61,8 @@ class SpawnerSystem(System):
         index = self.prefabs.names.index(prefab)
         return int(np.count_nonzero(self.world.columns.column(PREFAB_COLUMN) == index))
 
-    def spawn_one(self, spec: dict, *, later: bool = True, x_range: tuple[float, float] | None = None) -> None:
+    def spawn_one(self, spec: dict[str, Any], *, later: bool = True,
+                  x_range: tuple[float, float] | None = None) -> None:
         """Spawn one entity of spawner ``spec`` at a random place in its ranges (``x_range`` overrides x)."""
         rng = self.world.rng
         x = rng.uniform(*(x_range or spec["x"]))
@@ -111,7 +112,7 @@ class SpawnerSystem(System):
             for _ in range(max(0, min(due, room))):
                 self.spawn_one(spec)
 
-    def _spec_tuning(self, spec: dict) -> dict[str, float]:
+    def _spec_tuning(self, spec: dict[str, Any]) -> dict[str, float]:
         for name, known in self.spawners.items():
             if known is spec or known == spec:
                 return self.tuning(name)

@@ -18,9 +18,9 @@ class BodySpec:
     columns other concerns added (e.g. sprite colour).
     """
 
-    position: tuple = (0.0, 0.0)
-    velocity: tuple = (0.0, 0.0)
-    acceleration: tuple = (0.0, 0.0)
+    position: tuple[float, float] = (0.0, 0.0)
+    velocity: tuple[float, float] = (0.0, 0.0)
+    acceleration: tuple[float, float] = (0.0, 0.0)
     heading: float = 0.0
     radius: float = 0.5
     mass: float | None = None
@@ -31,10 +31,10 @@ class BodySpec:
     absorber: bool = False
     edge: Any = "bounce"
     lifetime: float = math.inf
-    forces: tuple = ()
+    forces: tuple[str, ...] = ()
     layer: int = 1
     mask: int = 0xFFFFFFFF
-    extra: dict = field(default_factory=dict)
+    extra: dict[str, Any] = field(default_factory=dict)
 
     def row_values(self, force_bits: dict[str, int], where: str = "body") -> dict[str, Any]:
         """The column values for this body, validated; ``where`` prefixes error messages."""
@@ -56,7 +56,8 @@ class BodySpec:
             try:
                 ex, ey = self.edge
             except (TypeError, ValueError):
-                raise v.ComponentValueError(f"{f('edge')} must be a strategy name or an (x, y) pair, got {self.edge!r}") from None
+                raise v.ComponentValueError(
+                    f"{f('edge')} must be a strategy name or an (x, y) pair, got {self.edge!r}") from None
         mask_bits = 0
         for name in self.forces:
             if name not in force_bits:

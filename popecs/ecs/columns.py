@@ -97,7 +97,8 @@ class Columns:
     def __getattr__(self, name: str) -> np.ndarray:
         data = self.__dict__.get("_data")
         if data is not None and name in data:
-            return data[name][: self._n]
+            column: np.ndarray = data[name][: self._n]
+            return column
         raise AttributeError(f"Columns has no column {name!r}; known columns: {', '.join(self._specs)}")
 
     def column(self, name: str) -> np.ndarray:

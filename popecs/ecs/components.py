@@ -62,7 +62,7 @@ def component_from_dict(name: str, data: dict[str, Any]) -> Any:
     return cls(**kwargs)
 
 
-def _check_plain(component: str, f: dataclasses.Field, value: Any) -> None:
+def _check_plain(component: str, f: dataclasses.Field[Any], value: Any) -> None:
     """Refuse a saved value whose kind differs from the field default's (a number where text was ...)."""
     default = f.default if f.default is not dataclasses.MISSING else None
     if default is None or value is None:
@@ -80,7 +80,8 @@ def _check_plain(component: str, f: dataclasses.Field, value: Any) -> None:
         return
     if not isinstance(value, kinds) or (kinds == (int, float) and isinstance(value, bool)):
         raise TypeError(f"{component}.{f.name} must be like {default!r}, got {value!r}")
-    if isinstance(default, int) and not isinstance(default, bool) and isinstance(value, float) and not value.is_integer():
+    whole_default = isinstance(default, int) and not isinstance(default, bool)
+    if whole_default and isinstance(value, float) and not value.is_integer():
         raise TypeError(f"{component}.{f.name} must be a whole number, got {value!r}")
 
 
@@ -183,7 +184,7 @@ class Score:
 class Counters:
     """Named integer counters a game keeps on an entity (jumps, bumps, hoops ...)."""
 
-    values: dict = field(default_factory=dict)
+    values: dict[str, int] = field(default_factory=dict)
 
     def bump(self, name: str, by: int = 1) -> int:
         """Add ``by`` to counter ``name`` and return the new value."""

@@ -30,4 +30,5 @@ def entities_with(component_type: type) -> set[int] | None:
     index = getattr(esper, "_components", None)
     if not isinstance(index, dict):
         return None
-    return index.get(component_type, set())
+    found: set[int] = index.get(component_type, set())
+    return found

@@ -13,7 +13,7 @@ Velocity).x = 3`` or ``world.body(e).velocity.x = 3``.
 from __future__ import annotations
 
 from typing import Any
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
@@ -75,19 +75,20 @@ class Vec2View:
         row = self._ref.live_row()
         self._arr()[row] = v.vec2(self._column, value)
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[float]:
         row = self._ref.live_row()
         return iter((float(self._arr()[row, 0]), float(self._arr()[row, 1])))
 
-    def __array__(self, dtype=None, copy=None):
-        out = self._arr()[self._ref.live_row()].copy()
+    def __array__(self, dtype: Any = None, copy: bool | None = None) -> np.ndarray:
+        out: np.ndarray = self._arr()[self._ref.live_row()].copy()
         return out if dtype is None else out.astype(dtype)
 
     def __len__(self) -> int:
         return 2
 
     def __getitem__(self, i: int) -> float:
-        return tuple(self)[i]
+        value: float = tuple(self)[i]
+        return value
 
     def __repr__(self) -> str:
         x, y = self
@@ -195,7 +196,8 @@ class Body(_RowHandle):
     bounciness = _scalar("bounciness", v.unit_interval, doc="Fraction of normal speed kept on a bounce, in [0, 1].")
     max_speed = _scalar("max_speed", lambda f, x: v.non_negative(f, x, allow_inf=True),
                         doc="Speed limit (units/s); inf for none.")
-    fixed = _scalar("fixed", lambda f, x: bool(x), bool, "Fixed bodies never move and keep their velocity in collisions.")
+    fixed = _scalar("fixed", lambda f, x: bool(x), bool,
+                    "Fixed bodies never move and keep their velocity in collisions.")
     absorber = _scalar("absorber", lambda f, x: bool(x), bool, "Absorbers keep their velocity in collisions.")
     edge_x = _scalar("edge_x", v.edge_code, _edge_name, "Edge strategy on the left/right border.")
     edge_y = _scalar("edge_y", v.edge_code, _edge_name, "Edge strategy on the bottom/top border.")

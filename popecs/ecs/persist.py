@@ -15,6 +15,7 @@ import io
 import json
 import struct
 from dataclasses import dataclass
+from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
@@ -46,7 +47,8 @@ def _document(world: World) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     handle_types = set(HANDLE_TYPES)
     entities = []
     for entity in world.entities():
-        comps = []
+        comps: list[list[Any]] = []
+        comp: Any
         for comp in esper.components_for_entity(entity):
             ctype = type(comp)
             if ctype in handle_types:
@@ -86,7 +88,8 @@ def _json_bytes(doc: dict[str, Any]) -> bytes:
     try:
         return json.dumps(doc, sort_keys=True, separators=(",", ":"), allow_nan=True).encode()
     except TypeError as exc:
-        raise StateError(f"world state is not serialisable (resources and components must hold plain data): {exc}") from None
+        raise StateError(
+            f"world state is not serialisable (resources and components must hold plain data): {exc}") from None
 
 
 def state_digest(world: World) -> str:
@@ -108,7 +111,7 @@ def dumps(world: World, game: str = "popecs") -> bytes:
         raise StateError("cannot save in the middle of a step: spawns are pending (save between steps)")
     doc, cols = _document(world)
     buf = io.BytesIO()
-    np.savez(buf, **cols)
+    np.savez(buf, **cols)  # type: ignore[arg-type]  # numpy's stub types **kwds as the allow_pickle flag
     body = _json_bytes(doc)
     payload = struct.pack("<Q", len(body)) + body + buf.getvalue()
     header = json.dumps({"game": game, "length": len(payload),
@@ -120,7 +123,7 @@ def save(world: World, path: str | Path | IO[bytes], game: str = "popecs") -> No
     """Write the world to a file (path or binary file object)."""
     data = dumps(world, game)
     if hasattr(path, "write"):
-        path.write(data)  # type: ignore[union-attr]
+        path.write(data)
     else:
         Path(path).write_bytes(data)
 
@@ -223,7 +226,7 @@ def _whole(value: Any, what: str) -> int:
 
 
 #: column -> (check, what it must be): the same rules as where values enter the world
-_COLUMN_RULES = {
+_COLUMN_RULES: dict[str, tuple[Callable[[np.ndarray], np.ndarray], str]] = {
     "radius": (lambda a: np.isfinite(a) & (a > 0), "finite and > 0"),
     "mass": (lambda a: np.isfinite(a) & (a > 0), "finite and > 0"),
     "bounciness": (lambda a: (a >= 0) & (a <= 1), "in [0, 1]"),
@@ -298,7 +301,7 @@ def _apply(world: World, parsed: _Parsed) -> None:
 def load(world: World, path: str | Path | IO[bytes], game: str = "popecs") -> None:
     """Load a save file (path or binary file object) into ``world``."""
     if hasattr(path, "read"):
-        data, where = path.read(), getattr(path, "name", "<file>")  # type: ignore[union-attr]
+        data, where = path.read(), getattr(path, "name", "<file>")
     else:
         where = str(path)
         try:

@@ -50,7 +50,7 @@ class World:
         self.forces: dict[str, Force] = {}
         self.resources: dict[str, Any] = {}
         self._refs: dict[int, RowRef] = {}
-        self._spawn_queue: list[tuple[tuple, BodySpec | None, Any]] = []
+        self._spawn_queue: list[tuple[tuple[Any, ...], BodySpec | None, Any]] = []
         self._delete_queue: dict[int, None] = {}
         self._state_hooks: dict[str, tuple[Any, Any]] = {}
         self.activate()
@@ -121,7 +121,7 @@ class World:
         return {name: i for i, name in enumerate(self.forces)}
 
     # -- entities -------------------------------------------------------------
-    def spawn(self, *components: Any, body: BodySpec | dict | None = None) -> int:
+    def spawn(self, *components: Any, body: BodySpec | dict[str, Any] | None = None) -> int:
         """Create an entity now with ``components`` and, if ``body`` is given, a row of hot state."""
         spec = self._as_spec(body)
         values = None
@@ -138,7 +138,7 @@ class World:
                 esper.add_component(entity, handle_type(ref))
         return entity
 
-    def spawn_later(self, *components: Any, body: BodySpec | dict | None = None, then: Any = None) -> None:
+    def spawn_later(self, *components: Any, body: BodySpec | dict[str, Any] | None = None, then: Any = None) -> None:
         """Ask for an entity to be created at the next flush. ``then(entity)`` runs after it exists.
 
         The body is validated now, so a bad request fails where it was made.
@@ -284,7 +284,7 @@ class World:
         self._refs[entity].row = new_row
 
     @staticmethod
-    def _as_spec(body: BodySpec | dict | None) -> BodySpec | None:
+    def _as_spec(body: BodySpec | dict[str, Any] | None) -> BodySpec | None:
         if body is None or isinstance(body, BodySpec):
             return body
         if isinstance(body, dict):

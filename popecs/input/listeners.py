@@ -65,7 +65,7 @@ class Hopper:
     ground: float | None = None
     left_action: str = "left"
     right_action: str = "right"
-    hop_actions: tuple = ("hop", "up")
+    hop_actions: tuple[str, ...] = ("hop", "up")
     # running state
     hop_held: bool = False
     last_hop: float = -1e9
@@ -84,12 +84,15 @@ class Hopper:
             raise v.ComponentValueError(f"Hopper.hop_min_time must be at most hop_time ({self.hop_time}), "
                                         f"got {self.hop_min_time}")
         if isinstance(self.ceiling, bool) or not isinstance(self.ceiling, (int, float)) or math.isnan(self.ceiling):
-            raise v.ComponentValueError(f"Hopper.ceiling must be a number (a world height) or inf, got {self.ceiling!r}")
+            raise v.ComponentValueError(
+                f"Hopper.ceiling must be a number (a world height) or inf, got {self.ceiling!r}")
         self.ceiling = float(self.ceiling)
         if isinstance(self.max_chain, bool) or not isinstance(self.max_chain, int) or self.max_chain < 0:
-            raise v.ComponentValueError(f"Hopper.max_chain must be a whole number >= 0 (0: no limit), got {self.max_chain!r}")
+            raise v.ComponentValueError(
+                f"Hopper.max_chain must be a whole number >= 0 (0: no limit), got {self.max_chain!r}")
         if self.ground is not None:
-            if isinstance(self.ground, bool) or not isinstance(self.ground, (int, float)) or not math.isfinite(self.ground):
+            if (isinstance(self.ground, bool) or not isinstance(self.ground, (int, float))
+                    or not math.isfinite(self.ground)):
                 raise v.ComponentValueError(f"Hopper.ground must be a finite world height or None, got {self.ground!r}")
             self.ground = float(self.ground)
         actions = self.hop_actions

@@ -21,7 +21,7 @@ def input_plugin(game: Any, source: Any = None, *, record: str | None = None, ga
     """
     if record is not None:
         source = Recorder(source, game=record, game_version=game_version, dt=game.dt, seed=game.world.seed)
-    system = game.add_system(InputSystem(game.world, source))
+    system: InputSystem = game.add_system(InputSystem(game.world, source))
     if listeners:
         game.add_system(ListenerSystem(game.world, listener_types))
     return system

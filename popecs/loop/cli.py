@@ -115,7 +115,7 @@ def _headless_size_problem(args: argparse.Namespace) -> str | None:
     try:
         import moderngl
 
-        ctx = moderngl.create_standalone_context(require=330, backend="egl")
+        ctx = moderngl.create_standalone_context(require=330, backend="egl")  # type: ignore[arg-type]  # stub: dict
     except Exception:  # no EGL: the run itself says so when it makes its surface
         return None
     try:
@@ -215,7 +215,9 @@ def _build(args: argparse.Namespace) -> tuple[Any, Any, Any]:
         raise _Stop(str(exc)) from None
     except MD2Error as exc:
         where = _model_problem(cfg) if cfg is not None else ""
-        raise _Stop(f"{cfg.file}: {where}" if where else f"{args.config}: MD2 model: {exc}") from None
+        if cfg is not None and where:
+            raise _Stop(f"{cfg.file}: {where}") from None
+        raise _Stop(f"{args.config}: MD2 model: {exc}") from None
     except (ComponentValueError, OverflowError, ValueError) as exc:
         raise _Stop(f"{args.config}: cannot build the game: {exc}") from None
     return cfg, game, replay
@@ -242,11 +244,12 @@ def _play(args: argparse.Namespace, prog: str, cfg: Any, game: Any, replay: Any,
         use_bot = autopilot is not None
         who = "playing itself" if use_bot else "running"
         print(f"{prog}: no display found; {who} headless for 600 frames ...", file=sys.stderr)
-    bot = ScriptedInput.autopilot(autopilot) if use_bot else None
+    bot = ScriptedInput.autopilot(autopilot) if use_bot and autopilot is not None else None
     surface = None
     if not headless:
         try:
-            surface = GlfwWindow(*args.size, title=cfg.game["title"], vsync=True)
+            width, height = args.size
+            surface = GlfwWindow(width, height, title=cfg.game["title"], vsync=True)
         except SurfaceSizeError as exc:
             raise _Stop(_size_message(exc)) from None
         except RenderContextError as exc:
@@ -258,7 +261,7 @@ def _play(args: argparse.Namespace, prog: str, cfg: Any, game: Any, replay: Any,
             return source
         return Recorder(source, game=cfg.game["name"], dt=game.dt, seed=game.world.seed)
 
-    if not headless:
+    if not headless and surface is not None:
         from popecs.input.sources import glfw_controls
 
         controls = glfw_controls(surface, cfg.key_bindings)

@@ -3,12 +3,16 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterable
+from typing import TypeVar
 
 from popecs.ecs.system import System
 from popecs.ecs.world import World
 from popecs.loop.clock import FixedStepClock
 from popecs.loop.profiler import SystemProfiler
 from popecs.physics.systems import physics_systems
+
+#: the type of system :meth:`Game.add_system` was given (and returns)
+SystemT = TypeVar("SystemT", bound=System)
 
 
 class Game:
@@ -34,7 +38,7 @@ class Game:
             self.add_system(system)
 
     # -- systems --------------------------------------------------------------
-    def add_system(self, system: System, priority: int | None = None) -> System:
+    def add_system(self, system: SystemT, priority: int | None = None) -> SystemT:
         """Add a system (at its class priority unless ``priority`` is given); returns it."""
         if priority is not None:
             system.priority = priority

@@ -109,11 +109,12 @@ def make_renderer(game: ConfiguredGame, surface: Surface) -> WorldRenderer:
         if p["sprite"] and p["sprite"]["model"]:
             skins[p["sprite"]["model"]] = p["sprite"]["skin"]
     models = [ModelEntry(m, path, skins.get(path, ""), game.animation.animation_sets[i])
-              for i, (m, path) in enumerate(zip(game.models, game.prefabs.model_index))]
+              for i, (m, path) in enumerate(zip(game.models, game.prefabs.model_index, strict=True))]
     ground = game.config.game["ground"]
     bd = game.config.backdrop
     backdrop = Backdrop(game.world.border, hills=bd["hills"], clouds=bd["clouds"], seed=bd["seed"],
-                        hill_color=bd["hill_color"], cloud_color=bd["cloud_color"]) if bd["hills"] or bd["clouds"] else None
+                        hill_color=bd["hill_color"], cloud_color=bd["cloud_color"]) \
+        if bd["hills"] or bd["clouds"] else None
     renderer = WorldRenderer(surface, game.world, camera, models, background=tuple(game.config.game["background"]),
                              ground=tuple(ground) if ground is not None else None, backdrop=backdrop)
     follow(game, renderer, jump=True)
@@ -170,6 +171,7 @@ def _recorder(options: RunOptions) -> Any:
     """The Recorder for ``options.record`` (every ``record_every``-th frame, at most 1800 kept)."""
     from popecs.render.capture import Recorder
 
+    assert options.record is not None, "only called when recording"
     return Recorder(options.record, fps=options.fps / max(1, options.record_every), max_frames=1800,
                     scale=options.record_scale)
 
@@ -182,7 +184,8 @@ def _save_recording(recorder: Any, result: dict[str, Any], end: float, progress:
         result["recording_dropped"] = recorder.dropped
 
 
-def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[int], None] | None = None) -> dict[str, Any]:
+def run_headless(game: ConfiguredGame, options: RunOptions,
+                 on_frame: Callable[[int], None] | None = None) -> dict[str, Any]:
     """Run ``options.frames`` frames offscreen; renders only when recording or taking a screenshot.
 
     Frame k shows game time k*t to (k+1)*t (t: the steps of one frame), so
@@ -215,7 +218,7 @@ def run_headless(game: ConfiguredGame, options: RunOptions, on_frame: Callable[[
             grab = recorder is not None and frame % options.record_every == 0
             if renderer is not None and (last or grab):
                 draw_frame(game, renderer, 1.0, rate.fps, options.profile)
-                if grab:
+                if grab and recorder is not None:
                     recorder.add(renderer.surface, at=frame * frame_dt)
             rate.tick()
             if frame % 30 == 0 or last:

@@ -7,6 +7,8 @@ consecutive frames with the same prefix become one animation.
 """
 from __future__ import annotations
 
+from typing import cast
+
 import re
 
 #: name -> (first frame, last frame, frames per second), Quake II player models.
@@ -56,7 +58,9 @@ def split_frame_name(name: str) -> tuple[str, int | None]:
 
     Separators left at the end of the prefix (``"walk_01"``) are dropped.
     """
-    prefix, digits = _NAME.match(name.strip()).groups()
+    match = _NAME.match(name.strip())
+    assert match is not None, "_NAME matches every string"
+    prefix, digits = match.groups()
     prefix = prefix.rstrip(" _-.")
     return prefix, (int(digits) if digits else None)
 
@@ -95,7 +99,7 @@ def _hundreds(frame_names: list[str], first: int, last: int) -> dict[int, tuple[
     if any(n is None or n < 100 or n > 999 for n in numbers):
         return {}
     groups: dict[int, tuple[int, int]] = {}
-    for offset, n in enumerate(numbers):
+    for offset, n in enumerate(cast("list[int]", numbers)):  # all whole numbers: checked above
         group = n // 100
         if group in groups:
             if groups[group][1] != first + offset - 1:

@@ -74,7 +74,7 @@ def _frames(frames: Frames) -> tuple[list[str], np.ndarray]:
         raise MD2Error("frames is empty, expected at least one frame")
     arrays = [np.asarray(p, dtype=np.float32) for _, p in pairs]
     shape = arrays[0].shape
-    for (name, _), arr in zip(pairs, arrays):
+    for (name, _), arr in zip(pairs, arrays, strict=True):
         if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape != shape:
             raise MD2Error(f"frame {name!r} has shape {arr.shape}, expected {shape} like the first frame")
     return [str(name) for name, _ in pairs], np.stack(arrays)

@@ -1,6 +1,8 @@
 """`popecs md2 info`: print what an MD2 file holds (header, skins, frames, animations, bounds)."""
 from __future__ import annotations
 
+from typing import Any
+
 import argparse
 import json
 import sys
@@ -12,7 +14,7 @@ from popecs.md2.reader import parse, read_header
 from popecs.md2.skins import find_skin
 
 
-def register(commands: argparse._SubParsersAction) -> None:
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``info`` sub-command to the ``popecs md2`` sub-parsers."""
     info = commands.add_parser("info", help="print an MD2 file's header, skins, animations and bounds")
     info.add_argument("file", help="the .md2 file")
@@ -20,7 +22,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     info.set_defaults(func=run_info)
 
 
-def describe(path: str | Path) -> dict:
+def describe(path: str | Path) -> dict[str, Any]:
     """Everything `info` prints, as a JSON-ready dict; raises MD2Error for a bad file."""
     try:
         data = Path(path).read_bytes()
@@ -43,7 +45,7 @@ def describe(path: str | Path) -> dict:
         "glcmds": {"strips": sum(c.kind == "strip" for c in model.glcmds),
                    "fans": sum(c.kind == "fan" for c in model.glcmds)},
         "animations": {name: {"first": a, "last": b, "frames": b - a + 1, "fps": animation_fps(name)}
-                       for name, (a, b) in model.animations.items()},
+                       for name, (a, b) in (model.animations or {}).items()},
         "bounding_box": {"min": [float(x) for x in lo], "max": [float(x) for x in hi]},
         "mean_radius": model.mean_radius(),
     }
@@ -72,6 +74,9 @@ def run_info(args: argparse.Namespace) -> int:
     for name, a in info["animations"].items():
         print(f"  {name:20} {a['first']:4d}-{a['last']:<4d} ({a['frames']} frames @ {a['fps']:g} fps)")
     bb = info["bounding_box"]
-    fmt3 = lambda v: "(" + ", ".join(f"{x:.3f}" for x in v) + ")"  # noqa: E731
+
+    def fmt3(v: list[float]) -> str:
+        return "(" + ", ".join(f"{x:.3f}" for x in v) + ")"
+
     print(f"bounding box: min {fmt3(bb['min'])} max {fmt3(bb['max'])}, mean radius {info['mean_radius']:.3f}")
     return 0

@@ -128,17 +128,21 @@ class MD2Model:
             raise MD2Error(f"interpolate: t must be a number (0 gives frame_a, 1 frame_b), got {t!r}") from None
         if not np.isfinite(t):
             raise MD2Error(f"interpolate: t must be a finite number (0 gives frame_a, 1 frame_b), got {t!r}")
-        t = np.float32(t)
-        pos = self.positions[a] + (self.positions[b] - self.positions[a]) * t
-        nrm = self.normals[a] + (self.normals[b] - self.normals[a]) * t
+        weight = np.float32(t)
+        normals = self.normals
+        assert normals is not None, "__post_init__ derives the normals"
+        pos = self.positions[a] + (self.positions[b] - self.positions[a]) * weight
+        nrm = normals[a] + (normals[b] - normals[a]) * weight
         length = np.linalg.norm(nrm, axis=1, keepdims=True)
         # opposite normals blend to zero at t = 0.5: keep frame_a's there
-        nrm = np.where(length > 1e-6, nrm / np.maximum(length, 1e-6), self.normals[a])
+        nrm = np.where(length > 1e-6, nrm / np.maximum(length, 1e-6), normals[a])
         return pos.astype(np.float32), nrm.astype(np.float32)
 
     def unwelded(self) -> UnweldedMesh:
         """The render arrays (one vertex per distinct (vertex, st) pair), computed once and cached."""
         if self._unwelded is None:
+            normals = self.normals
+            assert normals is not None, "__post_init__ derives the normals"
             tris = np.asarray(self.triangles, dtype=np.int64).reshape(-1, 3)
             sts = np.asarray(self.triangle_texcoords, dtype=np.int64).reshape(-1, 3)
             num_st = max(len(self.texcoords), 1)
@@ -147,7 +151,7 @@ class MD2Model:
             vertex_ids, st_ids = unique // num_st, unique % num_st
             self._unwelded = UnweldedMesh(
                 positions=np.ascontiguousarray(self.positions[:, vertex_ids], dtype=np.float32),
-                normals=np.ascontiguousarray(self.normals[:, vertex_ids], dtype=np.float32),
+                normals=np.ascontiguousarray(normals[:, vertex_ids], dtype=np.float32),
                 texcoords=np.ascontiguousarray(self.texcoords[st_ids], dtype=np.float32).reshape(-1, 2),
                 indices=inverse.reshape(-1, 3).astype(np.uint32),
                 vertex_ids=vertex_ids,

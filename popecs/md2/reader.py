@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import BinaryIO, Union
+from typing import BinaryIO
 
 import numpy as np
 
@@ -16,7 +16,7 @@ from popecs.md2 import format as fmt
 from popecs.md2.errors import MD2Error
 from popecs.md2.model import GLCommand, MD2Model
 
-Source = Union[str, os.PathLike, bytes, bytearray, memoryview, BinaryIO]
+Source = str | os.PathLike[str] | bytes | bytearray | memoryview | BinaryIO
 
 
 def load(source: Source) -> MD2Model:
@@ -149,8 +149,8 @@ def _check_finite(values: np.ndarray, field: str) -> None:
 
 def _read_skins(data: bytes, h: dict[str, int]) -> list[str]:
     """Skin names with empty slots dropped and backslashes normalised to '/'."""
-    raw = np.frombuffer(data, dtype=fmt.SKIN_DTYPE, count=h["num_skins"], offset=h["ofs_skins"]) \
-        if h["num_skins"] else []
+    raw: np.ndarray | list[bytes] = np.frombuffer(data, dtype=fmt.SKIN_DTYPE, count=h["num_skins"],
+                                                offset=h["ofs_skins"]) if h["num_skins"] else []
     names = (_cstring(bytes(r)).strip().replace("\\", "/") for r in raw)
     return [n for n in names if n]
 

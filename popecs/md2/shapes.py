@@ -45,10 +45,15 @@ def torus(segments: int = 16, sides: int = 8, *, skin_width: int = 256, skin_hei
     """A torus mesh with ``segments * sides`` vertices and wrapped texture coordinates."""
     if segments < 3 or sides < 3:
         raise ValueError(f"torus needs at least 3 segments and 3 sides, got {segments} x {sides}")
-    i, j = np.meshgrid(np.arange(segments), np.arange(sides), indexing="ij")
-    i, j = i.ravel(), j.ravel()
-    vid = lambda a, b: (a % segments) * sides + (b % sides)  # noqa: E731
-    sid = lambda a, b: a * (sides + 1) + b  # noqa: E731  st grid keeps the seam column and row
+    grid_i, grid_j = np.meshgrid(np.arange(segments), np.arange(sides), indexing="ij")
+    i, j = grid_i.ravel(), grid_j.ravel()
+
+    def vid(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return (a % segments) * sides + (b % sides)
+
+    def sid(a: np.ndarray, b: np.ndarray) -> np.ndarray:  # the st grid keeps the seam column and row
+        return a * (sides + 1) + b
+
     a, b, c, d = vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1)
     sa, sb, sc, sd = sid(i, j), sid(i + 1, j), sid(i + 1, j + 1), sid(i, j + 1)
     tris = np.concatenate([np.stack([a, c, b], 1), np.stack([a, d, c], 1)]).astype(np.int32)

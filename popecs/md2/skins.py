@@ -26,7 +26,7 @@ SKIN_SUFFIXES = (".pcx", ".bmp", ".png", ".jpg", ".jpeg", ".tga")
 MAX_SKIN_PIXELS = 16384 * 16384
 
 
-def load_skin(path: str | os.PathLike) -> np.ndarray:
+def load_skin(path: str | os.PathLike[str]) -> np.ndarray:
     """The image at ``path`` as an (h, w, 4) uint8 RGBA array, row 0 at the top.
 
     Raises :class:`SkinError` naming the file when it is missing or is not
@@ -49,7 +49,7 @@ def load_skin(path: str | os.PathLike) -> np.ndarray:
         raise SkinError(f"skin {str(path)!r} cannot be read as PCX, BMP, PNG, JPEG or TGA: {exc}") from exc
 
 
-def find_skin(model_path: str | os.PathLike, model: MD2Model | None = None) -> Path | None:
+def find_skin(model_path: str | os.PathLike[str], model: MD2Model | None = None) -> Path | None:
     """The skin image for the model at ``model_path``, or None when no image there is its skin.
 
     Names are compared case-insensitively among the images beside the model
@@ -96,7 +96,10 @@ def find_skin(model_path: str | os.PathLike, model: MD2Model | None = None) -> P
 
 
 def _is_renamed_copy(stem: str, skin_stems: list[str], model_stem: str) -> bool:
-    """Whether an image stem is a stored skin's stem behind a prefix (``q2_abm_weapon``) or the model's with a number."""
+    """Whether an image stem names a renamed copy of a stored skin.
+
+    That is a stored skin's stem behind a prefix (``q2_abm_weapon``), or the model's stem with a number.
+    """
     for skin in skin_stems:
         if stem.endswith(skin) and len(stem) > len(skin) and stem[-len(skin) - 1] in "_-. ":
             return True

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import BinaryIO, Union
+from typing import BinaryIO
 
 import numpy as np
 
@@ -12,7 +12,7 @@ from popecs.md2.errors import MD2Error
 from popecs.md2.glcmds import build_glcmds
 from popecs.md2.model import GLCommand, MD2Model
 
-Target = Union[str, os.PathLike, BinaryIO, None]
+Target = str | os.PathLike[str] | BinaryIO | None
 
 
 def save(model: MD2Model, target: Target = None, *, rebuild_glcmds: bool = False) -> bytes:
@@ -158,6 +158,6 @@ def to_bytes(model: MD2Model, *, rebuild_glcmds: bool = False) -> bytes:
     header = np.zeros(1, fmt.HEADER_DTYPE)
     values = [fmt.MAGIC, fmt.VERSION, model.skin_width, model.skin_height, fmt.framesize_for(nv),
               len(model.skins), nv, len(tc), len(tris), len(words), nf, *offsets, at]
-    for name, value in zip(fmt.HEADER_FIELDS, values):
+    for name, value in zip(fmt.HEADER_FIELDS, values, strict=True):
         header[name] = value
     return header.tobytes() + b"".join(sections)

@@ -44,11 +44,12 @@ class Gravity(Force):
     """Uniform gravity: force = intensity * mass * direction, so every body accelerates alike."""
 
     intensity: float = 25.0
-    direction: tuple = (0.0, -1.0)
+    direction: tuple[float, float] = (0.0, -1.0)
 
     def __post_init__(self) -> None:
         self.intensity = v.finite_scalar("Gravity.intensity", self.intensity)
-        self.direction = tuple(v.vec2("Gravity.direction", self.direction))  # kept as given, for save files
+        dx, dy = v.vec2("Gravity.direction", self.direction)  # kept as given, for save files
+        self.direction = (dx, dy)
         self._acc = np.array(_unit(self.direction, "Gravity.direction")) * self.intensity
 
     def acceleration(self, columns: Columns, rows: np.ndarray | slice, dt: float) -> np.ndarray:
@@ -67,7 +68,7 @@ class Drag(Force):
     """
 
     coefficient: float = 0.5
-    wind: tuple = (0.0, 0.0)
+    wind: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
         self.coefficient = v.non_negative("Drag.coefficient", self.coefficient)
@@ -95,9 +96,9 @@ class PointGravity(Force):
     """Attraction toward a point: force = intensity * mass / max(d, min_distance)**2 along the line to it."""
 
     intensity: float = 10.0
-    center: tuple = (0.0, 0.0)
+    center: tuple[float, float] = (0.0, 0.0)
     min_distance: float = 0.5
-    _center: np.ndarray = field(init=False, repr=False, compare=False, default=None)
+    _center: np.ndarray = field(init=False, repr=False, compare=False, default_factory=lambda: np.zeros(2))
 
     def __post_init__(self) -> None:
         self.intensity = v.finite_scalar("PointGravity.intensity", self.intensity)
@@ -109,7 +110,8 @@ class PointGravity(Force):
         """Toward the centre, falling off with the square of the distance."""
         delta = self._center - columns.pos[rows]
         dist = np.maximum(np.hypot(delta[:, 0], delta[:, 1]), self.min_distance)
-        return delta * (self.intensity / dist**3)[:, None]
+        accel: np.ndarray = delta * (self.intensity / dist**3)[:, None]
+        return accel
 
 
 FORCE_TYPES: dict[str, type[Force]] = {"gravity": Gravity, "drag": Drag, "point_gravity": PointGravity}

@@ -57,7 +57,7 @@ class Backdrop:
         floor = self.border.ymin if floor is None else float(floor)
         ctx = sprites.ctx
         x, y, w, h = ctx.viewport
-        rows_below = int(round(h - float(camera.world_to_screen((0.0, floor))[1])))  # pixel rows under the floor
+        rows_below = round(h - float(camera.world_to_screen((0.0, floor))[1]))  # pixel rows under the floor
         if rows_below >= h:
             return  # the whole view is under the ground
         previous = ctx.scissor

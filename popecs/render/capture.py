@@ -110,7 +110,7 @@ def centisecond_durations(times: np.ndarray, end: float,
     (their time goes to the frame before), as GIF viewers can't show them.
     """
     starts = np.round((np.asarray(times, dtype=np.float64) - times[0]) * 100.0).astype(np.int64)
-    total = int(round((end - times[0]) * 100.0))
+    total = round((end - times[0]) * 100.0)
     keep = [0]
     for i in range(1, len(starts)):  # one pass over the recorded frames when saving, not per game frame
         if starts[i] - starts[keep[-1]] >= minimum and total - starts[i] >= minimum:

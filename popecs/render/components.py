@@ -52,7 +52,7 @@ class Sprite:
             raise ValueError(f"Sprite.kind must be one of {', '.join(SPRITE_KINDS)}, got {self.kind!r}")
         color = tuple(float(c) for c in self.color)
         if len(color) == 3:
-            color = color + (1.0,)
+            color = (*color, 1.0)
         if len(color) != 4 or not all(0.0 <= c <= 1.0 for c in color):
             raise ValueError(f"Sprite.color must be 3 or 4 numbers in [0, 1], got {self.color!r}")
         self.color = color

@@ -148,7 +148,8 @@ def create_headless(width: int = 1280, height: int = 720) -> RenderTarget:
     except Exception as exc:  # moderngl/glcontext raise plain Exceptions here
         raise RenderContextError(
             "could not create a headless OpenGL context through EGL "
-            f"(is libEGL with a Mesa driver installed? needs OpenGL {GL_VERSION // 100}.{GL_VERSION % 100 // 10}): {exc}"
+            f"(is libEGL with a Mesa driver installed? "
+            f"needs OpenGL {GL_VERSION // 100}.{GL_VERSION % 100 // 10}): {exc}"
         ) from exc
     try:
         return RenderTarget(ctx, width, height, owns_context=True)

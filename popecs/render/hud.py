@@ -12,20 +12,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Union
+from typing import TYPE_CHECKING
 from collections.abc import Sequence
 
 import moderngl
 import numpy as np
 
-from popecs.render.shaders import load_program
+from popecs.render.shaders import load_program, uniform
 from popecs.render.stats import RenderStats
 
 if TYPE_CHECKING:
     from PIL import ImageFont
 
     #: a font Pillow can draw with (a TrueType font, or its built-in bitmap font)
-    Font = Union[ImageFont.FreeTypeFont, ImageFont.ImageFont]
+    Font = ImageFont.FreeTypeFont | ImageFont.ImageFont
 
 FONT_CANDIDATES = (
     "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf",
@@ -150,8 +150,8 @@ class Hud:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        self.program["u_viewport"].value = (float(viewport[0]), float(viewport[1]))
-        self.program["u_texture"].value = 0
+        uniform(self.program, "u_viewport").value = (float(viewport[0]), float(viewport[1]))
+        uniform(self.program, "u_texture").value = 0
         for item in self._items.values():
             if not item.text:
                 continue
@@ -159,7 +159,7 @@ class Hud:
             w, h = tex.size
             x, y = _anchored(item.pos, (w, h), item.anchor)
             tex.use(location=0)
-            self.program["u_rect"].value = (float(round(x)), float(round(y)), float(w), float(h))
+            uniform(self.program, "u_rect").value = (float(round(x)), float(round(y)), float(w), float(h))
             self._vao.render(moderngl.TRIANGLE_STRIP)
             self.stats.record("hud", 1)
 

@@ -28,7 +28,7 @@ import numpy.typing as npt
 
 from popecs.camera import Camera, gl_bytes
 from popecs.render.buffers import InstanceBuffer, vertex_array
-from popecs.render.shaders import load_program
+from popecs.render.shaders import load_program, uniform
 from popecs.render.skins import resolve_skin
 from popecs.render.stats import RenderStats
 
@@ -137,11 +137,11 @@ class MD2Renderer:
         ctx.enable(moderngl.CULL_FACE)
         ctx.front_face = "cw"
         ctx.cull_face = "back"
-        program["u_mvp"].write(_matrix(view))
-        program["u_offset"].value = tuple(float(v) for v in mesh.offset)
-        program["u_light"].value = tuple(float(v) for v in LIGHT)
+        uniform(program, "u_mvp").write(_matrix(view))
+        uniform(program, "u_offset").value = tuple(float(v) for v in mesh.offset)
+        uniform(program, "u_light").value = tuple(float(v) for v in LIGHT)
         mesh.skin.use(location=0)
-        program["u_skin"].value = 0
+        uniform(program, "u_skin").value = 0
 
     def draw(self, mesh: MD2Mesh, view: Camera | np.ndarray, positions: np.ndarray, headings: npt.ArrayLike,
              scales: npt.ArrayLike, frame_a: npt.ArrayLike, frame_b: npt.ArrayLike, blend: npt.ArrayLike) -> int:
@@ -170,9 +170,9 @@ class MD2Renderer:
         prog = self.program
         self._begin(prog, mesh, view)
         mesh.frames.use(location=1)
-        prog["u_frames"].value = 1
-        prog["u_nverts"].value = mesh.num_vertices
-        prog["u_width"].value = mesh.frames.width
+        uniform(prog, "u_frames").value = 1
+        uniform(prog, "u_nverts").value = mesh.num_vertices
+        uniform(prog, "u_width").value = mesh.frames.width
         mesh.vao.render(moderngl.TRIANGLES, vertices=mesh.index_count, instances=n)
         self.stats.record("md2", n)
         return n
@@ -211,9 +211,9 @@ class MD2Renderer:
             vertex[:, 3:] = na + (nb - na) * t
             mesh.cpu_vbo.orphan()
             mesh.cpu_vbo.write(vertex)
-            prog["u_pos"].value = tuple(pos3[i])
-            prog["u_yaw"].value = float(headings[i])
-            prog["u_scale"].value = float(scales[i])
+            uniform(prog, "u_pos").value = tuple(pos3[i])
+            uniform(prog, "u_yaw").value = float(headings[i])
+            uniform(prog, "u_scale").value = float(scales[i])
             mesh.cpu_vao.render(moderngl.TRIANGLES)
             self.stats.record("md2-cpu", 1)
         return n

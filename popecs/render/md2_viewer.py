@@ -138,7 +138,8 @@ def run_render(args: argparse.Namespace) -> int:
     if args.anim:
         anims = AnimationSet.for_model(model)
         if args.anim not in anims:
-            print(f"{PROG} render: no animation {args.anim!r}; {args.file} has {', '.join(anims.names)}", file=sys.stderr)
+            print(f"{PROG} render: no animation {args.anim!r}; {args.file} has {', '.join(anims.names)}",
+                  file=sys.stderr)
             return 2
         frame = anims[args.anim].first
     if not 0 <= frame < model.num_frames:

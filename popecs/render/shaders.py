@@ -25,6 +25,14 @@ class ShaderError(RuntimeError):
         self.log = log
 
 
+def uniform(program: moderngl.Program, name: str) -> moderngl.Uniform:
+    """The uniform ``name`` of ``program`` (a TypeError if that member is an attribute or a block instead)."""
+    member = program[name]
+    if not isinstance(member, moderngl.Uniform):
+        raise TypeError(f"shader member {name!r} is a {type(member).__name__}, not a uniform")
+    return member
+
+
 def compile_program(ctx: moderngl.Context, name: str, vertex: str, fragment: str,
                     geometry: str | None = None) -> moderngl.Program:
     """Compile and link a program; on failure raise ShaderError naming ``name``."""
@@ -40,7 +48,8 @@ def shader_source(filename: str) -> str:
     try:
         text = resources.files(GLSL_PACKAGE).joinpath(GLSL_FOLDER, filename).read_text(encoding="utf-8")
     except FileNotFoundError as exc:
-        raise ShaderError(filename, f"shader source file {GLSL_FOLDER}/{filename} is missing from {GLSL_PACKAGE}") from exc
+        raise ShaderError(filename,
+                          f"shader source file {GLSL_FOLDER}/{filename} is missing from {GLSL_PACKAGE}") from exc
     lines = []
     for line in text.splitlines():
         stripped = line.strip()

@@ -32,7 +32,7 @@ import numpy.typing as npt
 
 from popecs.camera import Camera, gl_bytes
 from popecs.render.buffers import InstanceBuffer, vertex_array
-from popecs.render.shaders import load_program
+from popecs.render.shaders import load_program, uniform
 from popecs.render.stats import RenderStats
 
 ROW_FLOATS = 9
@@ -163,9 +163,9 @@ class SpriteRenderer:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        program["u_mvp"].write(gl_bytes(camera.view_projection()))
+        uniform(program, "u_mvp").write(gl_bytes(camera.view_projection()))
         if "u_pixel" in program:
-            program["u_pixel"].value = camera.pixel_size()
+            uniform(program, "u_pixel").value = camera.pixel_size()
 
     def _fill(self, key: str, positions, sizes, colors, rotations=None, layers=None) -> int:
         positions = np.asarray(positions)
@@ -199,7 +199,7 @@ class SpriteRenderer:
             x, y, w, h = self.ctx.viewport
             m = int(np.ceil(size_px / 2)) + 1
             grow = np.diag([w / (w + 2.0 * m), h / (h + 2.0 * m), 1.0, 1.0])
-            self._point["u_mvp"].write(gl_bytes(grow @ camera.view_projection()))
+            uniform(self._point, "u_mvp").write(gl_bytes(grow @ camera.view_projection()))
             self.ctx.viewport = (x - m, y - m, w + 2 * m, h + 2 * m)
             try:
                 self._point_vao.render(moderngl.POINTS, vertices=n)
@@ -246,7 +246,7 @@ class SpriteRenderer:
         if n:
             self._begin(self._textured, camera)
             textures.texture.use(location=0)
-            self._textured["u_textures"].value = 0
+            uniform(self._textured, "u_textures").value = 0
             self._textured_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=n)
             self.stats.record("textured", n)
         return n

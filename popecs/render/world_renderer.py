@@ -56,7 +56,8 @@ class FlatMesh(PolygonMesh):
 
 #: The ground in unit space: a square whose top edge is y = 0, placed at the ground line and scaled to cover
 #: everything on screen below it (two triangles).
-GROUND_MESH = FlatMesh(np.array([(-1, -1), (1, -1), (1, 0), (-1, 0)], np.float32), np.array([(0, 1, 2), (0, 2, 3)], np.uint32))
+GROUND_MESH = FlatMesh(np.array([(-1, -1), (1, -1), (1, 0), (-1, 0)], np.float32),
+                       np.array([(0, 1, 2), (0, 2, 3)], np.uint32))
 
 
 def interpolated_positions(world: World, alpha: float) -> np.ndarray:
@@ -90,7 +91,7 @@ class WorldRenderer:
         self.md2 = MD2Renderer(ctx, self.stats)
         self.hud = Hud(ctx, self.stats, font_size=font_size)
         bg = tuple(float(c) for c in background)
-        self.background = bg + (1.0,) if len(bg) == 3 else bg
+        self.background = (*bg, 1.0) if len(bg) == 3 else bg
         self.backdrop = backdrop
         self.view_turn = float(view_turn)  # MD2 critters turn this far toward the viewer (radians)
         self.ground = None if ground is None else tuple(ground) + ((1.0,) if len(ground) == 3 else ())

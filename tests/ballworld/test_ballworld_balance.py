@@ -111,7 +111,10 @@ def test_a_grace_period_the_first_balls_cannot_keep_is_one_line_at_the_command_l
 @pytest.mark.parametrize("lead", [0.2, 0.3, 0.4])
 @pytest.mark.parametrize("radius", [0.5, 0.65])
 def test_a_short_tap_clears_a_rolling_ball(lead, radius):
-    """Walking right into a ball rolling on the ground at full speed, a 0.1 s tap ``lead`` s before touching jumps it."""
+    """Walking right into a ball rolling on the ground at full speed.
+
+    A 0.1 s tap ``lead`` s before touching jumps it.
+    """
     tap_steps = round(0.1 / (1 / 120))
     plan = {"press": None}
 
@@ -262,7 +265,10 @@ def test_at_score_20_balls_come_faster_and_more_of_them_than_at_score_0():
 # -- scripted human-like players --------------------------------------------------------------
 
 def test_a_reactive_human_survives_much_longer_than_on_the_old_balance():
-    """Walk right, tap Up when a ball comes (0.2 s reaction, taps 0.4-0.6 s apart): the old balance killed this in ~5 s."""
+    """Walk right, tap Up when a ball comes (0.2 s reaction, taps 0.4-0.6 s apart).
+
+    The old balance killed this in ~5 s.
+    """
     survived = [play("reactive human", seed, cap=25.0).survived for seed in range(1, 7)]
     assert np.median(survived) >= 18.0, survived
 
@@ -286,7 +292,8 @@ def test_policies_are_reproducible_and_drive_the_game_through_its_input():
 
 
 def test_balance_script_prints_the_table(capsys):
-    assert balance_main(["--seeds", "2", "--cap", "2", "--policy", "idle", "--policy", "chain hopper", "--markdown"]) == 0
+    args = ["--seeds", "2", "--cap", "2", "--policy", "idle", "--policy", "chain hopper", "--markdown"]
+    assert balance_main(args) == 0
     out = capsys.readouterr().out.splitlines()
     assert out[0].startswith("| policy | games | median survival (s) | reached hoop | median score")
     assert out[2].startswith("| idle | 2 | 2.0 | 0% | 0 | 100%")

@@ -175,7 +175,10 @@ def test_game_over_at_zero_health_then_enter_restarts():
 
 
 def test_extra_balls_stay_correct_at_10000():
-    """--balls 10000: that many more balls, spread over the whole world, each one rolling, falling and leaving by the rules."""
+    """--balls 10000: that many more balls, spread over the whole world.
+
+    Each one rolls, falls and leaves by the rules.
+    """
     game = make_game(extra_balls=10_000)
     w, cols = game.world, game.world.columns
     ball_index = game.prefabs.names.index("ball")
@@ -191,7 +194,7 @@ def test_extra_balls_stay_correct_at_10000():
     lo, hi = game.config.spawners["balls"]["radius"]
     assert (r >= lo).all() and (r <= hi).all() and r.std() > 0.1  # the spawner's radius range, varied
     start_ids = cols.entity[is_ball].copy()
-    start_x = dict(zip(start_ids.tolist(), x.tolist()))
+    start_x = dict(zip(start_ids.tolist(), x.tolist(), strict=True))
     high = set(start_ids[y > 6.5].tolist())  # these cannot reach the ground in 0.5 s (at most 7/s)
 
     game.run_steps(60)  # 0.5 s, inside the grace period: no new balls from the spawner

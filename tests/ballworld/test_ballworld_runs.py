@@ -29,7 +29,7 @@ def cli(*args, timeout=600):  # a hang guard, not a speed limit
 
 def test_headless_json_is_reproducible_and_complete():
     runs = [cli("--headless", "--frames", "240", "--seed", "5", "--autopilot", "--json") for _ in range(2)]
-    for code, out, err in runs:
+    for code, _, err in runs:
         assert code == 0, err
     a, b = (json.loads(out) for _, out, _ in runs)
     assert set(a) >= SUMMARY_KEYS
@@ -58,7 +58,7 @@ def test_save_after_600_and_load_for_600_more_equals_1200(tmp_path):
 def test_bad_load_file_is_refused_with_one_message(tmp_path):
     bad = tmp_path / "junk.sav"
     bad.write_bytes(b"PK\x03\x04 this is some zip file, not a save" * 4)
-    code, out, err = cli("--headless", "--frames", "10", "--load", str(bad))
+    code, _out, err = cli("--headless", "--frames", "10", "--load", str(bad))
     assert code == 2
     assert "junk.sav" in err and "not a popecs save" in err and "Traceback" not in err
 

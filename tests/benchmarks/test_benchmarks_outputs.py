@@ -74,7 +74,7 @@ def test_a_benchmark_with_many_lines_is_split_over_panels_of_few_lines(tmp_path)
     assert all(len(spec.variants) <= MAX_LINES_PER_PANEL for spec, _ in layout.panels)
     shown = [v for spec in ballworld for v in spec.variants]
     assert sorted(shown) == [f"variant-{v:02d}" for v in range(13)]  # each line exactly once
-    assert list(ballworld[0].variants)[0] == "variant-12"  # the costliest lines first
+    assert next(iter(ballworld[0].variants)) == "variant-12"  # the costliest lines first
     assert all("of 13 lines" in spec.title for spec in ballworld)
     for text, bbox, box in layout.texts:
         assert _inside(bbox, box), (text, bbox, box)

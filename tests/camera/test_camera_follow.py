@@ -233,7 +233,7 @@ def check_subject(cam, p, radius, where) -> None:
 
 @pytest.mark.parametrize("axes,world", [("x", (0, 0, 100, 12)), ("xy", (-16, -9, 16, 9)), ("y", (0, 0, 12, 100)),
                                         ("x", (0, 0, 8, 30))])
-@pytest.mark.parametrize("size", SIZES + [(200, 200)])
+@pytest.mark.parametrize("size", [*SIZES, (200, 200)])
 def test_the_subject_is_inside_the_view_for_every_lead_zoom_and_window(axes, world, size):
     rng = np.random.default_rng(sum(size) + len(axes) + int(world[2]))
     radius = 0.4

@@ -10,7 +10,7 @@ from popecs.collisions import SweepBroadphase, brute_force_pairs, candidate_pair
 
 def as_set(i, j):
     assert (np.asarray(i) < np.asarray(j)).all(), "pairs must come as i < j"
-    pairs = list(zip(np.asarray(i).tolist(), np.asarray(j).tolist()))
+    pairs = list(zip(np.asarray(i).tolist(), np.asarray(j).tolist(), strict=True))
     assert len(pairs) == len(set(pairs)), "a pair was reported twice"
     return set(pairs)
 

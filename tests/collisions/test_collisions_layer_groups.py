@@ -15,7 +15,7 @@ KINDS = {  # name: (layer, mask) -- Ballworld's, plus self-colliding rocks
 
 
 def as_set(i, j):
-    return set(zip(np.minimum(i, j).tolist(), np.maximum(i, j).tolist()))
+    return set(zip(np.minimum(i, j).tolist(), np.maximum(i, j).tolist(), strict=True))
 
 
 def world(seed, counts, width=100.0, height=12.0):

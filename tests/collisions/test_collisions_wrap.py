@@ -12,7 +12,10 @@ from popecs.physics import Border
 Rock = tag("Rock")
 
 
-def world_with(bodies, border=Border(0, 0, 10, 6)):
+BORDER = Border(0, 0, 10, 6)
+
+
+def world_with(bodies, border=BORDER):
     world = World(border=border)
     for spec in bodies:
         world.spawn(Rock(), body=dict(max_speed=100.0, **spec))
@@ -57,7 +60,7 @@ def brute_force_wrapped(pos, r, width, height):
     d[..., 1] -= height * np.round(d[..., 1] / height)
     dist = np.hypot(d[..., 0], d[..., 1])
     hit = (dist < r[:, None] + r[None, :]) & np.triu(np.ones((len(r), len(r)), bool), 1)
-    return set(zip(*np.nonzero(hit)))
+    return set(zip(*np.nonzero(hit), strict=True))
 
 
 @settings(max_examples=40, deadline=None)
@@ -72,7 +75,7 @@ def test_wrapped_contacts_match_brute_force(seed, n):
     system = collision_plugin(world)
     system.process(0.0)
     contacts = system.last_contacts
-    got = {(int(a), int(b)) for a, b, dep in zip(contacts.i, contacts.j, contacts.depth) if dep > 0}
+    got = {(int(a), int(b)) for a, b, dep in zip(contacts.i, contacts.j, contacts.depth, strict=True) if dep > 0}
     want = {(int(a), int(b)) for a, b in brute_force_wrapped(world.columns.pos, world.columns.radius, 12, 8)}
     assert got == want
 

@@ -97,4 +97,5 @@ def test_errors_building_the_game_are_one_line(monkeypatch, capsys, error):
     assert game_main(CONFIG, ["--headless", "--frames", "3"], prog="ballworld") == 2
     out, err = capsys.readouterr()
     assert out == ""
-    assert err.strip().splitlines() == [f"ballworld: {CONFIG}: cannot build the game: Body.mass must be finite, got inf"]
+    expected = f"ballworld: {CONFIG}: cannot build the game: Body.mass must be finite, got inf"
+    assert err.strip().splitlines() == [expected]

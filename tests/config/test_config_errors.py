@@ -34,7 +34,8 @@ def broken(tmp_path, old, new, count=1):
     ("hopper.md2", "nobody.md2", "prefabs.player.sprite.model", "no file 'models/nobody.md2' in package 'content'"),
     ("radius = 0.4", "radius = -0.4", "prefabs.player.radius", "must be a number > 0, got -0.4"),
     ("bounciness = 0.9\n", "bounciness = 1.9\n", "prefabs.ball.bounciness", "must be a number in [0, 1], got 1.9"),
-    ('edge = "clamp"', 'edge = "sticky"', "prefabs.player.edge", "must be one of bounce, wrap, clamp, die, got 'sticky'"),
+    ('edge = "clamp"', 'edge = "sticky"', "prefabs.player.edge",
+     "must be one of bounce, wrap, clamp, die, got 'sticky'"),
     ('forces = ["gravity"]', 'forces = ["antigravity"]', "prefabs.player.forces", "unknown force 'antigravity'"),
     ('layer = ["ball"]', 'layer = ["balls"]', "prefabs.ball.layer", "unknown collision layer 'balls'"),
     ("walk_speed = 6.0", "walk_sped = 6.0", "prefabs.player.listener", "has no setting 'walk_sped'"),
@@ -157,7 +158,8 @@ def test_load_config_takes_no_overrides():
 
 
 def test_a_game_can_declare_its_own_actions(tmp_path):
-    path = broken(tmp_path, "[input.bindings]", '[input]\nactions = ["dash"]\n\n[input.bindings]\ndash = ["LEFT_SHIFT"]')
+    path = broken(tmp_path, "[input.bindings]",
+                  '[input]\nactions = ["dash"]\n\n[input.bindings]\ndash = ["LEFT_SHIFT"]')
     cfg = load_config(path)
     assert "dash" in cfg.actions and "dash" in cfg.key_bindings.actions
     bad = broken(tmp_path / "b", "[input.bindings]", '[input.bindings]\ndash = ["LEFT_SHIFT"]')

@@ -170,7 +170,7 @@ def test_a_content_reference_names_what_exists_when_the_file_is_missing(tmp_path
         resolve_content("content:models/hoper.md2", tmp_path, "w.toml", "prefabs.p.sprite.model")
     message = str(err.value)
     assert "'content:models/hoper.md2'" in message and "hopper.md2" in message and "hoop.md2" in message
-    with pytest.raises(ConfigError, match="'nosuchpackage'.*not an importable package"):
+    with pytest.raises(ConfigError, match=r"'nosuchpackage'.*not an importable package"):
         resolve_content("nosuchpackage:models/x.md2", tmp_path, "w.toml", "k")
 
 

@@ -71,7 +71,7 @@ class LifecycleMachine(RuleBasedStateMachine):
     def dead_handles_refuse(self):
         for h in self.dead_handles[-3:]:
             try:
-                h.position.x
+                _ = h.position.x
             except DeadEntityError:
                 continue
             raise AssertionError(f"a deleted entity's handle still reads: {h}")

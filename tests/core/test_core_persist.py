@@ -98,7 +98,7 @@ def test_missing_file_and_unsaveable_component(tmp_path):
         pass
 
     g.world.spawn(Opaque())
-    with pytest.raises(StateError, match="Opaque.*not registered"):
+    with pytest.raises(StateError, match=r"Opaque.*not registered"):
         dumps(g.world)
 
 
@@ -174,7 +174,7 @@ def test_forged_saves_with_valid_checksums_are_refused_whole(what):
     collision_plugin(other.world)
     other.run_steps(20)
     before, rows = state_digest(other.world), len(other.world.columns)
-    with pytest.raises(SaveFileError, match="forged.sav"):
+    with pytest.raises(SaveFileError, match=r"forged\.sav"):
         loads(other.world, data, game="test", where="forged.sav")
     assert state_digest(other.world) == before and len(other.world.columns) == rows
     other.run_steps(5)

@@ -7,6 +7,7 @@ import pytest
 from popecs.ecs import World
 from popecs.loop import Game
 from popecs.physics import Border, Gravity
+import itertools
 
 
 def one_body(edge="bounce", **body):
@@ -31,7 +32,7 @@ def test_bounce_keeps_bounciness_share_of_normal_speed_per_hit():
         if len(speeds) == 4:
             break
     assert speeds[0] == pytest.approx(9.0)
-    for before, after in zip(speeds, speeds[1:]):
+    for before, after in itertools.pairwise(speeds):
         assert after == pytest.approx(0.9 * before)
     assert body.velocity.y == pytest.approx(3.0)  # tangential part untouched
 

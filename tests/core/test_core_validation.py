@@ -45,11 +45,11 @@ def test_handle_setters_reject_bad_values_and_keep_old():
 
 
 def test_bad_forces_border_health():
-    with pytest.raises(ComponentValueError, match="Gravity.direction must be a non-zero vector"):
+    with pytest.raises(ComponentValueError, match=r"Gravity\.direction must be a non-zero vector"):
         Gravity(25, (0, 0))
     with pytest.raises(ComponentValueError, match="Border needs xmax > xmin"):
         Border(5, 0, 1, 1)
-    with pytest.raises(ComponentValueError, match="Health.value must be >= 0"):
+    with pytest.raises(ComponentValueError, match=r"Health\.value must be >= 0"):
         Health(value=-1)
     world = World()
     with pytest.raises(ComponentValueError, match="unknown force 'wind'"):

@@ -66,11 +66,11 @@ def merge_toml(base: str, fragment: str) -> str:
             continue
         if line.startswith("["):
             table = line
-            if table not in (l.strip() for l in lines):
+            if table not in (line.strip() for line in lines):
                 lines += ["", table]
             continue
         key = line.split("=", 1)[0].strip()
-        start = next(i for i, l in enumerate(lines) if l.strip() == table)
+        start = next(i for i, line in enumerate(lines) if line.strip() == table)
         end = next((i for i in range(start + 1, len(lines)) if lines[i].lstrip().startswith("[")), len(lines))
         section = [i for i in range(start + 1, end) if lines[i].split("=", 1)[0].strip() == key]
         if section:

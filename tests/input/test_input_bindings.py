@@ -76,13 +76,14 @@ def test_unknown_key_names_the_file_action_key_and_known_keys():
 
 
 def test_unknown_gamepad_button_and_bad_shapes():
-    with pytest.raises(BindingError, match=r"pad.toml: action 'hop' binds unknown gamepad button 'Z'.*known gamepad buttons: A"):
+    with pytest.raises(BindingError,
+                       match=r"pad\.toml: action 'hop' binds unknown gamepad button 'Z'.*known gamepad buttons: A"):
         Bindings.from_config({"gamepad": {"hop": ["Z"]}}, "pad.toml")
-    with pytest.raises(BindingError, match="pad.toml: controls.gamepad names unknown action 'jump'"):
+    with pytest.raises(BindingError, match=r"pad\.toml: controls\.gamepad names unknown action 'jump'"):
         Bindings.from_config({"gamepad": {"jump": ["A"]}}, "pad.toml")
-    with pytest.raises(BindingError, match="c.toml: action 'left' must list key names"):
+    with pytest.raises(BindingError, match=r"c\.toml: action 'left' must list key names"):
         Bindings.from_config({"left": 3}, "c.toml")
-    with pytest.raises(BindingError, match="c.toml: controls must be a table"):
+    with pytest.raises(BindingError, match=r"c\.toml: controls must be a table"):
         Bindings.from_config(["left"], "c.toml")  # type: ignore[arg-type]
 
 

@@ -129,5 +129,5 @@ def test_save_mid_hop_and_resume_gives_the_same_run(rig_factory):
 
 
 def test_bad_tunables_are_refused():
-    with pytest.raises(ValueError, match="Hopper.walk_speed"):
+    with pytest.raises(ValueError, match=r"Hopper\.walk_speed"):
         Hopper(walk_speed=-1)

@@ -68,13 +68,15 @@ def test_listener_from_config():
     h = listener_from_config({"type": "hopper", "walk_speed": 8, "hop_acceleration": 70}, "game.toml")
     assert isinstance(h, Hopper) and h.walk_speed == 8 and h.hop_acceleration == 70
     assert isinstance(listener_from_config({"type": "Scooter", "thrust": 3}), Scooter)
-    with pytest.raises(ComponentValueError, match=r"game.toml: listener type 'jumper' is unknown; known types: hopper, arrow, scooter"):
+    with pytest.raises(ComponentValueError,
+                       match=r"game\.toml: listener type 'jumper' is unknown; known types: hopper, arrow, scooter"):
         listener_from_config({"type": "jumper"}, "game.toml")
-    with pytest.raises(ComponentValueError, match=r"game.toml: listener 'hopper' has no setting 'walkspeed'; settings: walk_speed"):
+    with pytest.raises(ComponentValueError,
+                       match=r"game\.toml: listener 'hopper' has no setting 'walkspeed'; settings: walk_speed"):
         listener_from_config({"type": "hopper", "walkspeed": 6}, "game.toml")
     with pytest.raises(ComponentValueError, match=r"game.toml: Hopper.hop_time"):
         listener_from_config({"type": "hopper", "hop_time": -1}, "game.toml")
-    with pytest.raises(ComponentValueError, match="Arrow.mode"):
+    with pytest.raises(ComponentValueError, match=r"Arrow\.mode"):
         Arrow(mode="teleport")
 
 

@@ -57,7 +57,7 @@ def test_record_then_replay_gives_identical_digests(tmp_path):
 
 
 def test_replay_of_a_different_run_differs(tmp_path):
-    path, digests = record_session(tmp_path)
+    _path, digests = record_session(tmp_path)
     rig = make_rig(ScriptedInput.steps([(0, "right", 400)]), seed=11)
     rig.game.run_steps(400)
     assert state_digest(rig.world) != digests[-1]
@@ -132,9 +132,9 @@ def test_garbage_truncated_and_missing_files(tmp_path, recording):
         ReplaySource.load(recording, game="hopper-test")
     junk = tmp_path / "junk.popin"
     junk.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe")
-    with pytest.raises(ReplayError, match="junk.popin: not an input recording"):
+    with pytest.raises(ReplayError, match=r"junk\.popin: not an input recording"):
         ReplaySource.load(junk, game="hopper-test")
-    with pytest.raises(ReplayError, match="nothere.popin: cannot read the input recording"):
+    with pytest.raises(ReplayError, match=r"nothere\.popin: cannot read the input recording"):
         ReplaySource.load(tmp_path / "nothere.popin", game="hopper-test")
 
 

@@ -115,7 +115,7 @@ def test_gamepad_rejects_bad_dead_zone():
 
 def drive(rig, schedule, apply):
     """Run ``rig`` for the schedule's length; ``apply(step, actions)`` sets the fake device state first."""
-    for step, actions in enumerate(schedule):
+    for _step, actions in enumerate(schedule):
         apply(actions)
         rig.game.step()
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from popecs.md2 import DEFAULT_FPS, STANDARD_ANIMATIONS, animation_fps, derive_animations
 from popecs.md2.animations import split_frame_name
+import itertools
 
 
 def names(prefix: str, numbers) -> list[str]:
@@ -49,7 +50,7 @@ def test_standard_table_and_fps():
     assert len(STANDARD_ANIMATIONS) == 20
     spans = sorted((a, b) for a, b, _ in STANDARD_ANIMATIONS.values())
     assert spans[0][0] == 0 and spans[-1][1] == 197
-    assert all(b + 1 == c for (_, b), (c, _) in zip(spans, spans[1:]))  # contiguous, no gaps
+    assert all(b + 1 == c for (_, b), (c, _) in itertools.pairwise(spans))  # contiguous, no gaps
     assert animation_fps("run") == 10 and animation_fps("point") == 6
     assert animation_fps("crstnd") == 10 and animation_fps("crdeath") == 5  # names files use
     assert animation_fps("hover") == DEFAULT_FPS and animation_fps("hover", 12) == 12

@@ -164,7 +164,7 @@ def test_hypothesis_int32_overwrites(edits):
 
 
 def _header(data: bytes) -> dict[str, int]:
-    return dict(zip(fmt.HEADER_FIELDS, np.frombuffer(data[:fmt.HEADER_BYTES], "<i4").tolist()))
+    return dict(zip(fmt.HEADER_FIELDS, np.frombuffer(data[:fmt.HEADER_BYTES], "<i4").tolist(), strict=True))
 
 
 def _with(data: bytes, **fields: int) -> bytes:

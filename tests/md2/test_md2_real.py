@@ -125,9 +125,9 @@ def test_find_skin_by_stale_basename(tmp_path):
 def test_broken_skin_names_the_file(tmp_path):
     bad = tmp_path / "broken.pcx"
     bad.write_bytes(real_path("q2_cero_tris.pcx").read_bytes()[:200])
-    with pytest.raises(MD2Error, match="broken.pcx"):
+    with pytest.raises(MD2Error, match=r"broken\.pcx"):
         load_skin(bad)
-    with pytest.raises(MD2Error, match="missing.bmp"):
+    with pytest.raises(MD2Error, match=r"missing\.bmp"):
         load_skin(tmp_path / "missing.bmp")
 
 

@@ -22,7 +22,7 @@ def assert_same_model(a: MD2Model, b: MD2Model) -> None:
         assert x.shape == y.shape, name
         assert np.array_equal(x, y), name
     assert len(a.glcmds) == len(b.glcmds)
-    for ca, cb in zip(a.glcmds, b.glcmds):
+    for ca, cb in zip(a.glcmds, b.glcmds, strict=True):
         assert ca.kind == cb.kind
         assert np.array_equal(ca.indices, cb.indices)
         assert np.array_equal(ca.texcoords, cb.texcoords)
@@ -82,10 +82,11 @@ def test_glcmds_are_real_strips_drawing_every_triangle_with_its_winding():
 
 def test_glcmd_texcoords_match_triangle_corners():
     model = small_model(16, 8)
-    corners = {(int(v), tuple(model.texcoords[s])) for t, ts in zip(model.triangles, model.triangle_texcoords)
-               for v, s in zip(t, ts)}
+    corners = {(int(v), tuple(model.texcoords[s]))
+               for t, ts in zip(model.triangles, model.triangle_texcoords, strict=True)
+               for v, s in zip(t, ts, strict=True)}
     for cmd in model.glcmds:
-        for v, uv in zip(cmd.indices, cmd.texcoords):
+        for v, uv in zip(cmd.indices, cmd.texcoords, strict=True):
             assert (int(v), tuple(uv)) in corners
 
 
@@ -129,7 +130,8 @@ def test_interpolate():
 def test_unwelded_mesh():
     model = small_model()
     mesh = model.unwelded()
-    pairs = {(int(v), int(s)) for t, ts in zip(model.triangles, model.triangle_texcoords) for v, s in zip(t, ts)}
+    pairs = {(int(v), int(s)) for t, ts in zip(model.triangles, model.triangle_texcoords, strict=True)
+             for v, s in zip(t, ts, strict=True)}
     n = len(pairs)
     assert mesh.positions.shape == (model.num_frames, n, 3) and mesh.positions.dtype == np.float32
     assert mesh.normals.shape == (model.num_frames, n, 3) and mesh.normals.dtype == np.float32

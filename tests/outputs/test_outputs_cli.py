@@ -57,7 +57,7 @@ def gl_largest():
                                       ("shot.webp", "WEBP")])
 def test_screenshot_in_each_supported_format(tmp_path, capsys, name, fmt):
     path = tmp_path / name
-    code, out, err = play(capsys, "--frames", 3, "--screenshot", path)
+    code, _out, err = play(capsys, "--frames", 3, "--screenshot", path)
     assert code == 0, err
     with Image.open(path) as im:
         assert im.format == fmt and im.size == (1280, 720)
@@ -118,7 +118,7 @@ def test_md2_render_size_beyond_gl_is_one_line_naming_the_largest(tmp_path):
 @pytest.mark.parametrize("frames", [60, 61, 37])
 def test_gif_frame_durations_add_up_to_game_time(tmp_path, capsys, frames):
     path = tmp_path / "run.gif"
-    code, out, err = play(capsys, "--frames", frames, "--autopilot", "--record", path, "--size", "160x90")
+    code, _out, err = play(capsys, "--frames", frames, "--autopilot", "--record", path, "--size", "160x90")
     assert code == 0, err
     found = durations(path)
     assert len(found) > 1
@@ -139,7 +139,7 @@ def test_animated_recording_formats(tmp_path, capsys, name, fmt):
 
 def test_recording_to_a_folder_needs_a_trailing_slash(tmp_path, capsys):
     folder = tmp_path / "frames"
-    code, out, err = play(capsys, "--frames", 6, "--record", f"{folder}/", "--size", "64x48")
+    code, _out, err = play(capsys, "--frames", 6, "--record", f"{folder}/", "--size", "64x48")
     assert code == 0, err
     assert sorted(p.name for p in folder.iterdir()) == ["frame_00000.png", "frame_00001.png", "frame_00002.png"]
     with Image.open(folder / "frame_00000.png") as im:
@@ -177,7 +177,7 @@ def test_broken_skin_named_by_the_configuration_stops_at_start_up(tmp_path, caps
 def test_configuration_naming_no_skin_still_runs(tmp_path, capsys):
     path = broken(tmp_path, ', skin = "content:models/hopper.pcx"', "")
     code = game_main(path, ["--headless", "--frames", "3", "--screenshot", str(tmp_path / "s.png")], prog="ballworld")
-    out, err = capsys.readouterr()
+    _out, err = capsys.readouterr()
     assert code == 0, err
     assert (tmp_path / "s.png").is_file()
 

@@ -168,19 +168,20 @@ def test_player_is_on_screen_every_frame_through_hoop_walk_left_restart_and_zoom
     frame("hop left", 60)
 
     script.actions = {"right"}
-    for i in range(ZOOM_PRESSES):                 # + pressed while walking: the view keeps the player and ground
+    for _i in range(ZOOM_PRESSES):                 # + pressed while walking: the view keeps the player and ground
         cam.zoom_in()
         frame("zooming in", 3)
     script.actions = set()
     frame("zoomed in, standing", 60)
     if cam.view_rect().height > 4 * player_state(game)[1]:  # room for the player standing: the ground shows
-        assert cam.view_rect().ymin == pytest.approx(game.world.border.ymin), "zoomed in, the ground is not at the bottom"
+        assert cam.view_rect().ymin == pytest.approx(game.world.border.ymin), \
+            "zoomed in, the ground is not at the bottom"
     check_pixels(game, renderer, f"zoomed_in_{label}")
-    for i in range(ZOOM_PRESSES + 12):            # - pressed: far out
+    for _i in range(ZOOM_PRESSES + 12):            # - pressed: far out
         cam.zoom_out()
         frame("zooming out")
     check_pixels(game, renderer, f"zoomed_out_{label}")
-    for i in range(12):
+    for _i in range(12):
         cam.zoom_in()
     frame("back to the default zoom")
 

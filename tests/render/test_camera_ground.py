@@ -56,7 +56,7 @@ def test_every_row_under_the_ground_line_is_ground(make_target, size, zoom, proj
 
 
 def test_the_ground_is_one_flat_colour_and_covers_the_view_beyond_the_world_sides(make_target):
-    pixels, line, _, renderer = render(make_target, (480, 160), 0.3)
+    pixels, _line, _, renderer = render(make_target, (480, 160), 0.3)
     view = renderer.camera.view_rect()
     assert view.xmin < 0 and view.xmax > 100  # zoomed out past the world's left and right ends
     bottom = pixels[-1]

@@ -25,7 +25,7 @@ def test_pressing_plus_many_times_zooms_in_on_the_player_standing_on_the_ground(
         keys = subprocess.run(["xdotool", "key", "--delay", "60"] + ["equal"] * 20, capture_output=True,
                               text=True, timeout=60)
         assert keys.returncode == 0, keys.stderr
-        out, err = game.communicate(timeout=90)
+        _out, err = game.communicate(timeout=90)
     finally:
         if game.poll() is None:
             game.kill()

@@ -39,7 +39,7 @@ def top_row_centre(mask: np.ndarray) -> float:
 def test_model_renders_upright_and_non_empty(make_target, md2r, box):
     target = make_target(320, 180)
     mesh = md2r.upload(box, skin=two_colour_skin())
-    px, cam = render_box(target, md2r, mesh, 0, 0, 0.0)
+    px, _cam = render_box(target, md2r, mesh, 0, 0, 0.0)
     mask = lit_mask(px)
     ys, xs = np.nonzero(mask)
     assert mask.sum() > 100
