@@ -49,10 +49,12 @@ def torus(segments: int = 16, sides: int = 8, *, skin_width: int = 256, skin_hei
     i, j = grid_i.ravel(), grid_j.ravel()
 
     def vid(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        return (a % segments) * sides + (b % sides)
+        ids: np.ndarray = (a % segments) * sides + (b % sides)
+        return ids
 
     def sid(a: np.ndarray, b: np.ndarray) -> np.ndarray:  # the st grid keeps the seam column and row
-        return a * (sides + 1) + b
+        ids: np.ndarray = a * (sides + 1) + b
+        return ids
 
     a, b, c, d = vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1)
     sa, sb, sc, sd = sid(i, j), sid(i + 1, j), sid(i + 1, j + 1), sid(i, j + 1)

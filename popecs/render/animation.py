@@ -169,7 +169,7 @@ class AnimationClocks:
         """
         sid = self.animations.index(state)
         sel = np.zeros(len(self.state), dtype=bool)
-        sel[which] = True
+        sel[np.asarray(which)] = True
         changed = sel & (self.state != sid)
         self.state[changed] = sid
         self.elapsed[changed] = 0.0

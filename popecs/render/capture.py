@@ -187,7 +187,7 @@ class Recorder:
 
             h, w = rgb.shape[:2]
             size = (max(1, round(w * self.scale)), max(1, round(h * self.scale)))
-            rgb = np.asarray(Image.fromarray(np.ascontiguousarray(rgb), "RGB").resize(size, Image.BILINEAR))
+            rgb = np.asarray(Image.fromarray(np.ascontiguousarray(rgb), "RGB").resize(size, Image.Resampling.BILINEAR))
         self.frames.append(np.ascontiguousarray(rgb))
         self.times.append(float(at))
 

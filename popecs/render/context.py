@@ -144,7 +144,7 @@ def create_headless(width: int = 1280, height: int = 720) -> RenderTarget:
     and SurfaceSizeError (naming the largest allowed) when the size is too big.
     """
     try:
-        ctx = moderngl.create_standalone_context(require=GL_VERSION, backend="egl")
+        ctx = moderngl.create_standalone_context(require=GL_VERSION, backend="egl")  # type: ignore[arg-type]  # stub: dict
     except Exception as exc:  # moderngl/glcontext raise plain Exceptions here
         raise RenderContextError(
             "could not create a headless OpenGL context through EGL "
@@ -278,7 +278,7 @@ class GlfwWindow(Surface):
         if getattr(self, "window", None):
             self.ctx.release()
             self._glfw.destroy_window(self.window)
-            self.window = None
+            self.window = None  # type: ignore[assignment]  # released: the window handle is gone
             self._glfw.terminate()
 
 

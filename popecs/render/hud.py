@@ -10,6 +10,7 @@ of the text box sits there ("lt" top-left, "rt" top-right, "mm" centre ...).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -53,12 +54,22 @@ def rasterise(text: str, font: Font, color: Sequence[int] = (255, 255, 255, 255)
 
     probe = ImageDraw.Draw(Image.new("RGBA", (1, 1)))
     left, top, right, bottom = probe.multiline_textbbox((0, 0), text or " ", font=font)
-    w, h = max(1, right - left + 3), max(1, bottom - top + 3)
+    w, h = max(1, math.ceil(right - left + 3)), max(1, math.ceil(bottom - top + 3))
     img = Image.new("RGBA", (w, h), (0, 0, 0, 0))
     draw = ImageDraw.Draw(img)
     draw.multiline_text((1 - left + 1, 1 - top + 1), text, font=font, fill=shadow)
     draw.multiline_text((1 - left, 1 - top), text, font=font, fill=tuple(color))
     return np.asarray(img, dtype=np.uint8)
+
+
+def _pair(pos: Sequence[float]) -> tuple[float, float]:
+    x, y = pos
+    return x, y
+
+
+def _rgba(color: Sequence[int]) -> tuple[int, int, int, int]:
+    r, g, b, a = color
+    return r, g, b, a
 
 
 @dataclass
@@ -104,9 +115,9 @@ class Hud:
         item = self._items.get(key)
         size = int(size or self.font_size)
         if item is None:
-            item = self._items[key] = _Item(text, tuple(pos), tuple(color), size, anchor)
+            item = self._items[key] = _Item(text, _pair(pos), _rgba(color), size, anchor)
         else:
-            item.text, item.pos, item.color, item.size, item.anchor = text, tuple(pos), tuple(color), size, anchor
+            item.text, item.pos, item.color, item.size, item.anchor = text, _pair(pos), _rgba(color), size, anchor
 
     def text_size(self, text: str, size: int | None = None) -> tuple[int, int]:
         """(width, height) in pixels that ``text`` takes at font ``size`` (default: the HUD's), shadow included."""
@@ -115,7 +126,7 @@ class Hud:
         font = self._font(int(size or self.font_size))
         left, top, right, bottom = ImageDraw.Draw(Image.new("RGBA", (1, 1))).multiline_textbbox(
             (0, 0), text or " ", font=font)
-        return max(1, right - left + 3), max(1, bottom - top + 3)
+        return max(1, math.ceil(right - left + 3)), max(1, math.ceil(bottom - top + 3))
 
     def remove(self, key: str) -> None:
         """Stop showing ``key``."""
@@ -142,6 +153,7 @@ class Hud:
             item.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
             item.key = key
             self.rasterise_count += 1
+        assert item.texture is not None, "rasterised above"
         return item.texture
 
     def draw(self, viewport: tuple[int, int]) -> None:

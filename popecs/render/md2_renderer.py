@@ -55,7 +55,7 @@ def _matrix(view: Camera | np.ndarray) -> bytes:
 class MD2Mesh:
     """One model's GPU resources, shared by every instance drawn with it."""
 
-    model: object
+    model: MD2Model
     num_vertices: int
     num_frames: int
     index_count: int
@@ -209,8 +209,10 @@ class MD2Renderer:
             na, nb = um.normals[fa[i]], um.normals[fb[i]]
             vertex[:, :3] = pa + (pb - pa) * t
             vertex[:, 3:] = na + (nb - na) * t
-            mesh.cpu_vbo.orphan()
-            mesh.cpu_vbo.write(vertex)
+            vbo = mesh.cpu_vbo
+            assert vbo is not None, "made with cpu_vao above"
+            vbo.orphan()
+            vbo.write(vertex)
             uniform(prog, "u_pos").value = tuple(pos3[i])
             uniform(prog, "u_yaw").value = float(headings[i])
             uniform(prog, "u_scale").value = float(scales[i])

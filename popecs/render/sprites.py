@@ -102,7 +102,7 @@ class TextureArray:
         for img in images:
             if isinstance(img, np.ndarray):
                 img = Image.fromarray(np.ascontiguousarray(img, dtype=np.uint8))
-            layers.append(np.asarray(img.convert("RGBA").resize(size, Image.LANCZOS), dtype=np.uint8))
+            layers.append(np.asarray(img.convert("RGBA").resize(size, Image.Resampling.LANCZOS), dtype=np.uint8))
         data = np.stack(layers)
         self.layers = len(layers)
         self.texture = ctx.texture_array((size[0], size[1], self.layers), 4, data.tobytes())
@@ -137,7 +137,7 @@ class SpriteRenderer:
         self.max_point_size = float(size_range[1]) if point_circles else 0.0
         self._textured_vao = self._instanced_vao("textured", self._textured, self._quad, [("2f", "in_corner")])
         self._meshes: dict[object, tuple[moderngl.VertexArray, InstanceBuffer, int]] = {}
-        self._single = None
+        self._single: tuple[moderngl.Program, moderngl.VertexArray] | None = None
 
     # -- setup -----------------------------------------------------------------
     def _stream(self, key: str) -> InstanceBuffer:
@@ -149,8 +149,9 @@ class SpriteRenderer:
         stream = self._stream(key)
         return vertex_array(self.ctx, program, [(vbo, vattrs, False), (stream.buffer, INSTANCE_ATTRS, True)], ibo)
 
-    def _mesh_entry(self, mesh: PolygonMesh, key: object):
+    def _mesh_entry(self, mesh: PolygonMesh | None, key: object) -> tuple[moderngl.VertexArray, InstanceBuffer, int]:
         if key not in self._meshes:
+            assert mesh is not None, "the caller refuses a missing mesh that is not cached"
             vbo = self.ctx.buffer(mesh.vertex_rows().tobytes())
             ibo = self.ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype=np.uint32).tobytes())
             skey = f"mesh:{key}"
@@ -268,7 +269,7 @@ class SpriteRenderer:
         colors = np.asarray(colors, dtype=np.float64)
         colors = np.broadcast_to(colors / 255.0 if colors.dtype == np.uint8 else colors, (n, 4))
         self._begin(prog, camera)
-        u_pos, u_size, u_color = prog["u_pos"], prog["u_size"], prog["u_color"]
+        u_pos, u_size, u_color = uniform(prog, "u_pos"), uniform(prog, "u_size"), uniform(prog, "u_color")
         for i in range(n):
             u_pos.value = (positions[i, 0], positions[i, 1])
             u_size.value = radii[i]
