@@ -40,7 +40,7 @@ class Backdrop:
                        self._colors(cloud_color, n, rng, 0.0))
 
     @staticmethod
-    def _colors(color, n: int, rng: np.random.Generator, jitter: float) -> np.ndarray:
+    def _colors(color: Sequence[float], n: int, rng: np.random.Generator, jitter: float) -> np.ndarray:
         c = np.array(tuple(color) + ((1.0,) if len(color) == 3 else ()), np.float32)
         out = np.tile(c, (n, 1))
         if jitter and n:

@@ -17,11 +17,15 @@ from __future__ import annotations
 import os
 import time
 from pathlib import Path
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from popecs.render.context import Surface
+
+if TYPE_CHECKING:
+    from PIL import Image
 
 #: screenshot extension -> Pillow format
 SCREENSHOT_FORMATS = {".png": "PNG", ".jpg": "JPEG", ".jpeg": "JPEG", ".webp": "WEBP"}
@@ -41,7 +45,7 @@ def supported_recordings() -> str:
     return ".gif, .webp (animated), .png (APNG), or a folder of PNG frames (a path ending in /)"
 
 
-def screenshot_problem(path: str | os.PathLike) -> str | None:
+def screenshot_problem(path: str | os.PathLike[str]) -> str | None:
     """Why ``path`` is not a screenshot name this module can write (its extension), or None when it is."""
     suffix = Path(path).suffix.lower()
     if str(path).endswith(("/", os.sep)) or suffix not in SCREENSHOT_FORMATS:
@@ -50,7 +54,7 @@ def screenshot_problem(path: str | os.PathLike) -> str | None:
     return None
 
 
-def record_problem(path: str | os.PathLike) -> str | None:
+def record_problem(path: str | os.PathLike[str]) -> str | None:
     """Why ``path`` is not a recording this module can write (its extension), or None when it is."""
     if str(path).endswith(("/", os.sep)):
         return None
@@ -61,7 +65,7 @@ def record_problem(path: str | os.PathLike) -> str | None:
     return None
 
 
-def save_image(rgba: np.ndarray, path: str | os.PathLike) -> Path:
+def save_image(rgba: np.ndarray, path: str | os.PathLike[str]) -> Path:
     """Write an (h, w, 4) uint8 image to ``path`` in the format its extension names (JPEG as RGB)."""
     from PIL import Image
 
@@ -78,7 +82,7 @@ def save_image(rgba: np.ndarray, path: str | os.PathLike) -> Path:
     return path
 
 
-def unused_path(path: str | os.PathLike) -> Path:
+def unused_path(path: str | os.PathLike[str]) -> Path:
     """``path`` itself when no file has that name, else ``stem-2.ext``, ``stem-3.ext`` ... (the first free one)."""
     path = Path(path)
     candidate, n = path, 1
@@ -88,7 +92,8 @@ def unused_path(path: str | os.PathLike) -> Path:
     return candidate
 
 
-def screenshot(surface: Surface, path: str | os.PathLike | None = None, folder: str | os.PathLike = ".") -> Path:
+def screenshot(surface: Surface, path: str | os.PathLike[str] | None = None,
+               folder: str | os.PathLike[str] = ".") -> Path:
     """Save ``surface``'s pixels; returns the path written.
 
     With no ``path`` the file is ``folder/screenshot-<date>-<time>.png``,
@@ -123,7 +128,8 @@ def centisecond_durations(times: np.ndarray, end: float,
 def millisecond_durations(times: np.ndarray, end: float) -> np.ndarray:
     """Durations in whole milliseconds, rounded along the running total so they add up to ``end - times[0]``."""
     stamps = np.round((np.append(np.asarray(times, dtype=np.float64), end) - times[0]) * 1000.0).astype(np.int64)
-    return np.maximum(np.diff(stamps), 1)
+    durations: np.ndarray = np.maximum(np.diff(stamps), 1)
+    return durations
 
 
 class Recorder:
@@ -141,7 +147,7 @@ class Recorder:
     holds 640x360 RGB, a sixteenth of the memory of full RGBA).
     """
 
-    def __init__(self, path: str | os.PathLike, fps: float = 30.0, max_frames: int = 600, scale: float = 1.0, *,
+    def __init__(self, path: str | os.PathLike[str], fps: float = 30.0, max_frames: int = 600, scale: float = 1.0, *,
                  folder: bool | None = None) -> None:
         if not 0 < scale <= 1:
             raise ValueError(f"recording scale must be in (0, 1], got {scale!r}")
@@ -249,13 +255,13 @@ class _EncodingFrames:
     sets the bar to the position of the frame the encoder is on.
     """
 
-    def __init__(self, frames: list[np.ndarray], indices: np.ndarray, bar) -> None:
+    def __init__(self, frames: list[np.ndarray], indices: np.ndarray, bar: Any) -> None:
         self.frames, self.indices, self.bar = frames, indices, bar
 
     def __len__(self) -> int:
         return len(self.indices)
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[Image.Image]:
         from PIL import Image
 
         for done, i in enumerate(self.indices, 1):  # frame 0 (the first) is written before these
@@ -264,7 +270,7 @@ class _EncodingFrames:
         self.bar.update(self.bar.total - self.bar.n)
 
 
-def record(surface: Surface, draw_frame: Callable[[int], None], frames: int, path: str | os.PathLike,
+def record(surface: Surface, draw_frame: Callable[[int], None], frames: int, path: str | os.PathLike[str],
            fps: float = 30.0) -> Path:
     """Call ``draw_frame(i)`` for i in range(frames), grabbing each, and write them to ``path``."""
     rec = Recorder(path, fps=fps, max_frames=frames)

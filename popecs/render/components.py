@@ -7,7 +7,7 @@ animation state) so drawing reads whole columns, never per-entity Python.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -37,15 +37,15 @@ class Sprite:
     """How a critter looks: a shaded circle, a polygon, a textured quad or an animated MD2 model."""
 
     kind: str = "circle"
-    color: tuple = (1.0, 1.0, 1.0, 1.0)
+    color: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0)
     sides: int = 0
     image: str = ""
     model: str = ""
     skin: str = ""
     scale: float = 1.0
-    offset: tuple = (0.0, 0.0)
+    offset: tuple[float, float] = (0.0, 0.0)
     animation: str = "stand"
-    extra: dict = field(default_factory=dict)
+    extra: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.kind not in KIND_CODES:
@@ -64,7 +64,7 @@ def add_sprite_columns(world: World) -> None:
         world.add_column(name, spec)
 
 
-def sprite_row_values(sprite: Sprite, layer: int = 0) -> dict:
+def sprite_row_values(sprite: Sprite, layer: int = 0) -> dict[str, Any]:
     """The column values a body with ``sprite`` starts with (``layer``: texture layer or model index)."""
     return {
         "sprite_kind": KIND_CODES[sprite.kind],

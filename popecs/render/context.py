@@ -16,6 +16,7 @@ import os
 import sys
 from pathlib import Path
 from collections.abc import Callable
+from typing import Any
 
 import moderngl
 import numpy as np
@@ -92,7 +93,7 @@ class Surface:
         data = self.fbo.read(viewport=(0, 0, w, h), components=4, alignment=1)
         return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4)[::-1].copy()
 
-    def save_image(self, path: str | os.PathLike) -> Path:
+    def save_image(self, path: str | os.PathLike[str]) -> Path:
         """Write the framebuffer to ``path`` (.png, .jpg/.jpeg as RGB, .webp) and return the path."""
         from popecs.render.capture import save_image
 
@@ -247,7 +248,7 @@ class GlfwWindow(Surface):
         self._glfw.set_window_title(self.window, title)
 
     # -- input and modes -----------------------------------------------------
-    def _on_key(self, window, key: int, scancode: int, action: int, mods: int) -> None:
+    def _on_key(self, window: Any, key: int, scancode: int, action: int, mods: int) -> None:
         if self.key_callback is not None:
             self.key_callback(key, scancode, action, mods)
 
@@ -282,7 +283,7 @@ class GlfwWindow(Surface):
             self._glfw.terminate()
 
 
-def _glfw_error(glfw) -> str:
+def _glfw_error(glfw: Any) -> str:
     try:
         code, desc = glfw.get_error()
     except Exception:
@@ -293,7 +294,7 @@ def _glfw_error(glfw) -> str:
 
 
 def create_context(headless: bool | None = None, width: int = 1280, height: int = 720,
-                   title: str = "popecs", **window_options) -> Surface:
+                   title: str = "popecs", **window_options: Any) -> Surface:
     """A Surface: a window when ``headless`` is False, offscreen when True.
 
     With ``headless=None`` a window is opened when a display exists, otherwise

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 from collections.abc import Sequence
 
 import moderngl
@@ -80,7 +80,7 @@ class _Item:
     size: int
     anchor: str
     texture: moderngl.Texture | None = None
-    key: tuple | None = None
+    key: tuple[Any, ...] | None = None
 
 
 class Hud:
@@ -96,14 +96,14 @@ class Hud:
         self.stats = stats if stats is not None else RenderStats()
         self.font_size = font_size
         self.font_path = font_path
-        self._fonts: dict[int, object] = {}
+        self._fonts: dict[int, Font] = {}
         self._items: dict[str, _Item] = {}
         self.program = load_program(ctx, "hud")
         self._quad = ctx.buffer(CORNERS.tobytes())
         self._vao = ctx.vertex_array(self.program, [(self._quad, "2f", "in_corner")])
         self.rasterise_count = 0
 
-    def _font(self, size: int):
+    def _font(self, size: int) -> Font:
         if size not in self._fonts:
             self._fonts[size] = load_font(size, self.font_path)
         return self._fonts[size]
@@ -176,7 +176,7 @@ class Hud:
             self.stats.record("hud", 1)
 
 
-def _anchored(pos, size, anchor: str) -> tuple[float, float]:
+def _anchored(pos: Sequence[float], size: Sequence[float], anchor: str) -> tuple[float, float]:
     fx = {"l": 0.0, "m": 0.5, "r": 1.0}[anchor[0]]
     fy = {"t": 0.0, "m": 0.5, "b": 1.0}[anchor[1]]
     return pos[0] - fx * size[0], pos[1] - fy * size[1]

@@ -86,8 +86,8 @@ class MD2Renderer:
         self._cpu_program: moderngl.Program | None = None
 
     # -- upload ----------------------------------------------------------------
-    def upload(self, model: MD2Model, skin: str | os.PathLike | np.ndarray | None = None,
-               model_path: str | os.PathLike | None = None, *, center: bool = True) -> MD2Mesh:
+    def upload(self, model: MD2Model, skin: str | os.PathLike[str] | np.ndarray | None = None,
+               model_path: str | os.PathLike[str] | None = None, *, center: bool = True) -> MD2Mesh:
         """Send ``model`` (a popecs.md2.MD2Model) to the GPU once; returns its MD2Mesh.
 
         ``skin`` is an image array, a skin path, or None to look beside
@@ -128,7 +128,7 @@ class MD2Renderer:
                        vao=vao, stream=stream)
 
     # -- the instanced path ----------------------------------------------------
-    def _begin(self, program: moderngl.Program, mesh: MD2Mesh, view) -> None:
+    def _begin(self, program: moderngl.Program, mesh: MD2Mesh, view: Camera | np.ndarray) -> None:
         ctx = self.ctx
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"

@@ -14,14 +14,21 @@ import argparse
 import math
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from popecs.md2.model import MD2Model
+    from popecs.render.md2_renderer import MD2Mesh, MD2Renderer
 
 PROG = "popecs md2"
 
 
-def register(commands: argparse._SubParsersAction) -> None:
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``view`` and ``render`` to the ``popecs md2`` sub-parsers."""
     view = commands.add_parser("view", help="open a window that plays an MD2 model's animations")
     view.add_argument("file", help="the .md2 file")
@@ -73,7 +80,7 @@ def orbit_matrix(yaw: float, pitch: float, distance: float, aspect: float, fov: 
     return (proj @ view).astype(np.float32)
 
 
-def _load(path: str, command: str):
+def _load(path: str, command: str) -> MD2Model | None:
     import popecs.md2 as md2
 
     try:
@@ -87,7 +94,7 @@ def _load(path: str, command: str):
 UNTEXTURED_RGBA = (190, 190, 190, 255)
 
 
-def pick_skin(skin: str | None, model, model_path: str, command: str) -> str | Path | np.ndarray:
+def pick_skin(skin: str | None, model: MD2Model, model_path: str, command: str) -> str | Path | np.ndarray:
     """The skin to draw with: ``--skin``, else the one popecs.md2.find_skin finds, else an untextured grey.
 
     When no image beside the model is its skin, one line on stderr says the
@@ -106,7 +113,8 @@ def pick_skin(skin: str | None, model, model_path: str, command: str) -> str | P
     return np.full((1, 1, 4), UNTEXTURED_RGBA, dtype=np.uint8)
 
 
-def _draw_model(renderer, mesh, matrix, scale, frame_a, frame_b, blend) -> None:
+def _draw_model(renderer: MD2Renderer, mesh: MD2Mesh, matrix: np.ndarray, scale: float, frame_a: npt.ArrayLike,
+                frame_b: npt.ArrayLike, blend: npt.ArrayLike) -> None:
     renderer.draw(mesh, matrix, np.zeros((1, 3)), 0.0, scale, frame_a, frame_b, blend)
 
 
@@ -222,11 +230,11 @@ def run_view(args: argparse.Namespace) -> int:
     state = _ViewerState(anims.names, start)
     scale = 1.0 / max(model.mean_radius(), 1e-6)
 
-    def on_key(key, scancode, action, mods):
+    def on_key(key: int, scancode: int, action: int, mods: int) -> None:
         if action not in (glfw.PRESS, glfw.REPEAT):
             return
         step = 0.1
-        actions = {
+        actions: dict[int, Callable[[], object]] = {
             glfw.KEY_ESCAPE: window.close, glfw.KEY_SPACE: lambda: state.pick(state.current + 1),
             glfw.KEY_N: lambda: state.pick(state.current + 1), glfw.KEY_P: lambda: state.pick(state.current - 1),
             glfw.KEY_F: window.toggle_fullscreen, glfw.KEY_F12: lambda: print(f"saved {screenshot(window)}"),
@@ -248,17 +256,17 @@ def run_view(args: argparse.Namespace) -> int:
         elif key in (glfw.KEY_MINUS, glfw.KEY_KP_SUBTRACT):
             state.distance *= 1.1
 
-    def on_button(win, button, action, mods):
+    def on_button(win: Any, button: int, action: int, mods: int) -> None:
         state.dragging = glfw.get_cursor_pos(win) if action == glfw.PRESS else None
 
-    def on_cursor(win, x, y):
+    def on_cursor(win: Any, x: float, y: float) -> None:
         if state.dragging is not None:
             px, py = state.dragging
             state.yaw += (x - px) * 0.01
             state.pitch = float(np.clip(state.pitch + (y - py) * 0.01, -1.4, 1.4))
             state.dragging = (x, y)
 
-    def on_scroll(win, dx, dy):
+    def on_scroll(win: Any, dx: float, dy: float) -> None:
         state.distance *= 1.1 ** (-dy)
 
     window.key_callback = on_key

@@ -28,7 +28,8 @@ def checker_image(size: int = 64, cells: int = 8) -> np.ndarray:
     """An (size, size, 4) uint8 magenta/black checkerboard of ``cells`` x ``cells`` squares."""
     idx = (np.arange(size) * cells // size)
     parity = (idx[:, None] + idx[None, :]) % 2
-    return np.asarray(CHECKER_COLORS, dtype=np.uint8)[parity]
+    image: np.ndarray = np.asarray(CHECKER_COLORS, dtype=np.uint8)[parity]
+    return image
 
 
 def _warn_once(key: str, message: str) -> None:
@@ -37,7 +38,7 @@ def _warn_once(key: str, message: str) -> None:
         log.warning(message)
 
 
-def skin_problem(path: str | os.PathLike) -> str | None:
+def skin_problem(path: str | os.PathLike[str]) -> str | None:
     """Why the skin image at ``path`` can't be used (missing, corrupt, too big), or None when it loads."""
     import popecs.md2 as md2
 
@@ -48,8 +49,8 @@ def skin_problem(path: str | os.PathLike) -> str | None:
     return None
 
 
-def resolve_skin(skin: str | os.PathLike | np.ndarray | None, model: MD2Model | None = None,
-                 model_path: str | os.PathLike | None = None) -> tuple[np.ndarray, bool]:
+def resolve_skin(skin: str | os.PathLike[str] | np.ndarray | None, model: MD2Model | None = None,
+                 model_path: str | os.PathLike[str] | None = None) -> tuple[np.ndarray, bool]:
     """The skin to draw a model with: (rgba (h, w, 4) uint8, is_checker).
 
     ``skin`` may be an image array, a path, or None (then the skin beside

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import moderngl
 import numpy as np
@@ -93,7 +94,7 @@ class PolygonMesh:
 class TextureArray:
     """Images of one size stacked in a GL texture array; an instance picks its layer."""
 
-    def __init__(self, ctx: moderngl.Context, images: list, size: tuple[int, int] = (64, 64)) -> None:
+    def __init__(self, ctx: moderngl.Context, images: list[Any], size: tuple[int, int] = (64, 64)) -> None:
         from PIL import Image
 
         if not images:
@@ -145,7 +146,8 @@ class SpriteRenderer:
             self._streams[key] = InstanceBuffer(self.ctx, ROW_FLOATS)
         return self._streams[key]
 
-    def _instanced_vao(self, key, program, vbo, vattrs, ibo=None) -> moderngl.VertexArray:
+    def _instanced_vao(self, key: str, program: moderngl.Program, vbo: moderngl.Buffer, vattrs: list[tuple[str, str]],
+                       ibo: moderngl.Buffer | None = None) -> moderngl.VertexArray:
         stream = self._stream(key)
         return vertex_array(self.ctx, program, [(vbo, vattrs, False), (stream.buffer, INSTANCE_ATTRS, True)], ibo)
 
@@ -168,7 +170,8 @@ class SpriteRenderer:
         if "u_pixel" in program:
             uniform(program, "u_pixel").value = camera.pixel_size()
 
-    def _fill(self, key: str, positions, sizes, colors, rotations=None, layers=None) -> int:
+    def _fill(self, key: str, positions: npt.ArrayLike, sizes: npt.ArrayLike, colors: npt.ArrayLike,
+              rotations: npt.ArrayLike | None = None, layers: npt.ArrayLike | None = None) -> int:
         positions = np.asarray(positions)
         if positions.ndim != 2 or positions.shape[1] != 2:
             raise ValueError(f"positions must be (N, 2), got shape {positions.shape}")

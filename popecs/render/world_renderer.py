@@ -8,6 +8,7 @@ the same however many critters there are.
 """
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -69,7 +70,7 @@ def interpolated_positions(world: World, alpha: float) -> np.ndarray:
     delta = pos - prev
     b = world.border
     jump = (np.abs(delta[:, 0]) > 0.5 * b.width) | (np.abs(delta[:, 1]) > 0.5 * b.height)
-    out = prev + delta * alpha
+    out: np.ndarray = prev + delta * alpha
     if jump.any():
         out[jump] = pos[jump]
     return out
@@ -143,7 +144,8 @@ class WorldRenderer:
                                       cols.color[rows], cols.heading[rows])
 
     @staticmethod
-    def _batches(key: np.ndarray, src: np.ndarray, mine: np.ndarray):
+    def _batches(key: np.ndarray, src: np.ndarray,
+                 mine: np.ndarray) -> Iterator[tuple[int, np.ndarray, np.ndarray]]:
         """(key value, instance indices, their column rows) for each value of ``key`` among ``mine``'s instances."""
         idx = np.flatnonzero(mine)
         if not len(idx):
@@ -173,7 +175,8 @@ class WorldRenderer:
 
     def screenshot(self, path: str | Path) -> Path:
         """Save what was last drawn as a PNG."""
-        return self.surface.save_png(path)
+        saved: Path = self.surface.save_png(path)
+        return saved
 
     def release(self) -> None:
         """Free GPU resources."""
