@@ -115,7 +115,7 @@ def _headless_size_problem(args: argparse.Namespace) -> str | None:
     try:
         import moderngl
 
-        ctx = moderngl.create_standalone_context(require=330, backend="egl")  # type: ignore[arg-type]  # stub: dict
+        ctx = moderngl.create_standalone_context(require=330, backend="egl")  # type: ignore[arg-type]  # moderngl-stubs: **settings: dict
     except Exception:  # no EGL: the run itself says so when it makes its surface
         return None
     try:

@@ -145,7 +145,7 @@ def create_headless(width: int = 1280, height: int = 720) -> RenderTarget:
     and SurfaceSizeError (naming the largest allowed) when the size is too big.
     """
     try:
-        ctx = moderngl.create_standalone_context(require=GL_VERSION, backend="egl")  # type: ignore[arg-type]  # stub: dict
+        ctx = moderngl.create_standalone_context(require=GL_VERSION, backend="egl")  # type: ignore[arg-type]  # moderngl-stubs: **settings: dict
     except Exception as exc:  # moderngl/glcontext raise plain Exceptions here
         raise RenderContextError(
             "could not create a headless OpenGL context through EGL "
