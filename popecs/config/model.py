@@ -18,7 +18,9 @@ GAME = {
     "title": Field("str", "popecs game", doc="window title"),
     "seed": Field("int", 0, doc="seed of the world's random numbers (--seed overrides it)", low=0, high=2**63 - 1),
     "step": Field("positive", 1.0 / 120.0, doc="fixed simulation step, seconds (1e-4 to 0.1)", low=1e-4, high=0.1),
-    "max_frame": Field("positive", 0.25, doc="longest frame time fed to the clock, seconds (a slow frame runs at most this much game time)"),
+    "max_frame": Field("positive", 0.25,
+                       doc="longest frame time fed to the clock, seconds (a slow frame runs at most this much game "
+                           "time)"),
     "rules": Field("str", "", doc="module with setup(game) and optional step(game)"),
     "window": Field("vec2", [1280, 720], doc="window size in pixels (each 1 to 16384)", low=1, high=16384),
     "background": Field("color", [0.08, 0.09, 0.14], doc="colour behind everything"),
@@ -36,7 +38,8 @@ WORLD = {
 CAMERA = {
     "zoom": Field("positive", 1.0, doc="Pop's zoom: shows 1/zoom of the default 0.75 of the world (0.001 to 1000)",
                   low=1e-3, high=1e3),
-    "projection": Field("str", "ortho", choices=("ortho", "perspective"), doc="flat (ortho) or perspective view of the same rectangle"),
+    "projection": Field("str", "ortho", choices=("ortho", "perspective"),
+                        doc="flat (ortho) or perspective view of the same rectangle"),
     "track": Field("bool", True, doc="follow the player"),
     "margin": Field("unit", 0.85, doc="the player's body (and the lead point) stay within this central part of "
                                        "the view, where the world's border allows"),
@@ -60,8 +63,10 @@ SPRITE = {
                   doc="how it is drawn (none: invisible)"),
     "color": Field("color", [1.0, 1.0, 1.0, 1.0], doc="fill colour (tints a texture or MD2 skin)"),
     "sides": Field("int", 0, doc="polygon sides (at least 3 for kind = \"polygon\")"),
-    "image": Field("str", "", doc="texture image: a path relative to the configuration, or content:PATH for bundled files"),
-    "model": Field("str", "", doc="MD2 model: a path relative to the configuration, or content:models/NAME.md2 (bundled)"),
+    "image": Field("str", "",
+                   doc="texture image: a path relative to the configuration, or content:PATH for bundled files"),
+    "model": Field("str", "",
+                   doc="MD2 model: a path relative to the configuration, or content:models/NAME.md2 (bundled)"),
     "skin": Field("str", "", doc="MD2 skin path; default: found beside the model"),
     "scale": Field("positive", 1.0, doc="drawn size relative to the radius"),
     "offset": Field("vec2", [0.0, 0.0], doc="drawing offset in world units"),
@@ -71,7 +76,8 @@ SPRITE = {
 HEALTH = {
     "value": Field("nonneg", 5.0, doc="health at spawn (at most maximum)"),
     "maximum": Field("positive", 5.0, doc="most health it can have"),
-    "safe_wait": Field("nonneg", 0.3, doc="seconds after a hit during which further damage is ignored (Pop's safe-wait)"),
+    "safe_wait": Field("nonneg", 0.3,
+                       doc="seconds after a hit during which further damage is ignored (Pop's safe-wait)"),
 }
 
 PREFAB = {
@@ -88,12 +94,15 @@ PREFAB = {
     "forces": Field("list[str]", [], doc="names of the [forces] that act on it"),
     "layer": Field("list[str]", [], doc="collision layers this prefab is on (none: it meets nothing)"),
     "collides_with": Field("list[str]", [], doc="collision layers it collides with (without [collision].layers, all)"),
-    "tags": Field("list[str]", [], doc="tag components it gets (\"Player\", or your own, such as \"Coin\" for tag(\"Coin\")); rules name them"),
+    "tags": Field("list[str]", [],
+                  doc="tag components it gets (\"Player\", or your own, such as \"Coin\" for tag(\"Coin\")); rules "
+                      "name them"),
     "velocity": Field("vec2", [0.0, 0.0], doc="velocity at spawn"),
     "heading": Field("number", 0.0, doc="heading at spawn, radians (0: facing +x)"),
     "health": Field("table", {}, doc="a Health component: see [prefabs.NAME.health] (absent: none)"),
     "score": Field("bool", False, doc="gets Score and Counters components (the player's score)"),
-    "listener": Field("table", {}, doc="a listener that moves it from input: see [prefabs.NAME.listener] (absent: none)"),
+    "listener": Field("table", {},
+                      doc="a listener that moves it from input: see [prefabs.NAME.listener] (absent: none)"),
     "sprite": Field("table", {}, doc="how it is drawn: see [prefabs.NAME.sprite] (absent: not drawn)"),
 }
 
@@ -129,7 +138,9 @@ BACKDROP = {
 HUD = {
     "show_fps": Field("bool", True, doc="show frames per second"),
     "show_profile": Field("bool", False, doc="show per-system timings (as --profile does)"),
-    "fields": Field("list[str]", ["score", "health"], doc="status fields shown on the HUD and in the --json summary's report (checked against the game's status())"),
+    "fields": Field("list[str]", ["score", "health"],
+                    doc="status fields shown on the HUD and in the --json summary's report (checked against the "
+                        "game's status())"),
 }
 
 INPUT = {

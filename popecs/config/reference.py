@@ -119,20 +119,20 @@ def _number(x: float) -> str:
 
 def _type_words(field: Field) -> str:
     """The type in words: the checker's own phrase, or with bounds ``an integer from 0 to 1000000``."""
-    if field.low is None and field.high is None or field.kind not in _BOUNDED_NOUNS:
+    if (field.low is None and field.high is None) or field.kind not in _BOUNDED_NOUNS:
         return _CHECKS[field.kind][1]
     noun = _BOUNDED_NOUNS[field.kind]
     if field.low is not None and field.high is not None:
         return f"{noun} from {_number(field.low)} to {_number(field.high)}"
-    return f"{noun} >= {_number(field.low)}" if field.low is not None else f"{noun} <= {_number(field.high)}"
+    if field.low is not None:
+        return f"{noun} >= {_number(field.low)}"
+    assert field.high is not None  # the first test returned when both are None
+    return f"{noun} <= {_number(field.high)}"
 
 
 def field_doc(table: str, key: str, field: Field) -> KeyDoc:
     """The documentation of one schema Field of ``table``."""
-    if field.kind == "any":
-        kind = ANY_TYPES.get((table, key), "anything (see its meaning)")
-    else:
-        kind = _type_words(field)
+    kind = ANY_TYPES.get((table, key), "anything (see its meaning)") if field.kind == "any" else _type_words(field)
     if field.required:
         default = "required"
     elif (table, key) in DERIVED_DEFAULTS:
@@ -172,7 +172,12 @@ def _settings_table(path: str, variant: str, cls: type, docs: dict[str, str], sk
     for f in dataclasses.fields(cls):
         if not f.init or f.name.startswith("_") or f.name in skip:
             continue
-        default = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
+        if f.default is not dataclasses.MISSING:
+            default = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            default = f.default_factory()
+        else:  # a setting with no default is required: the listener/force constructors refuse it missing
+            raise TypeError(f"{cls.__name__}.{f.name} has no default: document it as required")
         if default is None:  # an optional setting that is off unless given (e.g. the hopper's ground)
             kind, shown = ("a number" if "float" in str(f.type) else "a value"), "absent"
         else:

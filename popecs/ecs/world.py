@@ -13,7 +13,8 @@ tests) never see each other's entities.
 from __future__ import annotations
 
 import itertools
-from typing import TYPE_CHECKING, Any, Iterator
+from typing import TYPE_CHECKING, Any
+from collections.abc import Iterator
 
 import esper
 import numpy as np
@@ -46,10 +47,10 @@ class World:
         self.rng = np.random.default_rng(self.seed)
         self.time = 0.0
         self.step_count = 0
-        self.forces: dict[str, "Force"] = {}
+        self.forces: dict[str, Force] = {}
         self.resources: dict[str, Any] = {}
         self._refs: dict[int, RowRef] = {}
-        self._spawn_queue: list[tuple[tuple, BodySpec | None, Any]] = []
+        self._spawn_queue: list[tuple[tuple[Any, ...], BodySpec | None, Any]] = []
         self._delete_queue: dict[int, None] = {}
         self._state_hooks: dict[str, tuple[Any, Any]] = {}
         self.activate()
@@ -101,7 +102,7 @@ class World:
         self._state_hooks[name] = (get, put)
 
     # -- forces ---------------------------------------------------------------
-    def add_force(self, name: str, force: "Force") -> int:
+    def add_force(self, name: str, force: Force) -> int:
         """Register a force under ``name``; bodies opt in through ``BodySpec.forces``. Returns its bit."""
         from popecs.physics.forces import Force
 
@@ -120,7 +121,7 @@ class World:
         return {name: i for i, name in enumerate(self.forces)}
 
     # -- entities -------------------------------------------------------------
-    def spawn(self, *components: Any, body: BodySpec | dict | None = None) -> int:
+    def spawn(self, *components: Any, body: BodySpec | dict[str, Any] | None = None) -> int:
         """Create an entity now with ``components`` and, if ``body`` is given, a row of hot state."""
         spec = self._as_spec(body)
         values = None
@@ -137,7 +138,7 @@ class World:
                 esper.add_component(entity, handle_type(ref))
         return entity
 
-    def spawn_later(self, *components: Any, body: BodySpec | dict | None = None, then: Any = None) -> None:
+    def spawn_later(self, *components: Any, body: BodySpec | dict[str, Any] | None = None, then: Any = None) -> None:
         """Ask for an entity to be created at the next flush. ``then(entity)`` runs after it exists.
 
         The body is validated now, so a bad request fails where it was made.
@@ -283,7 +284,7 @@ class World:
         self._refs[entity].row = new_row
 
     @staticmethod
-    def _as_spec(body: BodySpec | dict | None) -> BodySpec | None:
+    def _as_spec(body: BodySpec | dict[str, Any] | None) -> BodySpec | None:
         if body is None or isinstance(body, BodySpec):
             return body
         if isinstance(body, dict):

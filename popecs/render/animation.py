@@ -97,7 +97,7 @@ class AnimationSet:
         self.loop = np.array([a.loop for a in animations], dtype=bool)
 
     @classmethod
-    def for_model(cls, model: MD2Model, default_fps: float = DEFAULT_FPS) -> "AnimationSet":
+    def for_model(cls, model: MD2Model, default_fps: float = DEFAULT_FPS) -> AnimationSet:
         """Game states (stand, run, jump, pain, death ...) plus every named range of ``model``.
 
         Ranges come from ``model.animations`` (derived from frame names);
@@ -169,7 +169,7 @@ class AnimationClocks:
         """
         sid = self.animations.index(state)
         sel = np.zeros(len(self.state), dtype=bool)
-        sel[which] = True
+        sel[np.asarray(which)] = True
         changed = sel & (self.state != sid)
         self.state[changed] = sid
         self.elapsed[changed] = 0.0

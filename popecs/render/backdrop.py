@@ -5,7 +5,7 @@ world's columns or RNG, and so never changes the simulation or its digest.
 """
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -40,7 +40,7 @@ class Backdrop:
                        self._colors(cloud_color, n, rng, 0.0))
 
     @staticmethod
-    def _colors(color, n: int, rng: np.random.Generator, jitter: float) -> np.ndarray:
+    def _colors(color: Sequence[float], n: int, rng: np.random.Generator, jitter: float) -> np.ndarray:
         c = np.array(tuple(color) + ((1.0,) if len(color) == 3 else ()), np.float32)
         out = np.tile(c, (n, 1))
         if jitter and n:
@@ -57,7 +57,7 @@ class Backdrop:
         floor = self.border.ymin if floor is None else float(floor)
         ctx = sprites.ctx
         x, y, w, h = ctx.viewport
-        rows_below = int(round(h - float(camera.world_to_screen((0.0, floor))[1])))  # pixel rows under the floor
+        rows_below = round(h - float(camera.world_to_screen((0.0, floor))[1]))  # pixel rows under the floor
         if rows_below >= h:
             return  # the whole view is under the ground
         previous = ctx.scissor

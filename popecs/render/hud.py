@@ -10,21 +10,23 @@ of the text box sits there ("lt" top-left, "rt" top-right, "mm" centre ...).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Sequence, Union
+from typing import TYPE_CHECKING, Any
+from collections.abc import Sequence
 
 import moderngl
 import numpy as np
 
-from popecs.render.shaders import load_program
+from popecs.render.shaders import load_program, uniform
 from popecs.render.stats import RenderStats
 
 if TYPE_CHECKING:
     from PIL import ImageFont
 
     #: a font Pillow can draw with (a TrueType font, or its built-in bitmap font)
-    Font = Union[ImageFont.FreeTypeFont, ImageFont.ImageFont]
+    Font = ImageFont.FreeTypeFont | ImageFont.ImageFont
 
 FONT_CANDIDATES = (
     "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf",
@@ -52,12 +54,22 @@ def rasterise(text: str, font: Font, color: Sequence[int] = (255, 255, 255, 255)
 
     probe = ImageDraw.Draw(Image.new("RGBA", (1, 1)))
     left, top, right, bottom = probe.multiline_textbbox((0, 0), text or " ", font=font)
-    w, h = max(1, right - left + 3), max(1, bottom - top + 3)
+    w, h = max(1, math.ceil(right - left + 3)), max(1, math.ceil(bottom - top + 3))
     img = Image.new("RGBA", (w, h), (0, 0, 0, 0))
     draw = ImageDraw.Draw(img)
     draw.multiline_text((1 - left + 1, 1 - top + 1), text, font=font, fill=shadow)
     draw.multiline_text((1 - left, 1 - top), text, font=font, fill=tuple(color))
     return np.asarray(img, dtype=np.uint8)
+
+
+def _pair(pos: Sequence[float]) -> tuple[float, float]:
+    x, y = pos
+    return x, y
+
+
+def _rgba(color: Sequence[int]) -> tuple[int, int, int, int]:
+    r, g, b, a = color
+    return r, g, b, a
 
 
 @dataclass
@@ -68,7 +80,7 @@ class _Item:
     size: int
     anchor: str
     texture: moderngl.Texture | None = None
-    key: tuple | None = None
+    key: tuple[Any, ...] | None = None
 
 
 class Hud:
@@ -84,14 +96,14 @@ class Hud:
         self.stats = stats if stats is not None else RenderStats()
         self.font_size = font_size
         self.font_path = font_path
-        self._fonts: dict[int, object] = {}
+        self._fonts: dict[int, Font] = {}
         self._items: dict[str, _Item] = {}
         self.program = load_program(ctx, "hud")
         self._quad = ctx.buffer(CORNERS.tobytes())
         self._vao = ctx.vertex_array(self.program, [(self._quad, "2f", "in_corner")])
         self.rasterise_count = 0
 
-    def _font(self, size: int):
+    def _font(self, size: int) -> Font:
         if size not in self._fonts:
             self._fonts[size] = load_font(size, self.font_path)
         return self._fonts[size]
@@ -103,9 +115,9 @@ class Hud:
         item = self._items.get(key)
         size = int(size or self.font_size)
         if item is None:
-            item = self._items[key] = _Item(text, tuple(pos), tuple(color), size, anchor)
+            item = self._items[key] = _Item(text, _pair(pos), _rgba(color), size, anchor)
         else:
-            item.text, item.pos, item.color, item.size, item.anchor = text, tuple(pos), tuple(color), size, anchor
+            item.text, item.pos, item.color, item.size, item.anchor = text, _pair(pos), _rgba(color), size, anchor
 
     def text_size(self, text: str, size: int | None = None) -> tuple[int, int]:
         """(width, height) in pixels that ``text`` takes at font ``size`` (default: the HUD's), shadow included."""
@@ -114,7 +126,7 @@ class Hud:
         font = self._font(int(size or self.font_size))
         left, top, right, bottom = ImageDraw.Draw(Image.new("RGBA", (1, 1))).multiline_textbbox(
             (0, 0), text or " ", font=font)
-        return max(1, right - left + 3), max(1, bottom - top + 3)
+        return max(1, math.ceil(right - left + 3)), max(1, math.ceil(bottom - top + 3))
 
     def remove(self, key: str) -> None:
         """Stop showing ``key``."""
@@ -141,6 +153,7 @@ class Hud:
             item.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
             item.key = key
             self.rasterise_count += 1
+        assert item.texture is not None, "rasterised above"
         return item.texture
 
     def draw(self, viewport: tuple[int, int]) -> None:
@@ -149,8 +162,8 @@ class Hud:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        self.program["u_viewport"].value = (float(viewport[0]), float(viewport[1]))
-        self.program["u_texture"].value = 0
+        uniform(self.program, "u_viewport").value = (float(viewport[0]), float(viewport[1]))
+        uniform(self.program, "u_texture").value = 0
         for item in self._items.values():
             if not item.text:
                 continue
@@ -158,12 +171,12 @@ class Hud:
             w, h = tex.size
             x, y = _anchored(item.pos, (w, h), item.anchor)
             tex.use(location=0)
-            self.program["u_rect"].value = (float(round(x)), float(round(y)), float(w), float(h))
+            uniform(self.program, "u_rect").value = (float(round(x)), float(round(y)), float(w), float(h))
             self._vao.render(moderngl.TRIANGLE_STRIP)
             self.stats.record("hud", 1)
 
 
-def _anchored(pos, size, anchor: str) -> tuple[float, float]:
+def _anchored(pos: Sequence[float], size: Sequence[float], anchor: str) -> tuple[float, float]:
     fx = {"l": 0.0, "m": 0.5, "r": 1.0}[anchor[0]]
     fy = {"t": 0.0, "m": 0.5, "b": 1.0}[anchor[1]]
     return pos[0] - fx * size[0], pos[1] - fy * size[1]

@@ -7,7 +7,7 @@ Shader sources live beside this module in ``glsl/<name>.vert.glsl`` and
 """
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 
 import moderngl
@@ -25,6 +25,14 @@ class ShaderError(RuntimeError):
         self.log = log
 
 
+def uniform(program: moderngl.Program, name: str) -> moderngl.Uniform:
+    """The uniform ``name`` of ``program`` (a TypeError if that member is an attribute or a block instead)."""
+    member = program[name]
+    if not isinstance(member, moderngl.Uniform):
+        raise TypeError(f"shader member {name!r} is a {type(member).__name__}, not a uniform")
+    return member
+
+
 def compile_program(ctx: moderngl.Context, name: str, vertex: str, fragment: str,
                     geometry: str | None = None) -> moderngl.Program:
     """Compile and link a program; on failure raise ShaderError naming ``name``."""
@@ -34,13 +42,14 @@ def compile_program(ctx: moderngl.Context, name: str, vertex: str, fragment: str
         raise ShaderError(name, str(exc)) from exc
 
 
-@lru_cache(maxsize=None)
+@cache
 def shader_source(filename: str) -> str:
     """The text of ``glsl/<filename>`` shipped with the package, its includes expanded."""
     try:
         text = resources.files(GLSL_PACKAGE).joinpath(GLSL_FOLDER, filename).read_text(encoding="utf-8")
     except FileNotFoundError as exc:
-        raise ShaderError(filename, f"shader source file {GLSL_FOLDER}/{filename} is missing from {GLSL_PACKAGE}") from exc
+        raise ShaderError(filename,
+                          f"shader source file {GLSL_FOLDER}/{filename} is missing from {GLSL_PACKAGE}") from exc
     lines = []
     for line in text.splitlines():
         stripped = line.strip()

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import moderngl
 import numpy as np
@@ -32,7 +33,7 @@ import numpy.typing as npt
 
 from popecs.camera import Camera, gl_bytes
 from popecs.render.buffers import InstanceBuffer, vertex_array
-from popecs.render.shaders import load_program
+from popecs.render.shaders import load_program, uniform
 from popecs.render.stats import RenderStats
 
 ROW_FLOATS = 9
@@ -63,7 +64,7 @@ class PolygonMesh:
     triangles: np.ndarray
 
     @classmethod
-    def regular(cls, sides: int) -> "PolygonMesh":
+    def regular(cls, sides: int) -> PolygonMesh:
         """A regular ``sides``-gon of circumradius 1, one vertex pointing along +x."""
         if sides < 3:
             raise ValueError(f"a regular polygon needs at least 3 sides, got {sides}")
@@ -72,7 +73,7 @@ class PolygonMesh:
         return cls.from_outline(outline)
 
     @classmethod
-    def from_outline(cls, outline: np.ndarray) -> "PolygonMesh":
+    def from_outline(cls, outline: np.ndarray) -> PolygonMesh:
         """A fan from the centroid over a star-shaped outline of (k, 2) points, in order."""
         outline = np.asarray(outline, dtype=np.float32)
         if outline.ndim != 2 or outline.shape[1] != 2 or len(outline) < 3:
@@ -93,7 +94,7 @@ class PolygonMesh:
 class TextureArray:
     """Images of one size stacked in a GL texture array; an instance picks its layer."""
 
-    def __init__(self, ctx: moderngl.Context, images: list, size: tuple[int, int] = (64, 64)) -> None:
+    def __init__(self, ctx: moderngl.Context, images: list[Any], size: tuple[int, int] = (64, 64)) -> None:
         from PIL import Image
 
         if not images:
@@ -102,7 +103,7 @@ class TextureArray:
         for img in images:
             if isinstance(img, np.ndarray):
                 img = Image.fromarray(np.ascontiguousarray(img, dtype=np.uint8))
-            layers.append(np.asarray(img.convert("RGBA").resize(size, Image.LANCZOS), dtype=np.uint8))
+            layers.append(np.asarray(img.convert("RGBA").resize(size, Image.Resampling.LANCZOS), dtype=np.uint8))
         data = np.stack(layers)
         self.layers = len(layers)
         self.texture = ctx.texture_array((size[0], size[1], self.layers), 4, data.tobytes())
@@ -137,7 +138,7 @@ class SpriteRenderer:
         self.max_point_size = float(size_range[1]) if point_circles else 0.0
         self._textured_vao = self._instanced_vao("textured", self._textured, self._quad, [("2f", "in_corner")])
         self._meshes: dict[object, tuple[moderngl.VertexArray, InstanceBuffer, int]] = {}
-        self._single = None
+        self._single: tuple[moderngl.Program, moderngl.VertexArray] | None = None
 
     # -- setup -----------------------------------------------------------------
     def _stream(self, key: str) -> InstanceBuffer:
@@ -145,12 +146,14 @@ class SpriteRenderer:
             self._streams[key] = InstanceBuffer(self.ctx, ROW_FLOATS)
         return self._streams[key]
 
-    def _instanced_vao(self, key, program, vbo, vattrs, ibo=None) -> moderngl.VertexArray:
+    def _instanced_vao(self, key: str, program: moderngl.Program, vbo: moderngl.Buffer, vattrs: list[tuple[str, str]],
+                       ibo: moderngl.Buffer | None = None) -> moderngl.VertexArray:
         stream = self._stream(key)
         return vertex_array(self.ctx, program, [(vbo, vattrs, False), (stream.buffer, INSTANCE_ATTRS, True)], ibo)
 
-    def _mesh_entry(self, mesh: PolygonMesh, key: object):
+    def _mesh_entry(self, mesh: PolygonMesh | None, key: object) -> tuple[moderngl.VertexArray, InstanceBuffer, int]:
         if key not in self._meshes:
+            assert mesh is not None, "the caller refuses a missing mesh that is not cached"
             vbo = self.ctx.buffer(mesh.vertex_rows().tobytes())
             ibo = self.ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype=np.uint32).tobytes())
             skey = f"mesh:{key}"
@@ -163,11 +166,12 @@ class SpriteRenderer:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        program["u_mvp"].write(gl_bytes(camera.view_projection()))
+        uniform(program, "u_mvp").write(gl_bytes(camera.view_projection()))
         if "u_pixel" in program:
-            program["u_pixel"].value = camera.pixel_size()
+            uniform(program, "u_pixel").value = camera.pixel_size()
 
-    def _fill(self, key: str, positions, sizes, colors, rotations=None, layers=None) -> int:
+    def _fill(self, key: str, positions: npt.ArrayLike, sizes: npt.ArrayLike, colors: npt.ArrayLike,
+              rotations: npt.ArrayLike | None = None, layers: npt.ArrayLike | None = None) -> int:
         positions = np.asarray(positions)
         if positions.ndim != 2 or positions.shape[1] != 2:
             raise ValueError(f"positions must be (N, 2), got shape {positions.shape}")
@@ -199,7 +203,7 @@ class SpriteRenderer:
             x, y, w, h = self.ctx.viewport
             m = int(np.ceil(size_px / 2)) + 1
             grow = np.diag([w / (w + 2.0 * m), h / (h + 2.0 * m), 1.0, 1.0])
-            self._point["u_mvp"].write(gl_bytes(grow @ camera.view_projection()))
+            uniform(self._point, "u_mvp").write(gl_bytes(grow @ camera.view_projection()))
             self.ctx.viewport = (x - m, y - m, w + 2 * m, h + 2 * m)
             try:
                 self._point_vao.render(moderngl.POINTS, vertices=n)
@@ -246,7 +250,7 @@ class SpriteRenderer:
         if n:
             self._begin(self._textured, camera)
             textures.texture.use(location=0)
-            self._textured["u_textures"].value = 0
+            uniform(self._textured, "u_textures").value = 0
             self._textured_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=n)
             self.stats.record("textured", n)
         return n
@@ -268,7 +272,7 @@ class SpriteRenderer:
         colors = np.asarray(colors, dtype=np.float64)
         colors = np.broadcast_to(colors / 255.0 if colors.dtype == np.uint8 else colors, (n, 4))
         self._begin(prog, camera)
-        u_pos, u_size, u_color = prog["u_pos"], prog["u_size"], prog["u_color"]
+        u_pos, u_size, u_color = uniform(prog, "u_pos"), uniform(prog, "u_size"), uniform(prog, "u_color")
         for i in range(n):
             u_pos.value = (positions[i, 0], positions[i, 1])
             u_size.value = radii[i]

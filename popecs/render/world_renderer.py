@@ -8,6 +8,7 @@ the same however many critters there are.
 """
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -56,7 +57,8 @@ class FlatMesh(PolygonMesh):
 
 #: The ground in unit space: a square whose top edge is y = 0, placed at the ground line and scaled to cover
 #: everything on screen below it (two triangles).
-GROUND_MESH = FlatMesh(np.array([(-1, -1), (1, -1), (1, 0), (-1, 0)], np.float32), np.array([(0, 1, 2), (0, 2, 3)], np.uint32))
+GROUND_MESH = FlatMesh(np.array([(-1, -1), (1, -1), (1, 0), (-1, 0)], np.float32),
+                       np.array([(0, 1, 2), (0, 2, 3)], np.uint32))
 
 
 def interpolated_positions(world: World, alpha: float) -> np.ndarray:
@@ -68,7 +70,7 @@ def interpolated_positions(world: World, alpha: float) -> np.ndarray:
     delta = pos - prev
     b = world.border
     jump = (np.abs(delta[:, 0]) > 0.5 * b.width) | (np.abs(delta[:, 1]) > 0.5 * b.height)
-    out = prev + delta * alpha
+    out: np.ndarray = prev + delta * alpha
     if jump.any():
         out[jump] = pos[jump]
     return out
@@ -90,7 +92,7 @@ class WorldRenderer:
         self.md2 = MD2Renderer(ctx, self.stats)
         self.hud = Hud(ctx, self.stats, font_size=font_size)
         bg = tuple(float(c) for c in background)
-        self.background = bg + (1.0,) if len(bg) == 3 else bg
+        self.background = (*bg, 1.0) if len(bg) == 3 else bg
         self.backdrop = backdrop
         self.view_turn = float(view_turn)  # MD2 critters turn this far toward the viewer (radians)
         self.ground = None if ground is None else tuple(ground) + ((1.0,) if len(ground) == 3 else ())
@@ -142,7 +144,8 @@ class WorldRenderer:
                                       cols.color[rows], cols.heading[rows])
 
     @staticmethod
-    def _batches(key: np.ndarray, src: np.ndarray, mine: np.ndarray):
+    def _batches(key: np.ndarray, src: np.ndarray,
+                 mine: np.ndarray) -> Iterator[tuple[int, np.ndarray, np.ndarray]]:
         """(key value, instance indices, their column rows) for each value of ``key`` among ``mine``'s instances."""
         idx = np.flatnonzero(mine)
         if not len(idx):
@@ -172,7 +175,8 @@ class WorldRenderer:
 
     def screenshot(self, path: str | Path) -> Path:
         """Save what was last drawn as a PNG."""
-        return self.surface.save_png(path)
+        saved: Path = self.surface.save_png(path)
+        return saved
 
     def release(self) -> None:
         """Free GPU resources."""

@@ -30,7 +30,7 @@ def parse_reference(text: str) -> dict[str, dict[str, dict[str, str]]]:
     """heading -> key -> {type, default, allowed, meaning}, read from the Markdown tables."""
     tables: dict[str, dict[str, dict[str, str]]] = {}
     sections = HEADING.split(text)
-    for heading, body in zip(sections[1::2], sections[2::2]):
+    for heading, body in zip(sections[1::2], sections[2::2], strict=True):
         rows: dict[str, dict[str, str]] = {}
         for line in body.splitlines():
             if not line.startswith("| `"):
@@ -38,7 +38,7 @@ def parse_reference(text: str) -> dict[str, dict[str, dict[str, str]]]:
             cells = [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
             assert len(cells) == 5, f"{heading}: a row without 5 cells: {line}"
             key = cells[0].strip("`")
-            rows[key] = dict(zip(("type", "default", "allowed", "meaning"), cells[1:]))
+            rows[key] = dict(zip(("type", "default", "allowed", "meaning"), cells[1:], strict=True))
         assert rows, f"the reference's table {heading!r} has no rows"
         tables[heading] = rows
     return tables

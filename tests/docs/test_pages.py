@@ -28,7 +28,8 @@ REPO = Path(__file__).resolve().parents[2]
 DOCS = REPO / "docs"
 #: pages whose blocks run elsewhere (the guide: tests/docs/test_guide.py) or that have none to run
 ELSEWHERE = {"guide.md"}
-FENCE = re.compile(r"(?:<!-- norun: (?P<why>[^>]+?) -->\n)?^ *```(?P<lang>[\w{}-]*)(?: [^\n]*)?\n(?P<body>.*?)^ *```", re.S | re.M)
+FENCE = re.compile(r"(?:<!-- norun: (?P<why>[^>]+?) -->\n)?^ *```(?P<lang>[\w{}-]*)(?: [^\n]*)?\n(?P<body>.*?)^ *```",
+                   re.S | re.M)
 MINIMAL = '[game]\nname = "page"\n\n[world]\nwidth = 40.0\nheight = 20.0\n'
 PAGES = sorted(p.relative_to(DOCS).as_posix() for p in DOCS.rglob("*.md")
                if "_build" not in p.parts and "_readme_snippets" not in p.parts and p.name not in ELSEWHERE)

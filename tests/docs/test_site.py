@@ -199,7 +199,8 @@ def test_each_game_page_has_a_picture_controls_and_rules(site):
         assert "Controls" in text and "Rules" in text
         images = [src for attribute, src in page.links if attribute == "img.src"]
         picture = next(src for src in images if src.endswith(f"{game}.png"))
-        assert (site / "games" / picture).resolve().read_bytes() == (REPO / "docs" / "images" / f"{game}.png").read_bytes()
+        committed = (REPO / "docs" / "images" / f"{game}.png").read_bytes()
+        assert (site / "games" / picture).resolve().read_bytes() == committed
 
 
 def test_the_api_reference_covers_every_module(site):

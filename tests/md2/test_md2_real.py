@@ -67,7 +67,7 @@ def test_real_model_arrays_are_sane(name):
     assert m.positions.dtype == np.float32 and np.isfinite(m.positions).all()
     assert np.allclose(np.linalg.norm(m.normals, axis=2), 1, atol=1e-3)
     assert m.triangles.max() < m.num_vertices and m.triangle_texcoords.max() < len(m.texcoords)
-    assert -0.01 <= m.texcoords.min() and m.texcoords.max() <= 1.01
+    assert m.texcoords.min() >= -0.01 and m.texcoords.max() <= 1.01
     lo, hi = m.bounding_box()
     assert np.all(lo < hi) and 0 < m.mean_radius() < np.linalg.norm(hi - lo)
     mesh = m.unwelded()
@@ -125,9 +125,9 @@ def test_find_skin_by_stale_basename(tmp_path):
 def test_broken_skin_names_the_file(tmp_path):
     bad = tmp_path / "broken.pcx"
     bad.write_bytes(real_path("q2_cero_tris.pcx").read_bytes()[:200])
-    with pytest.raises(MD2Error, match="broken.pcx"):
+    with pytest.raises(MD2Error, match=r"broken\.pcx"):
         load_skin(bad)
-    with pytest.raises(MD2Error, match="missing.bmp"):
+    with pytest.raises(MD2Error, match=r"missing\.bmp"):
         load_skin(tmp_path / "missing.bmp")
 
 

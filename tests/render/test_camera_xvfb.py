@@ -37,7 +37,7 @@ def test_pressing_plus_many_times_zooms_in_on_the_player_standing_on_the_ground(
         keys = subprocess.run(["xdotool", "key", "--delay", "60"] + ["equal"] * 20 + ["sleep", "1", "key", "Escape"],
                               capture_output=True, text=True, timeout=600)
         assert keys.returncode == 0, keys.stderr
-        out, err = game.communicate(timeout=600)  # a hang guard, not a speed limit
+        _out, err = game.communicate(timeout=600)  # a hang guard, not a speed limit
     finally:
         if game.poll() is None:
             game.kill()
