@@ -162,5 +162,6 @@ def test_flag_conflicts_and_late_write_failures_are_one_line():
     assert code == 2 and "--replay and --record-input" in err
     code, _, err = cli("--headless", "--frames", "0", "--record", "/tmp/never.gif")
     assert code == 2 and "at least one frame" in err
+    # a folder no file can be made in is found out before the run (not after it, as a late write failure)
     code, _, err = cli("--headless", "--frames", "3", "--save", "/proc/popecs-test.sav")
-    assert code == 1 and "could not be written" in err and "Traceback" not in err
+    assert code == 2 and "folder /proc is not writable" in err and "Traceback" not in err
