@@ -24,6 +24,39 @@ contact therefore fires enter once. Each rule gets each contact at most once
 per step. A rule whose two types are the same (Ball with Ball) gets the pair
 once, lower entity id as ``entity_a``.
 
+**Bulk handlers.** ``on(..., bulk=True)`` registers ``handler(world, events)``
+instead: once a step per rule (and only if it has events), with *all* of
+the step's events of that rule as a :class:`ContactEvents` -- arrays of the
+a and b entities, their column rows, the normals and depths, in pair-key
+order (what a Bevy system reading an event queue, or a pymunk
+``post_solve`` over a whole arbiter list, would want)::
+
+    def bounce_counts(world, events):          # 2,000 Ball-Ball contacts: one call
+        hits = world.columns.column("hits")
+        np.add.at(hits, events.row_a, 1)
+        np.add.at(hits, events.row_b, 1)
+
+    game.collisions.on_stay(Ball, Ball, bounce_counts, bulk=True)
+
+The one-pair form is a thin convenience over the bulk one: the system
+builds the same batch and calls ``handler(world, contact)`` for each of its
+events in turn, skipping an event whose entity an earlier call of the batch
+put up for deletion. A bulk handler gets the batch as it was when its call
+began (no event of an entity already pending delete); within the batch an
+entity may appear more than once (a ball touching two balls), so a handler
+that deletes should deduplicate (``np.unique(events.entity_b)``) or accept
+that. For rules of different phases and rules registered earlier, order is
+the same in both forms: exits, then enters, then stays; within a phase rule
+by rule in registration order, each rule's events by pair key.
+
+**Walls.** The static walls are a kind too: ``on(Ball, Wall, fn)`` (``Wall``
+from :mod:`popecs.collisions.walls`) fires enter / stay / exit for a body
+and a wall the way it does for two bodies. The wall side's "entity" is the
+wall's index in ``collisions.walls`` (its row is -1); the normal points
+from the body to the wall (a ball on a floor gets (0, -1)), the depth is
+how far the body's box went into the wall this step (negative: a gap within
+the skin of a contact that keeps touching).
+
 Handlers change the world through the deferred lifecycle: damage with
 ``Health.damage(amount, world.time)`` (Pop's 0.3 s safe-wait), score, and
 ``world.delete_later`` / ``world.spawn_later``, applied at the step's flush.
@@ -33,9 +66,11 @@ either: a consumed ball just goes).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Literal, Union
+from typing import Any, Callable, Iterator, Literal, Union
 
 import numpy as np
+
+from popecs.collisions.walls import Wall
 
 Phase = Literal["enter", "stay", "exit"]
 PHASES: tuple[str, ...] = ("enter", "stay", "exit")
@@ -63,17 +98,80 @@ class Contact:
     type_b: type
 
 
-Handler = Callable[["object", Contact], object]
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a
+
+
+class ContactEvents:
+    """All of one step's events of one rule, as arrays: what a ``bulk=True`` handler gets.
+
+    ``entity_a[k]`` has the rule's first type and ``entity_b[k]`` its second
+    (for a rule with :class:`~popecs.collisions.walls.Wall`, the wall side
+    holds wall indices); ``row_a`` / ``row_b`` are their column rows when
+    the batch was made (-1 for a wall), so ``world.columns.pos[events.row_b]``
+    are the b positions. ``normal`` (k, 2) points from a to b, ``depth``
+    (k,) is ``r_a + r_b - distance`` (negative: a gap). The arrays are read-only
+    and sorted by pair key. ``len(events)``, ``events[k]`` (a
+    :class:`Contact`) and ``for contact in events`` work too.
+    """
+
+    __slots__ = ("phase", "type_a", "type_b", "entity_a", "entity_b", "row_a", "row_b", "normal", "depth")
+
+    def __init__(self, phase: str, type_a: type, type_b: type, entity_a: np.ndarray, entity_b: np.ndarray,
+                 row_a: np.ndarray, row_b: np.ndarray, normal: np.ndarray, depth: np.ndarray) -> None:
+        self.phase = phase
+        self.type_a = type_a
+        self.type_b = type_b
+        self.entity_a = _frozen(np.asarray(entity_a, dtype=np.int64))
+        self.entity_b = _frozen(np.asarray(entity_b, dtype=np.int64))
+        self.row_a = _frozen(np.asarray(row_a, dtype=np.intp))
+        self.row_b = _frozen(np.asarray(row_b, dtype=np.intp))
+        self.normal = _frozen(np.asarray(normal, dtype=np.float64).reshape(-1, 2))
+        self.depth = _frozen(np.asarray(depth, dtype=np.float64))
+
+    def __len__(self) -> int:
+        return len(self.entity_a)
+
+    def __getitem__(self, k: int) -> Contact:
+        nx, ny = self.normal[k]
+        return Contact(int(self.entity_a[k]), int(self.entity_b[k]), (float(nx), float(ny)), float(self.depth[k]),
+                       self.phase, self.type_a, self.type_b)
+
+    def __iter__(self) -> Iterator[Contact]:
+        normals = self.normal.tolist()
+        for a, b, n, d in zip(self.entity_a.tolist(), self.entity_b.tolist(), normals, self.depth.tolist()):
+            yield Contact(a, b, (n[0], n[1]), d, self.phase, self.type_a, self.type_b)
+
+    def select(self, which: np.ndarray) -> "ContactEvents":
+        """The events picked by a boolean mask or an index array, as a new batch."""
+        return ContactEvents(self.phase, self.type_a, self.type_b, self.entity_a[which], self.entity_b[which],
+                             self.row_a[which], self.row_b[which], self.normal[which], self.depth[which])
+
+    def __repr__(self) -> str:
+        return (f"ContactEvents({self.phase} {self.type_a.__name__}-{self.type_b.__name__}, "
+                f"{len(self)} events)")
+
+
+Handler = Callable[[Any, Contact], object]
+#: a ``bulk=True`` handler: ``handler(world, events)``
+BulkHandler = Callable[[Any, ContactEvents], object]
 #: what :meth:`HandlerRegistry.on` returns: the handler, or (called without one) a decorator
-HandlerOrDecorator = Union[Handler, Callable[[Handler], Handler]]
+HandlerOrDecorator = Union[Handler, BulkHandler, Callable[[Callable], Callable]]
 
 
 class CollisionHandlerError(RuntimeError):
-    """A collision handler raised. Names the pair, the types, the phase and the handler; ``__cause__`` is the original."""
+    """A collision handler raised. Names the pair, the types, the phase and the handler; ``__cause__`` is the original.
+
+    For a one-pair handler ``entity_a`` / ``entity_b`` are the pair it was
+    called with; for a bulk handler they are the batch's first pair and
+    ``events`` is the whole batch (None for one-pair handlers).
+    """
 
     def __init__(self, message: str, *, entity_a: int, entity_b: int, type_a: type, type_b: type,
-                 phase: str, handler: Handler) -> None:
+                 phase: str, handler: Callable, events: ContactEvents | None = None) -> None:
         super().__init__(message)
+        self.events = events
         self.entity_a = entity_a
         self.entity_b = entity_b
         self.type_a = type_a
@@ -84,12 +182,16 @@ class CollisionHandlerError(RuntimeError):
 
 @dataclass(frozen=True)
 class Rule:
-    """One registration: call ``handler`` in ``phase`` for contacts of a ``type_a`` with a ``type_b``."""
+    """One registration: call ``handler`` in ``phase`` for contacts of a ``type_a`` with a ``type_b``.
+
+    ``bulk``: the handler takes the whole step's :class:`ContactEvents` at once.
+    """
 
     type_a: type
     type_b: type
     phase: str
-    handler: Handler
+    handler: Callable
+    bulk: bool = False
 
 
 def _name(obj: object) -> str:
@@ -106,9 +208,9 @@ class HandlerRegistry:
     def __init__(self) -> None:
         self._rules: list[Rule] = []
 
-    def on(self, type_a: type, type_b: type, handler: Handler | None = None, *,
-           phase: Phase = "enter") -> HandlerOrDecorator:
-        """Register ``handler(world, contact)`` for contacts of a ``type_a`` with a ``type_b``.
+    def on(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+           phase: Phase = "enter", bulk: bool = False) -> HandlerOrDecorator:
+        """Register ``handler(world, contact)`` (or, ``bulk=True``, ``handler(world, events)``) for a pair of kinds.
 
         Without ``handler`` returns a decorator. Returns the handler.
         """
@@ -117,29 +219,35 @@ class HandlerRegistry:
         for label, t in (("first", type_a), ("second", type_b)):
             if not isinstance(t, type):
                 raise TypeError(f"collision rule's {label} component type must be a class, got {t!r}")
+        if type_a is Wall and type_b is Wall:
+            raise TypeError("a collision rule cannot be Wall with Wall: walls are static and never meet each other")
         if handler is None:
-            def decorate(fn: Handler) -> Handler:
-                return self.on(type_a, type_b, fn, phase=phase)
+            def decorate(fn: Callable) -> Callable:
+                self.on(type_a, type_b, fn, phase=phase, bulk=bulk)
+                return fn
             return decorate
         if not callable(handler):
             raise TypeError(f"collision handler for {type_a.__name__} with {type_b.__name__} must be callable, "
                             f"got {handler!r}")
-        self._rules.append(Rule(type_a, type_b, phase, handler))
+        self._rules.append(Rule(type_a, type_b, phase, handler, bool(bulk)))
         return handler
 
-    def on_enter(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
+    def on_enter(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+                 bulk: bool = False) -> HandlerOrDecorator:
         """Register for the first step a pair touches."""
-        return self.on(type_a, type_b, handler, phase="enter")
+        return self.on(type_a, type_b, handler, phase="enter", bulk=bulk)
 
-    def on_stay(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
+    def on_stay(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+                bulk: bool = False) -> HandlerOrDecorator:
         """Register for every step a pair keeps touching after its enter."""
-        return self.on(type_a, type_b, handler, phase="stay")
+        return self.on(type_a, type_b, handler, phase="stay", bulk=bulk)
 
-    def on_exit(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
+    def on_exit(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+                bulk: bool = False) -> HandlerOrDecorator:
         """Register for the first step a pair no longer touches."""
-        return self.on(type_a, type_b, handler, phase="exit")
+        return self.on(type_a, type_b, handler, phase="exit", bulk=bulk)
 
-    def remove(self, handler: Handler) -> int:
+    def remove(self, handler: Callable) -> int:
         """Unregister every rule calling ``handler``; returns how many were removed."""
         before = len(self._rules)
         self._rules = [r for r in self._rules if r.handler is not handler]
@@ -156,6 +264,11 @@ class HandlerRegistry:
 
     def __len__(self) -> int:
         return len(self._rules)
+
+    @property
+    def uses_walls(self) -> bool:
+        """Whether some rule has the Wall kind on one side (then wall contacts are tracked)."""
+        return any(r.type_a is Wall or r.type_b is Wall for r in self._rules)
 
 
 def pair_keys(entity_i: np.ndarray, entity_j: np.ndarray) -> np.ndarray:

@@ -24,21 +24,21 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass, fields
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Callable
 
 import esper
 import numpy as np
 
 from popecs.collisions.broadphase import SweepBroadphase
-from popecs.collisions.handlers import (CollisionHandlerError, Contact, ContactTracker, Handler, HandlerOrDecorator,
-                                        HandlerRegistry, Phase, Rule, _name, pair_keys, split_key)
+from popecs.collisions.handlers import (CollisionHandlerError, ContactEvents, ContactTracker, HandlerOrDecorator,
+                                        HandlerRegistry, Phase, Rule, _name, pair_keys)
 from popecs.collisions.narrowphase import Contacts, circle_contacts
 from popecs.collisions.response import resolve
-from popecs.collisions.walls import Wall, Walls
+from popecs.collisions.walls import Wall, WallHits, Walls
 from popecs.collisions.wrap import minimum_image, real_pairs
 from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
-from popecs.ecs.esper_internals import entities_with
+from popecs.ecs.esper_internals import component_index_token, entities_with
 from popecs.ecs.system import System
 from popecs.physics.border import WRAP, apply_edges, wrap_ghosts
 
@@ -100,21 +100,30 @@ class CollisionSystem(System):
         self.walls = Walls()
         self.broadphase = SweepBroadphase()
         self.tracker = ContactTracker()
+        self.wall_tracker = ContactTracker()  # (entity << 32) | wall index, while a rule names Wall
+        self.kinds = KindIndex()
         self.stats = CollisionStats()
         self.last_contacts = Contacts.empty()
         world.add_state_hook("collisions.touching", self._touching_state, self._restore_touching)
 
     def _touching_state(self) -> list[int]:
-        """The pairs touching after the last step (pair keys), for save files and digests."""
-        return self.tracker.active.tolist()
+        """The pairs touching after the last step, for save files and digests.
+
+        Body pairs as their pair keys; body-wall pairs as ``-1 - key`` (so a
+        game without wall rules saves exactly what it always did).
+        """
+        return self.tracker.active.tolist() + (-1 - self.wall_tracker.active).tolist()
 
     def _restore_touching(self, keys: list[int] | None) -> None:
+        every = np.array(sorted(keys or []), dtype=np.int64)
         self.tracker = ContactTracker()
-        self.tracker.active = np.array(sorted(keys or []), dtype=np.int64)
+        self.tracker.active = every[every >= 0]
+        self.wall_tracker = ContactTracker()
+        self.wall_tracker.active = np.sort(-1 - every[every < 0])
 
     # -- registration ------------------------------------------------------------
-    def on(self, type_a: type, type_b: type, handler: Handler | None = None, *,
-           phase: Phase = "enter") -> HandlerOrDecorator:
+    def on(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+           phase: Phase = "enter", bulk: bool = False) -> HandlerOrDecorator:
         """Call ``handler(world, contact)`` when a ``type_a`` entity and a ``type_b`` entity touch.
 
         ``contact.entity_a`` has ``type_a``, ``contact.entity_b`` has ``type_b``.
@@ -123,27 +132,36 @@ class CollisionSystem(System):
         ever meet if each one's ``collides_with`` names a layer the other is on;
         a configured game checks that at start-up. Without ``handler`` returns
         a decorator; otherwise returns ``handler``.
+
+        ``bulk=True``: call ``handler(world, events)`` once a step with all of
+        the rule's events as a :class:`~popecs.collisions.handlers.ContactEvents`
+        (arrays of entities, rows, normals, depths): the form for rules that
+        can see thousands of contacts. Either kind may be
+        :class:`~popecs.collisions.walls.Wall` (the static walls).
         """
-        return self._registry.on(type_a, type_b, handler, phase=phase)
+        return self._registry.on(type_a, type_b, handler, phase=phase, bulk=bulk)
 
-    def on_enter(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
+    def on_enter(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+                 bulk: bool = False) -> HandlerOrDecorator:
         """Register a handler for the first step a pair touches."""
-        return self._registry.on_enter(type_a, type_b, handler)
+        return self._registry.on_enter(type_a, type_b, handler, bulk=bulk)
 
-    def on_stay(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
+    def on_stay(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+                bulk: bool = False) -> HandlerOrDecorator:
         """Register a handler for every later step a pair keeps touching."""
-        return self._registry.on_stay(type_a, type_b, handler)
+        return self._registry.on_stay(type_a, type_b, handler, bulk=bulk)
 
-    def on_exit(self, type_a: type, type_b: type, handler: Handler | None = None) -> HandlerOrDecorator:
+    def on_exit(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+                bulk: bool = False) -> HandlerOrDecorator:
         """Register a handler for the step a pair stops touching."""
-        return self._registry.on_exit(type_a, type_b, handler)
+        return self._registry.on_exit(type_a, type_b, handler, bulk=bulk)
 
     @property
     def rules(self) -> tuple[Rule, ...]:
         """Every registered rule (type_a, type_b, phase, handler), in registration order."""
         return self._registry.rules
 
-    def remove(self, handler: Handler) -> int:
+    def remove(self, handler: Callable) -> int:
         """Unregister every rule calling ``handler``; returns how many were removed."""
         return self._registry.remove(handler)
 
@@ -172,6 +190,8 @@ class CollisionSystem(System):
         tracking = len(self._registry) > 0
         if not tracking:
             self.tracker = ContactTracker()
+        if not (tracking and self._registry.uses_walls):
+            self.wall_tracker = ContactTracker()
         skin = self.skin if tracking else 0.0
         pos, vel, radius = cols.pos, cols.vel, cols.radius
 
@@ -225,7 +245,9 @@ class CollisionSystem(System):
 
     # -- handlers -----------------------------------------------------------------
     def _dispatch(self, contacts: Contacts, overlapping: np.ndarray) -> None:
+        """Tell enter / stay / exit apart, then give each rule its batch of events (bulk, or pair by pair)."""
         world, stats = self.world, self.stats
+        world.activate()
         entity = world.columns.entity
         ei, ej = entity[contacts.i], entity[contacts.j]
         keys = pair_keys(ei, ej)
@@ -235,90 +257,270 @@ class CollisionSystem(System):
         entered, stayed, exited = self.tracker.update(keys[idx])
         entered, stayed = idx[entered], idx[stayed]
         stats.enters, stats.stays, stats.exits = len(entered), len(stayed), len(exited)
-        by_phase = {p: self._registry.for_phase(p) for p in ("enter", "stay", "exit")}
-        world.activate()
-        # (phase, key, contact index or -1) in a fixed order: exits, enters, stays, each by pair key;
-        # only pairs that some rule of the phase may match reach Python
-        events: list[tuple[str, int, int]] = []
-        for phase, phase_keys, where in (("exit", exited, None), ("enter", keys[entered], entered),
-                                         ("stay", keys[stayed], stayed)):
-            rules = by_phase[phase]
-            if not rules or len(phase_keys) == 0:
+        bodies = {"exit": self._exit_table(exited), "enter": _contact_table("enter", contacts, ei, ej, keys, entered),
+                  "stay": _contact_table("stay", contacts, ei, ej, keys, stayed)}
+        walls = self._wall_tables() if self._registry.uses_walls else None
+        # exits, then enters, then stays; within a phase rule by rule (registration order); events by pair key
+        todo = [(rule, walls[phase] if walls is not None and _is_wall_rule(rule) else bodies[phase])
+                for phase in ("exit", "enter", "stay") for rule in self._registry.for_phase(phase)]
+        todo = [(rule, table) for rule, table in todo if len(table.key) and not (table.wall and walls is None)]
+        for n, (rule, table) in enumerate(todo):
+            events, chosen = self._batch(rule, table)
+            if events is None:
                 continue
-            keep = _may_match(rules, phase_keys)
-            chosen = phase_keys[keep].tolist()
-            at = where[keep].tolist() if where is not None else [-1] * len(chosen)
-            events += [(phase, k, c) for k, c in zip(chosen, at)]
-        for n, (phase, key, c) in enumerate(events):
             try:
-                self._deliver(phase, key, c, contacts, ei, by_phase[phase])
-            except CollisionHandlerError:
-                self._put_back(events[n + 1:])
-                raise
+                if rule.bulk:
+                    stats.handler_calls += 1
+                    self._call_bulk(rule, events)
+                else:
+                    self._call_each(rule, events, table, chosen)
+            except _Undelivered as cut:
+                self._put_back([(table, chosen[cut.start:])] + [(t, _matching(self.kinds, r, t)) for r, t in todo[n + 1:]])
+                raise cut.error from cut.error.__cause__
 
-    def _deliver(self, phase: str, key: int, c: int, contacts: Contacts, ei: np.ndarray, rules) -> None:
+    def _batch(self, rule: Rule, table: "_PairTable") -> tuple[ContactEvents | None, np.ndarray]:
+        """The rule's events in ``table`` (none of an entity pending delete now), and their indices in it."""
+        forward, chosen = _match(self.kinds, rule, table)
+        if len(chosen):
+            pending = _pending_ids(self.world)
+            if len(pending):
+                alive = ~np.isin(table.lo[chosen], pending)
+                if not table.wall:
+                    alive &= ~np.isin(table.hi[chosen], pending)
+                forward, chosen = forward[alive], chosen[alive]
+        if len(chosen) == 0:
+            return None, chosen
+        lo, hi, rlo, rhi = table.lo[chosen], table.hi[chosen], table.row_lo[chosen], table.row_hi[chosen]
+        sign = np.where(forward, 1.0, -1.0)[:, None]
+        events = ContactEvents(table.phase, rule.type_a, rule.type_b, np.where(forward, lo, hi), np.where(forward, hi, lo),
+                               np.where(forward, rlo, rhi), np.where(forward, rhi, rlo), table.normal[chosen] * sign,
+                               table.depth[chosen])
+        return events, chosen
+
+    def _call_bulk(self, rule: Rule, events: ContactEvents) -> None:
+        try:
+            rule.handler(self.world, events)
+        except Exception as exc:
+            a, b = int(events.entity_a[0]), int(events.entity_b[0])
+            error = CollisionHandlerError(
+                f"collision {events.phase} bulk handler {_name(rule.handler)} for {rule.type_a.__name__} with "
+                f"{rule.type_b.__name__} ({len(events)} events, the first {rule.type_a.__name__} entity {a} with "
+                f"{rule.type_b.__name__} entity {b}) raised {type(exc).__name__}: {exc}",
+                entity_a=a, entity_b=b, type_a=rule.type_a, type_b=rule.type_b, phase=events.phase,
+                handler=rule.handler, events=events)
+            error.__cause__ = exc
+            raise _Undelivered(error, len(events)) from exc
+
+    def _call_each(self, rule: Rule, events: ContactEvents, table: "_PairTable", chosen: np.ndarray) -> None:
+        """The one-pair form over a batch: one call per event, skipping entities an earlier call put up for deletion."""
         world, stats = self.world, self.stats
-        lo, hi = split_key(key)
-        if phase == "exit" and not (world.exists(lo) and world.exists(hi)):
-            return  # a deleted entity gets no further events
-        for rule in rules:
-            if world.pending_delete(lo) or world.pending_delete(hi):
-                return
-            if esper.has_component(lo, rule.type_a) and esper.has_component(hi, rule.type_b):
-                a, b = lo, hi
-            elif esper.has_component(hi, rule.type_a) and esper.has_component(lo, rule.type_b):
-                a, b = hi, lo
-            else:
+        wall_a, wall_b = rule.type_a is Wall, rule.type_b is Wall
+        for k, contact in enumerate(events):
+            a, b = contact.entity_a, contact.entity_b
+            if (not wall_a and world.pending_delete(a)) or (not wall_b and world.pending_delete(b)):
                 continue
-            normal, depth = self._geometry(a, b, c, contacts, ei)
-            contact = Contact(a, b, normal, depth, phase, rule.type_a, rule.type_b)
             stats.handler_calls += 1
             try:
                 rule.handler(world, contact)
             except Exception as exc:
-                raise CollisionHandlerError(
-                    f"collision {phase} handler {_name(rule.handler)} for {rule.type_a.__name__} entity {a} "
-                    f"with {rule.type_b.__name__} entity {b} raised {type(exc).__name__}: {exc}",
-                    entity_a=a, entity_b=b, type_a=rule.type_a, type_b=rule.type_b, phase=phase,
-                    handler=rule.handler) from exc
+                error = CollisionHandlerError(
+                    f"collision {contact.phase} handler {_name(rule.handler)} for {rule.type_a.__name__} "
+                    f"{'wall' if wall_a else 'entity'} {a} with {rule.type_b.__name__} "
+                    f"{'wall' if wall_b else 'entity'} {b} raised {type(exc).__name__}: {exc}",
+                    entity_a=a, entity_b=b, type_a=rule.type_a, type_b=rule.type_b, phase=contact.phase,
+                    handler=rule.handler)
+                error.__cause__ = exc
+                raise _Undelivered(error, k + 1) from exc
 
-    def _geometry(self, a: int, b: int, c: int, contacts: Contacts, ei: np.ndarray) -> tuple[tuple[float, float], float]:
-        """Normal from a to b and depth: from the contact found this step, or (exits) from positions now."""
-        if c >= 0:
-            nx, ny = contacts.normal[c]
-            if int(ei[c]) != a:
-                nx, ny = -nx, -ny
-            return (float(nx), float(ny)), float(contacts.depth[c])
+    def _exit_table(self, exited: np.ndarray) -> "_PairTable":
+        """Pairs that parted, both still alive, with their normal and depth from the positions now."""
+        lo, hi = exited >> 32, exited & 0xFFFFFFFF
+        row_lo, row_hi = self._rows_of(lo), self._rows_of(hi)
+        keep = (row_lo >= 0) & (row_hi >= 0)  # a deleted entity gets no further events
+        lo, hi, row_lo, row_hi, key = lo[keep], hi[keep], row_lo[keep], row_hi[keep], exited[keep]
+        cols = self.world.columns
+        d = cols.pos[row_hi] - cols.pos[row_lo]
+        dist = np.hypot(d[:, 0], d[:, 1])
+        normal = np.tile([1.0, 0.0], (len(key), 1))
+        apart = dist > 0
+        normal[apart] = d[apart] / dist[apart, None]
+        return _PairTable("exit", lo, hi, row_lo, row_hi, normal, cols.radius[row_lo] + cols.radius[row_hi] - dist,
+                          key)
+
+    def _rows_of(self, entities: np.ndarray) -> np.ndarray:
+        """Column rows of body entities (-1 for one with no row), from an index cached with the kinds'."""
+        cols = self.world.columns
+        order, sorted_ids = self.kinds.rows(cols.entity)
+        if len(sorted_ids) == 0:
+            return np.full(len(entities), -1, dtype=np.intp)
+        at = np.minimum(np.searchsorted(sorted_ids, entities), len(sorted_ids) - 1)
+        return np.where(sorted_ids[at] == entities, order[at], -1).astype(np.intp)
+
+    def _wall_tables(self) -> dict[str, "_PairTable"]:
+        """This step's body-wall contacts by phase: the walls' hits, plus touching pairs kept within the skin."""
         world = self.world
         cols = world.columns
-        ra, rb = world.row_of(a), world.row_of(b)
-        d = cols.pos[rb] - cols.pos[ra]
-        dist = float(np.hypot(d[0], d[1]))
-        normal = (float(d[0] / dist), float(d[1] / dist)) if dist > 0 else (1.0, 0.0)
-        return normal, float(cols.radius[ra] + cols.radius[rb] - dist)
+        entity = cols.entity
+        walls = self.walls
+        hits = walls.last_hits if len(walls) else WallHits.empty()
+        hit_keys = (entity[hits.row].astype(np.int64) << 32) | hits.wall.astype(np.int64)
+        hit_keys, first = np.unique(hit_keys, return_index=True)  # a body resolved twice on one wall: the first hit
+        rows, wall, normal, depth = hits.row[first], hits.wall[first], hits.normal[first], hits.depth[first]
+        was = self.wall_tracker.active
+        kept = was[~np.isin(was, hit_keys, assume_unique=True)]
+        k_rows, k_walls = self._rows_of(kept >> 32), (kept & 0xFFFFFFFF).astype(np.intp)
+        valid = (k_rows >= 0) & (k_walls < len(walls))
+        kept, k_rows, k_walls = kept[valid], k_rows[valid], k_walls[valid]
+        gap, k_normal = walls.gaps(k_rows, k_walls, cols.pos, cols.radius)
+        still = gap < self.skin
+        keys = np.concatenate([hit_keys, kept[still]])
+        rows = np.concatenate([rows, k_rows[still]])
+        wall = np.concatenate([wall, k_walls[still]])
+        normal = np.concatenate([normal.reshape(-1, 2), k_normal[still]])
+        depth = np.concatenate([depth, -gap[still]])
+        entered, stayed, exited = self.wall_tracker.update(keys)
+        out_rows, out_walls = self._rows_of(exited >> 32), (exited & 0xFFFFFFFF).astype(np.intp)
+        alive = (out_rows >= 0) & (out_walls < len(walls))
+        exited, out_rows, out_walls = exited[alive], out_rows[alive], out_walls[alive]
+        out_gap, out_normal = walls.gaps(out_rows, out_walls, cols.pos, cols.radius)
+        tables = {"exit": _PairTable("exit", exited >> 32, out_walls.astype(np.int64), out_rows,
+                                     np.full(len(exited), -1, np.intp), out_normal, -out_gap, exited, wall=True)}
+        for phase, at in (("enter", entered), ("stay", stayed)):
+            tables[phase] = _PairTable(phase, keys[at] >> 32, wall[at].astype(np.int64), rows[at],
+                                       np.full(len(at), -1, np.intp), normal[at], depth[at], keys[at], wall=True)
+        return tables
 
-    def _put_back(self, undelivered: list[tuple[str, int, int]]) -> None:
+    def _put_back(self, undelivered: "list[tuple[_PairTable, np.ndarray]]") -> None:
         """Undo the bookkeeping of events not delivered, so they fire next step instead."""
-        enters = np.array([k for p, k, _ in undelivered if p == "enter"], dtype=np.int64)
-        exits = np.array([k for p, k, _ in undelivered if p == "exit"], dtype=np.int64)
-        self.tracker.forget(enters)
-        self.tracker.remember(exits)
+        for table, at in undelivered:
+            tracker = self.wall_tracker if table.wall else self.tracker
+            keys = table.key[at]
+            if table.phase == "enter":
+                tracker.forget(keys)
+            elif table.phase == "exit":
+                tracker.remember(keys)
 
 
-def _may_match(rules, keys: np.ndarray) -> np.ndarray:
-    """Which pair keys have an entity of the rarer type of at least one rule (a cheap superset of matches)."""
-    lo, hi = keys >> 32, keys & 0xFFFFFFFF
-    keep = np.zeros(len(keys), dtype=bool)
-    for rule in rules:
-        a, b = entities_with(rule.type_a), entities_with(rule.type_b)  # None: unknown, check one by one
-        if a is None or b is None:
-            return np.ones(len(keys), dtype=bool)
-        rare = a if len(a) <= len(b) else b
-        if not rare:
-            continue
-        ids = np.fromiter(rare, dtype=np.int64, count=len(rare))
-        keep |= np.isin(lo, ids) | np.isin(hi, ids)
-    return keep
+class _Undelivered(Exception):
+    """Internal: a handler raised; ``start`` is the first event of the batch not delivered."""
+
+    def __init__(self, error: CollisionHandlerError, start: int) -> None:
+        super().__init__(str(error))
+        self.error = error
+        self.start = start
+
+
+@dataclass
+class _PairTable:
+    """One phase's touching pairs as arrays: lo / hi entity (hi: the wall index for walls), rows, normal lo->hi."""
+
+    phase: str
+    lo: np.ndarray
+    hi: np.ndarray
+    row_lo: np.ndarray
+    row_hi: np.ndarray
+    normal: np.ndarray
+    depth: np.ndarray
+    key: np.ndarray
+    wall: bool = False
+
+
+def _contact_table(phase: str, contacts: Contacts, ei: np.ndarray, ej: np.ndarray, keys: np.ndarray,
+                   at: np.ndarray) -> _PairTable:
+    """The contacts at indices ``at`` (sorted by key), oriented from the lower entity id to the higher."""
+    a, b = ei[at].astype(np.int64), ej[at].astype(np.int64)
+    flip = a > b
+    ri, rj = contacts.i[at], contacts.j[at]
+    sign = np.where(flip, -1.0, 1.0)[:, None]
+    return _PairTable(phase, np.where(flip, b, a), np.where(flip, a, b), np.where(flip, rj, ri).astype(np.intp),
+                      np.where(flip, ri, rj).astype(np.intp), contacts.normal[at] * sign, contacts.depth[at], keys[at])
+
+
+def _is_wall_rule(rule: Rule) -> bool:
+    return rule.type_a is Wall or rule.type_b is Wall
+
+
+def _match(kinds: "KindIndex", rule: Rule, table: _PairTable) -> tuple[np.ndarray, np.ndarray]:
+    """(forward, chosen): the indices in ``table`` the rule matches, and whether each has a = lo (b = hi)."""
+    if table.wall:
+        if rule.type_b is Wall:  # (body, wall): the body is lo, so forward
+            chosen = np.flatnonzero(kinds.has(rule.type_a, table.lo))
+            return np.ones(len(chosen), dtype=bool), chosen
+        chosen = np.flatnonzero(kinds.has(rule.type_b, table.lo))
+        return np.zeros(len(chosen), dtype=bool), chosen
+    forward = kinds.has(rule.type_a, table.lo) & kinds.has(rule.type_b, table.hi)
+    backward = ~forward & kinds.has(rule.type_a, table.hi) & kinds.has(rule.type_b, table.lo)
+    chosen = np.flatnonzero(forward | backward)
+    return forward[chosen], chosen
+
+
+def _matching(kinds: "KindIndex", rule: Rule, table: _PairTable) -> np.ndarray:
+    return _match(kinds, rule, table)[1]
+
+
+def _pending_ids(world: World) -> np.ndarray:
+    """The entity ids queued for deletion, as an array."""
+    queue = getattr(world, "_delete_queue", None)
+    if isinstance(queue, dict):
+        return np.fromiter(queue.keys(), dtype=np.int64, count=len(queue))
+    entity = world.columns.entity  # fallback for another queue: ask per body (bounded by the live bodies)
+    return np.asarray([e for e in entity.tolist() if world.pending_delete(e)], dtype=np.int64)
+
+
+class KindIndex:
+    """Sorted entity-id arrays per component type, rebuilt only when esper's component index changes.
+
+    The collision system asks "which of these entities are Balls" with a
+    binary search in the cached array instead of a Python loop over
+    ``has_component``; the cache is dropped whenever an entity is created or
+    deleted or a component added or removed (see
+    :func:`popecs.ecs.esper_internals.component_index_token`).
+    """
+
+    def __init__(self) -> None:
+        self._token: object | None = None
+        self._ids: dict[type, np.ndarray] = {}
+        self._rows: tuple[np.ndarray, np.ndarray] | None = None
+
+    def _check(self) -> bool:
+        token = component_index_token()
+        if token is None or token is not self._token:
+            self._ids, self._rows, self._token = {}, None, token
+        return token is not None
+
+    def ids(self, component_type: type) -> np.ndarray:
+        """The ids of the entities that have ``component_type``, sorted."""
+        cacheable = self._check()
+        found = self._ids.get(component_type)
+        if found is None:
+            members = entities_with(component_type)
+            if members is None:
+                members = {e for e, _ in esper.get_component(component_type)}
+            found = np.sort(np.fromiter(members, dtype=np.int64, count=len(members)))
+            if cacheable:
+                self._ids[component_type] = found
+        return found
+
+    def has(self, component_type: type, entities: np.ndarray) -> np.ndarray:
+        """Which of ``entities`` have ``component_type``."""
+        ids = self.ids(component_type)
+        if len(ids) == 0 or len(entities) == 0:
+            return np.zeros(len(entities), dtype=bool)
+        at = np.minimum(np.searchsorted(ids, entities), len(ids) - 1)
+        return ids[at] == entities
+
+    def rows(self, entity_column: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(rows, ids): the column's entity ids sorted, with the row of each (cached like the kinds)."""
+        cacheable = self._check()
+        cached = self._rows
+        if cached is not None and len(cached[1]) == len(entity_column) and \
+                np.array_equal(entity_column[cached[0]], cached[1]):
+            return cached
+        order = np.argsort(entity_column, kind="stable")
+        cached = (order, entity_column[order].astype(np.int64))
+        if cacheable:
+            self._rows = cached
+        return cached
 
 
 def collision_plugin(world: World, **options: Any) -> CollisionSystem:

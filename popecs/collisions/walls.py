@@ -18,6 +18,10 @@ longer than half the border on an axis is taken to have wrapped, and is
 tested where it is now rather than along the wrap. Fixed bodies, sensors
 (non-solid bodies) and bodies whose layers do not match the wall's are left
 alone: a wall has ``layer`` and ``mask`` bits like a body.
+
+Every hit is recorded (:attr:`Walls.last_hits`: body rows, wall indices,
+normals from body to wall, depths), so the collision system can fire
+rule-handler events for walls as it does for bodies (``on(Ball, Wall, fn)``).
 """
 from __future__ import annotations
 
@@ -69,6 +73,24 @@ class Wall:
             f"Wall.segment needs a horizontal or vertical segment, got {start} to {end} (walls are axis-aligned)")
 
 
+@dataclass(frozen=True)
+class WallHits:
+    """(body row, wall) hits of one step: ``normal`` from the body to the wall, ``depth`` how far it went in."""
+
+    row: np.ndarray
+    wall: np.ndarray
+    normal: np.ndarray
+    depth: np.ndarray
+
+    @classmethod
+    def empty(cls) -> "WallHits":
+        """No hits."""
+        return cls(np.empty(0, np.intp), np.empty(0, np.intp), np.empty((0, 2)), np.empty(0))
+
+    def __len__(self) -> int:
+        return len(self.row)
+
+
 class Walls:
     """The world's static walls, kept as columns (one row per wall) for the vectorised test."""
 
@@ -78,6 +100,7 @@ class Walls:
         self._bounce = np.empty(0)
         self._layer = np.empty(0, dtype=np.uint32)
         self._mask = np.empty(0, dtype=np.uint32)
+        self.last_hits = WallHits.empty()
 
     def __len__(self) -> int:
         return len(self._walls)
@@ -119,6 +142,7 @@ class Walls:
         ``wrap_span`` is half the border (width, height): a longer step on an
         axis counts as a wrap. Returns the number of (body, wall) hits.
         """
+        self.last_hits = WallHits.empty()
         if not self._walls or len(pos) == 0:
             return 0
         start = prev_pos.copy()
@@ -126,17 +150,42 @@ class Walls:
         if wrapped.any():
             start = np.where(wrapped.any(axis=1)[:, None], pos, start)
         rows = np.flatnonzero(active)
-        hits = 0
+        found: list[WallHits] = []
         for _ in range(MAX_PASSES):
             if len(rows) == 0:
                 break
             body, wall = self._candidates(rows, start, pos, radius, layer, mask)
             if len(body) == 0:
                 break
-            moved = self._resolve(body, wall, start, pos, vel, radius, bounciness)
-            hits += len(moved)
-            rows = np.unique(moved)
-        return hits
+            hit = self._resolve(body, wall, start, pos, vel, radius, bounciness)
+            if len(hit) == 0:
+                break
+            found.append(hit)
+            rows = np.unique(hit.row)
+        if found:
+            self.last_hits = WallHits(*(np.concatenate([getattr(h, f) for h in found])
+                                        for f in ("row", "wall", "normal", "depth")))
+        return len(self.last_hits)
+
+    def gaps(self, rows: np.ndarray, walls: np.ndarray, pos: np.ndarray,
+             radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """How far each body's box is from its wall (negative: inside), and the normal from body to wall.
+
+        For the pairs (``rows[k]``, ``walls[k]``); the collision system keeps
+        a wall contact touching while this gap is under its skin.
+        """
+        r = radius[rows][:, None]
+        lo = self._box[walls, 0:2] - r
+        hi = self._box[walls, 2:4] + r
+        p = np.take(pos, rows, axis=0).reshape(-1, 2)
+        below, above = lo - p, p - hi            # > 0: outside past the low / high face on that axis
+        out = np.maximum(below, above)
+        axis = (out[:, 1] > out[:, 0]).astype(np.intp)
+        k = np.arange(len(rows))
+        gap = out[k, axis]
+        normal = np.zeros((len(rows), 2))
+        normal[k, axis] = np.where(below[k, axis] >= above[k, axis], 1.0, -1.0)
+        return gap, normal
 
     def _candidates(self, rows, start, pos, radius, layer, mask) -> tuple[np.ndarray, np.ndarray]:
         """(body row, wall index) pairs whose swept bounding box meets the wall and whose layers match."""
@@ -153,8 +202,8 @@ class Walls:
         ok = ((layer[body] & self._mask[w]) != 0) & ((self._layer[w] & mask[body]) != 0)
         return body[ok], w[ok]
 
-    def _resolve(self, body, wall, start, pos, vel, radius, bounciness) -> np.ndarray:
-        """Resolve the earliest wall each candidate body meets; returns the rows that were moved."""
+    def _resolve(self, body, wall, start, pos, vel, radius, bounciness) -> WallHits:
+        """Resolve the earliest wall each candidate body meets; returns the hits (the rows that were moved)."""
         r = radius[body][:, None]
         box_lo = self._box[wall, 0:2] - r
         box_hi = self._box[wall, 2:4] + r
@@ -183,7 +232,7 @@ class Walls:
         score = np.where(swept, t_enter, np.where(pushed, 2.0 + pen.min(axis=1), np.inf))
         use = np.isfinite(score)
         if not use.any():
-            return np.empty(0, dtype=np.intp)
+            return WallHits.empty()
         idx = np.flatnonzero(use)
         idx = idx[np.lexsort((score[idx], body[idx]))]
         first = np.ones(len(idx), dtype=bool)
@@ -200,6 +249,9 @@ class Walls:
         e = self._bounce[w] * bounciness[rows]
         coord = pos[rows, ax]
         over = coord - face
+        depth = np.where(is_swept, np.abs(over), pen[idx, ax])
+        normal = np.zeros((len(idx), 2))
+        normal[k, ax] = np.where(toward_hi, -1.0, 1.0)  # from the body (outside the face) into the wall
         new = np.where(is_swept, face - e * over, face)
         # stay on the outside of the face whatever the rounding
         new = np.where(toward_hi, np.maximum(new, face), np.minimum(new, face))
@@ -211,4 +263,4 @@ class Walls:
         into = np.where(toward_hi, speed < 0, speed > 0)
         vel[rows, ax] = np.where(into, -speed * e, speed)
         start[rows] = contact
-        return rows
+        return WallHits(rows, w, normal, depth)

@@ -31,3 +31,26 @@ def entities_with(component_type: type) -> "set[int] | None":
     if not isinstance(index, dict):
         return None
     return index.get(component_type, set())
+
+
+#: the key under which :func:`component_index_token` keeps its token (no component type equals it)
+_INDEX_TOKEN_KEY = ("popecs", "component-index-token")
+
+
+def component_index_token() -> "object | None":
+    """An object that stays the same while the current esper world's component index does (None if unknown).
+
+    esper empties its query cache whenever a component is added or removed
+    or an entity created or deleted; the token lives in that cache, so a new
+    token means "rebuild what you derived from the index" (the collision
+    system's sorted entity arrays per kind).
+    """
+    cache = getattr(esper, "_get_component_cache", None)
+    if not isinstance(cache, dict) or not hasattr(esper, "_cache_dirty") or not hasattr(esper, "_clear_cache_now"):
+        return None
+    if esper._cache_dirty:
+        esper._clear_cache_now()  # what esper's next query would do anyway
+    token = cache.get(_INDEX_TOKEN_KEY)  # type: ignore[call-overload]
+    if token is None:
+        token = cache[_INDEX_TOKEN_KEY] = object()  # type: ignore[index]
+    return token
