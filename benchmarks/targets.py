@@ -53,6 +53,8 @@ TARGETS: tuple[Target, ...] = (
            10_000, 1000.0 / 30.0),
     Target(5, "md2: 1000 animated critters in 1 draw call", "max_extra", "md2_anim", "gpu-instanced", 1000, 1.0,
            key="draw_calls"),
+    Target(12, "rules: a bulk Ball-Ball enter+stay rule at 10k adds <= 0.5 ms/step", "max_extra", "rules", "bulk",
+           10_000, 0.5, key="added_ms"),
 )
 
 

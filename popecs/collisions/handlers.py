@@ -295,10 +295,10 @@ class ContactTracker:
         Returns (entered, stayed, exited): index arrays into ``keys`` for the
         first two, and the sorted keys of pairs that stopped touching.
         """
-        order = np.argsort(keys, kind="stable")
+        order = np.argsort(keys)  # the keys are unique, so any sort gives the one order
         sorted_keys = keys[order]
-        was = np.isin(sorted_keys, self.active, assume_unique=True)
-        still = np.isin(self.active, sorted_keys, assume_unique=True)
+        was = _in_sorted(sorted_keys, self.active)
+        still = _in_sorted(self.active, sorted_keys)
         exited = self.active[~still]
         self.active = sorted_keys
         return order[~was], order[was], exited
@@ -315,4 +315,13 @@ class ContactTracker:
 
     def is_active(self, keys: np.ndarray) -> np.ndarray:
         """Which of ``keys`` were touching last step."""
-        return np.isin(keys, self.active)
+        return _in_sorted(keys, self.active)
+
+
+def _in_sorted(values: np.ndarray, sorted_set: np.ndarray) -> np.ndarray:
+    """Which of ``values`` are in ``sorted_set`` (sorted): a binary search each (fast when values are sorted too)."""
+    if len(sorted_set) == 0 or len(values) == 0:
+        return np.zeros(len(values), dtype=bool)
+    at = np.searchsorted(sorted_set, values)
+    at[at == len(sorted_set)] = 0
+    return sorted_set[at] == values

@@ -251,19 +251,27 @@ class CollisionSystem(System):
         entity = world.columns.entity
         ei, ej = entity[contacts.i], entity[contacts.j]
         keys = pair_keys(ei, ej)
-        touching = overlapping | ((contacts.depth > -self.skin) & self.tracker.is_active(keys))
+        # touching: overlapping, or within the skin of a pair that touched last step (only those few are looked up)
+        near = np.flatnonzero(~overlapping & (contacts.depth > -self.skin))
+        touching = overlapping.copy()
+        touching[near[self.tracker.is_active(keys[near])]] = True
         idx = np.flatnonzero(touching)
         stats.contacts = len(idx)
         entered, stayed, exited = self.tracker.update(keys[idx])
         entered, stayed = idx[entered], idx[stayed]
         stats.enters, stats.stays, stats.exits = len(entered), len(stayed), len(exited)
-        bodies = {"exit": self._exit_table(exited), "enter": _contact_table("enter", contacts, ei, ej, keys, entered),
-                  "stay": _contact_table("stay", contacts, ei, ej, keys, stayed)}
-        walls = self._wall_tables() if self._registry.uses_walls else None
+        phases = {p: self._registry.for_phase(p) for p in ("exit", "enter", "stay")}
+        bodies: dict[str, _PairTable] = {}
+        for phase, at in (("enter", entered), ("stay", stayed)):
+            if any(not _is_wall_rule(r) for r in phases[phase]) and len(at):
+                bodies[phase] = _contact_table(phase, contacts, ei, ej, keys, at)
+        if any(not _is_wall_rule(r) for r in phases["exit"]) and len(exited):
+            bodies["exit"] = self._exit_table(exited)
+        walls = self._wall_tables() if self._registry.uses_walls else {}
         # exits, then enters, then stays; within a phase rule by rule (registration order); events by pair key
-        todo = [(rule, walls[phase] if walls is not None and _is_wall_rule(rule) else bodies[phase])
-                for phase in ("exit", "enter", "stay") for rule in self._registry.for_phase(phase)]
-        todo = [(rule, table) for rule, table in todo if len(table.key) and not (table.wall and walls is None)]
+        todo = [(rule, (walls if _is_wall_rule(rule) else bodies).get(phase))
+                for phase in ("exit", "enter", "stay") for rule in phases[phase]]
+        todo = [(rule, table) for rule, table in todo if table is not None and len(table.key)]
         for n, (rule, table) in enumerate(todo):
             events, chosen = self._batch(rule, table)
             if events is None:
@@ -291,9 +299,16 @@ class CollisionSystem(System):
         if len(chosen) == 0:
             return None, chosen
         lo, hi, rlo, rhi = table.lo[chosen], table.hi[chosen], table.row_lo[chosen], table.row_hi[chosen]
+        normal = table.normal[chosen]
+        if forward.all():  # e.g. every same-kind rule (Ball with Ball): a is the lower id
+            return ContactEvents(table.phase, rule.type_a, rule.type_b, lo, hi, rlo, rhi, normal,
+                                 table.depth[chosen]), chosen
+        if not forward.any():
+            return ContactEvents(table.phase, rule.type_a, rule.type_b, hi, lo, rhi, rlo, -normal,
+                                 table.depth[chosen]), chosen
         sign = np.where(forward, 1.0, -1.0)[:, None]
         events = ContactEvents(table.phase, rule.type_a, rule.type_b, np.where(forward, lo, hi), np.where(forward, hi, lo),
-                               np.where(forward, rlo, rhi), np.where(forward, rhi, rlo), table.normal[chosen] * sign,
+                               np.where(forward, rlo, rhi), np.where(forward, rhi, rlo), normal * sign,
                                table.depth[chosen])
         return events, chosen
 
@@ -348,13 +363,8 @@ class CollisionSystem(System):
                           key)
 
     def _rows_of(self, entities: np.ndarray) -> np.ndarray:
-        """Column rows of body entities (-1 for one with no row), from an index cached with the kinds'."""
-        cols = self.world.columns
-        order, sorted_ids = self.kinds.rows(cols.entity)
-        if len(sorted_ids) == 0:
-            return np.full(len(entities), -1, dtype=np.intp)
-        at = np.minimum(np.searchsorted(sorted_ids, entities), len(sorted_ids) - 1)
-        return np.where(sorted_ids[at] == entities, order[at], -1).astype(np.intp)
+        """Column rows of body entities (-1 for one with no row), from a lookup cached with the kinds'."""
+        return self.kinds.rows_of(self.world.columns.entity, entities)
 
     def _wall_tables(self) -> dict[str, "_PairTable"]:
         """This step's body-wall contacts by phase: the walls' hits, plus touching pairs kept within the skin."""
@@ -468,59 +478,72 @@ def _pending_ids(world: World) -> np.ndarray:
 
 
 class KindIndex:
-    """Sorted entity-id arrays per component type, rebuilt only when esper's component index changes.
+    """Per component type, a lookup array "does entity e have it", rebuilt only when esper's component index changes.
 
-    The collision system asks "which of these entities are Balls" with a
-    binary search in the cached array instead of a Python loop over
-    ``has_component``; the cache is dropped whenever an entity is created or
-    deleted or a component added or removed (see
-    :func:`popecs.ecs.esper_internals.component_index_token`).
+    The collision system asks "which of these entities are Balls" with one
+    numpy gather (``member[entities]``) instead of a Python loop over
+    ``has_component``; the arrays are dropped whenever an entity is created
+    or deleted or a component added or removed (see
+    :func:`popecs.ecs.esper_internals.component_index_token`). Memory: one
+    byte per entity id ever given out, per kind a rule names.
     """
 
     def __init__(self) -> None:
         self._token: object | None = None
-        self._ids: dict[type, np.ndarray] = {}
-        self._rows: tuple[np.ndarray, np.ndarray] | None = None
+        self._member: dict[type, np.ndarray] = {}
+        self._rows: np.ndarray | None = None
 
     def _check(self) -> bool:
         token = component_index_token()
         if token is None or token is not self._token:
-            self._ids, self._rows, self._token = {}, None, token
+            self._member, self._rows, self._token = {}, None, token
         return token is not None
 
     def ids(self, component_type: type) -> np.ndarray:
         """The ids of the entities that have ``component_type``, sorted."""
+        return np.flatnonzero(self.member(component_type)).astype(np.int64)
+
+    def member(self, component_type: type) -> np.ndarray:
+        """``member[e]``: whether entity ``e`` has ``component_type`` (the last slot, False, stands for any larger id)."""
         cacheable = self._check()
-        found = self._ids.get(component_type)
+        found = self._member.get(component_type)
         if found is None:
             members = entities_with(component_type)
             if members is None:
                 members = {e for e, _ in esper.get_component(component_type)}
-            found = np.sort(np.fromiter(members, dtype=np.int64, count=len(members)))
+            ids = np.fromiter(members, dtype=np.int64, count=len(members))
+            found = np.zeros(int(ids.max()) + 2 if len(ids) else 1, dtype=bool)
+            found[ids] = True
             if cacheable:
-                self._ids[component_type] = found
+                self._member[component_type] = found
         return found
 
     def has(self, component_type: type, entities: np.ndarray) -> np.ndarray:
         """Which of ``entities`` have ``component_type``."""
-        ids = self.ids(component_type)
-        if len(ids) == 0 or len(entities) == 0:
-            return np.zeros(len(entities), dtype=bool)
-        at = np.minimum(np.searchsorted(ids, entities), len(ids) - 1)
-        return ids[at] == entities
+        member = self.member(component_type)
+        return member[np.minimum(entities, len(member) - 1)]
 
-    def rows(self, entity_column: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(rows, ids): the column's entity ids sorted, with the row of each (cached like the kinds)."""
+    def rows_of(self, entity_column: np.ndarray, entities: np.ndarray) -> np.ndarray:
+        """The rows of ``entities`` in ``entity_column`` (the columns' entity ids), -1 where absent.
+
+        The entity -> row table is rebuilt when the component index changes
+        (every create and delete does) or when an answer fails its check
+        (``entity_column[row] == entity``, looked at for the asked entities only).
+        """
         cacheable = self._check()
-        cached = self._rows
-        if cached is not None and len(cached[1]) == len(entity_column) and \
-                np.array_equal(entity_column[cached[0]], cached[1]):
-            return cached
-        order = np.argsort(entity_column, kind="stable")
-        cached = (order, entity_column[order].astype(np.int64))
-        if cacheable:
-            self._rows = cached
-        return cached
+        for _ in range(2):
+            table = self._rows
+            if table is None or not cacheable:
+                n = len(entity_column)
+                table = np.full(int(entity_column.max()) + 2 if n else 1, -1, dtype=np.intp)
+                table[entity_column] = np.arange(n)
+                self._rows = table if cacheable else None
+            rows = table[np.minimum(entities, len(table) - 1)]
+            found = rows >= 0
+            if np.all(rows[found] < len(entity_column)) and np.array_equal(entity_column[rows[found]], entities[found]):
+                return rows
+            self._rows = None
+        return rows
 
 
 def collision_plugin(world: World, **options: Any) -> CollisionSystem:
