@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from popecs.collisions.handlers import Contact
+from popecs.collisions.handlers import ContactEvents
 from popecs.config.schema import Field
 from popecs.ecs.components import Counters, Health, Player, Score, tag
 
@@ -24,18 +24,22 @@ def setup(game: Any) -> None:
     """Register the two collision rules."""
     rules = game.config.rules
 
-    def take_gem(world, contact: Contact) -> None:
-        ship, gem = contact.entity_a, contact.entity_b
-        world.component(ship, Score).add(rules["gem_score"])
-        world.component(ship, Counters).bump("gems")
-        world.delete_later(gem)
-        game.spawners.spawn_one(game.config.spawners["gems"])
+    def take_gems(world, events: ContactEvents) -> None:
+        """Every gem a ship touched this step scores, goes, and comes back elsewhere."""
+        for ship in events.entity_a.tolist():  # one event per gem touched this step (a handful)
+            world.component(ship, Score).add(rules["gem_score"])
+            world.component(ship, Counters).bump("gems")
+        world.delete_rows_later(events.row_b)
+        for _ in range(len(events)):
+            game.spawners.spawn_one(game.config.spawners["gems"])
 
-    def rock_hits_ship(world, contact: Contact) -> None:
-        world.component(contact.entity_a, Health).damage(rules["rock_damage"], world.time)
+    def rocks_hit_ship(world, events: ContactEvents) -> None:
+        """Each rock that hit a ship this step hurts it (Pop's safe-wait keeps one hit in 0.3 s)."""
+        for ship in events.entity_a.tolist():  # one event per rock on a ship this step (a handful)
+            world.component(ship, Health).damage(rules["rock_damage"], world.time)
 
-    game.collisions.on(Player, Gem, take_gem)
-    game.collisions.on(Player, Rock, rock_hits_ship)
+    game.collisions.on(Player, Gem, take_gems, bulk=True)
+    game.collisions.on(Player, Rock, rocks_hit_ship, bulk=True)
 
 
 def summary(game: Any) -> dict[str, Any]:

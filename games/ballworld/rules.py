@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from popecs.collisions.handlers import Contact
+from popecs.collisions.handlers import ContactEvents
 from popecs.config.errors import ConfigError
 from popecs.config.schema import Field
 from popecs.ecs import priorities
@@ -96,29 +96,38 @@ def setup(game: Any) -> None:
     _check_grace(game)
     game.add_system(BallworldPaceSystem(game.world, game))
 
-    def player_meets_ball(world, contact: Contact) -> None:
-        player, ball = contact.entity_a, contact.entity_b
-        counters = world.component(player, Counters)
-        if is_jump(world.body(player).bottom, world.body(ball).position.y):
-            world.component(player, Score).add(rules["jump_score"], world.component(player, Health))
-            counters.bump("jumps")
-        else:
-            world.component(player, Health).damage(rules["bump_damage"], world.time)
-            counters.bump("bumps")
-        world.delete_later(ball)
-        replace_ball(game)
+    def player_meets_balls(world, events: ContactEvents) -> None:
+        """Every ball the player met this step: jumped (score) or bumped (damage); each goes and is replaced."""
+        cols = world.columns
+        jumped = is_jump(cols.pos[events.row_a, 1] - cols.radius[events.row_a], cols.pos[events.row_b, 1])
+        # one event per ball touching the player this step (a handful): score and damage in event order, as
+        # Pop's safe-wait and health-for-points depend on it; the tests and deletes above are in bulk
+        for player, was_jump in zip(events.entity_a.tolist(), jumped.tolist()):
+            counters = world.component(player, Counters)
+            if was_jump:
+                world.component(player, Score).add(rules["jump_score"], world.component(player, Health))
+                counters.bump("jumps")
+            else:
+                world.component(player, Health).damage(rules["bump_damage"], world.time)
+                counters.bump("bumps")
+        world.delete_rows_later(events.row_b)
+        for _ in range(len(events)):
+            replace_ball(game)
 
-    def player_reaches_hoop(world, contact: Contact) -> None:
-        player = contact.entity_a
-        world.component(player, Score).add(rules["hoop_score"], world.component(player, Health))
-        world.component(player, Counters).bump("hoops")
-        body = world.body(player)
-        body.position = tuple(rules["start"])
-        body.velocity = (0.0, 0.0)
-        world.columns.prev_pos[body.row] = body.position  # a teleport, not a motion: no smearing when drawn
+    def player_reaches_hoop(world, events: ContactEvents) -> None:
+        """Hoop score, and back to the start (one event per player in a hoop: bounded by the players)."""
+        for player in events.entity_a.tolist():
+            if world.pending_delete(player):
+                continue
+            world.component(player, Score).add(rules["hoop_score"], world.component(player, Health))
+            world.component(player, Counters).bump("hoops")
+            body = world.body(player)
+            body.position = tuple(rules["start"])
+            body.velocity = (0.0, 0.0)
+            world.columns.prev_pos[body.row] = body.position  # a teleport, not a motion: no smearing when drawn
 
-    game.collisions.on(Player, Ball, player_meets_ball)
-    game.collisions.on(Player, Hoop, player_reaches_hoop)
+    game.collisions.on(Player, Ball, player_meets_balls, bulk=True)
+    game.collisions.on(Player, Hoop, player_reaches_hoop, bulk=True)
 
 
 def replace_ball(game: Any) -> None:
