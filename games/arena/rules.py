@@ -24,7 +24,7 @@ def setup(game: Any) -> None:
     """Register the two collision rules."""
     rules = game.config.rules
 
-    def take_gems(world, events: ContactEvents) -> None:
+    def take_gems(world: Any, events: ContactEvents) -> None:
         """Every gem a ship touched this step scores, goes, and comes back elsewhere."""
         for ship in events.entity_a.tolist():  # one event per gem touched this step (a handful)
             world.component(ship, Score).add(rules["gem_score"])
@@ -33,7 +33,7 @@ def setup(game: Any) -> None:
         for _ in range(len(events)):
             game.spawners.spawn_one(game.config.spawners["gems"])
 
-    def rocks_hit_ship(world, events: ContactEvents) -> None:
+    def rocks_hit_ship(world: Any, events: ContactEvents) -> None:
         """Each rock that hit a ship this step hurts it (Pop's safe-wait keeps one hit in 0.3 s)."""
         for ship in events.entity_a.tolist():  # one event per rock on a ship this step (a handful)
             world.component(ship, Health).damage(rules["rock_damage"], world.time)

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from popecs.collisions.handlers import ContactEvents
 from popecs.config.errors import ConfigError
 from popecs.config.schema import Field
@@ -96,13 +98,14 @@ def setup(game: Any) -> None:
     _check_grace(game)
     game.add_system(BallworldPaceSystem(game.world, game))
 
-    def player_meets_balls(world, events: ContactEvents) -> None:
+    def player_meets_balls(world: Any, events: ContactEvents) -> None:
         """Every ball the player met this step: jumped (score) or bumped (damage); each goes and is replaced."""
         cols = world.columns
-        jumped = is_jump(cols.pos[events.row_a, 1] - cols.radius[events.row_a], cols.pos[events.row_b, 1])
+        bottom = cols.pos[events.row_a, 1] - cols.radius[events.row_a]
+        jumped = np.asarray(bottom > cols.pos[events.row_b, 1])  # is_jump, for all the balls at once
         # one event per ball touching the player this step (a handful): score and damage in event order, as
         # Pop's safe-wait and health-for-points depend on it; the tests and deletes above are in bulk
-        for player, was_jump in zip(events.entity_a.tolist(), jumped.tolist()):
+        for player, was_jump in zip(events.entity_a.tolist(), jumped.tolist(), strict=True):
             counters = world.component(player, Counters)
             if was_jump:
                 world.component(player, Score).add(rules["jump_score"], world.component(player, Health))
@@ -114,7 +117,7 @@ def setup(game: Any) -> None:
         for _ in range(len(events)):
             replace_ball(game)
 
-    def player_reaches_hoop(world, events: ContactEvents) -> None:
+    def player_reaches_hoop(world: Any, events: ContactEvents) -> None:
         """Hoop score, and back to the start (one event per player in a hoop: bounded by the players)."""
         for player in events.entity_a.tolist():
             if world.pending_delete(player):

@@ -66,7 +66,8 @@ either: a consumed ball just goes).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable, Iterator, Literal, Union
+from collections.abc import Callable, Iterator
+from typing import Any, Literal
 
 import numpy as np
 
@@ -140,10 +141,11 @@ class ContactEvents:
 
     def __iter__(self) -> Iterator[Contact]:
         normals = self.normal.tolist()
-        for a, b, n, d in zip(self.entity_a.tolist(), self.entity_b.tolist(), normals, self.depth.tolist()):
+        for a, b, n, d in zip(self.entity_a.tolist(), self.entity_b.tolist(), normals, self.depth.tolist(),
+                              strict=True):
             yield Contact(a, b, (n[0], n[1]), d, self.phase, self.type_a, self.type_b)
 
-    def select(self, which: np.ndarray) -> "ContactEvents":
+    def select(self, which: np.ndarray) -> ContactEvents:
         """The events picked by a boolean mask or an index array, as a new batch."""
         return ContactEvents(self.phase, self.type_a, self.type_b, self.entity_a[which], self.entity_b[which],
                              self.row_a[which], self.row_b[which], self.normal[which], self.depth[which])
@@ -156,8 +158,10 @@ class ContactEvents:
 Handler = Callable[[Any, Contact], object]
 #: a ``bulk=True`` handler: ``handler(world, events)``
 BulkHandler = Callable[[Any, ContactEvents], object]
+#: either form of handler, as a rule keeps it
+AnyHandler = Callable[..., object]
 #: what :meth:`HandlerRegistry.on` returns: the handler, or (called without one) a decorator
-HandlerOrDecorator = Union[Handler, BulkHandler, Callable[[Callable], Callable]]
+HandlerOrDecorator = Handler | BulkHandler | Callable[[AnyHandler], AnyHandler]
 
 
 class CollisionHandlerError(RuntimeError):
@@ -169,7 +173,7 @@ class CollisionHandlerError(RuntimeError):
     """
 
     def __init__(self, message: str, *, entity_a: int, entity_b: int, type_a: type, type_b: type,
-                 phase: str, handler: Callable, events: ContactEvents | None = None) -> None:
+                 phase: str, handler: AnyHandler, events: ContactEvents | None = None) -> None:
         super().__init__(message)
         self.events = events
         self.entity_a = entity_a
@@ -190,7 +194,7 @@ class Rule:
     type_a: type
     type_b: type
     phase: str
-    handler: Callable
+    handler: AnyHandler
     bulk: bool = False
 
 
@@ -208,7 +212,7 @@ class HandlerRegistry:
     def __init__(self) -> None:
         self._rules: list[Rule] = []
 
-    def on(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+    def on(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
            phase: Phase = "enter", bulk: bool = False) -> HandlerOrDecorator:
         """Register ``handler(world, contact)`` (or, ``bulk=True``, ``handler(world, events)``) for a pair of kinds.
 
@@ -222,7 +226,7 @@ class HandlerRegistry:
         if type_a is Wall and type_b is Wall:
             raise TypeError("a collision rule cannot be Wall with Wall: walls are static and never meet each other")
         if handler is None:
-            def decorate(fn: Callable) -> Callable:
+            def decorate(fn: AnyHandler) -> AnyHandler:
                 self.on(type_a, type_b, fn, phase=phase, bulk=bulk)
                 return fn
             return decorate
@@ -232,22 +236,22 @@ class HandlerRegistry:
         self._rules.append(Rule(type_a, type_b, phase, handler, bool(bulk)))
         return handler
 
-    def on_enter(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+    def on_enter(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
                  bulk: bool = False) -> HandlerOrDecorator:
         """Register for the first step a pair touches."""
         return self.on(type_a, type_b, handler, phase="enter", bulk=bulk)
 
-    def on_stay(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+    def on_stay(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
                 bulk: bool = False) -> HandlerOrDecorator:
         """Register for every step a pair keeps touching after its enter."""
         return self.on(type_a, type_b, handler, phase="stay", bulk=bulk)
 
-    def on_exit(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+    def on_exit(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
                 bulk: bool = False) -> HandlerOrDecorator:
         """Register for the first step a pair no longer touches."""
         return self.on(type_a, type_b, handler, phase="exit", bulk=bulk)
 
-    def remove(self, handler: Callable) -> int:
+    def remove(self, handler: AnyHandler) -> int:
         """Unregister every rule calling ``handler``; returns how many were removed."""
         before = len(self._rules)
         self._rules = [r for r in self._rules if r.handler is not handler]
@@ -324,4 +328,5 @@ def _in_sorted(values: np.ndarray, sorted_set: np.ndarray) -> np.ndarray:
         return np.zeros(len(values), dtype=bool)
     at = np.searchsorted(sorted_set, values)
     at[at == len(sorted_set)] = 0
-    return sorted_set[at] == values
+    found: np.ndarray = sorted_set[at] == values
+    return found

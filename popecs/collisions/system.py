@@ -24,14 +24,14 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass, fields
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any
 
 import esper
 import numpy as np
 
 from popecs.collisions.broadphase import SweepBroadphase
-from popecs.collisions.handlers import (CollisionHandlerError, ContactEvents, ContactTracker, HandlerOrDecorator,
-                                        HandlerRegistry, Phase, Rule, _name, pair_keys)
+from popecs.collisions.handlers import (AnyHandler, CollisionHandlerError, ContactEvents, ContactTracker,
+                                        HandlerOrDecorator, HandlerRegistry, Phase, Rule, _name, pair_keys)
 from popecs.collisions.narrowphase import Contacts, circle_contacts
 from popecs.collisions.response import resolve
 from popecs.collisions.walls import Wall, WallHits, Walls
@@ -122,7 +122,7 @@ class CollisionSystem(System):
         self.wall_tracker.active = np.sort(-1 - every[every < 0])
 
     # -- registration ------------------------------------------------------------
-    def on(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+    def on(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
            phase: Phase = "enter", bulk: bool = False) -> HandlerOrDecorator:
         """Call ``handler(world, contact)`` when a ``type_a`` entity and a ``type_b`` entity touch.
 
@@ -141,17 +141,17 @@ class CollisionSystem(System):
         """
         return self._registry.on(type_a, type_b, handler, phase=phase, bulk=bulk)
 
-    def on_enter(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+    def on_enter(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
                  bulk: bool = False) -> HandlerOrDecorator:
         """Register a handler for the first step a pair touches."""
         return self._registry.on_enter(type_a, type_b, handler, bulk=bulk)
 
-    def on_stay(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+    def on_stay(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
                 bulk: bool = False) -> HandlerOrDecorator:
         """Register a handler for every later step a pair keeps touching."""
         return self._registry.on_stay(type_a, type_b, handler, bulk=bulk)
 
-    def on_exit(self, type_a: type, type_b: type, handler: Callable | None = None, *,
+    def on_exit(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
                 bulk: bool = False) -> HandlerOrDecorator:
         """Register a handler for the step a pair stops touching."""
         return self._registry.on_exit(type_a, type_b, handler, bulk=bulk)
@@ -161,7 +161,7 @@ class CollisionSystem(System):
         """Every registered rule (type_a, type_b, phase, handler), in registration order."""
         return self._registry.rules
 
-    def remove(self, handler: Callable) -> int:
+    def remove(self, handler: AnyHandler) -> int:
         """Unregister every rule calling ``handler``; returns how many were removed."""
         return self._registry.remove(handler)
 
@@ -269,9 +269,12 @@ class CollisionSystem(System):
             bodies["exit"] = self._exit_table(exited)
         walls = self._wall_tables() if self._registry.uses_walls else {}
         # exits, then enters, then stays; within a phase rule by rule (registration order); events by pair key
-        todo = [(rule, (walls if _is_wall_rule(rule) else bodies).get(phase))
-                for phase in ("exit", "enter", "stay") for rule in phases[phase]]
-        todo = [(rule, table) for rule, table in todo if table is not None and len(table.key)]
+        todo: list[tuple[Rule, _PairTable]] = []
+        for phase in ("exit", "enter", "stay"):
+            for rule in phases[phase]:
+                table = (walls if _is_wall_rule(rule) else bodies).get(phase)
+                if table is not None and len(table.key):
+                    todo.append((rule, table))
         for n, (rule, table) in enumerate(todo):
             events, chosen = self._batch(rule, table)
             if events is None:
@@ -283,10 +286,11 @@ class CollisionSystem(System):
                 else:
                     self._call_each(rule, events, table, chosen)
             except _Undelivered as cut:
-                self._put_back([(table, chosen[cut.start:])] + [(t, _matching(self.kinds, r, t)) for r, t in todo[n + 1:]])
+                later = [(t, _matching(self.kinds, r, t)) for r, t in todo[n + 1:]]
+                self._put_back([(table, chosen[cut.start:]), *later])
                 raise cut.error from cut.error.__cause__
 
-    def _batch(self, rule: Rule, table: "_PairTable") -> tuple[ContactEvents | None, np.ndarray]:
+    def _batch(self, rule: Rule, table: _PairTable) -> tuple[ContactEvents | None, np.ndarray]:
         """The rule's events in ``table`` (none of an entity pending delete now), and their indices in it."""
         forward, chosen = _match(self.kinds, rule, table)
         if len(chosen):
@@ -307,9 +311,9 @@ class CollisionSystem(System):
             return ContactEvents(table.phase, rule.type_a, rule.type_b, hi, lo, rhi, rlo, -normal,
                                  table.depth[chosen]), chosen
         sign = np.where(forward, 1.0, -1.0)[:, None]
-        events = ContactEvents(table.phase, rule.type_a, rule.type_b, np.where(forward, lo, hi), np.where(forward, hi, lo),
-                               np.where(forward, rlo, rhi), np.where(forward, rhi, rlo), normal * sign,
-                               table.depth[chosen])
+        events = ContactEvents(table.phase, rule.type_a, rule.type_b, np.where(forward, lo, hi),
+                               np.where(forward, hi, lo), np.where(forward, rlo, rhi), np.where(forward, rhi, rlo),
+                               normal * sign, table.depth[chosen])
         return events, chosen
 
     def _call_bulk(self, rule: Rule, events: ContactEvents) -> None:
@@ -326,7 +330,7 @@ class CollisionSystem(System):
             error.__cause__ = exc
             raise _Undelivered(error, len(events)) from exc
 
-    def _call_each(self, rule: Rule, events: ContactEvents, table: "_PairTable", chosen: np.ndarray) -> None:
+    def _call_each(self, rule: Rule, events: ContactEvents, table: _PairTable, chosen: np.ndarray) -> None:
         """The one-pair form over a batch: one call per event, skipping entities an earlier call put up for deletion."""
         world, stats = self.world, self.stats
         wall_a, wall_b = rule.type_a is Wall, rule.type_b is Wall
@@ -347,7 +351,7 @@ class CollisionSystem(System):
                 error.__cause__ = exc
                 raise _Undelivered(error, k + 1) from exc
 
-    def _exit_table(self, exited: np.ndarray) -> "_PairTable":
+    def _exit_table(self, exited: np.ndarray) -> _PairTable:
         """Pairs that parted, both still alive, with their normal and depth from the positions now."""
         lo, hi = exited >> 32, exited & 0xFFFFFFFF
         row_lo, row_hi = self._rows_of(lo), self._rows_of(hi)
@@ -366,7 +370,7 @@ class CollisionSystem(System):
         """Column rows of body entities (-1 for one with no row), from a lookup cached with the kinds'."""
         return self.kinds.rows_of(self.world.columns.entity, entities)
 
-    def _wall_tables(self) -> dict[str, "_PairTable"]:
+    def _wall_tables(self) -> dict[str, _PairTable]:
         """This step's body-wall contacts by phase: the walls' hits, plus touching pairs kept within the skin."""
         world = self.world
         cols = world.columns
@@ -400,7 +404,7 @@ class CollisionSystem(System):
                                        np.full(len(at), -1, np.intp), normal[at], depth[at], keys[at], wall=True)
         return tables
 
-    def _put_back(self, undelivered: "list[tuple[_PairTable, np.ndarray]]") -> None:
+    def _put_back(self, undelivered: list[tuple[_PairTable, np.ndarray]]) -> None:
         """Undo the bookkeeping of events not delivered, so they fire next step instead."""
         for table, at in undelivered:
             tracker = self.wall_tracker if table.wall else self.tracker
@@ -450,7 +454,7 @@ def _is_wall_rule(rule: Rule) -> bool:
     return rule.type_a is Wall or rule.type_b is Wall
 
 
-def _match(kinds: "KindIndex", rule: Rule, table: _PairTable) -> tuple[np.ndarray, np.ndarray]:
+def _match(kinds: KindIndex, rule: Rule, table: _PairTable) -> tuple[np.ndarray, np.ndarray]:
     """(forward, chosen): the indices in ``table`` the rule matches, and whether each has a = lo (b = hi)."""
     if table.wall:
         if rule.type_b is Wall:  # (body, wall): the body is lo, so forward
@@ -464,7 +468,7 @@ def _match(kinds: "KindIndex", rule: Rule, table: _PairTable) -> tuple[np.ndarra
     return forward[chosen], chosen
 
 
-def _matching(kinds: "KindIndex", rule: Rule, table: _PairTable) -> np.ndarray:
+def _matching(kinds: KindIndex, rule: Rule, table: _PairTable) -> np.ndarray:
     return _match(kinds, rule, table)[1]
 
 
@@ -504,7 +508,7 @@ class KindIndex:
         return np.flatnonzero(self.member(component_type)).astype(np.int64)
 
     def member(self, component_type: type) -> np.ndarray:
-        """``member[e]``: whether entity ``e`` has ``component_type`` (the last slot, False, stands for any larger id)."""
+        """``member[e]``: whether entity ``e`` has ``component_type`` (the last slot, False: any larger id)."""
         cacheable = self._check()
         found = self._member.get(component_type)
         if found is None:
@@ -521,7 +525,8 @@ class KindIndex:
     def has(self, component_type: type, entities: np.ndarray) -> np.ndarray:
         """Which of ``entities`` have ``component_type``."""
         member = self.member(component_type)
-        return member[np.minimum(entities, len(member) - 1)]
+        found: np.ndarray = member[np.minimum(entities, len(member) - 1)]
+        return found
 
     def rows_of(self, entity_column: np.ndarray, entities: np.ndarray) -> np.ndarray:
         """The rows of ``entities`` in ``entity_column`` (the columns' entity ids), -1 where absent.
@@ -531,6 +536,7 @@ class KindIndex:
         (``entity_column[row] == entity``, looked at for the asked entities only).
         """
         cacheable = self._check()
+        rows: np.ndarray = np.full(len(entities), -1, dtype=np.intp)
         for _ in range(2):
             table = self._rows
             if table is None or not cacheable:

@@ -83,7 +83,7 @@ class WallHits:
     depth: np.ndarray
 
     @classmethod
-    def empty(cls) -> "WallHits":
+    def empty(cls) -> WallHits:
         """No hits."""
         return cls(np.empty(0, np.intp), np.empty(0, np.intp), np.empty((0, 2)), np.empty(0))
 

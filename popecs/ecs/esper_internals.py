@@ -37,7 +37,7 @@ def entities_with(component_type: type) -> "set[int] | None":
 _INDEX_TOKEN_KEY = ("popecs", "component-index-token")
 
 
-def component_index_token() -> "object | None":
+def component_index_token() -> object | None:
     """An object that stays the same while the current esper world's component index does (None if unknown).
 
     esper empties its query cache whenever a component is added or removed

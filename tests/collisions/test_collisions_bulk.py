@@ -74,7 +74,7 @@ def run_crowd(make_sim, bulk: bool, steps: int = 240):
 def test_bulk_rules_get_exactly_the_events_the_one_pair_rules_get(make_sim):
     pair_sim, pair_logs = run_crowd(make_sim, bulk=False)
     bulk_sim, bulk_logs = run_crowd(make_sim, bulk=True)
-    for (a, b, phase), pair, bulk in zip(RULES, pair_logs, bulk_logs):
+    for (a, b, phase), pair, bulk in zip(RULES, pair_logs, bulk_logs, strict=True):
         assert bulk.seen == pair.seen, f"{a.__name__}-{b.__name__} {phase}"
     assert sum(len(p.seen) for p in pair_logs) > 500
     assert {s[1] for p in pair_logs for s in p.seen} == {"enter", "stay", "exit"}
@@ -182,10 +182,10 @@ def test_kind_index_answers_membership_and_rows_without_python_loops(make_sim):
            for k in range(10)]
     index = collision_system.KindIndex()
     sim.world.activate()
-    query = np.array(ids + [10_000], dtype=np.int64)
+    query = np.array([*ids, 10_000], dtype=np.int64)
     assert index.has(Ball, query).tolist() == [bool(k % 3) for k in range(10)] + [False]
     np.testing.assert_array_equal(index.ids(Rock), [ids[k] for k in range(10) if k % 3 == 0])
-    assert index.rows_of(sim.world.columns.entity, query).tolist() == list(range(10)) + [-1]
+    assert index.rows_of(sim.world.columns.entity, query).tolist() == [*range(10), -1]
     sim.world.delete(ids[0])  # the last row moves into row 0: the rows follow
     assert index.rows_of(sim.world.columns.entity, query).tolist() == [-1, *range(1, 9), 0, -1]
     assert not index.has(Rock, query[:1]).any()

@@ -96,7 +96,7 @@ def test_bulk_and_one_pair_wall_rules_see_the_same_events(make_sim):
 
 
 def test_wall_contacts_survive_a_save_and_a_deleted_ball_gets_no_exit(make_sim):
-    sim, floor, ball = floor_world(make_sim)
+    sim, _, ball = floor_world(make_sim)
     enter, exit_ = Log(), Log()
     sim.collisions.on(Ball, Wall, enter)
     sim.collisions.on_exit(Ball, Wall, exit_)
