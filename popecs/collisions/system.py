@@ -66,7 +66,7 @@ class CollisionStats:
     enters: int = 0           # pairs that started touching (tracked only while rules are registered)
     stays: int = 0            # pairs still touching
     exits: int = 0            # pairs that stopped touching
-    handler_calls: int = 0
+    handler_calls: int = 0    # handler invocations: one per pair (one-pair form), one per batch (bulk form)
 
     def as_dict(self) -> dict[str, int]:
         """The counts as a plain dict."""
