@@ -15,8 +15,9 @@ the same world; about 1,900 pairs touch at 10k bodies.
 
 The handlers do the same small piece of work (count the contacts of each
 ball in a column), so the rows show what dispatch costs. ``extra.added_ms``
-is the row's median minus ``no-rule``'s; the variants' samples are taken
-interleaved (one of each in turn), so load on the machine hits them alike.
+is the median of (this variant's sample - the ``no-rule`` sample taken just
+before it): the variants' samples are interleaved (one of each in turn), so
+load on the machine hits them alike and drops out of the difference.
 """
 from __future__ import annotations
 
@@ -39,6 +40,8 @@ from popecs.physics import Border
 NAME = "rules"
 DESCRIPTION = "collision step with a Ball-Ball enter+stay rule: bulk handler vs one call per pair"
 VARIANTS = ("no-rule", "per-pair", "bulk")
+#: timed runs per variant at least (cheap: a few ms each), so the added time is a steady median
+RUNS = 21
 #: above this N the per-pair variant is left out in --quick runs (it takes ~12 us a contact)
 PER_PAIR_QUICK_MAX_N = 10_000
 
@@ -101,15 +104,15 @@ def run(ctx: BenchContext) -> list[Row]:
             for v in variants:
                 step(v)
         samples: dict[str, list[float]] = {v: [] for v in variants}
-        for _ in range(ctx.runs()):
+        for _ in range(ctx.runs() if ctx.tiny else max(ctx.runs(), RUNS)):
             for v in variants:
                 samples[v].append(step(v))
-        base = float(np.median(samples["no-rule"]))
+        base = np.array(samples["no-rule"])
         for v in variants:
             system = setups[v][1]
-            extra = {"contacts": system.stats.contacts, "handler_calls": system.stats.handler_calls}
-            if v != "no-rule":
-                extra["added_ms"] = round(float(np.median(samples[v])) - base, 3)
+            extra: dict[str, object] = {"contacts": system.stats.contacts, "handler_calls": system.stats.handler_calls}
+            if v != "no-rule":  # the median of the paired differences: each sample minus the no-rule one beside it
+                extra["added_ms"] = round(float(np.median(np.array(samples[v]) - base)), 3)
             rows.append(row_from_samples(NAME, v, n, samples[v], baseline="per-pair" if v == "bulk" else None,
                                          **extra))
         for world, _, _ in setups.values():

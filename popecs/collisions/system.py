@@ -302,6 +302,9 @@ class CollisionSystem(System):
                 forward, chosen = forward[alive], chosen[alive]
         if len(chosen) == 0:
             return None, chosen
+        if len(chosen) == len(table.key) and forward.all():  # every event, as is (a Ball-Ball rule in a crowd)
+            return ContactEvents(table.phase, rule.type_a, rule.type_b, table.lo, table.hi, table.row_lo,
+                                 table.row_hi, table.normal, table.depth), chosen
         lo, hi, rlo, rhi = table.lo[chosen], table.hi[chosen], table.row_lo[chosen], table.row_hi[chosen]
         normal = table.normal[chosen]
         if forward.all():  # e.g. every same-kind rule (Ball with Ball): a is the lower id
@@ -442,12 +445,15 @@ class _PairTable:
 def _contact_table(phase: str, contacts: Contacts, ei: np.ndarray, ej: np.ndarray, keys: np.ndarray,
                    at: np.ndarray) -> _PairTable:
     """The contacts at indices ``at`` (sorted by key), oriented from the lower entity id to the higher."""
-    a, b = ei[at].astype(np.int64), ej[at].astype(np.int64)
+    a, b = ei[at].astype(np.int64, copy=False), ej[at].astype(np.int64, copy=False)
+    ri, rj = contacts.i[at].astype(np.intp, copy=False), contacts.j[at].astype(np.intp, copy=False)
+    normal, depth = contacts.normal[at], contacts.depth[at]
     flip = a > b
-    ri, rj = contacts.i[at], contacts.j[at]
-    sign = np.where(flip, -1.0, 1.0)[:, None]
-    return _PairTable(phase, np.where(flip, b, a), np.where(flip, a, b), np.where(flip, rj, ri).astype(np.intp),
-                      np.where(flip, ri, rj).astype(np.intp), contacts.normal[at] * sign, contacts.depth[at], keys[at])
+    if flip.any():  # rows are mostly in id order, so this is the exception
+        a, b = np.where(flip, b, a), np.where(flip, a, b)
+        ri, rj = np.where(flip, rj, ri), np.where(flip, ri, rj)
+        normal[flip] *= -1.0
+    return _PairTable(phase, a, b, ri, rj, normal, depth, keys[at])
 
 
 def _is_wall_rule(rule: Rule) -> bool:
@@ -463,6 +469,9 @@ def _match(kinds: KindIndex, rule: Rule, table: _PairTable) -> tuple[np.ndarray,
         chosen = np.flatnonzero(kinds.has(rule.type_b, table.lo))
         return np.zeros(len(chosen), dtype=bool), chosen
     forward = kinds.has(rule.type_a, table.lo) & kinds.has(rule.type_b, table.hi)
+    if rule.type_a is rule.type_b or forward.all():  # a same-kind pair is always forward when it matches
+        chosen = np.flatnonzero(forward)
+        return forward[chosen], chosen
     backward = ~forward & kinds.has(rule.type_a, table.hi) & kinds.has(rule.type_b, table.lo)
     chosen = np.flatnonzero(forward | backward)
     return forward[chosen], chosen
