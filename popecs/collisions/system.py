@@ -82,7 +82,12 @@ class CollisionSystem(System):
         game.collisions.on(Player, Hoop, leave, phase="exit")  # or on_enter / on_stay / on_exit
 
     :attr:`rules` lists them, :meth:`remove` takes one back; ``walls`` are the
-    static walls, ``stats`` the last step's :class:`CollisionStats`.
+    static walls, ``stats`` the last step's :class:`CollisionStats`. A rule
+    with ``bulk=True`` gets all of a step's events at once as arrays
+    (:class:`~popecs.collisions.handlers.ContactEvents`). ``kinds`` (a
+    :class:`KindIndex`) answers "which of these entities have kind K" in one
+    numpy gather, for the dispatch and for bulk handlers alike
+    (``collisions.kinds.has(Hoop, events.entity_b)``).
     """
 
     priority = priorities.COLLISIONS

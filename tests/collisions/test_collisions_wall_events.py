@@ -6,6 +6,7 @@ import pytest
 
 from popecs.collisions import CollisionHandlerError, ContactEvents, Wall
 from popecs.ecs import BodySpec, tag
+from popecs.ecs.persist import dumps, loads, state_digest
 from popecs.physics import Border, Gravity
 
 Ball = tag("Ball")
@@ -103,7 +104,10 @@ def test_wall_contacts_survive_a_save_and_a_deleted_ball_gets_no_exit(make_sim):
     sim.step(240)
     saved = sim.collisions._touching_state()
     assert saved and all(k < 0 for k in saved)      # wall pairs saved apart from body pairs
-    sim.collisions._restore_touching(saved)         # what loading a save does
+    data, digest = dumps(sim.world), state_digest(sim.world)
+    sim.step(30)
+    loads(sim.world, data)                          # back to the save: the wall contact comes back too
+    assert state_digest(sim.world) == digest and sim.collisions._touching_state() == saved
     sim.step(5)
     assert len(enter.calls) == 1                    # still touching: no second enter
     sim.world.delete(ball)
