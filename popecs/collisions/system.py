@@ -289,7 +289,7 @@ class CollisionSystem(System):
                     stats.handler_calls += 1
                     self._call_bulk(rule, events)
                 else:
-                    self._call_each(rule, events, table, chosen)
+                    self._call_each(rule, events)
             except _Undelivered as cut:
                 later = [(t, _matching(self.kinds, r, t)) for r, t in todo[n + 1:]]
                 self._put_back([(table, chosen[cut.start:]), *later])
@@ -338,7 +338,7 @@ class CollisionSystem(System):
             error.__cause__ = exc
             raise _Undelivered(error, len(events)) from exc
 
-    def _call_each(self, rule: Rule, events: ContactEvents, table: _PairTable, chosen: np.ndarray) -> None:
+    def _call_each(self, rule: Rule, events: ContactEvents) -> None:
         """The one-pair form over a batch: one call per event, skipping entities an earlier call put up for deletion."""
         world, stats = self.world, self.stats
         wall_a, wall_b = rule.type_a is Wall, rule.type_b is Wall
