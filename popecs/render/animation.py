@@ -154,12 +154,19 @@ def _holds(name: str) -> bool:
 
 
 class AnimationClocks:
-    """State id and elapsed-time columns for N critters sharing one AnimationSet."""
+    """State id, elapsed-time, playback-speed and facing columns for N critters sharing one AnimationSet.
+
+    Everything is advanced for all critters at once: :meth:`step` moves every
+    clock by ``dt * speed``, :meth:`face` turns every critter toward the way
+    it walks, :meth:`frames` gives every (frame_a, frame_b, blend).
+    """
 
     def __init__(self, animations: AnimationSet, count: int, state: str = "stand") -> None:
         self.animations = animations
         self.state = np.full(count, animations.index(state), dtype=np.int32)
         self.elapsed = np.zeros(count, dtype=np.float64)
+        self.speed = np.ones(count, dtype=np.float64)     # playback rate: 1 plays at the animation's fps
+        self.facing = np.zeros(count, dtype=np.float64)   # heading in radians: 0 faces +x, pi faces -x
 
     def set_state(self, which: npt.ArrayLike, state: str) -> None:
         """Switch the critters selected by ``which`` (index array or mask) to ``state``.
@@ -175,8 +182,14 @@ class AnimationClocks:
         self.elapsed[changed] = 0.0
 
     def step(self, dt: float) -> None:
-        """Advance every clock by ``dt`` seconds."""
-        self.elapsed += dt
+        """Advance every clock by ``dt`` seconds times its critter's speed."""
+        self.elapsed += dt * self.speed
+
+    def face(self, vx: npt.ArrayLike, threshold: float = 0.0) -> None:
+        """Face +x where ``vx`` > ``threshold``, -x where ``vx`` < -``threshold``; others keep their facing."""
+        vx = np.asarray(vx, dtype=np.float64)
+        self.facing[vx > threshold] = 0.0
+        self.facing[vx < -threshold] = np.pi
 
     def frames(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(frame_a, frame_b, blend) for every critter."""

@@ -7,10 +7,18 @@ The motion policy follows Pop's cSpriteQuake states: death when health is
 zero (held on its last frame), pain just after a hit, jump while off the
 ground, run while moving sideways, otherwise stand. Critters face the way
 they walk.
+
+The whole step is bulk numpy over the MD2 rows: clocks, facing and the
+state choice for every critter at once, with each model's state ids looked
+up from per-model tables built once (:class:`StateTable`). The one Python
+loop left is over the entities that hold a :class:`Health` component (an
+esper object, not a column): it is bounded by the number of Health holders
+(the player, bosses), not by the number of critters.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -26,13 +34,29 @@ if TYPE_CHECKING:
 
 MD2 = KIND_CODES["md2"]
 
+#: The states the motion policy picks from, in priority order (stand is the fallback).
+POLICY_STATES = ("death", "pain", "jump", "run", "stand")
+
+
+@dataclass(frozen=True)
+class StateTable:
+    """Per-model state ids of the policy's states: ``ids[state][model]``, -1 where the model lacks the state."""
+
+    ids: dict[str, np.ndarray]
+
+    @classmethod
+    def for_sets(cls, animation_sets: list[AnimationSet]) -> "StateTable":
+        """The table of ``animation_sets`` (model index i = ``animation_sets[i]``)."""
+        return cls({s: np.array([a.index(s) if s in a else -1 for a in animation_sets] or [-1], dtype=np.int64)
+                    for s in POLICY_STATES})
+
 
 class MD2AnimationSystem(System):
     """Frame clocks and motion-driven animation states for every MD2 sprite.
 
     ``animation_sets[i]`` is the AnimationSet of model index ``i`` (the
     ``sprite_layer`` column). ``auto`` turns the motion policy off (rules
-    then set states with :meth:`set_state`).
+    then set states with :meth:`set_state` / :meth:`set_states`).
     """
 
     priority = priorities.ANIMATION
@@ -44,30 +68,62 @@ class MD2AnimationSystem(System):
         self.animation_sets = animation_sets
         self.auto = auto
         self.run_speed, self.ground_gap, self.pain_time = run_speed, ground_gap, pain_time
+        self._table: StateTable | None = None
+        self._table_key: tuple[int, ...] = ()
+
+    def state_table(self) -> StateTable:
+        """The per-model state ids, rebuilt only when ``animation_sets`` changes."""
+        key = tuple(id(a) for a in self.animation_sets)
+        if self._table is None or key != self._table_key:
+            self._table, self._table_key = StateTable.for_sets(self.animation_sets), key
+        return self._table
 
     def set_state(self, entity: int, state: str) -> None:
         """Put ``entity`` into animation ``state`` (its clock restarts only if the state changes)."""
-        cols = self.world.columns
-        row = self.world.row_of(entity)
-        anims = self.animation_sets[int(cols.sprite_layer[row])]
-        sid = anims.index(state)
-        if cols.anim_state[row] != sid:
-            cols.anim_state[row] = sid
-            cols.anim_time[row] = 0.0
+        self.set_states(np.array([self.world.row_of(entity)]), state)
 
-    def _state_for(self, entity: int, row: int, anims: AnimationSet) -> str:
-        cols, world = self.world.columns, self.world
-        health = world.try_component(entity, Health)
-        if health is not None and health.dead and "death" in anims:
-            return "death"
-        if health is not None and world.time - health.last_hit < self.pain_time and "pain" in anims:
-            return "pain"
-        floor = world.border.ymin + cols.radius[row]
-        if cols.pos[row, 1] - floor > self.ground_gap and "jump" in anims:
-            return "jump"
-        if abs(cols.vel[row, 0]) > self.run_speed and "run" in anims:
-            return "run"
-        return "stand"
+    def set_states(self, rows: np.ndarray, state: str) -> None:
+        """Put the column ``rows`` into animation ``state`` at once (clocks restart only where it changes).
+
+        Every row's model must have ``state`` (KeyError naming the model's states otherwise).
+        """
+        cols = self.world.columns
+        rows = np.asarray(rows, dtype=np.intp)
+        if not len(rows):
+            return
+        layers = cols.sprite_layer[rows]
+        sids = np.empty(len(rows), dtype=np.int64)
+        for layer in np.unique(layers).tolist():  # one lookup per model, not per row
+            sids[layers == layer] = self.animation_sets[int(layer)].index(state)
+        changed = cols.anim_state[rows] != sids
+        cols.anim_state[rows[changed]] = sids[changed]
+        cols.anim_time[rows[changed]] = 0.0
+
+    def _health(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(dead, hurt) masks over ``rows``: zero health, and hit within ``pain_time``.
+
+        Loops over Health holders only (esper keeps them as objects).
+        """
+        world = self.world
+        world.activate()
+        dead = np.zeros(len(rows), dtype=bool)
+        hurt = np.zeros(len(rows), dtype=bool)
+        holders = world.query(Health)
+        found = [(e, h.value <= 0, world.time - h.last_hit < self.pain_time) for e, h in holders]
+        if not found:
+            return dead, hurt
+        ents = np.array([f[0] for f in found], dtype=np.int64)
+        flags = np.array([f[1:] for f in found], dtype=bool).reshape(-1, 2)
+        # match the MD2 rows' entities against the holders (sorted search, no per-row Python)
+        order = np.argsort(ents)
+        ents = ents[order]
+        flags = flags[order]
+        mine = world.columns.entity[rows].astype(np.int64)
+        at = np.clip(np.searchsorted(ents, mine), 0, len(ents) - 1)
+        has = ents[at] == mine
+        dead[has] = flags[at[has], 0]
+        hurt[has] = flags[at[has], 1]
+        return dead, hurt
 
     def process(self, dt: float) -> None:
         cols = self.world.columns
@@ -79,19 +135,21 @@ class MD2AnimationSystem(System):
         cols.anim_time[rows] += dt
         if not self.auto:
             return
-        # few MD2 critters (the player, a hoop): per-entity policy is cheap and readable
-        for row in rows.tolist():
-            entity = int(cols.entity[row])
-            anims = self.animation_sets[int(cols.sprite_layer[row])]
-            if dt > 0:
-                vx = cols.vel[row, 0]
-                if vx > self.run_speed:
-                    cols.heading[row] = 0.0
-                elif vx < -self.run_speed:
-                    cols.heading[row] = math.pi
-            state = self._state_for(entity, row, anims)
-            if state in anims:
-                sid = anims.index(state)
-                if cols.anim_state[row] != sid:
-                    cols.anim_state[row] = sid
-                    cols.anim_time[row] = 0.0
+        vx = cols.vel[rows, 0]
+        if dt > 0:
+            cols.heading[rows[vx > self.run_speed]] = 0.0
+            cols.heading[rows[vx < -self.run_speed]] = math.pi
+        ids = self.state_table().ids
+        layer = cols.sprite_layer[rows].astype(np.intp)
+        death, pain, jump, run, stand = (ids[s][layer] for s in POLICY_STATES)
+        dead, hurt = self._health(rows)
+        floor = self.world.border.ymin + cols.radius[rows]
+        airborne = cols.pos[rows, 1] - floor > self.ground_gap
+        moving = np.abs(vx) > self.run_speed
+        new = np.select([dead & (death >= 0), hurt & (pain >= 0), airborne & (jump >= 0), moving & (run >= 0)],
+                        [death, pain, jump, run], default=stand)
+        changed = (new >= 0) & (cols.anim_state[rows] != new)
+        if changed.any():
+            sel = rows[changed]
+            cols.anim_state[sel] = new[changed]
+            cols.anim_time[sel] = 0.0
