@@ -53,6 +53,9 @@ TARGETS: tuple[Target, ...] = (
            10_000, 1000.0 / 30.0),
     Target(5, "md2: 1000 animated critters in 1 draw call", "max_extra", "md2_anim", "gpu-instanced", 1000, 1.0,
            key="draw_calls"),
+    Target(12, "md2 animation step: 1,000 critters <= 0.3 ms", "max_ms", "md2_anim", "step-bulk", 1_000, 0.3),
+    Target(12, "md2 animation step: 10,000 critters <= 2 ms", "max_ms", "md2_anim", "step-bulk", 10_000, 2.0),
+    Target(12, "render packing: 100k bodies, 20% in view <= 5 ms", "max_ms", "render_pack", "culled", 100_000, 5.0),
 )
 
 
