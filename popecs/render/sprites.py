@@ -179,17 +179,22 @@ class SpriteRenderer:
 
     # -- instanced batches -------------------------------------------------------
     def draw_circles(self, camera: Camera, positions: np.ndarray, radii: npt.ArrayLike, colors: npt.ArrayLike,
-                     rotations: npt.ArrayLike | None = None) -> int:
+                     rotations: npt.ArrayLike | None = None, largest: float | None = None) -> int:
         """Shaded balls at ``positions`` (N, 2) with ``radii`` (N,) or scalar; one draw call.
 
         Returns the number of instances drawn. Rotations are accepted for a
         uniform signature; a lit ball looks the same at every rotation.
+        ``largest`` (default: the largest of ``radii``) is the radius the
+        batch is planned for (points or quads, and the points' guard band):
+        a renderer that culls passes the largest radius of the whole set, so
+        a culled batch draws exactly the pixels the whole one would.
         """
         n = self._fill("circle", positions, radii, colors, rotations)
         if not n:
             return 0
         pixel = camera.pixel_size()
-        size_px = 2.0 * (float(np.max(radii)) + 1.5 * pixel) / pixel
+        biggest = float(np.max(radii)) if largest is None else max(float(largest), float(np.max(radii)))
+        size_px = 2.0 * (biggest + 1.5 * pixel) / pixel
         if size_px <= self.max_point_size:
             self._begin(self._point, camera)
             self.ctx.enable(moderngl.PROGRAM_POINT_SIZE)

@@ -5,10 +5,18 @@ numpy, interpolates positions between the last two simulated states, and
 hands whole columns to :class:`SpriteRenderer` and :class:`MD2Renderer`,
 one draw call per batch kind and per MD2 model. The draw-call count stays
 the same however many critters there are.
+
+Only what can show is packed (:func:`visible_instances`): a few bulk
+comparisons over all rows pick the bodies whose drawn extent (radius times
+sprite scale, or an MD2 model's furthest vertex) plus a margin reaches into
+the view anywhere between their last two positions, and the wrapping
+bodies near an edge whose ghost might; interpolation, ghosts and packing
+then run on those rows only. Per-model constants (the MD2 scale and reach)
+are computed once, when the renderer is made.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +24,7 @@ import numpy as np
 
 from popecs.camera import Camera
 from popecs.ecs.world import World
-from popecs.physics.border import WorldShape, wrap_ghosts
+from popecs.physics.border import WRAP, WorldShape, wrap_ghosts
 from popecs.render.backdrop import Backdrop
 from popecs.render.components import KIND_CODES
 from popecs.render.hud import Hud
@@ -59,10 +67,13 @@ class FlatMesh(PolygonMesh):
 GROUND_MESH = FlatMesh(np.array([(-1, -1), (1, -1), (1, 0), (-1, 0)], np.float32), np.array([(0, 1, 2), (0, 2, 3)], np.uint32))
 
 
-def interpolated_positions(world: World, alpha: float) -> np.ndarray:
-    """Positions blended between the previous and current step; wraps and teleports are not smeared."""
+def interpolated_positions(world: World, alpha: float, rows: np.ndarray | None = None) -> np.ndarray:
+    """Positions blended between the previous and current step; wraps and teleports are not smeared.
+
+    ``rows`` limits the work to those column rows (in that order); None means every row.
+    """
     cols = world.columns
-    pos, prev = cols.pos, cols.prev_pos
+    pos, prev = (cols.pos, cols.prev_pos) if rows is None else (cols.pos[rows], cols.prev_pos[rows])
     if alpha >= 1.0 or len(pos) == 0:
         return pos.copy()
     delta = pos - prev
@@ -74,13 +85,90 @@ def interpolated_positions(world: World, alpha: float) -> np.ndarray:
     return out
 
 
+def model_reach(model: Any, offset: np.ndarray, scale: float) -> float:
+    """World distance from a drawn MD2 instance's position to its furthest vertex over all frames, per unit scale.
+
+    ``offset`` is the model-space centring the renderer adds; ``scale`` the model units per unit radius.
+    Blended poses lie between two frames' vertices, and the yaw turns without stretching, so this bounds them.
+    """
+    positions = np.asarray(model.positions, dtype=np.float64)
+    if positions.size == 0:
+        return 0.0
+    return float(np.sqrt((((positions + np.asarray(offset, np.float64)) ** 2).sum(axis=-1)).max()) * scale)
+
+
+@dataclass
+class InstanceSet:
+    """What one frame draws: instance positions, the column row each shows (ghosts repeat a row), and its reach."""
+
+    pos: np.ndarray
+    src: np.ndarray
+    reach: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+
+def visible_instances(world: World, view: Any, alpha: float, extent: np.ndarray, margin: float) -> InstanceSet:
+    """The instances (bodies and wrap ghosts) whose drawn extent reaches into ``view`` (a Rect of the z = 0 plane).
+
+    ``extent`` is each row's drawn half-size in world units (radius times sprite scale, larger for MD2
+    models); ``margin`` world units are added around the view. Instances keep the order a full pack gives
+    (rows ascending, then ghosts), so what is drawn is what drawing everything would show.
+    """
+    cols, b = world.columns, world.border
+    reach = extent + margin
+    x0, y0, x1, y1 = view.xmin, view.ymin, view.xmax, view.ymax
+    pos = cols.pos
+    if alpha >= 1.0:
+        lo = hi = pos
+    else:  # the drawn position lies between the last two (or is the newest, after a jump)
+        prev = cols.prev_pos
+        lo, hi = np.minimum(prev, pos), np.maximum(prev, pos)
+    near = (hi[:, 0] >= x0 - reach) & (lo[:, 0] <= x1 + reach) & (hi[:, 1] >= y0 - reach) & (lo[:, 1] <= y1 + reach)
+    wraps = (cols.edge_x == WRAP) | (cols.edge_y == WRAP)
+    ghost_reach = 0.0
+    if wraps.any():  # a wrapping body near an edge may show as a ghost on the other side
+        ghost_reach = float(extent.max())
+        g = ghost_reach + margin
+        edge = ((lo[:, 0] < b.xmin + g) | (hi[:, 0] > b.xmax - g) | (lo[:, 1] < b.ymin + g) | (hi[:, 1] > b.ymax - g))
+        near |= wraps & edge
+    rows = np.flatnonzero(near)
+    ipos = interpolated_positions(world, alpha, rows)
+    src = rows
+    if ghost_reach > 0.0 and len(rows):
+        ghosts = wrap_ghosts(b, ipos, cols.edge_x[rows], cols.edge_y[rows], float(extent[rows].max()))
+        if ghosts is not None:
+            ipos, local = ghosts
+            src = rows[local]
+            r = reach[src]
+            keep = ((ipos[:, 0] >= x0 - r) & (ipos[:, 0] <= x1 + r) & (ipos[:, 1] >= y0 - r) & (ipos[:, 1] <= y1 + r))
+            ipos, src = ipos[keep], src[keep]
+    return InstanceSet(ipos, src, reach[src])
+
+
+@dataclass
+class Batch:
+    """One draw call, packed: the renderer (``kind``), its key (polygon sides or model index) and instance arrays.
+
+    ``sizes`` are radii (circles, polygons) or MD2 scales; ``headings`` rotations or MD2 yaws; ``frames``
+    the MD2 (frame_a, frame_b, blend); ``largest`` the radius a circle batch is planned for.
+    """
+
+    kind: str
+    key: int
+    pos: np.ndarray
+    sizes: np.ndarray
+    colors: np.ndarray | None
+    headings: np.ndarray
+    frames: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+    largest: float | None = None
+
+
 class WorldRenderer:
     """Draws one world into a surface (window or headless) each frame."""
 
     def __init__(self, surface: Any, world: World, camera: Camera, models: list[ModelEntry] | None = None, *,
                  background: tuple[float, ...] = (0.08, 0.09, 0.14), font_size: int = 22,
                  ground: tuple[float, ...] | None = None, view_turn: float = 0.6,
-                 backdrop: Backdrop | None = None) -> None:
+                 backdrop: Backdrop | None = None, cull: bool = True, cull_margin: float = 0.5) -> None:
         self.surface = surface
         self.world = world
         self.camera = camera
@@ -97,6 +185,12 @@ class WorldRenderer:
         self.ground_line = world.border.ymin + 0.012 * world.border.height  # the top of the ground strip
         self.models = list(models or [])
         self.meshes = [self.md2.upload(m.model, m.skin or None, m.path) for m in self.models]
+        self.cull = bool(cull)  # pack only what reaches into the view (False: every row, every frame)
+        self.cull_margin = float(cull_margin)  # world units kept around the view
+        # per-model constants, once: model units per unit radius, and the furthest vertex per unit radius
+        self.model_scales = np.array([scale_for_radius(m.model, 1.0) for m in self.models] or [1.0])
+        self.model_reach = np.array([model_reach(m.model, mesh.offset, k) for m, mesh, k in
+                                     zip(self.models, self.meshes, self.model_scales)] or [1.0])
 
     def draw(self, alpha: float = 1.0) -> RenderStats:
         """Draw the world as it stands between its last two steps (``alpha``), then the HUD."""
@@ -109,19 +203,85 @@ class WorldRenderer:
             self.backdrop.draw(self.sprites, self.camera, floor=self.world.border.ymin)
         if self.ground is not None:
             self._draw_ground()
-        cols = world.columns
-        if len(cols):
-            pos = interpolated_positions(world, alpha)
-            radius = cols.radius * cols.sprite_scale
-            # a wrapping body that straddles the border is drawn on both sides, as Pop did
-            ghosts = wrap_ghosts(world.border, pos, cols.edge_x, cols.edge_y, float(radius.max()))
-            pos, src = ghosts if ghosts is not None else (pos, np.arange(len(cols)))
-            kind = cols.sprite_kind[src]
-            self._draw_circles(pos, src, kind == CIRCLE)
-            self._draw_polygons(pos, src, kind == POLYGON)
-            self._draw_md2(pos, src, kind == MD2)
+        for batch in self.pack(alpha):
+            self._draw_batch(batch)
         self.hud.draw(surface.size)
         return self.stats
+
+    def extents(self) -> np.ndarray:
+        """Each row's drawn half-size in world units: radius times sprite scale, times the model's reach for MD2."""
+        return self._extents(self.world.columns.radius * self.world.columns.sprite_scale)
+
+    def _extents(self, size: np.ndarray) -> np.ndarray:
+        cols = self.world.columns
+        extent = size.astype(np.float64)  # a copy: MD2 rows grow below
+        if self.models:
+            md2 = np.flatnonzero(cols.sprite_kind == MD2)
+            if len(md2):
+                reach = self.model_reach
+                if self.camera.projection == "perspective":
+                    # a vertex nearer the eye than z = 0 shows further out: grow by the view's half-size / eye height
+                    reach = reach * (1.0 + max(self.camera.half_extents()) / self.camera.distance())
+                layer = np.clip(cols.sprite_layer[md2], 0, len(reach) - 1)
+                extent[md2] *= np.maximum(reach[layer], 1.0)
+        return extent
+
+    def instances(self, alpha: float = 1.0, extent: np.ndarray | None = None) -> InstanceSet:
+        """This frame's instances: positions at ``alpha`` and their rows, culled to the view unless ``cull`` is off.
+
+        ``extent`` is :meth:`extents` when the caller has it already.
+        """
+        world = self.world
+        extent = self.extents() if extent is None else extent
+        if self.cull:
+            return visible_instances(world, self.camera.view_rect(), alpha, extent, self.cull_margin)
+        pos = interpolated_positions(world, alpha)
+        # a wrapping body that straddles the border is drawn on both sides, as Pop did
+        ghosts = wrap_ghosts(world.border, pos, world.columns.edge_x, world.columns.edge_y, float(extent.max()))
+        pos, src = ghosts if ghosts is not None else (pos, np.arange(len(world.columns)))
+        return InstanceSet(pos, src, extent[src])
+
+    def pack(self, alpha: float = 1.0) -> list[Batch]:
+        """This frame's draw calls, packed: circles, then one batch per polygon shape, then one per MD2 model.
+
+        All the per-frame Python work of drawing the world happens here, in bulk
+        over the instances in view; :meth:`draw` only hands the batches to the GL renderers.
+        """
+        cols = self.world.columns
+        if not len(cols):
+            return []
+        size = cols.radius * cols.sprite_scale
+        shown = self.instances(alpha, self._extents(size))
+        pos, src = shown.pos, shown.src
+        kind = cols.sprite_kind[src]
+        batches: list[Batch] = []
+        circles = np.flatnonzero(kind == CIRCLE)
+        if len(circles):
+            rows = src[circles]
+            # plan the batch for the largest circle of the world, culled or not: the same pixels either way
+            largest = float(size[cols.sprite_kind == CIRCLE].max())
+            batches.append(Batch("circle", 0, pos[circles], size[rows], cols.color[rows], cols.heading[rows],
+                                 largest=largest))
+        for sides, sel, rows in self._batches(cols.sprite_sides, src, kind == POLYGON):  # one draw per shape
+            batches.append(Batch("polygon", sides, pos[sel], size[rows], cols.color[rows], cols.heading[rows]))
+        if self.meshes:
+            for index, sel, rows in self._batches(cols.sprite_layer, src, kind == MD2):  # one draw per model
+                anims = self.models[index].animations
+                heading = cols.heading[rows]
+                yaw = heading + np.where(np.cos(heading) >= 0, -self.view_turn, self.view_turn)
+                batches.append(Batch("md2", index, pos[sel], size[rows] * self.model_scales[index], None, yaw,
+                                     frames=anims.frames(cols.anim_state[rows], cols.anim_time[rows])))
+        return batches
+
+    def _draw_batch(self, batch: Batch) -> None:
+        if batch.kind == "circle":
+            self.sprites.draw_circles(self.camera, batch.pos, batch.sizes, batch.colors, batch.headings,
+                                      largest=batch.largest)
+        elif batch.kind == "polygon":
+            self.sprites.draw_polygons(self.camera, batch.key, batch.pos, batch.sizes, batch.colors, batch.headings)
+        else:
+            fa, fb, blend = batch.frames
+            self.md2.draw(self.meshes[batch.key], self.camera, batch.pos, batch.headings, batch.sizes, fa, fb, blend)
 
     def _draw_ground(self) -> None:
         """Ground from the ground line down to the bottom of the screen, across the whole view (one draw)."""
@@ -133,14 +293,6 @@ class WorldRenderer:
         self.sprites.draw_mesh(self.camera, GROUND_MESH, np.array([[view.center[0], self.ground_line]]),
                                np.array([size]), np.array([self.ground], np.float32), key="ground")
 
-    # Each batch gets instance positions ``pos`` and, for every instance, the column row it shows (``src``).
-    def _draw_circles(self, pos: np.ndarray, src: np.ndarray, mine: np.ndarray) -> None:
-        idx = np.flatnonzero(mine)
-        if len(idx):
-            cols, rows = self.world.columns, src[idx]
-            self.sprites.draw_circles(self.camera, pos[idx], cols.radius[rows] * cols.sprite_scale[rows],
-                                      cols.color[rows], cols.heading[rows])
-
     @staticmethod
     def _batches(key: np.ndarray, src: np.ndarray, mine: np.ndarray):
         """(key value, instance indices, their column rows) for each value of ``key`` among ``mine``'s instances."""
@@ -151,24 +303,6 @@ class WorldRenderer:
         for value in np.unique(values).tolist():
             sel = idx[values == value]
             yield int(value), sel, src[sel]
-
-    def _draw_polygons(self, pos: np.ndarray, src: np.ndarray, mine: np.ndarray) -> None:
-        cols = self.world.columns
-        for sides, sel, rows in self._batches(cols.sprite_sides, src, mine):  # one draw per polygon shape
-            self.sprites.draw_polygons(self.camera, sides, pos[sel], cols.radius[rows] * cols.sprite_scale[rows],
-                                       cols.color[rows], cols.heading[rows])
-
-    def _draw_md2(self, pos: np.ndarray, src: np.ndarray, mine: np.ndarray) -> None:
-        if not self.meshes:
-            return
-        cols = self.world.columns
-        for index, sel, rows in self._batches(cols.sprite_layer, src, mine):  # one draw per model
-            entry, mesh = self.models[index], self.meshes[index]
-            scale = cols.radius[rows] * cols.sprite_scale[rows] * scale_for_radius(entry.model, 1.0)
-            fa, fb, blend = entry.animations.frames(cols.anim_state[rows], cols.anim_time[rows])
-            heading = cols.heading[rows]
-            yaw = heading + np.where(np.cos(heading) >= 0, -self.view_turn, self.view_turn)
-            self.md2.draw(mesh, self.camera, pos[sel], yaw, scale, fa, fb, blend)
 
     def screenshot(self, path: str | Path) -> Path:
         """Save what was last drawn as a PNG."""
