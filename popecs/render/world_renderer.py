@@ -112,36 +112,47 @@ def visible_instances(world: World, view: Any, alpha: float, extent: np.ndarray,
     ``extent`` is each row's drawn half-size in world units (radius times sprite scale, larger for MD2
     models); ``margin`` world units are added around the view. Instances keep the order a full pack gives
     (rows ascending, then ghosts), so what is drawn is what drawing everything would show.
+
+    A coarse pass over all rows (x only, with the largest reach) picks candidates whose path since the
+    last step comes near the view; wrapping bodies near an edge join them only when the view is close
+    enough to the border for a ghost to show. Interpolation, ghosts and the exact per-row test then run
+    on the candidates alone.
     """
     cols, b = world.columns, world.border
-    reach = extent + margin
     x0, y0, x1, y1 = view.xmin, view.ymin, view.xmax, view.ymax
-    pos = cols.pos
+    if not len(cols):
+        return InstanceSet(np.zeros((0, 2)), np.zeros(0, np.intp), np.zeros(0))
+    widest = float(extent.max())
+    big = widest + margin
+    px = cols.pos[:, 0]
     if alpha >= 1.0:
-        lo = hi = pos
+        near = (px >= x0 - big) & (px <= x1 + big)
     else:  # the drawn position lies between the last two (or is the newest, after a jump)
-        prev = cols.prev_pos
-        lo, hi = np.minimum(prev, pos), np.maximum(prev, pos)
-    near = (hi[:, 0] >= x0 - reach) & (lo[:, 0] <= x1 + reach) & (hi[:, 1] >= y0 - reach) & (lo[:, 1] <= y1 + reach)
-    wraps = (cols.edge_x == WRAP) | (cols.edge_y == WRAP)
-    ghost_reach = 0.0
-    if wraps.any():  # a wrapping body near an edge may show as a ghost on the other side
-        ghost_reach = float(extent.max())
-        g = ghost_reach + margin
-        edge = ((lo[:, 0] < b.xmin + g) | (hi[:, 0] > b.xmax - g) | (lo[:, 1] < b.ymin + g) | (hi[:, 1] > b.ymax - g))
+        qx = cols.prev_pos[:, 0]
+        near = (np.maximum(px, qx) >= x0 - big) & (np.minimum(px, qx) <= x1 + big)
+    # a ghost lands just outside the border: it can show only when the view comes that close to it
+    ghostly = x0 - big <= b.xmin or x1 + big >= b.xmax or y0 - big <= b.ymin or y1 + big >= b.ymax
+    if ghostly:
+        wraps = (cols.edge_x == WRAP) | (cols.edge_y == WRAP)
+        ghostly = bool(wraps.any())
+    if ghostly:
+        pos = cols.pos
+        lo, hi = (pos, pos) if alpha >= 1.0 else (np.minimum(cols.prev_pos, pos), np.maximum(cols.prev_pos, pos))
+        edge = (lo[:, 0] < b.xmin + big) | (hi[:, 0] > b.xmax - big) | (lo[:, 1] < b.ymin + big) | (hi[:, 1] > b.ymax - big)
         near |= wraps & edge
     rows = np.flatnonzero(near)
     ipos = interpolated_positions(world, alpha, rows)
     src = rows
-    if ghost_reach > 0.0 and len(rows):
+    if ghostly and len(rows):
         ghosts = wrap_ghosts(b, ipos, cols.edge_x[rows], cols.edge_y[rows], float(extent[rows].max()))
         if ghosts is not None:
             ipos, local = ghosts
             src = rows[local]
-            r = reach[src]
-            keep = ((ipos[:, 0] >= x0 - r) & (ipos[:, 0] <= x1 + r) & (ipos[:, 1] >= y0 - r) & (ipos[:, 1] <= y1 + r))
-            ipos, src = ipos[keep], src[keep]
-    return InstanceSet(ipos, src, reach[src])
+    r = extent[src] + margin
+    keep = (ipos[:, 0] >= x0 - r) & (ipos[:, 0] <= x1 + r) & (ipos[:, 1] >= y0 - r) & (ipos[:, 1] <= y1 + r)
+    if not keep.all():
+        ipos, src, r = ipos[keep], src[keep], r[keep]
+    return InstanceSet(ipos, src, r)
 
 
 @dataclass
@@ -259,7 +270,7 @@ class WorldRenderer:
         if len(circles):
             rows = src[circles]
             # plan the batch for the largest circle of the world, culled or not: the same pixels either way
-            largest = float(size[cols.sprite_kind == CIRCLE].max())
+            largest = float(np.max(size, where=cols.sprite_kind == CIRCLE, initial=0.0))
             batches.append(Batch("circle", 0, pos[circles], size[rows], cols.color[rows], cols.heading[rows],
                                  largest=largest))
         for sides, sel, rows in self._batches(cols.sprite_sides, src, kind == POLYGON):  # one draw per shape
