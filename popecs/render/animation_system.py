@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from popecs.ecs import priorities
+from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.components import Health
 from popecs.ecs.system import System
 from popecs.render.animation import AnimationSet
@@ -36,6 +37,18 @@ MD2 = KIND_CODES["md2"]
 
 #: The states the motion policy picks from, in priority order (stand is the fallback).
 POLICY_STATES = ("death", "pain", "jump", "run", "stand")
+
+#: The optional per-body playback rate column (1: the animation's own fps); see :func:`add_animation_speed`.
+ANIM_SPEED = "anim_speed"
+
+
+def add_animation_speed(world: World) -> None:
+    """Give ``world`` an ``anim_speed`` column (default 1.0): each MD2 clock then advances by dt times its speed.
+
+    Opt-in, so save files of games that do not use it keep their columns; a game that adds it
+    saves and restores the speeds with the rest of the columns.
+    """
+    world.add_column(ANIM_SPEED, ColumnSpec(np.float64, (), 1.0))
 
 
 @dataclass(frozen=True)
@@ -132,7 +145,10 @@ class MD2AnimationSystem(System):
         rows = np.flatnonzero(cols.sprite_kind == MD2)
         if len(rows) == 0:
             return
-        cols.anim_time[rows] += dt
+        if ANIM_SPEED in cols.names:
+            cols.anim_time[rows] += dt * cols.column(ANIM_SPEED)[rows]
+        else:
+            cols.anim_time[rows] += dt
         if not self.auto:
             return
         vx = cols.vel[rows, 0]

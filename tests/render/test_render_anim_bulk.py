@@ -200,3 +200,26 @@ def test_the_step_does_no_per_row_component_lookups(monkeypatch):
     monkeypatch.setattr(world, "row_of", lambda *a: calls.append(a) or pytest.fail("row_of called per row"))
     system.process(1 / 60)
     assert calls == []
+
+
+def test_speed_column_scales_each_clock_and_survives_save_and_load():
+    """With anim_speed, each MD2 clock advances by dt times its own speed; a save/load keeps speeds and clocks."""
+    from popecs.ecs import persist
+    from popecs.render.animation_system import add_animation_speed
+
+    (world, system, _), (twin, _, _) = twin_worlds(200, 21)
+    for w in (world, twin):
+        add_animation_speed(w)
+    cols = world.columns
+    cols.anim_speed[:] = np.random.default_rng(1).uniform(0, 3, len(cols))
+    system.auto = False
+    md2 = cols.sprite_kind == MD2
+    expect = cols.anim_time.copy()
+    for dt in (1 / 60, 0.0, 0.05, 1 / 120):
+        system.process(dt)
+        expect[md2] += dt * cols.anim_speed[md2]
+    np.testing.assert_array_equal(cols.anim_time, expect)
+    persist.loads(twin, persist.dumps(world))
+    np.testing.assert_array_equal(twin.columns.anim_speed, cols.anim_speed)
+    np.testing.assert_array_equal(twin.columns.anim_time, cols.anim_time)
+    assert persist.state_digest(twin) == persist.state_digest(world)
