@@ -12,9 +12,9 @@ popecs.md2.shapes (or ../shared's irrlicht_sydney.md2 when present), at
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 import math
+from functools import partial
+from pathlib import Path
 
 import numpy as np
 
@@ -27,7 +27,7 @@ SYDNEY = Path(__file__).resolve().parents[1].parent / "shared" / "md2" / "models
 
 
 def _model():
-    import popecs.md2 as md2
+    from popecs import md2
 
     if SYDNEY.exists():
         return md2.load(SYDNEY), SYDNEY.name
@@ -110,8 +110,8 @@ def step_rows(ctx: BenchContext) -> list[Row]:
     dt = 1 / 120
     for n in ctx.sizes([1_000, 10_000], tiny=[100]):
         world, system = step_world(n)
-        rows.append(timed_row(NAME, "step-bulk", n, lambda: system.process(dt), ctx, baseline="step-per-row"))
-        rows.append(timed_row(NAME, "step-per-row", n, lambda: per_row_step(system, dt), ctx,
+        rows.append(timed_row(NAME, "step-bulk", n, partial(system.process, dt), ctx, baseline="step-per-row"))
+        rows.append(timed_row(NAME, "step-per-row", n, partial(per_row_step, system, dt), ctx,
                               runs=max(2, ctx.runs() // (4 if n >= 10_000 else 1))))
         world.close()
     return rows

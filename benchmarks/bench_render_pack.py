@@ -10,6 +10,8 @@ draw is timed: only the Python (numpy) that prepares the draw calls.
 """
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from benchmarks.harness import BenchContext, Row, compare, timed_row
@@ -55,7 +57,12 @@ def full_pack(renderer, alpha: float) -> list:
     """The frame packing before issue #12: every row, every frame, and each model's scale from all its vertices."""
     from popecs.physics.border import wrap_ghosts
     from popecs.render.md2_renderer import scale_for_radius
-    from popecs.render.world_renderer import CIRCLE, MD2, POLYGON, interpolated_positions
+    from popecs.render.world_renderer import (
+        CIRCLE,
+        MD2,
+        POLYGON,
+        interpolated_positions,
+    )
 
     world = renderer.world
     cols = world.columns
@@ -100,9 +107,9 @@ def run(ctx: BenchContext) -> list[Row]:
             camera.resize(WIDTH, HEIGHT)
             shown = renderer.instances(0.5)
             in_view = f"{len(np.unique(shown.src)) / n:.0%}"
-            rows.append(timed_row(NAME, "culled", n, lambda: renderer.pack(0.5), ctx, baseline="full-pack",
+            rows.append(timed_row(NAME, "culled", n, partial(renderer.pack, 0.5), ctx, baseline="full-pack",
                                   packed=len(shown.src), in_view=in_view))
-            rows.append(timed_row(NAME, "full-pack", n, lambda: full_pack(renderer, 0.5), ctx,
+            rows.append(timed_row(NAME, "full-pack", n, partial(full_pack, renderer, 0.5), ctx,
                                   runs=max(3, ctx.runs() // 2), packed=n))
             renderer.release()
             world.close()

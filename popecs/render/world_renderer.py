@@ -138,7 +138,8 @@ def visible_instances(world: World, view: Any, alpha: float, extent: np.ndarray,
     if ghostly:
         pos = cols.pos
         lo, hi = (pos, pos) if alpha >= 1.0 else (np.minimum(cols.prev_pos, pos), np.maximum(cols.prev_pos, pos))
-        edge = (lo[:, 0] < b.xmin + big) | (hi[:, 0] > b.xmax - big) | (lo[:, 1] < b.ymin + big) | (hi[:, 1] > b.ymax - big)
+        edge = ((lo[:, 0] < b.xmin + big) | (hi[:, 0] > b.xmax - big)
+                | (lo[:, 1] < b.ymin + big) | (hi[:, 1] > b.ymax - big))
         near |= wraps & edge
     rows = np.flatnonzero(near)
     ipos = interpolated_positions(world, alpha, rows)
@@ -201,12 +202,12 @@ class WorldRenderer:
         # per-model constants, once: model units per unit radius, and the furthest vertex per unit radius
         self.model_scales = np.array([scale_for_radius(m.model, 1.0) for m in self.models] or [1.0])
         self.model_reach = np.array([model_reach(m.model, mesh.offset, k) for m, mesh, k in
-                                     zip(self.models, self.meshes, self.model_scales)] or [1.0])
+                                     zip(self.models, self.meshes, self.model_scales, strict=True)] or [1.0])
 
     def draw(self, alpha: float = 1.0) -> RenderStats:
         """Draw the world as it stands between its last two steps (``alpha``), then the HUD."""
         self.stats.begin_frame()
-        surface, world = self.surface, self.world
+        surface = self.surface
         surface.use()
         self.camera.resize(*surface.size)
         surface.clear(self.background)
@@ -285,14 +286,18 @@ class WorldRenderer:
         return batches
 
     def _draw_batch(self, batch: Batch) -> None:
-        if batch.kind == "circle":
-            self.sprites.draw_circles(self.camera, batch.pos, batch.sizes, batch.colors, batch.headings,
-                                      largest=batch.largest)
-        elif batch.kind == "polygon":
-            self.sprites.draw_polygons(self.camera, batch.key, batch.pos, batch.sizes, batch.colors, batch.headings)
-        else:
+        if batch.kind == "md2":
+            assert batch.frames is not None, "an md2 batch carries its frame pairs"
             fa, fb, blend = batch.frames
             self.md2.draw(self.meshes[batch.key], self.camera, batch.pos, batch.headings, batch.sizes, fa, fb, blend)
+            return
+        colors = batch.colors
+        assert colors is not None, f"a {batch.kind} batch carries colours"
+        if batch.kind == "circle":
+            self.sprites.draw_circles(self.camera, batch.pos, batch.sizes, colors, batch.headings,
+                                      largest=batch.largest)
+        else:
+            self.sprites.draw_polygons(self.camera, batch.key, batch.pos, batch.sizes, colors, batch.headings)
 
     def _draw_ground(self) -> None:
         """Ground from the ground line down to the bottom of the screen, across the whole view (one draw)."""

@@ -15,7 +15,12 @@ import pytest
 from popecs.ecs import World
 from popecs.ecs.components import Health
 from popecs.physics import Border
-from popecs.render.animation import Animation, AnimationClocks, AnimationSet, frame_pairs
+from popecs.render.animation import (
+    Animation,
+    AnimationClocks,
+    AnimationSet,
+    frame_pairs,
+)
 from popecs.render.animation_system import MD2AnimationSystem
 from popecs.render.components import KIND_CODES, add_sprite_columns
 
@@ -193,7 +198,7 @@ def test_animation_clocks_speed_and_facing_columns_match_per_critter_frames():
 
 def test_the_step_does_no_per_row_component_lookups(monkeypatch):
     """1,000 MD2 rows, a few with Health: the step looks no component up per row (the old loop did 1,000)."""
-    (world, system, ents), _ = twin_worlds(1000, 11)
+    (world, system, _), _ = twin_worlds(1000, 11)
     calls = []
     real = world.try_component
     monkeypatch.setattr(world, "try_component", lambda *a: calls.append(a) or real(*a))
