@@ -200,9 +200,10 @@ class WorldRenderer:
         self.cull = bool(cull)  # pack only what reaches into the view (False: every row, every frame)
         self.cull_margin = float(cull_margin)  # world units kept around the view
         # per-model constants, once: model units per unit radius, and the furthest vertex per unit radius
-        self.model_scales = np.array([scale_for_radius(m.model, 1.0) for m in self.models] or [1.0])
+        scales = [scale_for_radius(m.model, 1.0) for m in self.models]
+        self.model_scales = np.array(scales or [1.0])
         self.model_reach = np.array([model_reach(m.model, mesh.offset, k) for m, mesh, k in
-                                     zip(self.models, self.meshes, self.model_scales, strict=True)] or [1.0])
+                                     zip(self.models, self.meshes, scales, strict=True)] or [1.0])
 
     def draw(self, alpha: float = 1.0) -> RenderStats:
         """Draw the world as it stands between its last two steps (``alpha``), then the HUD."""
