@@ -58,7 +58,7 @@ class StateTable:
     ids: dict[str, np.ndarray]
 
     @classmethod
-    def for_sets(cls, animation_sets: list[AnimationSet]) -> "StateTable":
+    def for_sets(cls, animation_sets: list[AnimationSet]) -> StateTable:
         """The table of ``animation_sets`` (model index i = ``animation_sets[i]``)."""
         return cls({s: np.array([a.index(s) if s in a else -1 for a in animation_sets] or [-1], dtype=np.int64)
                     for s in POLICY_STATES})
