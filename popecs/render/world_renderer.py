@@ -73,7 +73,10 @@ def interpolated_positions(world: World, alpha: float, rows: np.ndarray | None =
     ``rows`` limits the work to those column rows (in that order); None means every row.
     """
     cols = world.columns
-    pos, prev = (cols.pos, cols.prev_pos) if rows is None else (cols.pos[rows], cols.prev_pos[rows])
+    if rows is None:
+        pos, prev = cols.pos, cols.prev_pos
+    else:  # np.take: a row gather several times faster than fancy indexing
+        pos, prev = np.take(cols.pos, rows, axis=0), np.take(cols.prev_pos, rows, axis=0)
     if alpha >= 1.0 or len(pos) == 0:
         return pos.copy()
     delta = pos - prev
@@ -149,7 +152,7 @@ def visible_instances(world: World, view: Any, alpha: float, extent: np.ndarray,
         if ghosts is not None:
             ipos, local = ghosts
             src = rows[local]
-    r = extent[src] + margin
+    r = np.take(extent, src) + margin
     keep = (ipos[:, 0] >= x0 - r) & (ipos[:, 0] <= x1 + r) & (ipos[:, 1] >= y0 - r) & (ipos[:, 1] <= y1 + r)
     if not keep.all():
         ipos, src, r = ipos[keep], src[keep], r[keep]
@@ -266,15 +269,15 @@ class WorldRenderer:
         size = cols.radius * cols.sprite_scale
         shown = self.instances(alpha, self._extents(size))
         pos, src = shown.pos, shown.src
-        kind = cols.sprite_kind[src]
+        kind = np.take(cols.sprite_kind, src)
         batches: list[Batch] = []
         circles = np.flatnonzero(kind == CIRCLE)
         if len(circles):
-            rows = src[circles]
+            rows = np.take(src, circles)
             # plan the batch for the largest circle of the world, culled or not: the same pixels either way
-            largest = float(np.max(size, where=cols.sprite_kind == CIRCLE, initial=0.0))
-            batches.append(Batch("circle", 0, pos[circles], size[rows], cols.color[rows], cols.heading[rows],
-                                 largest=largest))
+            largest = float(np.where(cols.sprite_kind == CIRCLE, size, 0.0).max())
+            batches.append(Batch("circle", 0, np.take(pos, circles, axis=0), np.take(size, rows),
+                                 np.take(cols.color, rows, axis=0), np.take(cols.heading, rows), largest=largest))
         for sides, sel, rows in self._batches(cols.sprite_sides, src, kind == POLYGON):  # one draw per shape
             batches.append(Batch("polygon", sides, pos[sel], size[rows], cols.color[rows], cols.heading[rows]))
         if self.meshes:
