@@ -55,6 +55,9 @@ TARGETS: tuple[Target, ...] = (
            key="draw_calls"),
     Target(12, "rules: a bulk Ball-Ball enter+stay rule at 10k adds <= 0.5 ms/step", "max_extra", "rules", "bulk",
            10_000, 0.5, key="added_ms"),
+    Target(12, "md2 animation step: 1,000 critters <= 0.3 ms", "max_ms", "md2_anim", "step-bulk", 1_000, 0.3),
+    Target(12, "md2 animation step: 10,000 critters <= 2 ms", "max_ms", "md2_anim", "step-bulk", 10_000, 2.0),
+    Target(12, "render packing: 100k bodies, 20% in view <= 5 ms", "max_ms", "render_pack", "culled", 100_000, 5.0),
 )
 
 

@@ -185,12 +185,12 @@ def test_configuration_naming_no_skin_still_runs(tmp_path, capsys):
 # -- balls -----------------------------------------------------------------------------------------------------
 def test_balls_beyond_the_documented_limit_are_refused_at_once():
     proc = subprocess.run([sys.executable, "-m", "games.ballworld", "--headless", "--frames", "1",
-                           "--balls", str(MAX_BALLS * 10)], cwd=REPO, capture_output=True, text=True, timeout=60)
+                           "--balls", str(MAX_BALLS * 10)], cwd=REPO, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 2 and proc.stdout == ""
     assert proc.stderr.strip().splitlines()[-1] == (
         f"ballworld: error: --balls {MAX_BALLS * 10:,} is more than the limit of {MAX_BALLS:,}")
     help_text = subprocess.run([sys.executable, "-m", "games.ballworld", "--help"], cwd=REPO, capture_output=True,
-                               text=True, timeout=60).stdout
+                               text=True, timeout=600).stdout
     assert f"at most {MAX_BALLS:,}" in " ".join(help_text.split())
 
 

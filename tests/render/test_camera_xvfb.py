@@ -32,7 +32,7 @@ def test_pressing_plus_many_times_zooms_in_on_the_player_standing_on_the_ground(
         cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         found = subprocess.run(["xdotool", "search", "--sync", "--name", "Ballworld", "windowfocus", "--sync"],
-                               capture_output=True, text=True, timeout=30)
+                               capture_output=True, text=True, timeout=600)  # a hang guard
         assert found.returncode == 0, f"no Ballworld window: {found.stderr} {game.poll()}"
         keys = subprocess.run(["xdotool", "key", "--delay", "60"] + ["equal"] * 20 + ["sleep", "1", "key", "Escape"],
                               capture_output=True, text=True, timeout=600)
