@@ -50,6 +50,8 @@ RULES_SCHEMA = {
 
 #: where the game time of the latest (re)start is kept in world.resources
 ROUND_START = "round_start"
+#: how many stress balls populate() spawns per bulk call (the progress bar moves once per chunk)
+POPULATE_CHUNK = 20_000
 
 
 def difficulty(rules: dict[str, Any], score: float) -> dict[str, float]:
@@ -148,8 +150,9 @@ def populate(game: Any) -> None:
     """After (re)start: the grace period's clock, the first balls far to the right, and the stress balls."""
     rules = game.config.rules
     game.world.resources[ROUND_START] = float(game.world.time)
-    for _ in range(rules["first_balls"]):
-        game.spawners.spawn_one(game.config.spawners["balls"], later=False, x_range=tuple(rules["first_balls_x"]))
+    if rules["first_balls"]:
+        game.spawners.spawn_many(game.config.spawners["balls"], rules["first_balls"], later=False,
+                                 x_range=tuple(rules["first_balls_x"]))
     n = rules["extra_balls"]
     if n <= 0:
         return
@@ -159,8 +162,12 @@ def populate(game: Any) -> None:
     spec["y"] = [b.ymin + 1.0, b.ymax - 1.0]
     from popecs.loop.progress import progress
 
-    for _ in progress(range(n), desc="spawning balls", unit="ball"):  # a bar when it takes over ~2 s
-        game.spawners.spawn_one(spec, later=False)
+    # in bulk, a chunk at a time (the same balls as one call), with a bar when it takes over ~2 s
+    with progress(total=n, desc="spawning balls", unit="ball") as bar:
+        for start in range(0, n, POPULATE_CHUNK):
+            count = min(POPULATE_CHUNK, n - start)
+            game.spawners.spawn_many(spec, count, later=False)
+            bar.update(count)
 
 
 def summary(game: Any) -> dict[str, Any]:

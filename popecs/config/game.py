@@ -190,7 +190,7 @@ class ConfiguredGame(Game):
             "health": health.value if health else None,
             "game_over": self.game_over,
             "restarts": self.restarts,
-            "entities": len(self.world.entities()),
+            "entities": self.world.entity_count(),
         }
         if p is not None and self.world.exists(p):
             x, y = self.world.body(p).position

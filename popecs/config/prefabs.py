@@ -47,6 +47,41 @@ class Prefabs:
               **overrides: Any) -> tuple[list[Any], BodySpec]:
         """The components and body spec of a new ``name`` entity (``overrides`` replace BodySpec fields)."""
         p = self._check(name)
+        comps = self._make_components(name, p)
+        return comps, self._body_spec(name, p, position, velocity, overrides)
+
+    def component_factory(self, name: str) -> Callable[[], list[Any]]:
+        """A function giving a fresh list of ``name``'s components on every call (for ``World.spawn_many``).
+
+        The components are made and checked once; each call copies them
+        (one level deep: each entity gets its own lists and dicts), which is
+        what :meth:`build` would make, at a fraction of the cost. Prefabs
+        with a listener or components added by rules build afresh each time.
+        """
+        p = self._check(name)
+        if p["listener"] or self.extra_components.get(name):
+            return lambda: self._make_components(name, p)
+        templates = self._make_components(name, p)
+        if not all(hasattr(c, "__dict__") for c in templates):
+            return lambda: self._make_components(name, p)
+        plans = [(type(c), [(k, type(val)) for k, val in vars(c).items()
+                            if isinstance(val, (list, dict, set))], dict(vars(c))) for c in templates]
+        new = object.__new__
+
+        def make() -> list[Any]:
+            out = []
+            for cls, mutable, state in plans:
+                comp = new(cls)
+                fields = dict(state)
+                for key, kind in mutable:
+                    fields[key] = kind(state[key])
+                comp.__dict__.update(fields)
+                out.append(comp)
+            return out
+
+        return make
+
+    def _make_components(self, name: str, p: dict[str, Any]) -> list[Any]:
         comps: list[Any] = [Name(name)]
         for tag_name in p["tags"]:
             comps.append(Player() if tag_name == "Player" else tag(tag_name)())
@@ -57,16 +92,24 @@ class Prefabs:
         if p["listener"]:
             from popecs.input.listeners import listener_from_config
             comps.append(listener_from_config(p["listener"], f"prefab {name!r}"))
-        extra: dict[str, Any] = {}
         if p["sprite"]:
-            s = p["sprite"]
-            sprite = Sprite(kind=s["kind"], color=tuple(s["color"]), sides=s["sides"], image=s["image"],
-                            model=s["model"], skin=s["skin"], scale=s["scale"], offset=tuple(s["offset"]),
-                            animation=s["animation"])
-            comps.append(sprite)
-            extra = sprite_row_values(sprite, self.model_index.get(s["model"], 0))
+            comps.append(self._sprite(p))
         for factory in self.extra_components.get(name, ()):
             comps.append(factory())
+        return comps
+
+    @staticmethod
+    def _sprite(p: dict[str, Any]) -> Sprite:
+        s = p["sprite"]
+        return Sprite(kind=s["kind"], color=tuple(s["color"]), sides=s["sides"], image=s["image"],
+                      model=s["model"], skin=s["skin"], scale=s["scale"], offset=tuple(s["offset"]),
+                      animation=s["animation"])
+
+    def _body_spec(self, name: str, p: dict[str, Any], position: tuple[float, float],
+                   velocity: tuple[float, float] | None, overrides: dict[str, Any]) -> BodySpec:
+        extra: dict[str, Any] = {}
+        if p["sprite"]:
+            extra = sprite_row_values(self._sprite(p), self.model_index.get(p["sprite"]["model"], 0))
         spec = BodySpec(position=position, velocity=velocity if velocity is not None else tuple(p["velocity"]),
                         heading=p["heading"], radius=p["radius"], mass=p["mass"] or None, density=p["density"],
                         bounciness=p["bounciness"], max_speed=p["max_speed"], fixed=p["fixed"],
@@ -80,7 +123,12 @@ class Prefabs:
             if not hasattr(spec, key):
                 raise TypeError(f"prefab override {key!r} is not a body field")
             setattr(spec, key, value)
-        return comps, spec
+        return spec
+
+    def body_spec(self, name: str, position: tuple[float, float] = (0.0, 0.0),
+                  velocity: tuple[float, float] | None = None, **overrides: Any) -> BodySpec:
+        """The body spec :meth:`build` would give (without making components)."""
+        return self._body_spec(name, self._check(name), position, velocity, overrides)
 
     def spawn(self, name: str, position: tuple[float, float], velocity: tuple[float, float] | None = None,
               *, later: bool = False, then: Callable[[int], None] | None = None, **overrides: Any) -> int | None:

@@ -1,7 +1,7 @@
 """SpawnerSystem: keeps prefabs arriving at a configured rate (Ballworld's incoming balls)."""
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -62,40 +62,71 @@ class SpawnerSystem(System):
         return int(np.count_nonzero(self.world.columns.column(PREFAB_COLUMN) == index))
 
     def spawn_one(self, spec: dict, *, later: bool = True, x_range: tuple[float, float] | None = None) -> None:
-        """Spawn one entity of spawner ``spec`` at a random place in its ranges (``x_range`` overrides x)."""
-        rng = self.world.rng
-        x = rng.uniform(*(x_range or spec["x"]))
+        """Spawn one entity of spawner ``spec`` at a random place in its ranges (``x_range`` overrides x).
+
+        A one-entity :meth:`spawn_many`: ``count`` calls of it make exactly
+        what one ``spawn_many(spec, count)`` makes.
+        """
+        self.spawn_many(spec, 1, later=later, x_range=x_range)
+
+    def spawn_many(self, spec: dict, count: int, *, later: bool = True,
+                   x_range: tuple[float, float] | None = None) -> np.ndarray | None:
+        """Spawn ``count`` entities of spawner ``spec`` in bulk; returns their ids when not ``later``.
+
+        Each entity draws its numbers from the world's RNG in one row of
+        ``rng.random((count, k))``, in the order x, radius (when the spawner
+        has a radius range), y, vx, vy, colour (when it has colours), so
+        the result does not depend on how the entities are split into calls.
+        """
+        world = self.world
+        prefab = self.prefabs.config.prefabs[spec["prefab"]]
+        has_radius = tuple(spec["radius"]) != (0.0, 0.0)
+        colors = spec["colors"]
+        width = 4 + has_radius + bool(colors)
+        u = world.rng.random((count, width))
+        cols = iter(range(width))
+
+        def draw(lo_hi: Any) -> np.ndarray:
+            lo, hi = float(lo_hi[0]), float(lo_hi[1])
+            return lo + (hi - lo) * u[:, next(cols)]
+
+        x = draw(x_range or spec["x"])
         if spec["relative_to"] == "player":
-            player = self.world.first(Player)
+            player = world.first(Player)
             if player is not None:
-                x += self.world.body(player).position.x
-        b = self.world.border
-        overrides = {}
-        r = self.prefabs.config.prefabs[spec["prefab"]]["radius"]
-        if tuple(spec["radius"]) != (0.0, 0.0):
-            r = overrides["radius"] = float(rng.uniform(*spec["radius"]))
-        x = float(np.clip(x, b.xmin + r, b.xmax - r))
-        y = float(np.clip(rng.uniform(*spec["y"]), b.ymin + r, b.ymax - r))
+                x = x + world.body(player).position.x
+        r = draw(spec["radius"]) if has_radius else np.full(count, float(prefab["radius"]))
+        y = draw(spec["y"])
         speed = self._spec_tuning(spec)["speed"]
-        velocity = (speed * float(rng.uniform(*spec["vx"])), speed * float(rng.uniform(*spec["vy"])))
+        vx, vy = speed * draw(spec["vx"]), speed * draw(spec["vy"])
+        b = world.border
+        positions = np.column_stack([np.clip(x, b.xmin + r, b.xmax - r), np.clip(y, b.ymin + r, b.ymax - r)])
+        overrides: dict[str, Any] = {}
         if speed != 1.0:
-            overrides["max_speed"] = self.prefabs.config.prefabs[spec["prefab"]]["max_speed"] * speed
-        comps, body = self.prefabs.build(spec["prefab"], (x, y), velocity, **overrides)
-        if spec["colors"]:
-            color = spec["colors"][int(rng.integers(len(spec["colors"])))]
-            body.extra["color"] = tuple(color) + ((1.0,) if len(color) == 3 else ())
-        spawned = self.world.resources.setdefault("spawned", {})
-        spawned[spec["prefab"]] = int(spawned.get(spec["prefab"], 0)) + 1
+            overrides["max_speed"] = prefab["max_speed"] * speed
+        body = self.prefabs.body_spec(spec["prefab"], **overrides)
+        columns: dict[str, np.ndarray] = {}
+        if has_radius:
+            columns["radius"] = r
+        if colors:
+            palette = np.array([tuple(c) + ((1.0,) if len(c) == 3 else ()) for c in colors], dtype=np.float32)
+            pick = np.minimum((u[:, next(cols)] * len(colors)).astype(np.intp), len(colors) - 1)
+            columns["color"] = palette[pick]
+        spawned = world.resources.setdefault("spawned", {})
+        spawned[spec["prefab"]] = int(spawned.get(spec["prefab"], 0)) + count
+        make = self.prefabs.component_factory(spec["prefab"])
+        velocities = np.column_stack([vx, vy])
         if later:
-            self.world.spawn_later(*comps, body=body)
-        else:
-            self.world.spawn(*comps, body=body)
+            world.spawn_many_later(count, make, body=body, positions=positions, velocities=velocities,
+                                   columns=columns)
+            return None
+        return world.spawn_many(count, make, body=body, positions=positions, velocities=velocities, columns=columns)
 
     def populate(self) -> None:
         """Spawn every spawner's ``start_count`` now (game start and restart)."""
         for spec in self.spawners.values():
-            for _ in range(spec["start_count"]):
-                self.spawn_one(spec, later=False)
+            if spec["start_count"]:
+                self.spawn_many(spec, spec["start_count"], later=False)
 
     def process(self, dt: float) -> None:
         budget = self.world.resources.setdefault("spawners", {})
@@ -108,8 +139,8 @@ class SpawnerSystem(System):
                 continue
             cap = int(spec["max_alive"] * factors["max_alive"] + 1e-9)
             room = cap - self.alive(spec["prefab"]) - self._queued(spec["prefab"])
-            for _ in range(max(0, min(due, room))):
-                self.spawn_one(spec)
+            if min(due, room) > 0:
+                self.spawn_many(spec, min(due, room))
 
     def _spec_tuning(self, spec: dict) -> dict[str, float]:
         for name, known in self.spawners.items():
@@ -118,6 +149,11 @@ class SpawnerSystem(System):
         return dict(_UNTUNED)  # a one-off spec (the rules' own variants): as configured
 
     def _queued(self, prefab: str) -> int:
+        """How many ``prefab`` bodies wait in the world's spawn queue (one numpy count per request)."""
         index = self.prefabs.names.index(prefab)
-        return sum(1 for _, spec, _ in self.world._spawn_queue
-                   if spec is not None and spec.extra.get(PREFAB_COLUMN) == index)
+        queued = 0
+        for request in self.world._spawn_queue:
+            values = request.values
+            if values is not None and PREFAB_COLUMN in values:
+                queued += int(np.count_nonzero(np.broadcast_to(values[PREFAB_COLUMN], (request.count,)) == index))
+        return queued

@@ -131,19 +131,62 @@ class Columns:
             raise KeyError(f"unknown column(s) {sorted(unknown)}; known columns: {', '.join(self._specs)}")
         return row
 
+    def append_many(self, entities: np.ndarray, values: dict[str, Any]) -> np.ndarray:
+        """Add one row per entity in ``entities``; returns the new rows (a contiguous range).
+
+        Each value is one row's value (broadcast to every new row) or an
+        array with one entry per new row; columns not named get their default.
+        """
+        entities = np.asarray(entities, dtype=np.int64).reshape(-1)
+        unknown = set(values) - set(self._data)
+        if unknown:
+            raise KeyError(f"unknown column(s) {sorted(unknown)}; known columns: {', '.join(self._specs)}")
+        m = len(entities)
+        start, stop = self._n, self._n + m
+        if stop > self._capacity:
+            self._grow(max(stop, self._capacity * 2))
+        for name, arr in self._data.items():
+            arr[start:stop] = values[name] if name in values else self._specs[name].default
+        self._entity[start:stop] = entities
+        self._n = stop
+        return np.arange(start, stop, dtype=np.intp)
+
     def remove(self, row: int) -> None:
         """Remove ``row``, moving the last row into its place (reported via ``on_move``)."""
         last = self._n - 1
         if not 0 <= row <= last:
             raise IndexError(f"row {row} out of range 0..{last}")
-        if row != last:
+        moved, new_rows = self.remove_many(np.array([row], dtype=np.intp))
+        if self.on_move is not None and len(moved):
+            self.on_move(int(moved[0]), last, int(new_rows[0]))
+
+    def remove_many(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Remove every row in ``rows`` at once; returns (moved entities, their new rows).
+
+        The live rows stay dense: each hole below the new length, in ascending
+        order, is filled by the surviving rows past the new length, in
+        ascending order. Only as many rows as there are holes move, so the
+        cost follows the number of deletes, not the number of rows, and the
+        result is a pure function of the row set (not of the order it was
+        given in). With one row this is the classic swap-remove. ``on_move``
+        is not called; the caller fixes up whatever tracks rows.
+        """
+        rows = np.unique(np.asarray(rows, dtype=np.intp).reshape(-1))
+        n = self._n
+        if len(rows) and (rows[0] < 0 or rows[-1] >= n):
+            bad = rows[0] if rows[0] < 0 else rows[-1]
+            raise IndexError(f"row {bad} out of range 0..{n - 1}")
+        new_n = n - len(rows)
+        holes = rows[rows < new_n]
+        doomed_tail = np.zeros(n - new_n, dtype=bool)
+        doomed_tail[rows[rows >= new_n] - new_n] = True
+        movers = np.flatnonzero(~doomed_tail) + new_n
+        if len(holes):
             for arr in self._data.values():
-                arr[row] = arr[last]
-            moved = int(self._entity[last])
-            self._entity[row] = moved
-            if self.on_move is not None:
-                self.on_move(moved, last, row)
-        self._n = last
+                arr[holes] = arr[movers]
+            self._entity[holes] = self._entity[movers]
+        self._n = new_n
+        return self._entity[holes].copy(), holes
 
     def clear(self) -> None:
         """Drop every row (capacity is kept)."""

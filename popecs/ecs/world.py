@@ -12,12 +12,16 @@ tests) never see each other's entities.
 """
 from __future__ import annotations
 
+import contextlib
+import gc
 import itertools
-from typing import TYPE_CHECKING, Any, Iterator
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Callable, Iterator, Sequence, TypeAlias
 
 import esper
 import numpy as np
 
+from popecs.ecs import esper_internals
 from popecs.ecs import validate as v
 from popecs.ecs.body import BodySpec
 from popecs.ecs.columns import Columns, ColumnSpec
@@ -28,6 +32,85 @@ if TYPE_CHECKING:
     from popecs.physics.forces import Force
 
 _world_ids = itertools.count(1)
+
+#: what :meth:`World.spawn_many` accepts as components: a per-entity factory, one sequence per entity, or None
+ComponentSource: TypeAlias = "Callable[[], Sequence[Any]] | Sequence[Sequence[Any]] | None"
+
+
+@dataclass
+class SpawnRequest:
+    """One queued :meth:`World.spawn_later` / :meth:`World.spawn_many_later` request."""
+
+    count: int
+    components: list
+    values: dict[str, Any] | None   # column values, one or one per row (None: no body)
+    then: Any = None
+    single: bool = False             # spawn_later: ``then`` gets one id, not an array
+
+
+@contextlib.contextmanager
+def _no_gc(count: int) -> Iterator[None]:
+    """Pause Python's cyclic garbage collector while many objects are made at once.
+
+    Making 100k entities allocates about a million objects that all stay
+    alive; with the collector on, each of its generational passes walks them
+    again, which costs more than making them. Small batches leave it alone.
+    """
+    if count < 1000 or not gc.isenabled():
+        yield
+        return
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.enable()
+
+
+def _count(count: Any) -> int:
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
+        raise ValueError(f"count must be a whole number >= 0, got {count!r}")
+    return int(count)
+
+
+def _component_lists(count: int, components: Any) -> list:
+    """One sequence of components per entity, from a factory, a sequence of sequences or None."""
+    if components is None:
+        return [()] * count
+    if callable(components):
+        return [components() for _ in range(count)]
+    lists = list(components)
+    if len(lists) != count:
+        raise ValueError(f"components has {len(lists)} entries for {count} entities")
+    return lists
+
+
+def _vec2_rows(what: str, value: Any, count: int) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise v.ComponentValueError(f"{what} must be numbers, got {type(value).__name__}") from None
+    if arr.shape != (count, 2):
+        raise v.ComponentValueError(f"{what} must have shape ({count}, 2), got {arr.shape}")
+    finite = np.isfinite(arr).all(axis=1)
+    if not finite.all():
+        row = _first_bad(finite)
+        raise v.ComponentValueError(f"{what}[{row}] must be finite, got {arr[row].tolist()!r}")
+    return arr
+
+
+def _first_bad(ok: np.ndarray) -> int:
+    return int(np.flatnonzero(~np.asarray(ok).reshape(len(ok), -1).all(axis=1))[0])
+
+
+_MAY_BE_INF = frozenset({"max_speed", "lifetime"})
+_COLUMN_CHECKS: dict[str, Callable[[np.ndarray], tuple[np.ndarray, str]]] = {
+    "radius": lambda a: (a > 0, "> 0"),
+    "mass": lambda a: (a > 0, "> 0"),
+    "bounciness": lambda a: ((a >= 0) & (a <= 1), "in [0, 1]"),
+    "max_speed": lambda a: (~np.isnan(a) & (a >= 0), ">= 0 (inf for none)"),
+    "lifetime": lambda a: (~np.isnan(a) & (a >= 0), ">= 0 (inf for forever)"),
+    "age": lambda a: (a >= 0, ">= 0"),
+}
 
 
 class World:
@@ -49,7 +132,7 @@ class World:
         self.forces: dict[str, "Force"] = {}
         self.resources: dict[str, Any] = {}
         self._refs: dict[int, RowRef] = {}
-        self._spawn_queue: list[tuple[tuple, BodySpec | None, Any]] = []
+        self._spawn_queue: list[SpawnRequest] = []
         self._delete_queue: dict[int, None] = {}
         self._state_hooks: dict[str, tuple[Any, Any]] = {}
         self.activate()
@@ -121,76 +204,100 @@ class World:
 
     # -- entities -------------------------------------------------------------
     def spawn(self, *components: Any, body: BodySpec | dict | None = None) -> int:
-        """Create an entity now with ``components`` and, if ``body`` is given, a row of hot state."""
-        spec = self._as_spec(body)
-        values = None
-        if spec is not None:
-            values = spec.row_values(self.force_bits)
-            self._check_extra(spec.extra)
-        self.activate()
-        entity = esper.create_entity(*components)
-        if values is not None:
-            row = self.columns.append(entity, values)
-            ref = RowRef(entity, row, self.columns)
-            self._refs[entity] = ref
-            for handle_type in HANDLE_TYPES:
-                esper.add_component(entity, handle_type(ref))
-        return entity
+        """Create an entity now with ``components`` and, if ``body`` is given, a row of hot state.
+
+        A one-entity :meth:`spawn_many`.
+        """
+        return int(self.spawn_many(1, [components], body=body)[0])
+
+    def spawn_many(self, count: int, components: ComponentSource = None, *, body: BodySpec | dict | None = None,
+                   positions: Any = None, velocities: Any = None, columns: dict[str, Any] | None = None) -> np.ndarray:
+        """Create ``count`` entities now, in bulk; returns their ids (ascending, consecutive).
+
+        ``components`` gives each entity its own components: a callable called
+        once per entity (``lambda: (Name("ball"), Ball())``), or a sequence of
+        ``count`` sequences, or None. ``body`` is one spec shared by all (checked
+        once); ``positions`` and ``velocities`` are ``(count, 2)`` arrays and
+        ``columns`` maps column names to one value per entity (``radius``,
+        ``color``, ...), each checked as a whole. When ``radius`` varies and
+        the spec has no ``mass``, each mass is ``density * radius**3``. The
+        rows are appended in order, exactly as ``count`` calls of :meth:`spawn`
+        with the matching specs would make them.
+        """
+        count = _count(count)
+        values = self._bulk_values(count, self._as_spec(body), positions, velocities, columns)
+        with _no_gc(count):
+            return self._create(count, _component_lists(count, components), values)
 
     def spawn_later(self, *components: Any, body: BodySpec | dict | None = None, then: Any = None) -> None:
         """Ask for an entity to be created at the next flush. ``then(entity)`` runs after it exists.
 
         The body is validated now, so a bad request fails where it was made.
         """
-        spec = self._as_spec(body)
-        if spec is not None:
-            spec.row_values(self.force_bits)
-            self._check_extra(spec.extra)
-        self._spawn_queue.append((components, spec, then))
+        values = self._bulk_values(1, self._as_spec(body), None, None, None)
+        self._spawn_queue.append(SpawnRequest(1, [components], values, then, single=True))
+
+    def spawn_many_later(self, count: int, components: ComponentSource = None, *,
+                         body: BodySpec | dict | None = None, positions: Any = None, velocities: Any = None,
+                         columns: dict[str, Any] | None = None, then: Any = None) -> None:
+        """:meth:`spawn_many` at the next flush; ``then(entities)`` gets the id array after they exist.
+
+        Everything is validated and the components are made now, so a bad
+        request fails where it was made.
+        """
+        count = _count(count)
+        values = self._bulk_values(count, self._as_spec(body), positions, velocities, columns)
+        with _no_gc(count):
+            self._spawn_queue.append(SpawnRequest(count, _component_lists(count, components), values, then))
 
     def delete(self, entity: int) -> None:
         """Delete an entity now (its handles go dead; the last row moves into its place)."""
         self.activate()
         if not esper.entity_exists(entity):
             raise KeyError(f"entity {entity} does not exist")
-        ref = self._refs.pop(entity, None)
-        if ref is not None:
-            row = ref.row
-            ref.row = -1
-            self.columns.remove(row)
-        esper.delete_entity(entity, immediate=True)
+        self._delete_entities([int(entity)])
         self._delete_queue.pop(entity, None)
 
     def delete_later(self, entity: int) -> None:
         """Ask for ``entity`` to be deleted at the next flush (asking twice is harmless)."""
         self._delete_queue[int(entity)] = None
 
+    def delete_many_later(self, entities: Any) -> None:
+        """Ask for all of ``entities`` to be deleted at the next flush."""
+        self._delete_queue.update(dict.fromkeys(np.asarray(entities, dtype=np.int64).reshape(-1).tolist()))
+
     def delete_rows_later(self, rows: np.ndarray) -> None:
         """Ask for the entities at these column rows to be deleted at the next flush."""
-        for e in self.columns.entity[rows].tolist():
-            self._delete_queue[e] = None
+        self._delete_queue.update(dict.fromkeys(self.columns.entity[rows].tolist()))
 
     def pending_delete(self, entity: int) -> bool:
         """Whether ``entity`` is queued for deletion."""
         return entity in self._delete_queue
 
     def flush(self) -> tuple[int, int]:
-        """Apply queued deletes, then queued spawns (Pop's order). Returns (deleted, spawned)."""
+        """Apply queued deletes, then queued spawns (Pop's order). Returns (deleted, spawned).
+
+        All of a step's deletes are compacted out of the columns at once (see
+        :meth:`Columns.remove_many`: the rows after a flush depend only on
+        which entities went), then each spawn request is appended in the
+        order it was made, its ``then`` called right after it exists.
+        """
         self.activate()
         deleted = 0
-        while self._delete_queue:
-            entity = next(iter(self._delete_queue))
-            del self._delete_queue[entity]
-            if esper.entity_exists(entity):
-                self.delete(entity)
-                deleted += 1
+        if self._delete_queue:
+            queued = list(self._delete_queue)
+            self._delete_queue.clear()
+            live = [e for e in queued if esper.entity_exists(e)]  # bounded by this step's deletes
+            self._delete_entities(live)
+            deleted = len(live)
         spawned = 0
         queue, self._spawn_queue = self._spawn_queue, []
-        for components, spec, then in queue:
-            entity = self.spawn(*components, body=spec)
-            spawned += 1
-            if then is not None:
-                then(entity)
+        for request in queue:
+            with _no_gc(request.count):
+                entities = self._create(request.count, request.components, request.values)
+            spawned += request.count
+            if request.then is not None:
+                request.then(int(entities[0]) if request.single else entities)
         return deleted, spawned
 
     def exists(self, entity: int) -> bool:
@@ -199,9 +306,14 @@ class World:
         return esper.entity_exists(entity)
 
     def entities(self) -> list[int]:
-        """All live entity ids, ascending."""
+        """All live entity ids, ascending (a sort of every entity: use :meth:`entity_count` for the number)."""
         self.activate()
         return sorted(esper.get_entities())
+
+    def entity_count(self) -> int:
+        """How many entities are alive (no per-entity work)."""
+        self.activate()
+        return esper_internals.entity_count()
 
     # -- handles --------------------------------------------------------------
     def _ref(self, entity: int) -> RowRef:
@@ -281,6 +393,72 @@ class World:
     # -- internals ------------------------------------------------------------
     def _row_moved(self, entity: int, old_row: int, new_row: int) -> None:
         self._refs[entity].row = new_row
+
+    def _create(self, count: int, component_lists: list, values: dict[str, Any] | None) -> np.ndarray:
+        """Make ``count`` entities with these components and (unless ``values`` is None) rows."""
+        self.activate()
+        ids = esper_internals.create_entities(component_lists)
+        entities = np.arange(ids.start, ids.stop, dtype=np.int64)
+        if values is not None:
+            rows = self.columns.append_many(entities, values)
+            columns = self.columns
+            refs = [RowRef(e, r, columns) for e, r in zip(ids, rows.tolist())]
+            self._refs.update(zip(ids, refs))
+            for handle_type in HANDLE_TYPES:
+                esper_internals.add_components(ids, list(map(handle_type, refs)))
+        return entities
+
+    def _delete_entities(self, entities: list[int]) -> None:
+        """Delete these live entities at once: their rows compacted away, their handles dead."""
+        refs = self._refs
+        gone = [refs.pop(e) for e in entities if e in refs]
+        if gone:
+            rows = np.fromiter((ref.row for ref in gone), dtype=np.intp, count=len(gone))
+            for ref in gone:
+                ref.row = -1
+            moved, new_rows = self.columns.remove_many(rows)
+            for e, row in zip(moved.tolist(), new_rows.tolist()):  # bounded by the number of deletes
+                refs[e].row = row
+        esper_internals.delete_entities(entities)
+
+    def _bulk_values(self, count: int, spec: BodySpec | None, positions: Any, velocities: Any,
+                     columns: dict[str, Any] | None) -> dict[str, Any] | None:
+        """The column values of ``count`` new rows (one value, or one per row), all validated."""
+        if spec is None:
+            if positions is not None or velocities is not None or columns:
+                raise v.ComponentValueError("positions, velocities and columns need a body spec")
+            return None
+        values = spec.row_values(self.force_bits)
+        self._check_extra(spec.extra)
+        if positions is not None:
+            values["pos"] = values["prev_pos"] = _vec2_rows("positions", positions, count)
+        if velocities is not None:
+            values["vel"] = _vec2_rows("velocities", velocities, count)
+        for name, value in (columns or {}).items():
+            if name not in self.columns.names or name == "entity":
+                raise v.ComponentValueError(
+                    f"columns names unknown column {name!r}; known: {', '.join(self.columns.names)}")
+            col_spec = self.columns.spec(name)
+            arr = np.asarray(value)
+            want = (count, *col_spec.shape)
+            if arr.shape != want:
+                raise v.ComponentValueError(f"columns[{name!r}] must have shape {want}, got {arr.shape}")
+            if arr.dtype.kind == "f" and name not in _MAY_BE_INF and not np.isfinite(arr).all():
+                raise v.ComponentValueError(f"columns[{name!r}] must be finite; row {_first_bad(np.isfinite(arr))} is not")
+            check = _COLUMN_CHECKS.get(name)
+            if check is not None:
+                ok, expected = check(arr)
+                if not ok.all():
+                    row = _first_bad(ok)
+                    raise v.ComponentValueError(f"columns[{name!r}] must be {expected}; row {row} is {arr[row]!r}")
+            values[name] = arr
+        if columns and "radius" in columns and "mass" not in columns and spec.mass is None:
+            r = values["radius"]
+            values["mass"] = float(spec.density) * r * r * r
+            if not (np.isfinite(values["mass"]) & (values["mass"] > 0)).all():
+                raise v.ComponentValueError("mass = density * radius**3 is not finite and positive for every row; "
+                                            "give smaller radii or a mass")
+        return values
 
     @staticmethod
     def _as_spec(body: BodySpec | dict | None) -> BodySpec | None:
