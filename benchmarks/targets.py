@@ -53,6 +53,9 @@ TARGETS: tuple[Target, ...] = (
            10_000, 1000.0 / 30.0),
     Target(5, "md2: 1000 animated critters in 1 draw call", "max_extra", "md2_anim", "gpu-instanced", 1000, 1.0,
            key="draw_calls"),
+    Target(12, "flush: 1,000 deletes + 1,000 spawns at 100k bodies <= 2 ms", "max_ms", "lifecycle", "flush/bulk",
+           100_000, 2.0),
+    Target(12, "ballworld --balls 100000: first step <= 2 s", "max_ms", "lifecycle", "startup/game", 100_000, 2000.0),
 )
 
 

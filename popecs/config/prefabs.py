@@ -22,6 +22,7 @@ class Prefabs:
         self.world = world
         self.model_index: dict[str, int] = {}
         self.extra_components: dict[str, list[Callable[[], Any]]] = {}
+        self._factories: dict[str, Callable[[], list[Any]]] = {}
         for p in config.prefabs.values():
             model = p["sprite"].get("model") if p["sprite"] else ""
             if model and model not in self.model_index:
@@ -36,6 +37,7 @@ class Prefabs:
         """Give every future ``prefab`` entity an extra component made by ``factory()`` (rules use this)."""
         self._check(prefab)
         self.extra_components.setdefault(prefab, []).append(factory)
+        self._factories.pop(prefab, None)
 
     def _check(self, name: str) -> dict[str, Any]:
         try:
@@ -58,6 +60,12 @@ class Prefabs:
         what :meth:`build` would make, at a fraction of the cost. Prefabs
         with a listener or components added by rules build afresh each time.
         """
+        made = self._factories.get(name)
+        if made is None:
+            made = self._factories[name] = self._component_factory(name)
+        return made
+
+    def _component_factory(self, name: str) -> Callable[[], list[Any]]:
         p = self._check(name)
         if p["listener"] or self.extra_components.get(name):
             return lambda: self._make_components(name, p)

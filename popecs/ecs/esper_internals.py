@@ -10,7 +10,7 @@ tests pin the behaviour, and pyproject pins esper below version 4.
 from __future__ import annotations
 
 import itertools
-from typing import Any, Iterable, Sequence
+from typing import Any, Callable, Sequence
 
 import esper
 
@@ -39,61 +39,56 @@ def create_entities(component_lists: "Sequence[Sequence[Any]]") -> range:
     """Create one entity per list of components on the current esper world, at once; returns their ids.
 
     The same as calling ``esper.create_entity(*components)`` for each list in
-    turn (same ids, same component tables), but the component index is
-    updated once per component type instead of once per component, and
-    esper's query caches are cleared once.
+    turn (same ids, same component tables), but entities with the same
+    component types are indexed together, one set update per type and
+    group, and esper's query caches are cleared once.
     """
     start = next_entity_id()
     ids = range(start, start + len(component_lists))
     set_next_entity_id(start + len(component_lists))
-    entities = esper._entities
-    by_type: dict[type, list[int]] = {}
-    for entity, comps in zip(ids, component_lists):
-        table = {type(c): c for c in comps}
-        entities[entity] = table
-        for component_type in table:
-            members = by_type.get(component_type)
-            if members is None:
-                by_type[component_type] = [entity]
-            else:
-                members.append(entity)
+    tables = [dict(zip(map(type, comps), comps)) for comps in component_lists]
+    esper._entities.update(zip(ids, tables))
+    groups: dict[tuple, list[int]] = {}
+    for entity, kinds in zip(ids, map(tuple, tables)):  # one dict look-up per entity, whatever it holds
+        members = groups.get(kinds)
+        if members is None:
+            groups[kinds] = [entity]
+        else:
+            members.append(entity)
     index = esper._components
-    for component_type, members in by_type.items():
-        index.setdefault(component_type, set()).update(members)
+    for kinds, members in groups.items():
+        for component_type in kinds:
+            comp_set = index.get(component_type)
+            if comp_set is None:
+                index[component_type] = set(members)
+            else:
+                comp_set.update(members)
     esper.clear_cache()
     return ids
 
 
-def add_components(entities: "Sequence[int]", components: "Sequence[Any]") -> None:
-    """Give ``entities[i]`` the component ``components[i]`` (all of one type), at once."""
+def delete_entities(entities: "Sequence[int]") -> None:
+    """Delete these existing entities from the current esper world at once (``immediate=True`` semantics)."""
     if not len(entities):
         return
-    component_type = type(components[0])
     table = esper._entities
-    for entity, comp in zip(entities, components):
-        table[entity][component_type] = comp
-    esper._components.setdefault(component_type, set()).update(entities)
-    esper.clear_cache()
-
-
-def delete_entities(entities: "Iterable[int]") -> None:
-    """Delete these existing entities from the current esper world at once (``immediate=True`` semantics)."""
-    table = esper._entities
-    by_type: dict[type, list[int]] = {}
-    for entity in entities:
-        for component_type in table.pop(entity):
-            members = by_type.get(component_type)
-            if members is None:
-                by_type[component_type] = [entity]
-            else:
-                members.append(entity)
+    kinds: set[type] = set()
+    for comps in map(table.pop, entities):
+        kinds.update(comps)
     index = esper._components
-    for component_type, members in by_type.items():
+    for component_type in kinds:
         comp_set = index[component_type]
-        comp_set.difference_update(members)
+        comp_set.difference_update(entities)
         if not comp_set:
             del index[component_type]
     esper.clear_cache()
+
+
+def existing() -> "Callable[[int], bool]":
+    """A test ``f(entity)``: whether it exists on the current esper world (like ``esper.entity_exists``)."""
+    if esper._dead_entities:
+        return esper.entity_exists
+    return esper._entities.__contains__
 
 
 def entity_count() -> int:

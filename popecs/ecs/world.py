@@ -12,10 +12,12 @@ tests) never see each other's entities.
 """
 from __future__ import annotations
 
+import collections
 import contextlib
 import gc
 import itertools
 from dataclasses import dataclass
+from operator import attrgetter
 from typing import TYPE_CHECKING, Any, Callable, Iterator, Sequence, TypeAlias
 
 import esper
@@ -56,7 +58,7 @@ def _no_gc(count: int) -> Iterator[None]:
     alive; with the collector on, each of its generational passes walks them
     again, which costs more than making them. Small batches leave it alone.
     """
-    if count < 1000 or not gc.isenabled():
+    if count < 10_000 or not gc.isenabled():
         yield
         return
     gc.disable()
@@ -102,6 +104,7 @@ def _first_bad(ok: np.ndarray) -> int:
     return int(np.flatnonzero(~np.asarray(ok).reshape(len(ok), -1).all(axis=1))[0])
 
 
+_ROW = attrgetter("row")
 _MAY_BE_INF = frozenset({"max_speed", "lifetime"})
 _COLUMN_CHECKS: dict[str, Callable[[np.ndarray], tuple[np.ndarray, str]]] = {
     "radius": lambda a: (a > 0, "> 0"),
@@ -287,7 +290,7 @@ class World:
         if self._delete_queue:
             queued = list(self._delete_queue)
             self._delete_queue.clear()
-            live = [e for e in queued if esper.entity_exists(e)]  # bounded by this step's deletes
+            live = list(filter(esper_internals.existing(), queued))  # bounded by this step's deletes
             self._delete_entities(live)
             deleted = len(live)
         spawned = 0
@@ -397,28 +400,31 @@ class World:
     def _create(self, count: int, component_lists: list, values: dict[str, Any] | None) -> np.ndarray:
         """Make ``count`` entities with these components and (unless ``values`` is None) rows."""
         self.activate()
-        ids = esper_internals.create_entities(component_lists)
-        entities = np.arange(ids.start, ids.stop, dtype=np.int64)
+        start = esper_internals.next_entity_id()
+        entities = np.arange(start, start + count, dtype=np.int64)
         if values is not None:
-            rows = self.columns.append_many(entities, values)
+            ids = range(start, start + count)
             columns = self.columns
-            refs = [RowRef(e, r, columns) for e, r in zip(ids, rows.tolist())]
+            rows = columns.append_many(entities, values)
+            refs = list(map(RowRef, ids, rows.tolist(), itertools.repeat(columns, count)))
+            handles = zip(*(map(handle_type, refs) for handle_type in HANDLE_TYPES))
+            component_lists = [(*comps, *hs) for comps, hs in zip(component_lists, handles)]
             self._refs.update(zip(ids, refs))
-            for handle_type in HANDLE_TYPES:
-                esper_internals.add_components(ids, list(map(handle_type, refs)))
+        esper_internals.create_entities(component_lists)
         return entities
 
     def _delete_entities(self, entities: list[int]) -> None:
         """Delete these live entities at once: their rows compacted away, their handles dead."""
         refs = self._refs
-        gone = [refs.pop(e) for e in entities if e in refs]
+        gone = list(map(refs.pop, filter(refs.__contains__, entities)))
         if gone:
-            rows = np.fromiter((ref.row for ref in gone), dtype=np.intp, count=len(gone))
+            rows = np.fromiter(map(_ROW, gone), dtype=np.intp, count=len(gone))
             for ref in gone:
                 ref.row = -1
             moved, new_rows = self.columns.remove_many(rows)
-            for e, row in zip(moved.tolist(), new_rows.tolist()):  # bounded by the number of deletes
-                refs[e].row = row
+            # bounded by the number of deletes: the moved rows' handles learn their new rows
+            collections.deque(map(setattr, map(refs.__getitem__, moved.tolist()), itertools.repeat("row"),
+                                  new_rows.tolist()), maxlen=0)
         esper_internals.delete_entities(entities)
 
     def _bulk_values(self, count: int, spec: BodySpec | None, positions: Any, velocities: Any,
@@ -472,8 +478,9 @@ class World:
         raise TypeError(f"body must be a BodySpec or a dict, got {type(body).__name__}")
 
     def _check_extra(self, values: dict[str, Any]) -> None:
+        known = self.columns.names if values else ()
         for key, value in values.items():
-            if key not in self.columns.names:
+            if key not in known:
                 raise v.ComponentValueError(
                     f"body.extra names unknown column {key!r}; known: {', '.join(self.columns.names)}")
             arr = np.asarray(value)
