@@ -82,7 +82,7 @@ def _ballworld(n: int, per_entity: bool) -> Any:
 
     cfg = load_config(CONFIG)
     cfg.rules["extra_balls"] = 0 if per_entity else n
-    game = ConfiguredGame(cfg)
+    game: Any = ConfiguredGame(cfg)
     if per_entity:
         spec = dict(cfg.spawners["balls"], relative_to="")
         b = game.world.border
@@ -102,7 +102,11 @@ def run(ctx: BenchContext) -> list[Row]:
             if bulk and not hasattr(World, "spawn_many"):
                 continue
             world = flush_world(n)
-            rows.append(timed_row(NAME, f"flush/{variant}", n, lambda: _flush_cycle(world, bulk), ctx,
+
+            def cycle(world: World = world, bulk: bool = bulk) -> None:
+                _flush_cycle(world, bulk)
+
+            rows.append(timed_row(NAME, f"flush/{variant}", n, cycle, ctx,
                                   baseline=f"flush/{base}" if base else None))
             world.close()
     for n in ctx.sizes([10_000, 100_000], quick=[100_000], tiny=[500]):

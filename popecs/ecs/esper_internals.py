@@ -10,7 +10,8 @@ tests pin the behaviour, and pyproject pins esper below version 4.
 from __future__ import annotations
 
 import itertools
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import esper
 
@@ -35,7 +36,7 @@ def entities_with(component_type: type) -> "set[int] | None":
     return index.get(component_type, set())
 
 
-def create_entities(component_lists: "Sequence[Sequence[Any]]") -> range:
+def create_entities(component_lists: Sequence[Sequence[Any]]) -> range:
     """Create one entity per list of components on the current esper world, at once; returns their ids.
 
     The same as calling ``esper.create_entity(*components)`` for each list in
@@ -67,14 +68,11 @@ def create_entities(component_lists: "Sequence[Sequence[Any]]") -> range:
     return ids
 
 
-def delete_entities(entities: "Sequence[int]") -> None:
+def delete_entities(entities: Sequence[int]) -> None:
     """Delete these existing entities from the current esper world at once (``immediate=True`` semantics)."""
     if not len(entities):
         return
-    table = esper._entities
-    kinds: set[type] = set()
-    for comps in map(table.pop, entities):
-        kinds.update(comps)
+    kinds: set[type] = set().union(*map(esper._entities.pop, entities))
     index = esper._components
     for component_type in kinds:
         comp_set = index[component_type]
@@ -84,7 +82,7 @@ def delete_entities(entities: "Sequence[int]") -> None:
     esper.clear_cache()
 
 
-def existing() -> "Callable[[int], bool]":
+def existing() -> Callable[[int], bool]:
     """A test ``f(entity)``: whether it exists on the current esper world (like ``esper.entity_exists``)."""
     if esper._dead_entities:
         return esper.entity_exists

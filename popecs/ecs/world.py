@@ -6,6 +6,13 @@ step (deletes first); so does the World: systems and rule handlers call
 system calls :meth:`World.flush` at its fixed point of the step. Setup code
 may use the immediate :meth:`World.spawn` / :meth:`World.delete`.
 
+Bulk first: :meth:`World.spawn_many` (and ``spawn_many_later``) make many
+entities from one body spec and arrays of positions, velocities and column
+values; the one-entity forms are thin conveniences over it. A flush
+removes all of a step's deletes in one pass (:meth:`Columns.remove_many`),
+so its cost follows the number of deletes, and the rows it leaves depend
+only on which entities went.
+
 esper 3 keeps its world in module globals; every World has its own esper
 world name and :meth:`World.activate` switches to it, so two games (or two
 tests) never see each other's entities.
@@ -18,7 +25,8 @@ import gc
 import itertools
 from dataclasses import dataclass
 from operator import attrgetter
-from typing import TYPE_CHECKING, Any, Callable, Iterator, Sequence, TypeAlias
+from collections.abc import Callable, Iterator, Sequence
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import esper
 import numpy as np
@@ -100,7 +108,7 @@ def _vec2_rows(what: str, value: Any, count: int) -> np.ndarray:
     return arr
 
 
-def _first_bad(ok: np.ndarray) -> int:
+def _first_bad(ok: Any) -> int:
     return int(np.flatnonzero(~np.asarray(ok).reshape(len(ok), -1).all(axis=1))[0])
 
 

@@ -7,8 +7,7 @@ import esper
 import numpy as np
 import pytest
 
-from popecs.ecs import DeadEntityError, Health, World
-from popecs.ecs import esper_internals
+from popecs.ecs import DeadEntityError, Health, World, esper_internals
 from popecs.ecs.body import BodySpec
 from popecs.ecs.columns import Columns
 from popecs.ecs.components import Name, tag
@@ -134,7 +133,7 @@ def test_bulk_flush_keeps_the_same_entities_and_values_as_deleting_one_at_a_time
     assert sorted(bulk.columns.entity.tolist()) == sorted(expected)
     for e in doomed:
         with pytest.raises(DeadEntityError):
-            handles[e].position.x
+            _ = handles[e].position.x
         assert not bulk.exists(e)
     assert bulk.entity_count() == len(expected) == len(bulk.entities())
     bulk.close()
@@ -158,9 +157,9 @@ def test_spawn_many_later_runs_at_the_flush_after_the_deletes():
     world = _world_of(10, "bulk-later")
     got = []
     world.delete_later(2)
-    world.spawn_many_later(3, lambda: (Name("new"),), body=dict(radius=0.25),
+    world.spawn_many_later(3, lambda: (Name("new"),), body={"radius": 0.25},
                            positions=[(0, 0), (1, 1), (2, 2)], then=got.append)
-    world.spawn_later(Name("one"), body=dict(position=(9, 9)), then=got.append)
+    world.spawn_later(Name("one"), body={"position": (9, 9)}, then=got.append)
     assert len(world.columns) == 10 and world.entity_count() == 10
     assert world.flush() == (1, 4)
     ids, single = got
@@ -171,13 +170,13 @@ def test_spawn_many_later_runs_at_the_flush_after_the_deletes():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(positions=np.zeros((2, 2))), r"positions must have shape \(3, 2\), got \(2, 2\)"),
-    (dict(positions=[(0, 0), (0, float("nan")), (1, 1)]), r"positions\[1\] must be finite"),
-    (dict(velocities=[(0, 0), (0, 0), (np.inf, 0)]), r"velocities\[2\] must be finite"),
-    (dict(columns={"radius": np.array([0.5, 0.0, 1.0])}), r"columns\['radius'\] must be > 0; row 1"),
-    (dict(columns={"bounciness": np.array([0.5, 0.2, 1.5])}), r"must be in \[0, 1\]; row 2"),
-    (dict(columns={"radius": np.ones(2)}), r"must have shape \(3,\), got \(2,\)"),
-    (dict(columns={"nonsense": np.ones(3)}), "unknown column 'nonsense'"),
+    ({"positions": np.zeros((2, 2))}, r"positions must have shape \(3, 2\), got \(2, 2\)"),
+    ({"positions": [(0, 0), (0, float("nan")), (1, 1)]}, r"positions\[1\] must be finite"),
+    ({"velocities": [(0, 0), (0, 0), (np.inf, 0)]}, r"velocities\[2\] must be finite"),
+    ({"columns": {"radius": np.array([0.5, 0.0, 1.0])}}, r"columns\['radius'\] must be > 0; row 1"),
+    ({"columns": {"bounciness": np.array([0.5, 0.2, 1.5])}}, r"must be in \[0, 1\]; row 2"),
+    ({"columns": {"radius": np.ones(2)}}, r"must have shape \(3,\), got \(2,\)"),
+    ({"columns": {"nonsense": np.ones(3)}}, "unknown column 'nonsense'"),
 ])
 def test_spawn_many_checks_its_arrays_and_makes_nothing_when_they_are_wrong(kwargs, message):
     world = _world_of(4, "bulk-bad")
