@@ -121,7 +121,7 @@ def test_targets_report_met_and_missed_with_the_margin():
     assert by_label["physics: cost/body at 100k <= 1.5x that at 10k"].status == "met"
     assert by_label["md2: 1000 animated critters in 1 draw call"].status == "met"
     assert by_label["collisions: 10k bodies < 3 ms/step"].status == "not measured"
-    assert "2 met, 2 missed, 6 not measured" in format_targets(evaluate(rows))
+    assert f"2 met, 2 missed, {len(TARGETS) - 4} not measured" in format_targets(evaluate(rows))
 
 
 def test_a_benchmark_that_raises_becomes_a_failed_outcome():
