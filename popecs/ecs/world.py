@@ -76,6 +76,33 @@ def _no_gc(count: int) -> Iterator[None]:
         gc.enable()
 
 
+def _merge_singles(queue: list[SpawnRequest]) -> Iterator[SpawnRequest]:
+    """The queue with each run of one-entity ``spawn_later`` requests (no ``then``, same columns) made one request.
+
+    The merged request makes the same entities, ids and rows as the run
+    would one at a time, with one column write per column instead of one
+    per entity and column.
+    """
+    run: list[SpawnRequest] = []
+
+    def merged() -> SpawnRequest:
+        keys = run[0].values or {}
+        values = {k: np.array([r.values[k] for r in run]) for k in keys}  # type: ignore[index]
+        return SpawnRequest(len(run), [r.components[0] for r in run], values)
+
+    for request in queue:
+        mergeable = request.single and request.then is None and request.values is not None
+        if run and not (mergeable and request.values.keys() == run[0].values.keys()):  # type: ignore[union-attr]
+            yield merged() if len(run) > 1 else run[0]
+            run = []
+        if mergeable:
+            run.append(request)
+        else:
+            yield request
+    if run:
+        yield merged() if len(run) > 1 else run[0]
+
+
 def _count(count: Any) -> int:
     if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
         raise ValueError(f"count must be a whole number >= 0, got {count!r}")
@@ -303,7 +330,7 @@ class World:
             deleted = len(live)
         spawned = 0
         queue, self._spawn_queue = self._spawn_queue, []
-        for request in queue:
+        for request in _merge_singles(queue):
             with _no_gc(request.count):
                 entities = self._create(request.count, request.components, request.values)
             spawned += request.count

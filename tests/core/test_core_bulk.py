@@ -213,3 +213,30 @@ def test_a_bulk_spawned_world_saves_and_loads_to_the_same_digest():
     assert state_digest(other) == digest
     assert {e: other.body(e).radius for e in other.entities()} == radii
     other.close()
+
+
+def test_queued_one_entity_spawns_flush_to_what_immediate_spawns_make():
+    """A flush merges runs of spawn_later requests into one bulk append; the world is the same as spawning each."""
+    worlds = []
+    for later in (False, True):
+        world = World(name="bulk-singles", capacity=4)
+        pos, vel, radii = _points(30, seed=3)
+        made = []
+        for i, (p, v, r) in enumerate(zip(pos, vel, radii)):
+            body = BodySpec(position=tuple(p), velocity=tuple(v), radius=float(r), layer=1 + i % 3)
+            then = made.append if i % 7 == 3 else None  # a few with a callback break the runs
+            if later:
+                world.spawn_later(Name(f"b{i}"), Health(value=i), body=body, then=then)
+            else:
+                e = world.spawn(Name(f"b{i}"), Health(value=i), body=body)
+                if then is not None:
+                    then(e)
+        if later:
+            assert world.flush() == (0, 30)
+        worlds.append((world.columns.snapshot(), _components(world), state_digest(world), made))
+        world.close()
+    (snap_a, comps_a, digest_a, made_a), (snap_b, comps_b, digest_b, made_b) = worlds
+    for name in snap_a:
+        assert np.array_equal(snap_a[name], snap_b[name]), name
+    assert comps_a == comps_b and digest_a == digest_b
+    assert made_a == made_b == [4, 11, 18, 25]

@@ -30,6 +30,7 @@ class LifecycleMachine(RuleBasedStateMachine):
         self.handles = {}
         self.dead_handles = []
         self.queued_spawns: list[list] = []
+        self.then_calls: list[list] = []
 
     @rule(x=coords, y=coords, r=st.floats(0.05, 2.0), hp=st.integers(0, 9))
     def spawn(self, x, y, r, hp):
@@ -61,6 +62,15 @@ class LifecycleMachine(RuleBasedStateMachine):
         for e, (x, y, r) in zip(ids, points):
             self.model[e] = (x, y, r)
             self.handles[e] = self.world.body(e)
+
+    @rule(x=coords, y=coords, r=st.floats(0.05, 2.0), with_then=st.booleans())
+    def spawn_later(self, x, y, r, with_then):
+        made = []
+        for world in (self.world, self.twin):
+            world.spawn_later(Health(value=2), body=dict(position=(x, y), radius=r),
+                              then=made.append if with_then else None)
+        self.queued_spawns.append([(x, y, r)])
+        self.then_calls.append(made)
 
     @precondition(lambda self: self.model)
     @rule(data=st.data())
@@ -110,6 +120,9 @@ class LifecycleMachine(RuleBasedStateMachine):
             self.model[e] = (x, y, r)
             self.handles[e] = self.world.body(e)
         self.queued_spawns.clear()
+        for made in self.then_calls:  # each spawn_later's then got its one new entity, in both worlds alike
+            assert made == [] or (len(made) == 2 and made[0] == made[1] and made[0] in self.model)
+        self.then_calls.clear()
 
     @precondition(lambda self: self.model)
     @rule(data=st.data(), x=coords)
