@@ -23,9 +23,9 @@ import collections
 import contextlib
 import gc
 import itertools
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from operator import attrgetter
-from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, TypeAlias
 
 import esper
@@ -34,9 +34,17 @@ import numpy as np
 from popecs.ecs import esper_internals
 from popecs.ecs import validate as v
 from popecs.ecs.body import BodySpec
-from popecs.ecs.columns import Columns, ColumnSpec
-from popecs.ecs.handles import HANDLE_TYPES, Acceleration, Body, Lifetime, RowRef, Transform, Velocity
 from popecs.ecs.border import Border, WorldShape
+from popecs.ecs.columns import Columns, ColumnSpec
+from popecs.ecs.handles import (
+    HANDLE_TYPES,
+    Acceleration,
+    Body,
+    Lifetime,
+    RowRef,
+    Transform,
+    Velocity,
+)
 
 if TYPE_CHECKING:
     from popecs.physics.forces import Force

@@ -7,10 +7,10 @@ flush must be a pure function of its state: a twin world given the same
 requests with the deletes queued in the opposite order ends with the same
 entity in every row.
 """
+import numpy as np
 from hypothesis import settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, precondition, rule
-import numpy as np
 
 from popecs.ecs import DeadEntityError, Health, World
 
