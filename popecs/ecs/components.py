@@ -31,16 +31,27 @@ def component(cls: type[T]) -> type[T]:
     return cls
 
 
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
+
+
+def _field_names(cls: type) -> tuple[str, ...]:
+    """A dataclass's field names, looked up once per class (``dataclasses.fields`` is slow per call)."""
+    names = _FIELD_NAMES.get(cls)
+    if names is None:
+        names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls))
+    return names
+
+
 def component_to_dict(comp: Any) -> dict[str, Any]:
     """A registered component's fields as JSON-ready data."""
     data = {}
-    for f in dataclasses.fields(comp):
-        value = getattr(comp, f.name)
+    for name in _field_names(type(comp)):
+        value = getattr(comp, name)
         if isinstance(value, (set, frozenset)):
             value = sorted(value)
         elif isinstance(value, tuple):
             value = list(value)
-        data[f.name] = value
+        data[name] = value
     return data
 
 
