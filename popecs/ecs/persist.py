@@ -25,7 +25,7 @@ from popecs.ecs.border import Border, WorldShape
 from popecs.ecs.components import COMPONENT_TYPES, component_from_dict, component_to_dict
 from popecs.ecs.esper_internals import next_entity_id, set_next_entity_id
 from popecs.ecs.handles import HANDLE_TYPES, RowRef
-from popecs.ecs.world import World
+from popecs.ecs.world import World, paused_gc
 
 MAGIC = b"POPECS\x00S"
 FORMAT_VERSION = 1
@@ -42,6 +42,11 @@ class StateError(TypeError):
 
 def _document(world: World) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """The world's state as (JSON-ready document, columns)."""
+    with paused_gc(world.entity_count()):  # a dict per component: at 100k entities, collector passes cost more
+        return _document_now(world)
+
+
+def _document_now(world: World) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     world.activate()
     handle_types = set(HANDLE_TYPES)
     entities = []

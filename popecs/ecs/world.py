@@ -67,8 +67,8 @@ class SpawnRequest:
 
 
 @contextlib.contextmanager
-def _no_gc(count: int) -> Iterator[None]:
-    """Pause Python's cyclic garbage collector while many objects are made at once.
+def paused_gc(count: int) -> Iterator[None]:
+    """Pause Python's cyclic garbage collector while ``count`` entities' worth of objects are made at once.
 
     Making 100k entities allocates about a million objects that all stay
     alive; with the collector on, each of its generational passes walks them
@@ -272,7 +272,7 @@ class World:
         """
         count = _count(count)
         values = self._bulk_values(count, self._as_spec(body), positions, velocities, columns)
-        with _no_gc(count):
+        with paused_gc(count):
             return self._create(count, _component_lists(count, components), values)
 
     def spawn_later(self, *components: Any, body: BodySpec | dict | None = None, then: Any = None) -> None:
@@ -293,7 +293,7 @@ class World:
         """
         count = _count(count)
         values = self._bulk_values(count, self._as_spec(body), positions, velocities, columns)
-        with _no_gc(count):
+        with paused_gc(count):
             self._spawn_queue.append(SpawnRequest(count, _component_lists(count, components), values, then))
 
     def delete(self, entity: int) -> None:
@@ -339,7 +339,7 @@ class World:
         spawned = 0
         queue, self._spawn_queue = self._spawn_queue, []
         for request in _merge_singles(queue):
-            with _no_gc(request.count):
+            with paused_gc(request.count):
                 entities = self._create(request.count, request.components, request.values)
             spawned += request.count
             if request.then is not None:
