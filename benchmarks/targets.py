@@ -58,6 +58,9 @@ TARGETS: tuple[Target, ...] = (
     Target(12, "md2 animation step: 1,000 critters <= 0.3 ms", "max_ms", "md2_anim", "step-bulk", 1_000, 0.3),
     Target(12, "md2 animation step: 10,000 critters <= 2 ms", "max_ms", "md2_anim", "step-bulk", 10_000, 2.0),
     Target(12, "render packing: 100k bodies, 20% in view <= 5 ms", "max_ms", "render_pack", "culled", 100_000, 5.0),
+    Target(12, "flush: 1,000 deletes + 1,000 spawns at 100k bodies <= 2 ms", "max_ms", "lifecycle", "flush/bulk",
+           100_000, 2.0),
+    Target(12, "ballworld --balls 100000: first step <= 2 s", "max_ms", "lifecycle", "startup/game", 100_000, 2000.0),
 )
 
 

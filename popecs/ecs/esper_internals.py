@@ -3,12 +3,15 @@
 esper 3 keeps each world in module globals and has no public API for
 choosing entity ids (save files must restore them exactly) or for reading
 which entities have a component as a set (the collision system pre-filters
-rule events with it). These helpers do both on the *current* esper world;
+rule events with it), nor for creating or deleting many entities at once.
+These helpers do that on the *current* esper world;
 tests pin the behaviour, and pyproject pins esper below version 4.
 """
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import esper
 
@@ -55,3 +58,61 @@ def component_index_token() -> object | None:
     if token is None:
         token = cache[_INDEX_TOKEN_KEY] = object()
     return token
+
+
+def create_entities(component_lists: Sequence[Sequence[Any]]) -> range:
+    """Create one entity per list of components on the current esper world, at once; returns their ids.
+
+    The same as calling ``esper.create_entity(*components)`` for each list in
+    turn (same ids, same component tables), but entities with the same
+    component types are indexed together, one set update per type and
+    group, and esper's query caches are cleared once.
+    """
+    start = next_entity_id()
+    ids = range(start, start + len(component_lists))
+    set_next_entity_id(start + len(component_lists))
+    tables = [dict(zip(map(type, comps), comps, strict=False)) for comps in component_lists]
+    esper._entities.update(zip(ids, tables, strict=False))
+    groups: dict[tuple[type, ...], list[int]] = {}
+    for entity, kinds in zip(ids, map(tuple, tables), strict=False):  # one dict look-up per entity, whatever it holds
+        members = groups.get(kinds)
+        if members is None:
+            groups[kinds] = [entity]
+        else:
+            members.append(entity)
+    index = esper._components
+    for kinds, members in groups.items():
+        for component_type in kinds:
+            comp_set = index.get(component_type)
+            if comp_set is None:
+                index[component_type] = set(members)
+            else:
+                comp_set.update(members)
+    esper.clear_cache()
+    return ids
+
+
+def delete_entities(entities: Sequence[int]) -> None:
+    """Delete these existing entities from the current esper world at once (``immediate=True`` semantics)."""
+    if not len(entities):
+        return
+    kinds: set[type] = set().union(*map(esper._entities.pop, entities))
+    index = esper._components
+    for component_type in kinds:
+        comp_set = index[component_type]
+        comp_set.difference_update(entities)
+        if not comp_set:
+            del index[component_type]
+    esper.clear_cache()
+
+
+def existing() -> Callable[[int], bool]:
+    """A test ``f(entity)``: whether it exists on the current esper world (like ``esper.entity_exists``)."""
+    if esper._dead_entities:
+        return esper.entity_exists
+    return esper._entities.__contains__
+
+
+def entity_count() -> int:
+    """How many entities the current esper world holds (dead-but-not-yet-cleared ones excluded)."""
+    return len(esper._entities) - len(esper._dead_entities & esper._entities.keys())
