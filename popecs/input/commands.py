@@ -7,6 +7,7 @@ handler of each command action that went down since the previous frame.
 """
 from __future__ import annotations
 
+from collections import Counter
 from typing import Any
 from collections.abc import Callable, Iterable, Mapping
 
@@ -28,10 +29,19 @@ class CommandWatcher:
         self._down: frozenset[str] = frozenset()
 
     def poll(self, world: Any) -> list[str]:
-        """Sample the source; run and return (sorted) the command actions newly pressed since the last poll."""
+        """Run and return (sorted) the command actions pressed since the last poll, once per press.
+
+        A source that reports its press events (``take_presses()``, the glfw
+        keyboard) has every press counted, so pressing "+" five times in one
+        slow frame zooms five times; for the others (a gamepad) an action that
+        went down since the last poll counts once.
+        """
         down = frozenset(self.source.sample(world).actions) & self.actions
-        pressed = sorted(down - self._down)
+        counts = Counter(a for a in getattr(self.source, "take_presses", list)() if a in self.actions)
+        for action in down - self._down:
+            counts[action] = max(counts[action], 1)
         self._down = down
+        pressed = sorted(counts.elements())
         for action in pressed:
             handler = self.handlers.get(action)
             if handler is not None:

@@ -54,6 +54,7 @@ class GlfwKeyboard(InputSource):
             get_key = glfw.get_key
         self._get_key = get_key
         self._taps: set[int] = set()
+        self._presses: list[int] = []  # every press event since take_presses(), in order (commands count each)
         if latch_taps:
             self._install_callback()
 
@@ -75,6 +76,17 @@ class GlfwKeyboard(InputSource):
         """A key event (glfw codes): presses are latched until the next sample."""
         if action == _GLFW_PRESS and key in self._codes:
             self._taps.add(key)
+            if len(self._presses) < 1024:  # bounded: nobody drains a keyboard that is never polled for commands
+                self._presses.append(key)
+
+    def take_presses(self) -> list[str]:
+        """The actions of every key press event since the last call, in order (two taps of one key: twice).
+
+        Frame-level commands (zoom, pause ...) use this, so a press is never
+        lost to a slow frame or to the fixed step's own sample of the keys.
+        """
+        presses, self._presses = self._presses, []
+        return [a for code in presses for a in self._codes[code]]
 
     def actions(self, world: Any) -> frozenset[str]:
         """The actions whose keys are down now or were tapped since the last sample."""
@@ -226,6 +238,10 @@ class CombinedSource(InputSource):
                 if abs(value) > abs(axes.get(name, 0.0)):
                     axes[name] = value
         return InputSample.of(actions, axes)
+
+    def take_presses(self) -> list[str]:
+        """Every source's press events since the last call (the sources that report events), in order."""
+        return [a for source in self.sources for a in getattr(source, "take_presses", list)()]
 
 
 def glfw_controls(window: Any, bindings: Bindings | None = None, *, joystick_id: int = 0,

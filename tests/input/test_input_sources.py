@@ -222,3 +222,32 @@ def test_glfw_controls_combines_keyboard_and_gamepad():
     from popecs.input import glfw_controls
     src = glfw_controls(WINDOW, latch_taps=False)
     assert [type(s).__name__ for s in src.sources] == ["GlfwKeyboard", "GlfwGamepad"]
+
+
+def test_every_command_press_counts_even_several_in_one_slow_frame():
+    keys, zooms = FakeKeys(), []
+    keyboard = GlfwKeyboard(WINDOW, get_key=keys)
+    watcher = CommandWatcher(keyboard, {"zoom_in": lambda: zooms.append(1)})
+    w = world_at()
+    for _ in range(3):  # three taps of "=" between two frames, each pressed and released
+        keyboard.on_key(glfw.KEY_EQUAL, glfw.PRESS)
+        keyboard.on_key(glfw.KEY_EQUAL, glfw.RELEASE)
+    keyboard.sample(w)  # the fixed step sampled the keys first (it clears the latched taps)
+    assert watcher.poll(w) == ["zoom_in"] * 3 and len(zooms) == 3
+    assert watcher.poll(w) == []
+    keys.down = {glfw.KEY_EQUAL}  # a key held down without an event seen (e.g. before the window had focus)
+    assert watcher.poll(w) == ["zoom_in"] and len(zooms) == 4
+    keyboard.on_key(glfw.KEY_EQUAL, glfw.PRESS)  # held, plus one new press event: counted once, not twice
+    keys.down = set()
+    assert watcher.poll(w) == ["zoom_in"] and len(zooms) == 5
+
+
+def test_combined_source_passes_the_keyboards_press_events_on():
+    from popecs.input import glfw_controls
+
+    src = glfw_controls(WINDOW, latch_taps=False)
+    keyboard = src.sources[0]
+    keyboard.on_key(glfw.KEY_EQUAL, glfw.PRESS)
+    keyboard.on_key(glfw.KEY_P, glfw.PRESS)
+    assert src.take_presses() == ["zoom_in", "pause"]
+    assert src.take_presses() == []
