@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from functools import partial
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -69,14 +70,22 @@ def step_world(n: int, seed: int = 0):
     return world, MD2AnimationSystem(world, sets)
 
 
-def per_row_step(system, dt: float) -> None:
-    """The MD2 animation step as it was before issue #12: a Python loop over every MD2 row (the baseline)."""
+def per_row_step(system: Any, dt: float) -> None:
+    """The pre-bulk MD2AnimationSystem.process: a Python loop over every MD2 row.
+
+    The benchmark's baseline, and the reference tests/render/test_render_anim_bulk.py holds the bulk system to.
+    """
     from popecs.ecs.components import Health
     from popecs.render.components import KIND_CODES
 
+    MD2 = KIND_CODES["md2"]
     world, cols = system.world, system.world.columns
-    rows = np.flatnonzero(cols.sprite_kind == KIND_CODES["md2"])
+    rows = np.flatnonzero(cols.sprite_kind == MD2)
+    if len(rows) == 0:
+        return
     cols.anim_time[rows] += dt
+    if not system.auto:
+        return
     for row in rows.tolist():
         entity = int(cols.entity[row])
         anims = system.animation_sets[int(cols.sprite_layer[row])]

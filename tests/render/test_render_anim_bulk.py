@@ -12,6 +12,7 @@ import esper
 import numpy as np
 import pytest
 
+from benchmarks.bench_md2_anim import per_row_step as reference_process
 from popecs.ecs import World
 from popecs.ecs.components import Health
 from popecs.physics import Border
@@ -25,42 +26,6 @@ from popecs.render.animation_system import MD2AnimationSystem
 from popecs.render.components import KIND_CODES, add_sprite_columns
 
 MD2, CIRCLE = KIND_CODES["md2"], KIND_CODES["circle"]
-
-
-def reference_process(system: MD2AnimationSystem, dt: float) -> None:
-    """The pre-bulk MD2AnimationSystem.process: a Python loop over every MD2 row."""
-    world, cols = system.world, system.world.columns
-    rows = np.flatnonzero(cols.sprite_kind == MD2)
-    if len(rows) == 0:
-        return
-    cols.anim_time[rows] += dt
-    if not system.auto:
-        return
-    for row in rows.tolist():
-        entity = int(cols.entity[row])
-        anims = system.animation_sets[int(cols.sprite_layer[row])]
-        if dt > 0:
-            vx = cols.vel[row, 0]
-            if vx > system.run_speed:
-                cols.heading[row] = 0.0
-            elif vx < -system.run_speed:
-                cols.heading[row] = math.pi
-        health = world.try_component(entity, Health)
-        if health is not None and health.dead and "death" in anims:
-            state = "death"
-        elif health is not None and world.time - health.last_hit < system.pain_time and "pain" in anims:
-            state = "pain"
-        elif cols.pos[row, 1] - (world.border.ymin + cols.radius[row]) > system.ground_gap and "jump" in anims:
-            state = "jump"
-        elif abs(cols.vel[row, 0]) > system.run_speed and "run" in anims:
-            state = "run"
-        else:
-            state = "stand"
-        if state in anims:
-            sid = anims.index(state)
-            if cols.anim_state[row] != sid:
-                cols.anim_state[row] = sid
-                cols.anim_time[row] = 0.0
 
 
 def animation_sets() -> list[AnimationSet]:
