@@ -61,6 +61,12 @@ TARGETS: tuple[Target, ...] = (
     Target(12, "flush: 1,000 deletes + 1,000 spawns at 100k bodies <= 2 ms", "max_ms", "lifecycle", "flush/bulk",
            100_000, 2.0),
     Target(12, "ballworld --balls 100000: first step <= 2 s", "max_ms", "lifecycle", "startup/game", 100_000, 2000.0),
+    Target(12, "physics + collisions vs pymunk Space.step at 1k: at least as fast", "min_ratio", "peers", "popecs",
+           1_000, 1.0),
+    Target(12, "physics + collisions vs pymunk Space.step at 10k: >= 2x", "min_ratio", "peers", "popecs",
+           10_000, 2.0),
+    Target(12, "physics + collisions vs pymunk Space.step at 100k: >= 3x", "min_ratio", "peers", "popecs",
+           100_000, 3.0),
 )
 
 

@@ -18,7 +18,7 @@ from benchmarks.report import format_table, markdown_table
 from benchmarks.targets import TARGETS, evaluate, format_targets
 
 ROW_KEYS = {"name", "variant", "n", "median_ms", "min_ms", "max_ms", "runs"}
-EXPECTED = {"physics", "collisions", "md2_load", "sprites", "md2_anim", "ballworld"}
+EXPECTED = {"physics", "collisions", "md2_load", "sprites", "md2_anim", "ballworld", "peers"}
 
 
 def _have_gl() -> str | None:
