@@ -243,8 +243,10 @@ def run(ctx: BenchContext) -> list[Row]:
         sims: dict[str, Any] = {"popecs": PopecsScene(s)}
         # set-up is ~30 us per pymunk body here; the steps grow a little faster than N
         estimate_s = n * 30e-6 + (warmup + runs) * pymunk_ms_per_body * n * 2 / 1000
+        left_out = None
         if ctx.quick and pymunk_ms_per_body and estimate_s > QUICK_PYMUNK_BUDGET_S:
-            ctx.progress(f"{NAME}: pymunk left out at n={n} in quick mode (estimated {estimate_s:.0f} s)")
+            left_out = f"left out in quick mode (estimated {estimate_s:.0f} s > {QUICK_PYMUNK_BUDGET_S:g} s)"
+            ctx.progress(f"{NAME}: pymunk {left_out} at n={n}")
         else:
             ctx.progress(f"{NAME}: building the pymunk space, n={n}")
             sims["pymunk"] = PymunkScene(s)
@@ -257,6 +259,8 @@ def run(ctx: BenchContext) -> list[Row]:
                                          inside=inside(sim.positions(), sim.border),
                                          wall_overlap=round(wall_overlap(sim.positions(), sim.border), 3),
                                          simulated_s=round(simulated, 3), cover=round(s.cover, 4)))
+            if left_out is not None:
+                rows[-1].extra["pymunk"] = left_out  # shown in the table; the target reads "not measured"
             sim.close()
         if "pymunk" in sims:
             pymunk_ms_per_body = rows[-1].median_ms / n

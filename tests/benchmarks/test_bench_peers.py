@@ -122,6 +122,21 @@ def test_a_tiny_run_gives_popecs_and_pymunk_rows_with_the_ratio():
     assert popecs.extra["ke"] == pytest.approx(pymunk.extra["ke"], rel=0.02)
 
 
+class _TwoSizes(BenchContext):
+    def sizes(self, full, quick=None, tiny=None):
+        return [100, 200]
+
+
+def test_quick_mode_leaves_pymunk_out_past_its_budget_and_says_so(monkeypatch):
+    monkeypatch.setattr(peers, "QUICK_PYMUNK_BUDGET_S", 0.0)
+    said: list[str] = []
+    rows = peers.run(_TwoSizes(quick=True, progress=said.append))
+    assert [(r.variant, r.n) for r in rows] == [("popecs", 100), ("pymunk", 100), ("popecs", 200)]
+    assert rows[0].ratio is not None and rows[2].ratio is None
+    assert rows[2].extra["pymunk"].startswith("left out in quick mode")
+    assert any("pymunk left out in quick mode" in m and "n=200" in m for m in said)
+
+
 def test_the_peer_targets_read_the_popecs_rows_ratio():
     assert len(PEER_LABELS) == 3
     rows = [Row("peers", "popecs", 1_000, 1.0, 1.0, 1.0, 3, baseline="pymunk", ratio=0.5),
