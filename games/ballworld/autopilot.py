@@ -29,8 +29,60 @@ JUMP, BUMP, HOOP, PROGRESS = 1.0, -3.0, 6.0, 0.05
 MARGIN = 0.15      # a coarse prediction step sees a touch late (and higher): count it earlier and lower
 
 
-def _predict(world: World, player: int, hopper: Hopper) -> np.ndarray:
-    """The score of each plan in PLANS."""
+def _balls_in_reach(world: World, player: int, hopper: Hopper, *, prefilter: bool = True) -> np.ndarray:
+    """Rows of the moving balls within SIGHT of the player that can touch it within the HORIZON.
+
+    A ball counts only if it touches the player, i.e. comes within
+    ``pr + br + MARGIN`` of it, so its x must come that close too. Over the
+    look-ahead the player's x moves at most ``walk_speed * T`` and a ball's
+    at most ``|vx| T + |ax| dt**2 K (K + 1) / 2`` (K prediction steps of dt,
+    T = K dt; the speed limit only slows it, a bounce on the ground only
+    turns vy), so a ball whose x starts farther than the sum of those (plus
+    a slack for rounding) never touches and leaves every plan's score as
+    it is. ``prefilter=False`` keeps every ball within SIGHT (the reference).
+    """
+    cols = world.columns
+    prow = world.row_of(player)
+    px0 = cols.pos[prow, 0]
+    near = np.flatnonzero((np.abs(cols.pos[:, 0] - px0) < SIGHT) & (cols.entity != player) & ~cols.fixed)
+    if not prefilter or not len(near):
+        return near
+    steps = int(HORIZON / PLAN_DT)
+    dt = PLAN_DT
+    span = steps * dt
+    ax = np.abs(cols.force_acc[near, 0] + cols.acc[near, 0])
+    reach = (float(cols.radius[prow]) + MARGIN + abs(hopper.walk_speed) * span + cols.radius[near]
+             + np.abs(cols.vel[near, 0]) * span + ax * (dt * dt * steps * (steps + 1) / 2))
+    dx = np.abs(cols.pos[near, 0] - px0)
+    keep = dx <= reach * (1 + 1e-9) + 1e-6
+    kept: np.ndarray = near[keep]
+    return kept
+
+
+def _near_steps(p_steps: list[tuple[np.ndarray, np.ndarray]], b_steps: list[tuple[np.ndarray, np.ndarray]],
+                reach: np.ndarray) -> np.ndarray:
+    """(steps, balls) bool: whether the ball lies within ``reach`` (plus a rounding slack) of that step's player box.
+
+    The box bounds the player's position under every plan at that step. A
+    touch needs ``hypot(dx, dy) < reach``, so ``|dx|`` and ``|dy|`` below it
+    too: a ball outside the grown box touches no plan at that step. Bulk
+    over all (step, ball) at once.
+    """
+    if not b_steps:
+        return np.zeros((0, len(reach)), bool)
+    px = np.array([p[0] for p in p_steps])
+    py = np.array([p[1] for p in p_steps])
+    bx = np.array([q[0] for q in b_steps])
+    by = np.array([q[1] for q in b_steps])
+    grow = reach[None, :] + 1e-6
+    near: np.ndarray = (bx > px.min(1)[:, None] - grow) & (bx < px.max(1)[:, None] + grow)
+    near &= by > py.min(1)[:, None] - grow
+    near &= by < py.max(1)[:, None] + grow
+    return near
+
+
+def _predict(world: World, player: int, hopper: Hopper, *, prefilter: bool = True) -> np.ndarray:
+    """The score of each plan in PLANS (``prefilter=False``: look ahead over every ball within SIGHT)."""
     cols = world.columns
     b = world.border
     prow = world.row_of(player)
@@ -50,7 +102,7 @@ def _predict(world: World, player: int, hopper: Hopper) -> np.ndarray:
     vx = walk * hopper.walk_speed
     g = float(cols.force_acc[prow, 1])
 
-    near = np.flatnonzero((np.abs(cols.pos[:, 0] - px[0]) < SIGHT) & (cols.entity != player) & ~cols.fixed)
+    near = _balls_in_reach(world, player, hopper, prefilter=prefilter)
     bx, by = cols.pos[near, 0].copy(), cols.pos[near, 1].copy()
     bvx, bvy = cols.vel[near, 0].copy(), cols.vel[near, 1].copy()
     bax = cols.force_acc[near, 0] + cols.acc[near, 0]
@@ -59,10 +111,13 @@ def _predict(world: World, player: int, hopper: Hopper) -> np.ndarray:
     hoops = [world.body(e) for e, _ in world.query(Hoop)]
 
     score = PROGRESS * walk
-    touched = np.zeros((n_plans, len(near)), bool)
     hooped = np.zeros(n_plans, bool)
+    dt = PLAN_DT
+    # pass 1: the player under each plan and the balls (the same for every plan), step by step
+    p_steps: list[tuple[np.ndarray, np.ndarray]] = []
+    b_steps: list[tuple[np.ndarray, np.ndarray]] = []
+    hoop_steps: list[list[np.ndarray]] = []
     for k in range(int(HORIZON / PLAN_DT)):
-        dt = PLAN_DT
         # the player: a planned hop starts once the re-hop wait and the chain limit allow it
         chain_ok = (chain < hopper.max_chain) if hopper.max_chain else np.ones(n_plans, bool)
         start = (k * dt >= hop_at - 1e-9) & ~started & (since_hop >= hopper.hop_wait - 1e-9) & chain_ok
@@ -86,7 +141,8 @@ def _predict(world: World, player: int, hopper: Hopper) -> np.ndarray:
         py = np.where(landed, floor, py)
         vy = np.where(landed, 0.0, vy)
         chain = np.where(landed, 0, chain)
-        # the balls (the same for every plan)
+        p_steps.append((px, py))
+        # the balls
         bvx, bvy = bvx + bax * dt, bvy + bay * dt
         speed = np.hypot(bvx, bvy)
         over = speed > bmax
@@ -97,19 +153,31 @@ def _predict(world: World, player: int, hopper: Hopper) -> np.ndarray:
         low = by - br < b.ymin
         by = np.where(low, 2 * (b.ymin + br) - by, by)
         bvy = np.where(low, np.abs(bvy) * bb, bvy)
-        # first contacts decide
-        if len(near):
-            dist = np.hypot(bx[None, :] - px[:, None], by[None, :] - py[:, None])
-            hit = (dist < pr + br[None, :] + MARGIN) & ~touched
-            if hit.any():
-                jumped = (py[:, None] - pr - MARGIN) > by[None, :]
-                score = score + np.where(hit & jumped, JUMP, 0.0).sum(1) + np.where(hit & ~jumped, BUMP, 0.0).sum(1)
-                touched |= hit
+        b_steps.append((bx, by))
+        incs = []
         for hoop in hoops:
             hx, hy = hoop.position
             inside = np.hypot(px - hx, py - hy) < pr + hoop.radius
-            score = score + np.where(inside & ~hooped, HOOP, 0.0)
+            incs.append(np.where(inside & ~hooped, HOOP, 0.0))
             hooped |= inside
+        hoop_steps.append(incs)
+    # only the balls near the player's box at a step can touch it then: the others are left out of that step
+    reach = pr + br + MARGIN
+    near_at = _near_steps(p_steps, b_steps, reach) if prefilter else np.ones((len(b_steps), len(near)), bool)
+    touched = np.zeros((n_plans, len(near)), bool)
+    # pass 2: first contacts decide, in the same order of sums as one pass over every ball
+    for k, ((px, py), (bx, by)) in enumerate(zip(p_steps, b_steps, strict=True)):
+        close = np.flatnonzero(near_at[k])
+        if len(close):
+            dist = np.hypot(bx[close][None, :] - px[:, None], by[close][None, :] - py[:, None])
+            was = touched[:, close]
+            hit = (dist < pr + br[close][None, :] + MARGIN) & ~was
+            if hit.any():
+                jumped = (py[:, None] - pr - MARGIN) > by[close][None, :]
+                score = score + np.where(hit & jumped, JUMP, 0.0).sum(1) + np.where(hit & ~jumped, BUMP, 0.0).sum(1)
+                touched[:, close] = was | hit
+        for inc in hoop_steps[k]:
+            score = score + inc
     return score
 
 

@@ -65,11 +65,18 @@ class SweepBroadphase:
 
     Call :meth:`pairs` once a step; ``last_candidates`` is the number of
     index pairs the sweep examined before the exact bounding-square test.
+    The (layer, mask) groups are kept from step to step and rebuilt only
+    when the layers or masks change (or rows come and go);
+    ``group_builds`` counts the rebuilds.
     """
 
     def __init__(self) -> None:
         self._orders: dict[tuple[Any, ...], np.ndarray] = {}
         self.last_candidates = 0
+        self.group_builds = 0
+        self._group_layer: np.ndarray | None = None
+        self._group_mask: np.ndarray | None = None
+        self._groups: list[Any] | None = None
 
     def pairs(self, pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,
               mask: np.ndarray | None = None, *, margin: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -91,7 +98,7 @@ class SweepBroadphase:
             raise ValueError(f"broadphase margin must be finite and >= 0, got {margin!r}")
         half = 0.5 * margin
         r = radius + half if half else radius
-        groups = _layer_groups(layer, mask)
+        groups = self._layer_groups(layer, mask)
         if groups is None:  # everything collides with everything, or too many kinds to be worth splitting
             i, j = self._all_pairs(pos, r, "all")
             i, j = _filter_layers(layer, mask, i, j)
@@ -117,6 +124,19 @@ class SweepBroadphase:
                 return _EMPTY, _EMPTY
             i, j = np.concatenate(i_parts), np.concatenate(j_parts)
         return np.minimum(i, j), np.maximum(i, j)
+
+    def _layer_groups(self, layer: np.ndarray | None, mask: np.ndarray | None) -> list[Any] | None:
+        """:func:`_layer_groups`, kept while ``layer`` and ``mask`` hold the same values (two N compares, no sort)."""
+        if layer is None or mask is None:
+            return None
+        kept_layer, kept_mask = self._group_layer, self._group_mask
+        if (kept_layer is not None and kept_mask is not None and len(kept_layer) == len(layer)
+                and np.array_equal(kept_layer, layer) and np.array_equal(kept_mask, mask)):
+            return self._groups
+        self._groups = _layer_groups(layer, mask)
+        self._group_layer, self._group_mask = layer.copy(), mask.copy()
+        self.group_builds += 1
+        return self._groups
 
     def _all_pairs(self, pos: np.ndarray, r: np.ndarray, cache: object) -> tuple[np.ndarray, np.ndarray]:
         """Every overlapping bounding-square pair among these rows (large discs tested directly)."""

@@ -129,3 +129,49 @@ def test_pair_order_depends_only_on_the_current_state(world, seed):
             radius = np.concatenate((radius, radius[:2]))
             if layer is not None:
                 layer, mask = np.concatenate((layer, layer[:2])), np.concatenate((mask, mask[:2]))
+
+
+def _layered_scene(rng, n):
+    """Discs on three (layer, mask) kinds: balls that ignore each other, a player, and walls-like statics."""
+    pos = np.column_stack([rng.uniform(0, 60, n), rng.uniform(0, 12, n)])
+    radius = rng.uniform(0.3, 0.8, n)
+    kinds = rng.integers(0, 3, n)
+    layer = np.array([1, 2, 4], dtype=np.uint32)[kinds]
+    mask = np.array([2 | 4, 1 | 4, 1 | 2 | 4], dtype=np.uint32)[kinds]
+    return pos, radius, layer, mask
+
+
+def test_layer_groups_are_kept_until_the_layers_change():
+    """Groups are built once while layers and masks hold; each step's pairs equal a fresh broadphase's, in order."""
+    rng = np.random.default_rng(12)
+    pos, radius, layer, mask = _layered_scene(rng, 3000)
+    bp = SweepBroadphase()
+
+    def check() -> None:
+        i, j = bp.pairs(pos, radius, layer, mask, margin=0.05)
+        fi, fj = candidate_pairs(pos, radius, layer, mask, margin=0.05)  # no history: groups built from scratch
+        assert np.array_equal(i, fi) and np.array_equal(j, fj)
+        assert as_set(i, j) == as_set(*brute_force_pairs(pos, radius, layer, mask, margin=0.05))
+
+    for _ in range(5):  # bodies move, layers stay
+        check()
+        pos += rng.normal(0, 0.05, pos.shape)
+    assert bp.group_builds == 1
+    layer[7], mask[7] = 2, 1 | 4  # one body changes kind (same count, same set of kinds)
+    check()
+    assert bp.group_builds == 2
+    other = int(np.flatnonzero(layer != layer[3])[0])
+    layer[[3, other]] = layer[[other, 3]]  # two rows of different kinds swap: the same kinds, other rows
+    mask[[3, other]] = mask[[other, 3]]
+    check()
+    assert bp.group_builds == 3
+    builds = bp.group_builds
+    pos = np.vstack([pos, [[30.0, 6.0]]])  # a row comes
+    radius, layer, mask = np.append(radius, 0.5), np.append(layer, np.uint32(4)), np.append(mask, np.uint32(7))
+    check()
+    assert bp.group_builds == builds + 1
+    pos, radius, layer, mask = pos[:-2], radius[:-2], layer[:-2], mask[:-2]  # rows go
+    check()
+    assert bp.group_builds == builds + 2
+    check()
+    assert bp.group_builds == builds + 2
