@@ -26,6 +26,8 @@ HORIZON = 0.9      # seconds looked ahead
 PLAN_DT = 1 / 30   # prediction step
 SIGHT = 12.0       # balls farther than this are ignored
 JUMP, BUMP, HOOP, PROGRESS = 1.0, -3.0, 6.0, 0.05
+#: below this many balls in reach, the per-step boxes cost more numpy calls than they save
+BOX_MIN = 256
 MARGIN = 0.15      # a coarse prediction step sees a touch late (and higher): count it earlier and lower
 
 
@@ -163,19 +165,26 @@ def _predict(world: World, player: int, hopper: Hopper, *, prefilter: bool = Tru
         hoop_steps.append(incs)
     # only the balls near the player's box at a step can touch it then: the others are left out of that step
     reach = pr + br + MARGIN
-    near_at = _near_steps(p_steps, b_steps, reach) if prefilter else np.ones((len(b_steps), len(near)), bool)
+    boxed = prefilter and len(near) >= BOX_MIN
+    near_at = _near_steps(p_steps, b_steps, reach) if boxed else None
     touched = np.zeros((n_plans, len(near)), bool)
     # pass 2: first contacts decide, in the same order of sums as one pass over every ball
     for k, ((px, py), (bx, by)) in enumerate(zip(p_steps, b_steps, strict=True)):
-        close = np.flatnonzero(near_at[k])
-        if len(close):
-            dist = np.hypot(bx[close][None, :] - px[:, None], by[close][None, :] - py[:, None])
-            was = touched[:, close]
-            hit = (dist < pr + br[close][None, :] + MARGIN) & ~was
+        if near_at is None:
+            close, cx, cy, cr, was = None, bx, by, br, touched
+        else:
+            close = np.flatnonzero(near_at[k])
+            cx, cy, cr, was = bx[close], by[close], br[close], touched[:, close]
+        if len(cr):
+            dist = np.hypot(cx[None, :] - px[:, None], cy[None, :] - py[:, None])
+            hit = (dist < pr + cr[None, :] + MARGIN) & ~was
             if hit.any():
-                jumped = (py[:, None] - pr - MARGIN) > by[close][None, :]
+                jumped = (py[:, None] - pr - MARGIN) > cy[None, :]
                 score = score + np.where(hit & jumped, JUMP, 0.0).sum(1) + np.where(hit & ~jumped, BUMP, 0.0).sum(1)
-                touched[:, close] = was | hit
+                if close is None:
+                    touched |= hit
+                else:
+                    touched[:, close] = was | hit
         for inc in hoop_steps[k]:
             score = score + inc
     return score

@@ -29,11 +29,11 @@ def _shake(world, rng):
     cols.pos[close, 1] = rng.uniform(world.border.ymin + 0.5, world.border.ymin + 6, len(close))
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
-def test_look_ahead_over_near_balls_scores_exactly_like_all_balls(seed):
+@pytest.mark.parametrize(("seed", "balls"), [(0, 400), (1, 400), (2, 2000)])
+def test_look_ahead_over_near_balls_scores_exactly_like_all_balls(seed, balls):
     """On random scenes the prefiltered look-ahead gives bit-identical plan scores and the same actions."""
     rng = np.random.default_rng(seed)
-    game = make_game(ap.autopilot, seed=seed, extra_balls=400)
+    game = make_game(ap.autopilot, seed=seed, extra_balls=balls)
     try:
         touched_some = left_out = 0
         for _ in range(6):
