@@ -29,7 +29,7 @@ def _shake(world, rng):
     cols.pos[close, 1] = rng.uniform(world.border.ymin + 0.5, world.border.ymin + 6, len(close))
 
 
-@pytest.mark.parametrize(("seed", "balls"), [(0, 400), (1, 400), (2, 2000)])
+@pytest.mark.parametrize(("seed", "balls"), [(0, 400), (1, 400), (2, 6000)])
 def test_look_ahead_over_near_balls_scores_exactly_like_all_balls(seed, balls):
     """On random scenes the prefiltered look-ahead gives bit-identical plan scores and the same actions."""
     rng = np.random.default_rng(seed)
@@ -58,11 +58,12 @@ def test_look_ahead_over_near_balls_scores_exactly_like_all_balls(seed, balls):
 def test_step_boxes_leave_out_most_ball_steps():
     """Pass 2 tests only the (step, ball) pairs inside the player's box, a small part of all of them."""
     rng = np.random.default_rng(5)
-    game = make_game(ap.autopilot, seed=5, extra_balls=2000)
+    game = make_game(ap.autopilot, seed=5, extra_balls=6000)
     try:
         game.run_steps(30)
         world, player, hopper = _pilot_state(game)
         _shake(world, rng)
+        assert len(ap._balls_in_reach(world, player, hopper)) >= ap.BOX_MIN  # enough balls for the boxes to be used
         seen: list[np.ndarray] = []
         real = ap._near_steps
 
