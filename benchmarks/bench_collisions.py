@@ -22,6 +22,8 @@ from __future__ import annotations
 import math
 import os
 import sys
+from collections.abc import Callable
+from typing import Any
 
 if __package__ in (None, ""):
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -52,13 +54,14 @@ def scene(n: int, seed: int = 0) -> dict[str, np.ndarray]:
             "length": np.float64(length)}
 
 
-def bulk_world(n: int, seed: int = 0) -> tuple[World, CollisionSystem, dict]:
-    """A real World holding the scene, with its collision system."""
+def bulk_world(n: int, seed: int = 0, components: Callable[[], tuple[Any, ...]] = tuple
+               ) -> tuple[World, CollisionSystem, dict]:
+    """A real World holding the scene, with its collision system (each body also gets ``components()``)."""
     s = scene(n, seed)
     world = World(seed=seed, border=Border.sized(float(s["length"]), HEIGHT), capacity=n)
     system = collision_plugin(world)
     for _ in range(n):
-        world.spawn(body={"bounciness": 0.9})
+        world.spawn(*components(), body={"bounciness": 0.9})
     cols = world.columns
     cols.pos[:] = s["pos"]
     cols.prev_pos[:] = s["pos"]

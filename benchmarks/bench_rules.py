@@ -30,12 +30,10 @@ if __package__ in (None, ""):
 
 import numpy as np
 
-from benchmarks.bench_collisions import HEIGHT, scene
+from benchmarks.bench_collisions import bulk_world
 from benchmarks.harness import BenchContext, Row, compare, row_from_samples
-from popecs.collisions import collision_plugin
 from popecs.ecs import World, tag
 from popecs.ecs.columns import ColumnSpec
-from popecs.physics import Border
 
 NAME = "rules"
 DESCRIPTION = "collision step with a Ball-Ball enter+stay rule: bulk handler vs one call per pair"
@@ -51,18 +49,9 @@ HITS = "bench_hits"
 
 def rule_world(n: int, variant: str, seed: int = 0) -> tuple[World, object, dict]:
     """A World holding the scene (every body a Ball) with ``variant``'s rules registered."""
-    s = scene(n, seed)
-    world = World(seed=seed, border=Border.sized(float(s["length"]), HEIGHT), capacity=n)
-    system = collision_plugin(world)
+    world, system, s = bulk_world(n, seed, components=lambda: (Ball(),))
     world.add_column(HITS, ColumnSpec(np.int64, (), 0))
-    for _ in range(n):
-        world.spawn(Ball(), body={"bounciness": 0.9})
     cols = world.columns
-    cols.pos[:] = s["pos"]
-    cols.prev_pos[:] = s["pos"]
-    cols.vel[:] = s["vel"]
-    cols.radius[:] = s["radius"]
-    cols.mass[:] = s["mass"]
     hits = cols.column(HITS)
 
     def count_pair(w, contact) -> None:

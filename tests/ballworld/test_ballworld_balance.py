@@ -10,7 +10,7 @@ from games.ballworld import CONFIG
 from games.ballworld.balance import main as balance_main
 from games.ballworld.balance import play
 from games.ballworld.policies import ChainHopper, Idle, ReactiveHuman, RhythmTapper
-from games.ballworld.rules import Ball, difficulty
+from games.ballworld.rules import difficulty
 from popecs.config.errors import ConfigError
 from popecs.config.game import ConfiguredGame
 from popecs.config.loader import load_config
@@ -18,17 +18,9 @@ from popecs.ecs import Counters, Health, Score
 from popecs.ecs.validate import ComponentValueError
 from popecs.input import Hopper, ScriptedInput
 
-from ballworld_helpers import make_game
+from ballworld_helpers import balls, clear_balls, make_game
 
 
-def balls(game):
-    return sorted(e for e, _ in game.world.query(Ball))
-
-
-def clear_balls(game):
-    for e in balls(game):
-        game.world.delete(e)
-    game.config.spawners["balls"]["rate"] = 0.0
 
 
 def hopper(game):

@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
-from games.ballworld.rules import Ball, Hoop, is_jump
+from games.ballworld.rules import Hoop, is_jump
 from popecs.ecs import Counters, Health, Score
 
-from ballworld_helpers import make_game
+from ballworld_helpers import balls, clear_balls, make_game
 
 
 @pytest.fixture
@@ -13,14 +13,6 @@ def game():
     return make_game()
 
 
-def balls(game):
-    return sorted(e for e, _ in game.world.query(Ball))
-
-
-def clear_balls(game):
-    for e in balls(game):
-        game.world.delete(e)
-    game.config.spawners["balls"]["rate"] = 0.0
 
 
 def place_ball(game, x, y, vx=0.0, vy=0.0):

@@ -16,25 +16,16 @@ from benchmarks import __main__ as cli
 from benchmarks.harness import BenchContext, Outcome, Row, discover, run_benchmark
 from benchmarks.report import format_table, markdown_table
 from benchmarks.targets import TARGETS, evaluate, format_targets
+from tests.gl_check import headless_gl_problem
 
 ROW_KEYS = {"name", "variant", "n", "median_ms", "min_ms", "max_ms", "runs"}
 EXPECTED = {"physics", "collisions", "md2_load", "sprites", "md2_anim", "ballworld", "peers"}
 
 
-def _have_gl() -> str | None:
-    from popecs.render import RenderContextError, create_headless
-
-    try:
-        create_headless(8, 8).release()
-    except RenderContextError as exc:
-        return str(exc)
-    return None
-
-
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     """The whole suite at tiny N: exit status, parsed JSON, and the output paths."""
-    reason = _have_gl()
+    reason = headless_gl_problem()
     if reason is not None:
         pytest.skip(f"no headless OpenGL for the GL benchmarks: {reason}")
     out = tmp_path_factory.mktemp("bench")

@@ -8,18 +8,9 @@ import pytest
 from PIL import Image
 
 from docs import pictures
+from tests.gl_check import headless_gl_problem
 
 NAMES = ["ballworld.png", "arena.png", "md2-hopper.png"]
-
-
-def _have_gl() -> str | None:
-    from popecs.render import RenderContextError, create_headless
-
-    try:
-        create_headless(8, 8).release()
-    except RenderContextError as exc:
-        return str(exc)
-    return None
 
 
 def _looks_like_a_picture(px: np.ndarray) -> None:
@@ -32,7 +23,7 @@ def _looks_like_a_picture(px: np.ndarray) -> None:
 
 @pytest.mark.gl
 def test_the_script_makes_a_real_picture_of_each_game_and_the_md2_model(tmp_path, capsys):
-    reason = _have_gl()
+    reason = headless_gl_problem()
     if reason is not None:
         pytest.skip(f"no headless OpenGL: {reason}")
     assert pictures.main(["--out", str(tmp_path), "--size", "192x108", "--seconds", "1"]) == 0
