@@ -301,7 +301,7 @@ class CollisionSystem(System):
         """The rule's events in ``table`` (none of an entity pending delete now), and their indices in it."""
         forward, chosen = _match(self.kinds, rule, table)
         if len(chosen):
-            pending = _pending_ids(self.world)
+            pending = self.world.pending_delete_ids()
             if len(pending):
                 alive = ~np.isin(table.lo[chosen], pending)
                 if not table.wall:
@@ -486,15 +486,6 @@ def _match(kinds: KindIndex, rule: Rule, table: _PairTable) -> tuple[np.ndarray,
 
 def _matching(kinds: KindIndex, rule: Rule, table: _PairTable) -> np.ndarray:
     return _match(kinds, rule, table)[1]
-
-
-def _pending_ids(world: World) -> np.ndarray:
-    """The entity ids queued for deletion, as an array."""
-    queue = getattr(world, "_delete_queue", None)
-    if isinstance(queue, dict):
-        return np.fromiter(queue.keys(), dtype=np.int64, count=len(queue))
-    entity = world.columns.entity  # fallback for another queue: ask per body (bounded by the live bodies)
-    return np.asarray([e for e in entity.tolist() if world.pending_delete(e)], dtype=np.int64)
 
 
 class KindIndex:

@@ -321,6 +321,10 @@ class World:
         """Whether ``entity`` is queued for deletion."""
         return entity in self._delete_queue
 
+    def pending_delete_ids(self) -> np.ndarray:
+        """The ids of every entity queued for deletion, as an int64 array (in the order they were queued)."""
+        return np.fromiter(self._delete_queue, dtype=np.int64, count=len(self._delete_queue))
+
     def flush(self) -> tuple[int, int]:
         """Apply queued deletes, then queued spawns (Pop's order). Returns (deleted, spawned).
 
