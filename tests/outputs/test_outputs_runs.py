@@ -161,7 +161,8 @@ def test_f12_twice_in_one_second_writes_two_files(tmp_path, monkeypatch):
             assert im.size == (96, 54)
 
 
-def test_window_recording_lasts_the_time_it_was_shown(tmp_path):
+def test_window_recording_lasts_the_time_it_was_shown(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # its F12 presses save screenshots in the current folder: not the repository's
     window = FakeWindow(frames=20)
     try:
         # the loop reads the clock twice a frame (frame start, frame end): 1/60 s a frame
