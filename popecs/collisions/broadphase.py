@@ -1,26 +1,32 @@
 """Broadphase: which pairs of bodies might touch, found over whole columns at once.
 
-The method is a *banded sort-and-sweep*. Bodies are cut into bands across
-the world's short axis, each band ``2 * rmax`` high (so any two touching
-discs lie in the same band or in neighbouring bands), and sorted by one key
-``band * stride + s`` where ``s`` is the coordinate along the long axis.
-For every body, two ``np.searchsorted`` calls find the run of later bodies
-in its own band, and the run of bodies in the band above, whose ``s`` lies
-within reach; the runs are expanded into index pairs without a Python loop
-and filtered exactly. Work and memory grow with N plus the number of pairs
-found, never with N**2, whatever the world's shape: a long thin world has
-few bands, a square one many.
+The method is a *banded sort-and-sweep*, compiled
+(:mod:`popecs.collisions._kernels`). Bodies are cut into bands across the
+world's short axis, each band a hair over ``2 * rmax`` high (so any two
+touching discs lie in the same band or in neighbouring bands), and sorted
+once per step by (band, coordinate ``s`` along the long axis, row). Each
+body is paired with the later bodies of its own band, and the bodies of the
+band above, whose ``s`` lies within reach, and each such candidate gets the
+exact test. Work and memory grow with N plus the number of pairs found,
+never with N**2, whatever the world's shape: a long thin world has few
+bands, a square one many.
+
+The sort is warm-started from the previous step's order (then almost
+sorted: an insertion sort, close to linear), with a cold stable sort when
+the warm start is far off. The order by (band, s, row) is unique, so the
+pairs, and their order, depend only on the current state, never on
+history: a loaded save steps exactly like the original.
 
 A handful of discs much bigger than the rest (a hoop among balls) would
 widen every band and every window, so bodies over ``LARGE_FACTOR`` times
 the median radius are taken out of the sweep and tested against everyone
-directly (N work each). The sort is warm-started from the previous step's
-order (then almost sorted), with a result that never depends on history.
+directly (N work each).
 
 The pair test is on bounding squares: rows ``i < j`` are a candidate pair
 when ``|x_i - x_j| < r_i + r_j + margin`` and the same holds for ``y``, and
 their layers match (see :func:`layers_match`). The narrowphase then keeps
-the pairs whose discs overlap. Bodies do not collide across a wrapping edge.
+the pairs whose discs overlap. Bodies do not collide across a wrapping edge
+here; the collision system adds ghosts for that (:mod:`popecs.collisions.wrap`).
 """
 from __future__ import annotations
 
@@ -28,14 +34,17 @@ from typing import Any
 
 import numpy as np
 
-#: a body is "large" (tested directly, outside the sweep) above this multiple of the median radius
-LARGE_FACTOR = 4.0
-#: at most this many large bodies are split off; beyond it they simply widen the sweep
-MAX_LARGE = 64
+from popecs.collisions import _kernels
+from popecs.collisions._kernels import LARGE_FACTOR, MAX_LARGE
+
+__all__ = ["LARGE_FACTOR", "MAX_GROUPS", "MAX_LARGE", "SweepBroadphase", "brute_force_pairs", "candidate_pairs",
+           "layers_match"]
+
 #: at most this many (layer, mask) kinds of body are swept group by group
 MAX_GROUPS = 16
 
 _EMPTY = np.empty(0, dtype=np.intp)
+_NO_LAYERS = np.empty(0, dtype=np.uint32)
 _ALL_BITS = np.uint32(0xFFFFFFFF)
 
 
@@ -65,25 +74,32 @@ class SweepBroadphase:
 
     Call :meth:`pairs` once a step; ``last_candidates`` is the number of
     index pairs the sweep examined before the exact bounding-square test.
-    The (layer, mask) groups are kept from step to step and rebuilt only
+    ``sorts`` counts the sorts (one per sweep: one a step when every body
+    may meet every other, one per swept group otherwise), ``cold_sorts``
+    those that could not use the last step's order. The (layer, mask) groups are kept from step to step and rebuilt only
     when the layers or masks change (or rows come and go);
     ``group_builds`` counts the rebuilds.
     """
 
     def __init__(self) -> None:
-        self._orders: dict[tuple[Any, ...], np.ndarray] = {}
+        self._work: dict[tuple[Any, ...], _SweepWork] = {}
         self.last_candidates = 0
         self.group_builds = 0
+        self.sorts = 0
+        self.cold_sorts = 0
         self._group_layer: np.ndarray | None = None
         self._group_mask: np.ndarray | None = None
-        self._groups: list[Any] | None = None
+        self._groups: list[_Group] | None = None
+        self._filter = False
+        self._rows = np.arange(1024, dtype=np.intp)
 
     def pairs(self, pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,
               mask: np.ndarray | None = None, *, margin: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Row pairs (i, j), i < j, whose bounding squares (grown by ``margin``) overlap and whose layers match.
 
         ``pos`` is (N, 2), ``radius`` (N,); ``layer`` and ``mask`` are uint32
-        (N,) or None for "everything collides". Both results are intp arrays.
+        (N,) or None for "everything collides". Both results are intp arrays,
+        in an order that depends only on the arguments.
 
         Bodies are grouped by their (layer, mask); only groups that accept
         each other are swept together, so ten thousand balls that ignore one
@@ -96,36 +112,54 @@ class SweepBroadphase:
             return _EMPTY, _EMPTY
         if margin < 0 or not np.isfinite(margin):
             raise ValueError(f"broadphase margin must be finite and >= 0, got {margin!r}")
+        pos = np.ascontiguousarray(pos, dtype=np.float64)
+        radius = np.ascontiguousarray(radius, dtype=np.float64)
         half = 0.5 * margin
-        r = radius + half if half else radius
         groups = self._layer_groups(layer, mask)
         if groups is None:  # everything collides with everything, or too many kinds to be worth splitting
-            i, j = self._all_pairs(pos, r, "all")
-            i, j = _filter_layers(layer, mask, i, j)
-        else:
-            i_parts, j_parts = [], []
-            for a, b, rows_a, rows_b in groups:
-                if rows_b is None:
-                    si, sj = self._all_pairs(np.take(pos, rows_a, axis=0), r[rows_a], ("group", a))
-                    i_parts.append(rows_a[si])
-                    j_parts.append(rows_a[sj])
-                elif min(len(rows_a), len(rows_b)) <= MAX_LARGE:
-                    few, many = (rows_a, rows_b) if len(rows_a) <= len(rows_b) else (rows_b, rows_a)
-                    fi, fj = _few_against_many(pos, r, few, many)
-                    i_parts.append(fi)
-                    j_parts.append(fj)
-                else:  # two big groups: sweep them together, keep the pairs across
-                    both = np.concatenate((rows_a, rows_b))
-                    si, sj = self._all_pairs(np.take(pos, both, axis=0), r[both], ("cross", a, b))
-                    across = (si < len(rows_a)) != (sj < len(rows_a))
-                    i_parts.append(both[si[across]])
-                    j_parts.append(both[sj[across]])
-            if not i_parts:
-                return _EMPTY, _EMPTY
-            i, j = np.concatenate(i_parts), np.concatenate(j_parts)
-        return np.minimum(i, j), np.maximum(i, j)
+            if len(self._rows) < n:
+                self._rows = np.arange(2 * n, dtype=np.intp)
+            if self._filter and layer is not None and mask is not None:
+                return self._sweep(("all",), pos, radius, half, self._rows[:n], -1, _as_u32(layer), _as_u32(mask))
+            return self._sweep(("all",), pos, radius, half, self._rows[:n], -1, None, None)
+        i_parts, j_parts = [], []
+        for g in groups:
+            if g.rows_b is None:
+                i, j = self._sweep(("group", g.a), pos, radius, half, g.rows_a, -1, None, None)
+            elif g.few is not None and g.many is not None:
+                i, j = _kernels.few_against_many(pos, radius, half, g.few, g.many)
+            else:  # two big groups: sweep them together, keep the pairs across
+                i, j = self._sweep(("cross", g.a, g.b), pos, radius, half, g.both, len(g.rows_a), None, None)
+            if len(i):
+                i_parts.append(i)
+                j_parts.append(j)
+        if not i_parts:
+            return _EMPTY, _EMPTY
+        if len(i_parts) == 1:
+            return i_parts[0], j_parts[0]
+        return np.concatenate(i_parts), np.concatenate(j_parts)
 
-    def _layer_groups(self, layer: np.ndarray | None, mask: np.ndarray | None) -> list[Any] | None:
+    def _sweep(self, slot: tuple[Any, ...], pos: np.ndarray, radius: np.ndarray, half: float, rows: np.ndarray,
+               split: int, layer: np.ndarray | None, mask: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """One kernel sweep over ``rows``, warm-started from (and keeping) the order of this ``slot``."""
+        work = self._work.get(slot)
+        if work is None:
+            work = self._work[slot] = _SweepWork()
+        m = len(rows)
+        work.reserve(m)
+        use_layers = layer is not None and mask is not None
+        i, j, candidates, cold = _kernels.sweep_pairs(
+            pos, radius, half, rows, split, use_layers, layer if layer is not None else _NO_LAYERS,
+            mask if mask is not None else _NO_LAYERS, work.order, work.length, work.r, work.large, work.bodies,
+            work.sorted, work.pairs_hint)
+        work.length = m
+        work.pairs_hint = len(i) + (len(i) >> 2) + 16
+        self.last_candidates += candidates
+        self.sorts += 1
+        self.cold_sorts += bool(cold)
+        return i, j
+
+    def _layer_groups(self, layer: np.ndarray | None, mask: np.ndarray | None) -> list[_Group] | None:
         """:func:`_layer_groups`, kept while ``layer`` and ``mask`` hold the same values (two N compares, no sort)."""
         if layer is None or mask is None:
             return None
@@ -133,200 +167,84 @@ class SweepBroadphase:
         if (kept_layer is not None and kept_mask is not None and len(kept_layer) == len(layer)
                 and np.array_equal(kept_layer, layer) and np.array_equal(kept_mask, mask)):
             return self._groups
-        self._groups = _layer_groups(layer, mask)
+        self._groups, self._filter = _layer_groups(layer, mask)
         self._group_layer, self._group_mask = layer.copy(), mask.copy()
         self.group_builds += 1
         return self._groups
 
-    def _all_pairs(self, pos: np.ndarray, r: np.ndarray, cache: object) -> tuple[np.ndarray, np.ndarray]:
-        """Every overlapping bounding-square pair among these rows (large discs tested directly)."""
-        n = len(r)
-        if n < 2:
-            return _EMPTY, _EMPTY
-        large = _large_rows(r)
-        if not len(large):
-            return self._sweep(pos, r, cache)
-        small = np.ones(n, dtype=bool)
-        small[large] = False
-        small_rows = np.flatnonzero(small)
-        li, lj = _direct_pairs(pos, r, large, n)
-        si, sj = self._sweep(np.take(pos, small_rows, axis=0), r[small_rows], cache)
-        return np.concatenate((li, small_rows[si])), np.concatenate((lj, small_rows[sj]))
 
-    # -- the sweep ---------------------------------------------------------------
-    def _sweep(self, pos: np.ndarray, r: np.ndarray, cache: object) -> tuple[np.ndarray, np.ndarray]:
-        n = len(r)
-        if n < 2:
-            return _EMPTY, _EMPTY
-        x, y = pos[:, 0], pos[:, 1]
-        lo_x, hi_x = float(x.min()), float(x.max())
-        lo_y, hi_y = float(y.min()), float(y.max())
-        # sweep along the long axis, band across the short one
-        if hi_x - lo_x >= hi_y - lo_y:
-            s, t, s0, span, t0 = x, y, lo_x, hi_x - lo_x, lo_y
-        else:
-            s, t, s0, span, t0 = y, x, lo_y, hi_y - lo_y, lo_x
-        rmax = float(r.max())
-        band = np.floor((t - t0) * (0.5 / rmax)).astype(np.int64)
-        stride = span + 4.0 * rmax + 1.0
-        s_rel = s - s0
-        i_parts, j_parts = [], []
-        for parity in (0, 1):
-            # parity 0 groups bands {0,1},{2,3},...; parity 1 groups {0},{1,2},{3,4},...
-            group = (band + parity) >> 1
-            key = group * stride
-            key += s_rel
-            order, ks = self._sorted_order((cache, parity), key)
-            rs = r[order]
-            p, q = _window_pairs(ks, rs + rmax)
-            if len(p) == 0:
-                continue
-            self.last_candidates += len(p)
-            if parity == 1:  # pairs within one band were found with parity 0
-                bs = band[order]
-                cross = bs[p] != bs[q]
-                p, q = p[cross], q[cross]
-            # exact bounding-square test in sorted space (near-contiguous gathers)
-            ps = np.take(pos, order, axis=0)  # one row gather: far faster than x[order], y[order]
-            rr = rs[p] + rs[q]
-            keep = np.abs(ps[p, 0] - ps[q, 0]) < rr
-            keep &= np.abs(ps[p, 1] - ps[q, 1]) < rr
-            i_parts.append(order[p[keep]])
-            j_parts.append(order[q[keep]])
-        if not i_parts:
-            return _EMPTY, _EMPTY
-        return np.concatenate(i_parts), np.concatenate(j_parts)
+class _SweepWork:
+    """One sweep's kept state: last step's sort order (the warm start) and scratch arrays, grown as needed."""
 
-    def _sorted_order(self, slot: tuple[Any, ...], key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The stable sort order of ``key`` (ties by row) and the sorted keys, warm-started from last step's order.
+    def __init__(self) -> None:
+        self.length = 0  # order[:length] is the last sort
+        self.pairs_hint = 64
+        self.order = np.empty(0, dtype=np.intp)
+        self.r = np.empty(0)
+        self.large = np.empty(0, dtype=np.bool_)
+        self.bodies = np.empty((0, 4))
+        self.sorted = np.empty((4, 0))
 
-        The warm start sorts the keys in last step's order, which is nearly
-        sorted already, so timsort is close to linear. Rows added or removed
-        since (swap-remove) only disturb it a little. Without ties the
-        result is the unique sorted order, the same as a cold sort; with
-        ties it is redone cold, so the pair order (and with it every
-        floating-point sum downstream) depends only on the current state,
-        never on the history: a loaded save steps exactly like the original.
-        """
-        n = len(key)
-        prev = self._orders.get(slot)
-        order = None
-        if prev is not None:
-            if len(prev) > n:
-                prev = prev[prev < n]
-            elif len(prev) < n:
-                prev = np.concatenate((prev, np.arange(len(prev), n, dtype=np.intp)))
-            order = prev[np.argsort(key[prev], kind="stable")]
-            ks = key[order]
-            if bool((ks[1:] == ks[:-1]).any()):
-                order = None
-        if order is None:
-            order = np.argsort(key, kind="stable")
-            ks = key[order]
-        self._orders[slot] = order
-        return order, ks
+    def reserve(self, m: int) -> None:
+        """Make every array hold at least ``m`` rows (keeping the order)."""
+        if len(self.order) >= m:
+            return
+        cap = max(64, 2 * m)
+        order = np.empty(cap, dtype=np.intp)
+        order[: self.length] = self.order[: self.length]
+        self.order = order
+        self.r = np.empty(cap)
+        self.large = np.empty(cap, dtype=np.bool_)
+        self.bodies = np.empty((cap, 4))
+        self.sorted = np.empty((4, cap))
 
 
-def _window_pairs(ks: np.ndarray, reach: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Sorted-position pairs (p, q), p < q, with ``ks[q] - ks[p] < reach[p]``.
+class _Group:
+    """Two (layer, mask) kinds that collide: ``rows_b`` None for a kind against itself.
 
-    Offset by offset: offset 1 is one contiguous whole-array comparison;
-    at offset k > 1 only the positions whose partner at k-1 was still within
-    reach are tested (the keys are sorted, so once a partner is out of
-    reach every later one is too). The active set shrinks geometrically, so
-    the total work is a small multiple of N even where bodies pile up.
+    ``few`` / ``many``: set when one side has at most MAX_LARGE rows (then
+    tested directly); ``both``: the rows of a and b, for a sweep across.
     """
-    n = len(ks)
-    active = np.flatnonzero((ks[1:] - ks[:-1]) < reach[:-1])
-    p_parts, q_parts = [active], [active + 1]
-    limit = ks[active] + reach[active]  # absolute reach of each active position
-    k = 2
-    while True:
-        inside = active < n - k
-        if not inside.all():
-            active, limit = active[inside], limit[inside]
-        if len(active) == 0:
-            break
-        q = active + k
-        within = ks[q] < limit
-        active, limit = active[within], limit[within]
-        p_parts.append(active)
-        q_parts.append(q[within])
-        k += 1
-    return np.concatenate(p_parts), np.concatenate(q_parts)
+
+    def __init__(self, a: int, b: int, rows_a: np.ndarray, rows_b: np.ndarray | None) -> None:
+        self.a, self.b, self.rows_a, self.rows_b = a, b, rows_a, rows_b
+        self.few: np.ndarray | None = None
+        self.many: np.ndarray | None = None
+        self.both = rows_a
+        if rows_b is not None:
+            if min(len(rows_a), len(rows_b)) <= MAX_LARGE:
+                self.few, self.many = (rows_a, rows_b) if len(rows_a) <= len(rows_b) else (rows_b, rows_a)
+            else:
+                self.both = np.concatenate((rows_a, rows_b))
 
 
-def _layer_groups(layer: np.ndarray | None, mask: np.ndarray | None) -> list[Any] | None:
-    """The (layer, mask) groups to sweep: ``(a, b, rows_a, rows_b or None)`` for each pair that may collide.
+def _as_u32(a: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.uint32)
 
-    ``rows_b is None`` means group ``a`` against itself. None when every body
-    accepts every other (one sweep does it all) or there are more than
-    MAX_GROUPS kinds of body (one sweep plus a filter is then simpler).
+
+def _layer_groups(layer: np.ndarray, mask: np.ndarray) -> tuple[list[_Group] | None, bool]:
+    """(groups, filter): the (layer, mask) groups to sweep, or None with whether one sweep must filter layers.
+
+    None when every body accepts every other (one sweep does it all, no
+    filter) or there are more than MAX_GROUPS kinds of body (one sweep that
+    filters by layers is then simpler). The kinds come from one pass over
+    the rows (no sort of N), in the order of their (layer, mask) values.
     """
-    if layer is None or mask is None:
-        return None
-    if bool((mask == _ALL_BITS).all()) and bool((layer != 0).all()):
-        return None
-    kinds, inverse = np.unique((layer.astype(np.uint64) << np.uint64(32)) | mask, return_inverse=True)
-    if len(kinds) > MAX_GROUPS:
-        return None
-    g_layer = (kinds >> np.uint64(32)).astype(np.uint32)
-    g_mask = (kinds & np.uint64(0xFFFFFFFF)).astype(np.uint32)
-    order = np.argsort(inverse, kind="stable")
-    rows = np.split(order, np.cumsum(np.bincount(inverse, minlength=len(kinds)))[:-1])
+    keys, rows, starts, count = _kernels.layer_kinds(_as_u32(layer), _as_u32(mask), MAX_GROUPS)
+    if count < 0:
+        accept_all = bool((mask == _ALL_BITS).all()) and bool((layer != 0).all())
+        return None, not accept_all
+    g_layer = (keys >> np.uint64(32)).astype(np.uint32)
+    g_mask = (keys & np.uint64(0xFFFFFFFF)).astype(np.uint32)
+    if bool((g_mask == _ALL_BITS).all()) and bool((g_layer != 0).all()):
+        return None, False
+    kind_rows = [rows[starts[g]:starts[g + 1]] for g in range(count)]
     out = []
-    for a in range(len(kinds)):
-        for b in range(a, len(kinds)):
+    for a in range(count):
+        for b in range(a, count):
             if (g_layer[a] & g_mask[b]) and (g_layer[b] & g_mask[a]):
-                out.append((a, b, rows[a], None if a == b else rows[b]))
-    return out
-
-
-def _few_against_many(pos: np.ndarray, r: np.ndarray, few: np.ndarray,
-                      many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Bounding-square pairs between a handful of bodies and a whole group, one column test per body."""
-    p_many, r_many = np.take(pos, many, axis=0), r[many]
-    i_parts, j_parts = [], []
-    for k in few.tolist():
-        d = np.abs(p_many - pos[k])
-        rr = r_many + r[k]
-        hit = np.flatnonzero((d[:, 0] < rr) & (d[:, 1] < rr))
-        i_parts.append(np.full(len(hit), k, dtype=np.intp))
-        j_parts.append(many[hit])
-    if not i_parts:
-        return _EMPTY, _EMPTY
-    return np.concatenate(i_parts), np.concatenate(j_parts)
-
-
-def _large_rows(r: np.ndarray) -> np.ndarray:
-    """Rows whose radius is far above the median (at most MAX_LARGE of them), else empty."""
-    rmax = float(r.max())
-    if len(r) < 8:
-        return _EMPTY
-    med = float(np.median(r)) if len(r) < 4096 else float(np.median(r[:: max(1, len(r) // 2048)]))
-    if rmax <= LARGE_FACTOR * med:
-        return _EMPTY
-    large = np.flatnonzero(r > LARGE_FACTOR * med)
-    if len(large) > MAX_LARGE:
-        return _EMPTY
-    return large
-
-
-def _direct_pairs(pos: np.ndarray, r: np.ndarray, large: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Each large body against every other body; a pair of two large bodies is reported once."""
-    is_large = np.zeros(n, dtype=bool)
-    is_large[large] = True
-    i_parts, j_parts = [], []
-    for k in large.tolist():  # a few bodies, each a whole-column test
-        d = np.abs(pos - pos[k])
-        rr = r + r[k]
-        hit = (d[:, 0] < rr) & (d[:, 1] < rr)
-        hit[k] = False
-        hit &= ~is_large | (np.arange(n) > k)  # large-large pairs once
-        others = np.flatnonzero(hit)
-        i_parts.append(np.full(len(others), k, dtype=np.intp))
-        j_parts.append(others)
-    return np.concatenate(i_parts), np.concatenate(j_parts)
+                out.append(_Group(a, b, kind_rows[a], None if a == b else kind_rows[b]))
+    return out, False
 
 
 def candidate_pairs(pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,

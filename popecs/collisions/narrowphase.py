@@ -12,8 +12,12 @@ from collections.abc import Callable
 
 import numpy as np
 
+from popecs.collisions import _kernels
+
 #: the normal given to a pair whose centres coincide exactly
 COINCIDENT_NORMAL = (1.0, 0.0)
+
+_NO_EDGES = np.zeros(0, dtype=np.int8)
 
 
 @dataclass
@@ -50,6 +54,29 @@ def circle_contacts(pos: np.ndarray, radius: np.ndarray, i: np.ndarray, j: np.nd
                     *, skin: float = 0.0, shorten: Callable[[np.ndarray, np.ndarray, np.ndarray], None] | None = None
                     ) -> Contacts:
     """The pairs among (i, j) whose discs overlap, or come within ``skin`` of touching.
+
+    ``pos`` is (N, 2) and ``radius`` (N,); ``i`` and ``j`` index rows.
+    Touching exactly (distance == r_i + r_j) is not overlapping.
+    ``shorten(d, i, j)``, when given, may change the deltas ``pos[j] - pos[i]``
+    in place (pairs across a wrapping edge measure the short way round).
+    One compiled pass (:func:`popecs.collisions._kernels.circle_contacts`)
+    without ``shorten``; with it, :func:`circle_contacts_reference`.
+    """
+    if len(i) == 0:
+        return Contacts.empty()
+    if shorten is not None:
+        return circle_contacts_reference(pos, radius, i, j, skin=skin, shorten=shorten)
+    ci, cj, normal, depth, _ = _kernels.circle_contacts(
+        np.ascontiguousarray(pos, dtype=np.float64), np.ascontiguousarray(radius, dtype=np.float64),
+        np.ascontiguousarray(i, dtype=np.intp), np.ascontiguousarray(j, dtype=np.intp), float(skin),
+        False, _NO_EDGES, _NO_EDGES, 0, 1.0, 1.0)
+    return Contacts(ci, cj, normal, depth)
+
+
+def circle_contacts_reference(pos: np.ndarray, radius: np.ndarray, i: np.ndarray, j: np.ndarray,
+                    *, skin: float = 0.0, shorten: Callable[[np.ndarray, np.ndarray, np.ndarray], None] | None = None
+                    ) -> Contacts:
+    """:func:`circle_contacts` in plain numpy (the reference the kernel is tested against; also any ``shorten``).
 
     ``pos`` is (N, 2) and ``radius`` (N,); ``i`` and ``j`` index rows.
     Touching exactly (distance == r_i + r_j) is not overlapping.

@@ -12,63 +12,53 @@ import numpy as np
 
 from popecs.ecs import validate as v
 from popecs.ecs.border import Border, WorldShape
+from popecs.physics import _kernels
 
-__all__ = ["BOUNCE", "CLAMP", "DIE", "WRAP", "Border", "WorldShape", "apply_edges", "wrap_ghosts"]
+__all__ = ["BOUNCE", "CLAMP", "DIE", "WRAP", "Border", "WorldShape", "apply_edges", "edge_bounds", "wrap_ghosts"]
 
 BOUNCE, WRAP, CLAMP, DIE = (v.EDGE_CODES[n] for n in ("bounce", "wrap", "clamp", "die"))
 
 
-def _edge_axis(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, bounciness: np.ndarray,
-               codes: np.ndarray, lo_edge: float, hi_edge: float) -> np.ndarray | None:
-    """Apply the strategies on one axis in place; returns the rows that hit a ``die`` edge (or None).
+def edge_bounds(border: Border) -> np.ndarray:
+    """(xmin, xmax, ymin, ymax, x_top, y_top) of ``border`` for the kernels (read-only, kept per border size).
 
-    Only rows past an edge are touched, so the common case (few hits) costs
-    two comparisons over the column.
+    The tops are the floats just below xmax and ymax, where a wrapped centre
+    that rounds up to the far edge is put.
     """
-    out_lo = (pos - radius) < lo_edge
-    out_hi = (pos + radius) > hi_edge
-    hit = np.flatnonzero(out_lo | out_hi)
-    if len(hit) == 0:
-        return None
-    p, vel_h, r, code = pos[hit], vel[hit], radius[hit], codes[hit]
-    below, above = out_lo[hit], out_hi[hit]
-    lo, hi = lo_edge + r, hi_edge - r
-    too_big = lo > hi  # a body wider than the border sits in the middle
-    if too_big.any():
-        mid = 0.5 * (lo_edge + hi_edge)
-        lo, hi = np.where(too_big, mid, lo), np.where(too_big, mid, hi)
-    wrap = code == WRAP
-    bounce = code == BOUNCE
-    stop = ~(wrap | bounce)  # CLAMP and DIE
-    b = bounciness[hit]
-    new_p = np.where(below, 2 * lo - p, 2 * hi - p)
-    new_v = np.where(below, np.abs(vel_h) * b, -np.abs(vel_h) * b)
-    p = np.where(bounce, new_p, p)
-    vel_h = np.where(bounce, new_v, vel_h)
-    vel_h = np.where(stop & below, np.maximum(vel_h, 0.0), np.where(stop & above, np.minimum(vel_h, 0.0), vel_h))
-    p = np.clip(p, lo, hi)
-    if wrap.any():
-        # wrapping uses the centre: only centres past the border itself move to the other side
-        q = pos[hit]
-        width = hi_edge - lo_edge
-        wrapped = lo_edge + np.mod(q - lo_edge, width)
-        wrapped = np.minimum(wrapped, np.nextafter(hi_edge, lo_edge))
-        p = np.where(wrap, np.where((q < lo_edge) | (q >= hi_edge), wrapped, q), p)
-    pos[hit] = p
-    vel[hit] = vel_h
-    dies = code == DIE
-    return hit[dies] if dies.any() else None
+    key = (border.xmin, border.xmax, border.ymin, border.ymax)
+    found = _BOUNDS.get(key)
+    if found is None:
+        found = np.array([*key, np.nextafter(border.xmax, border.xmin), np.nextafter(border.ymax, border.ymin)])
+        found.flags.writeable = False
+        if len(_BOUNDS) > 64:
+            _BOUNDS.clear()
+        _BOUNDS[key] = found
+    return found
+
+
+_BOUNDS: dict[tuple[float, float, float, float], np.ndarray] = {}
 
 
 def apply_edges(border: Border, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray,
                 bounciness: np.ndarray, edge_x: np.ndarray, edge_y: np.ndarray) -> np.ndarray:
-    """Keep every body inside ``border`` by its edge strategies; returns the rows that hit a ``die`` edge."""
-    dead_x = _edge_axis(pos[:, 0], vel[:, 0], radius, bounciness, edge_x, border.xmin, border.xmax)
-    dead_y = _edge_axis(pos[:, 1], vel[:, 1], radius, bounciness, edge_y, border.ymin, border.ymax)
-    parts = [d for d in (dead_x, dead_y) if d is not None]
-    if not parts:
-        return np.empty(0, dtype=np.intp)
-    return np.unique(np.concatenate(parts))
+    """Keep every body inside ``border`` by its edge strategies; returns the rows that hit a ``die`` edge.
+
+    One compiled pass over the rows (:func:`popecs.physics._kernels.edges`),
+    changing ``pos`` and ``vel`` in place (arrays that are not C-contiguous
+    float64 are worked on as copies and written back).
+    """
+    b = edge_bounds(border)
+    p = pos if pos.flags.c_contiguous and pos.dtype == np.float64 else np.ascontiguousarray(pos, dtype=np.float64)
+    w = vel if vel.flags.c_contiguous and vel.dtype == np.float64 else np.ascontiguousarray(vel, dtype=np.float64)
+    dead: np.ndarray = _kernels.edges(p, w, np.ascontiguousarray(radius, dtype=np.float64),
+                                      np.ascontiguousarray(bounciness, dtype=np.float64),
+                                      np.ascontiguousarray(edge_x, dtype=np.int8),
+                                      np.ascontiguousarray(edge_y, dtype=np.int8), b)
+    if p is not pos:
+        pos[...] = p
+    if w is not vel:
+        vel[...] = w
+    return dead
 
 
 def wrap_ghosts(border: Border, pos: np.ndarray, edge_x: np.ndarray, edge_y: np.ndarray,

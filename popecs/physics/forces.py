@@ -16,6 +16,7 @@ import numpy as np
 from popecs.ecs import validate as v
 from popecs.ecs.columns import Columns
 from popecs.ecs.components import component
+from popecs.physics import _kernels
 
 
 class Force:
@@ -28,6 +29,24 @@ class Force:
     def acceleration(self, columns: Columns, rows: np.ndarray | slice, dt: float) -> np.ndarray:
         """Acceleration this force gives the bodies in ``rows`` over the next ``dt`` seconds (force / mass)."""
         raise NotImplementedError
+
+    def add_to(self, force_acc: np.ndarray, columns: Columns, masks: np.ndarray, flag: np.uint32, dt: float) -> None:
+        """Add this force's acceleration to ``force_acc`` on the rows whose ``masks`` have ``flag``.
+
+        The default asks :meth:`acceleration` for those rows (a slice when it
+        acts on every body); forces with a compiled form override this.
+        """
+        has = (masks & flag) != 0
+        count = int(np.count_nonzero(has))
+        if count == 0:
+            return
+        rows = slice(None) if count == len(masks) else np.flatnonzero(has)
+        acc = np.asarray(self.acceleration(columns, rows, dt))
+        if acc.ndim == 1:  # one vector for all: add it column by column (no (N, 2) broadcast)
+            force_acc[rows, 0] += acc[0]
+            force_acc[rows, 1] += acc[1]
+        else:
+            force_acc[rows] += acc
 
 
 def _unit(direction: tuple[float, float], where: str) -> tuple[float, float]:
@@ -55,6 +74,13 @@ class Gravity(Force):
     def acceleration(self, columns: Columns, rows: np.ndarray | slice, dt: float) -> np.ndarray:
         """The same acceleration for every body: intensity along the direction."""
         return self._acc
+
+    def add_to(self, force_acc: np.ndarray, columns: Columns, masks: np.ndarray, flag: np.uint32, dt: float) -> None:
+        """One compiled pass adding the constant acceleration (a subclass's own ``acceleration`` is honoured)."""
+        if type(self).acceleration is not Gravity.acceleration:
+            super().add_to(force_acc, columns, masks, flag, dt)
+            return
+        _kernels.add_uniform(force_acc, masks, flag, float(self._acc[0]), float(self._acc[1]))
 
 
 @component
@@ -88,6 +114,17 @@ class Drag(Force):
             np.subtract(self._wind[axis], vel[:, axis], out=out[:, axis])
             out[:, axis] *= rate
         return out
+
+    def add_to(self, force_acc: np.ndarray, columns: Columns, masks: np.ndarray, flag: np.uint32, dt: float) -> None:
+        """The rates in numpy (its ``expm1``), the rest in one compiled pass: :meth:`acceleration`'s arithmetic."""
+        if type(self).acceleration is not Drag.acceleration:
+            super().add_to(force_acc, columns, masks, flag, dt)
+            return
+        rate = self.coefficient / columns.mass
+        if dt > 0:
+            rate = np.expm1(-rate * dt)
+            rate *= -1.0 / dt
+        _kernels.add_drag(force_acc, masks, flag, columns.vel, rate, float(self.wind[0]), float(self.wind[1]))
 
 
 @component

@@ -7,107 +7,70 @@ import numpy as np
 
 from popecs.ecs import priorities
 from popecs.ecs.system import System
-from popecs.physics.border import apply_edges
+from popecs.physics import _kernels
+from popecs.physics.border import edge_bounds
 
 if TYPE_CHECKING:
     from popecs.ecs.world import World
 
 
 class ForceSystem(System):
-    """Sums each body's forces into ``force_acc`` (acceleration = sum F / m)."""
+    """Sums each body's forces into ``force_acc`` (acceleration = sum F / m).
+
+    Each world force adds its part with :meth:`popecs.physics.forces.Force.add_to`
+    (one compiled call for gravity and drag), in the order the forces were added.
+    """
 
     priority = priorities.FORCES
 
     def process(self, dt: float) -> None:
+        """Zero ``force_acc``, then let every world force add its acceleration to the bodies it acts on."""
         cols = self.world.columns
-        n = len(cols)
         force_acc = cols.force_acc
-        force_acc[:] = 0.0
-        if n == 0 or not self.world.forces:
+        force_acc.fill(0.0)
+        forces = self.world.forces
+        if not forces or len(cols) == 0:
             return
         masks = cols.forces
-        for bit, force in enumerate(self.world.forces.values()):
-            flag = np.uint32(1 << bit)
-            has = (masks & flag) != 0
-            count = int(np.count_nonzero(has))
-            if count == 0:
-                continue
-            rows = slice(None) if count == n else np.flatnonzero(has)
-            acc = np.asarray(force.acceleration(cols, rows, dt))
-            if acc.ndim == 1:  # one vector for all: add it column by column (no (N, 2) broadcast)
-                force_acc[rows, 0] += acc[0]
-                force_acc[rows, 1] += acc[1]
-            else:
-                force_acc[rows] += acc
+        for bit, force in enumerate(forces.values()):
+            force.add_to(force_acc, cols, masks, np.uint32(1 << bit), dt)
 
 
 class IntegrateSystem(System):
     """Moves bodies: v += a dt, clamp to max speed, x += v dt, then the border's edge strategies.
 
-    Fixed bodies do not move. Bodies that hit a ``die`` edge are queued for deletion.
+    Fixed bodies do not move. Bodies that hit a ``die`` edge are queued for
+    deletion. One compiled pass over the rows
+    (:func:`popecs.physics._kernels.integrate`; the numpy form it matches
+    bit for bit is :func:`popecs.physics.reference.integrate_reference`).
     """
 
     priority = priorities.INTEGRATE
-    _buffer: np.ndarray | None = None
-
-    def _scratch(self, n: int) -> np.ndarray:
-        if self._buffer is None or len(self._buffer) < n:
-            self._buffer = np.empty((max(n, 1024) * 2, 2))
-        return self._buffer[:n]
 
     def process(self, dt: float) -> None:
+        """Advance every body by ``dt``."""
         world = self.world
         cols = world.columns
         if len(cols) == 0:
             return
-        pos, vel = cols.pos, cols.vel
-        cols.prev_pos[:] = pos
-        cols.prev_heading[:] = cols.heading
-        # fixed bodies (usually a few: walls, a hoop) ride along in the bulk update and are put back after
-        fixed_rows = np.flatnonzero(cols.fixed)
-        fixed_vel = vel[fixed_rows] if len(fixed_rows) else None
-        dv = np.add(cols.acc, cols.force_acc, out=self._scratch(len(cols)))
-        dv *= dt
-        vel += dv
-        if not np.isfinite(vel).all():  # an overflow (absurd forces): stop those bodies rather than spread inf/NaN
-            vel[~np.isfinite(vel)] = 0.0
-        max_speed = cols.max_speed
-        vx, vy = vel[:, 0], vel[:, 1]
-        with np.errstate(over="ignore"):  # a huge speed squares to inf: still "over", and clamped by hypot below
-            speed2 = vx * vx
-            speed2 += vy * vy
-        over = speed2 > max_speed * max_speed
-        if over.any():
-            idx = np.flatnonzero(over)
-            speed = np.hypot(vel[idx, 0], vel[idx, 1])  # hypot: no overflow where speed**2 would
-            vel[idx] *= (max_speed[idx] / speed)[:, None]
-        pos += np.multiply(vel, dt, out=dv)
-        if not np.isfinite(pos).all():  # overflowed past any border: put those back where they were
-            bad = ~np.isfinite(pos)
-            pos[bad] = cols.prev_pos[bad]
-            vel[bad] = 0.0
-        dead = apply_edges(world.border, pos, vel, cols.radius, cols.bounciness, cols.edge_x, cols.edge_y)
-        if fixed_vel is not None:
-            vel[fixed_rows] = fixed_vel
-            pos[fixed_rows] = cols.prev_pos[fixed_rows]
-            if len(dead):
-                dead = dead[~cols.fixed[dead]]
+        dead = _kernels.integrate(cols.pos, cols.vel, cols.acc, cols.force_acc, cols.prev_pos, cols.heading,
+                                  cols.prev_heading, cols.max_speed, cols.fixed, cols.radius, cols.bounciness,
+                                  cols.edge_x, cols.edge_y, float(dt), edge_bounds(world.border))
         if len(dead):
             world.delete_rows_later(dead)
 
 
 class AgeSystem(System):
-    """Ages bodies and queues those past their lifetime for deletion."""
+    """Ages bodies and queues those past their lifetime for deletion (one compiled pass)."""
 
     priority = priorities.INTEGRATE - 1
 
     def process(self, dt: float) -> None:
+        """Add ``dt`` to every age; queue the rows that reached their lifetime."""
         cols = self.world.columns
         if len(cols) == 0:
             return
-        age = cols.age
-        age += dt
-        expired = np.flatnonzero(age >= cols.lifetime)
+        expired = _kernels.age(cols.age, cols.lifetime, float(dt))
         if len(expired):
             self.world.delete_rows_later(expired)
 

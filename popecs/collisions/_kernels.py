@@ -1,0 +1,419 @@
+"""Compiled kernels for the broadphase sweep and the circle narrowphase (see :mod:`popecs.accel`).
+
+The systems and the public functions in :mod:`popecs.collisions.broadphase`
+and :mod:`popecs.collisions.narrowphase` decide which rows go in; these
+loops do the per-body work in one call each:
+
+- :func:`sweep_pairs`: the banded sort-and-sweep over a set of rows, sorted
+  *once* per call by the total order (band, coordinate along the sweep,
+  row). The sort is an insertion sort warm-started from last call's order
+  (nearly sorted, so close to linear), falling back to a cold stable sort
+  when the warm start is far off; either way the order, and so the pair
+  order, is the unique sorted order of the current state, never a function
+  of history. Bodies far larger than the median are tested directly.
+- :func:`few_against_many`: a handful of bodies against a whole group.
+- :func:`circle_contacts`: distance, normal and depth of candidate pairs,
+  keeping those that overlap or come within ``skin``; optionally measuring
+  across wrapping edges the short way round (the minimum image).
+
+Every output array is allocated here (sized from a hint; when it proves
+too small the pass is redone into one of the exact size), so a result
+never aliases another call's.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from popecs.accel import kernel
+
+#: a body is "large" (tested directly, outside the sweep) above this multiple of the median radius
+LARGE_FACTOR = 4.0
+#: at most this many large bodies are split off; beyond it they simply widen the sweep
+MAX_LARGE = 64
+#: a warm-started insertion sort gives up (and sorts cold) after this many moves per body
+WARM_MOVES_PER_BODY = 8
+#: the bands are a hair taller than 2 * rmax, so rounding never puts two touching discs two bands apart
+_BAND_SLACK = 1.0 - 1e-9
+
+
+@kernel
+def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.ndarray) -> bool:
+    """Sort: ``order[:m]`` becomes the local indices by (band, s, index), ``out[:, :m]`` the columns of ``bodies`` so.
+
+    ``bodies`` is (m, 4): s, t, r, band (band as a float). On entry
+    ``order[:prev_len]`` holds an earlier order (any: rows that went are
+    dropped, rows that came appended), the warm start: the bodies are
+    gathered in that order, then insertion-sorted in place (contiguous
+    rows, close to linear when nearly sorted). Past ``WARM_MOVES_PER_BODY``
+    moves per body it sorts cold (stable by s, then stable by band). Either
+    way the result is the unique order by (band, s, index), whatever the
+    warm start was. Returns whether it sorted cold.
+    """
+    m = len(bodies)
+    out0, out1, out2, out3 = out[0], out[1], out[2], out[3]
+    k = 0
+    for p in range(prev_len):  # in place: k <= p
+        if order[p] < m:
+            order[k] = order[p]
+            k += 1
+    for row in range(prev_len, m):
+        order[k] = row
+        k += 1
+    if k != m:  # not an order of 0..prev_len-1: start from the rows in turn
+        for row in range(m):
+            order[row] = row
+    for p in range(m):
+        k = order[p]
+        out0[p] = bodies[k, 0]
+        out1[p] = bodies[k, 1]
+        out2[p] = bodies[k, 2]
+        out3[p] = bodies[k, 3]
+    budget = WARM_MOVES_PER_BODY * m + 64
+    moves = 0
+    for p in range(1, m):
+        a = order[p]
+        sa, ta, ra, ba = out0[p], out1[p], out2[p], out3[p]
+        q = p - 1
+        while q >= 0:
+            bb = out3[q]
+            if bb < ba or (bb == ba and (out0[q] < sa or (out0[q] == sa and order[q] < a))):
+                break
+            order[q + 1] = order[q]
+            out0[q + 1] = out0[q]
+            out1[q + 1] = out1[q]
+            out2[q + 1] = out2[q]
+            out3[q + 1] = bb
+            q -= 1
+        order[q + 1] = a
+        out0[q + 1] = sa
+        out1[q + 1] = ta
+        out2[q + 1] = ra
+        out3[q + 1] = ba
+        moves += p - 1 - q
+        if moves > budget:
+            break
+    if moves > budget:  # far from sorted: a cold stable sort by s, then stably by band (ties by index)
+        by_s = np.argsort(bodies[:, 0].copy(), kind="mergesort")
+        by_band = np.argsort(bodies[:, 3][by_s], kind="mergesort")
+        for p in range(m):
+            k = by_s[by_band[p]]
+            order[p] = k
+            out0[p] = bodies[k, 0]
+            out1[p] = bodies[k, 1]
+            out2[p] = bodies[k, 2]
+            out3[p] = bodies[k, 3]
+        return True
+    return False
+
+
+@kernel
+def _accept(a: int, b: int, split: int, use_layers: bool, rows: np.ndarray, layer: np.ndarray,
+            mask: np.ndarray) -> bool:
+    """Whether local indices a, b pass the sweep's filters: across ``split`` (if >= 0), layers (if asked)."""
+    if split >= 0 and (a < split) == (b < split):
+        return False
+    if use_layers:
+        ra, rb = rows[a], rows[b]
+        return (layer[ra] & mask[rb]) != 0 and (layer[rb] & mask[ra]) != 0
+    return True
+
+
+@kernel
+def _sweep_core(sorted_bodies: np.ndarray, sk: np.ndarray, start: int, rmax: float, split: int, use_layers: bool,
+                rows: np.ndarray, layer: np.ndarray, mask: np.ndarray, out_i: np.ndarray,
+                out_j: np.ndarray) -> tuple[int, int]:
+    """The sweep over bodies sorted by (band, s): (pairs found, candidates examined).
+
+    ``sorted_bodies`` rows are s, t, r, band, each in sorted order, ``sk`` the
+    local index of each sorted position; positions before ``start`` (the
+    large bodies) are skipped. Pairs are written while they fit in ``out_i`` /
+    ``out_j``; the count is exact either way (the caller retries when full).
+    """
+    m = len(sk)
+    ss = sorted_bodies[0]
+    st = sorted_bodies[1]
+    sr = sorted_bodies[2]
+    sb = sorted_bodies[3]
+    cap = len(out_i)
+    count = 0
+    candidates = 0
+    two_rmax = 2.0 * rmax
+    run_end = start
+    up = start
+    above_end = start
+    for p in range(start, m):
+        if p >= run_end:  # a new band starts: find its end, and the band above
+            run_end = p + 1
+            while run_end < m and sb[run_end] == sb[p]:
+                run_end += 1
+            up = run_end
+            above_end = run_end
+            while above_end < m and sb[above_end] == sb[p] + 1:
+                above_end += 1
+        sa, ta, ra = ss[p], st[p], sr[p]
+        reach = ra + rmax
+        q = p + 1
+        while q < run_end and ss[q] - sa < reach:  # later bodies in the same band
+            candidates += 1
+            rr = ra + sr[q]
+            if abs(sa - ss[q]) < rr and abs(ta - st[q]) < rr and _accept(sk[p], sk[q], split, use_layers, rows,
+                                                                        layer, mask):
+                if count < cap:
+                    a, b = rows[sk[p]], rows[sk[q]]
+                    out_i[count] = min(a, b)
+                    out_j[count] = max(a, b)
+                count += 1
+            q += 1
+        while up < above_end and sa - ss[up] >= two_rmax:  # the band above, from just within reach
+            up += 1
+        q = up
+        while q < above_end and ss[q] - sa < reach:
+            candidates += 1
+            rr = ra + sr[q]
+            if abs(sa - ss[q]) < rr and abs(ta - st[q]) < rr and _accept(sk[p], sk[q], split, use_layers, rows,
+                                                                        layer, mask):
+                if count < cap:
+                    a, b = rows[sk[p]], rows[sk[q]]
+                    out_i[count] = min(a, b)
+                    out_j[count] = max(a, b)
+                count += 1
+            q += 1
+    return count, candidates
+
+
+@kernel
+def _large_core(pos: np.ndarray, r: np.ndarray, large: np.ndarray, split: int, use_layers: bool,
+                rows: np.ndarray, layer: np.ndarray, mask: np.ndarray, out_i: np.ndarray, out_j: np.ndarray,
+                count: int) -> int:
+    """Each large body against every other (a pair of two large bodies once), appended from ``count`` on."""
+    m = len(rows)
+    cap = len(out_i)
+    for a in range(m):
+        if not large[a]:
+            continue
+        xa, ya = pos[rows[a], 0], pos[rows[a], 1]
+        for b in range(m):
+            if b == a or (large[b] and b < a):
+                continue
+            rr = r[a] + r[b]
+            if abs(xa - pos[rows[b], 0]) < rr and abs(ya - pos[rows[b], 1]) < rr and _accept(a, b, split, use_layers, rows, layer,
+                                                                           mask):
+                if count < cap:
+                    out_i[count] = min(rows[a], rows[b])
+                    out_j[count] = max(rows[a], rows[b])
+                count += 1
+    return count
+
+
+@kernel
+def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: np.ndarray, split: int,
+                use_layers: bool, layer: np.ndarray, mask: np.ndarray, order: np.ndarray, prev_len: int,
+                r: np.ndarray, large: np.ndarray, bodies: np.ndarray, sorted_bodies: np.ndarray,
+                cap_hint: int) -> tuple[np.ndarray, np.ndarray, int, bool]:
+    """Bounding-square pairs among ``pos[rows]``: returns (i, j, candidates, sorted cold).
+
+    ``i < j`` are rows of ``pos`` whose squares of half-side
+    ``radius + half_margin`` overlap (strictly). ``split >= 0`` keeps only
+    pairs with one local index below ``split`` and one at or above it (two
+    groups swept together); ``use_layers`` keeps only pairs whose layers
+    match. ``candidates`` counts the pairs the sweep windows examined.
+
+    ``order[:prev_len]`` is last call's sort (the warm start); on return
+    ``order[:len(rows)]`` is this call's. ``r``, ``large``, ``bodies`` and
+    ``sorted_bodies`` are scratch, at least ``len(rows)`` long (kept by the
+    caller: fresh memory each step costs page faults). ``cap_hint`` is a
+    guess at the number of pairs (a wrong one costs a retry).
+    """
+    m = len(rows)
+    empty = np.empty(0, dtype=np.intp)
+    if m < 2:
+        for k in range(m):
+            order[k] = k
+        return empty, empty, 0, False
+    r = r[:m]
+    large = large[:m]
+    bodies = bodies[:m]
+    sorted_bodies = sorted_bodies[:, :m]
+    order_m = order[:m]
+    for k in range(m):
+        r[k] = radius[rows[k]] + half_margin
+        large[k] = False
+    # large bodies: far above the median radius, at most MAX_LARGE of them, tested directly
+    n_large = 0
+    if m >= 8:
+        rmax = r.max()
+        med = np.median(r) if m < 4096 else np.median(r[:: max(1, m // 2048)])
+        if rmax > LARGE_FACTOR * med:
+            for k in range(m):
+                if r[k] > LARGE_FACTOR * med:
+                    large[k] = True
+                    n_large += 1
+            if n_large > MAX_LARGE:
+                large[:] = False
+                n_large = 0
+    # the sweep's bands: a hair over 2 * rmax (of the small bodies) high, across the short axis
+    lo_x, hi_x, lo_y, hi_y, rmax_small = np.inf, -np.inf, np.inf, -np.inf, 0.0
+    for k in range(m):
+        if not large[k]:
+            x, y = pos[rows[k], 0], pos[rows[k], 1]
+            lo_x = min(lo_x, x)
+            hi_x = max(hi_x, x)
+            lo_y = min(lo_y, y)
+            hi_y = max(hi_y, y)
+            rmax_small = max(rmax_small, r[k])
+    along_x = hi_x - lo_x >= hi_y - lo_y  # sweep along the long axis, band across the short one
+    axis_s = 0 if along_x else 1
+    t0 = lo_y if along_x else lo_x
+    scale = (0.5 / rmax_small) * _BAND_SLACK if rmax_small > 0 else 0.0
+    # s, t, r, band: one row per body, gathered once in sorted order
+    for k in range(m):
+        row = rows[k]
+        t = pos[row, 1 - axis_s]
+        bodies[k, 0] = pos[row, axis_s]
+        bodies[k, 1] = t
+        bodies[k, 2] = r[k]
+        bodies[k, 3] = -1.0 if large[k] else math.floor((t - t0) * scale)
+    cold = _sort_bodies(bodies, order, prev_len, sorted_bodies)
+    cap = max(16, cap_hint)
+    while True:
+        out_i = np.empty(cap, dtype=np.intp)
+        out_j = np.empty(cap, dtype=np.intp)
+        count, candidates = 0, 0
+        if rmax_small > 0:
+            count, candidates = _sweep_core(sorted_bodies, order_m, n_large, rmax_small, split, use_layers, rows,
+                                            layer, mask, out_i, out_j)
+        if n_large:
+            count = _large_core(pos, r, large, split, use_layers, rows, layer, mask, out_i, out_j, count)
+        if count <= cap:
+            return out_i[:count], out_j[:count], candidates, cold
+        cap = count
+
+
+@kernel
+def few_against_many(pos: np.ndarray, radius: np.ndarray, half_margin: float, few: np.ndarray,
+                     many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding-square pairs (lo row, hi row) between each of ``few`` and each of ``many``, few by few."""
+    cap = 64
+    while True:
+        out_i = np.empty(cap, dtype=np.intp)
+        out_j = np.empty(cap, dtype=np.intp)
+        count = 0
+        for f in range(len(few)):
+            a = few[f]
+            xa, ya, ra = pos[a, 0], pos[a, 1], radius[a] + half_margin
+            for g in range(len(many)):
+                b = many[g]
+                rr = ra + (radius[b] + half_margin)
+                if abs(pos[b, 0] - xa) < rr and abs(pos[b, 1] - ya) < rr:
+                    if count < cap:
+                        out_i[count] = min(a, b)
+                        out_j[count] = max(a, b)
+                    count += 1
+        if count <= cap:
+            return out_i[:count], out_j[:count]
+        cap = count
+
+
+@kernel
+def circle_contacts(pos: np.ndarray, radius: np.ndarray, i: np.ndarray, j: np.ndarray, skin: float,
+                    wrapping: bool, edge_x: np.ndarray, edge_y: np.ndarray, wrap_code: int,
+                    span_x: float, span_y: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """The pairs among (i, j) whose discs overlap or come within ``skin``: (i, j, normal, depth, overlapping).
+
+    The same arithmetic as the numpy reference
+    (:func:`popecs.collisions.narrowphase.circle_contacts_reference`):
+    delta ``pos[j] - pos[i]``, squared distance ``dx*dx + dy*dy`` against
+    ``(r_i + r_j + skin)**2``, normal ``delta / distance`` (``(1, 0)`` for
+    coincident centres), depth ``r_i + r_j - distance``. With ``wrapping``,
+    a pair whose two bodies both wrap on an axis (``edge == wrap_code``)
+    measures that axis's delta the short way round the span.
+    ``overlapping`` counts the kept pairs with depth > 0.
+    """
+    k = len(i)
+    ci = np.empty(k, dtype=np.intp)
+    cj = np.empty(k, dtype=np.intp)
+    normal = np.empty((k, 2))
+    depth = np.empty(k)
+    count = 0
+    overlapping = 0
+    for p in range(k):
+        a, b = i[p], j[p]
+        dx = pos[b, 0] - pos[a, 0]
+        dy = pos[b, 1] - pos[a, 1]
+        if wrapping:
+            if edge_x[a] == wrap_code and edge_x[b] == wrap_code:
+                dx -= span_x * np.rint(dx / span_x)
+            if edge_y[a] == wrap_code and edge_y[b] == wrap_code:
+                dy -= span_y * np.rint(dy / span_y)
+        dist2 = dx * dx + dy * dy
+        reach = radius[a] + radius[b]
+        limit = reach + skin if skin > 0 else reach
+        if not dist2 < limit * limit:
+            continue
+        dist = math.sqrt(dist2)
+        ci[count] = a
+        cj[count] = b
+        if dist == 0.0:
+            normal[count, 0] = 1.0
+            normal[count, 1] = 0.0
+        else:
+            normal[count, 0] = dx / dist
+            normal[count, 1] = dy / dist
+        d = reach - dist
+        depth[count] = d
+        if d > 0:
+            overlapping += 1
+        count += 1
+    return ci[:count], cj[:count], normal[:count], depth[:count], overlapping
+
+
+@kernel
+def layer_kinds(layer: np.ndarray, mask: np.ndarray, max_kinds: int
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The (layer, mask) kinds of body: (keys, rows, starts, count), or count -1 past ``max_kinds`` kinds.
+
+    ``keys`` are ``layer << 32 | mask``, sorted; the rows of kind ``g`` are
+    ``rows[starts[g]:starts[g + 1]]``, in increasing order. One pass over the
+    rows with a table of at most ``max_kinds`` keys (no sort of N).
+    """
+    n = len(layer)
+    keys = np.empty(max_kinds, dtype=np.uint64)
+    kind = np.empty(n, dtype=np.intp)
+    nk = 0
+    last = -1
+    for k in range(n):
+        key = (np.uint64(layer[k]) << np.uint64(32)) | np.uint64(mask[k])
+        if last >= 0 and keys[last] == key:
+            kind[k] = last
+            continue
+        found = -1
+        for g in range(nk):
+            if keys[g] == key:
+                found = g
+                break
+        if found < 0:
+            if nk == max_kinds:
+                return keys[:0], kind[:0], np.zeros(1, dtype=np.intp), -1
+            keys[nk] = key
+            found = nk
+            nk += 1
+        kind[k] = found
+        last = found
+    perm = np.argsort(keys[:nk])
+    rank = np.empty(nk, dtype=np.intp)
+    for g in range(nk):
+        rank[perm[g]] = g
+    starts = np.zeros(nk + 1, dtype=np.intp)
+    for k in range(n):
+        starts[rank[kind[k]] + 1] += 1
+    for g in range(nk):
+        starts[g + 1] += starts[g]
+    fill = starts[:nk].copy()
+    rows = np.empty(n, dtype=np.intp)
+    for k in range(n):
+        g = rank[kind[k]]
+        rows[fill[g]] = k
+        fill[g] += 1
+    return keys[:nk][perm], rows, starts, nk
