@@ -39,73 +39,158 @@ _BAND_SLACK = 1.0 - 1e-9
 
 
 @kernel
-def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.ndarray) -> bool:
+def _less(band_a: float, s_a: float, a: int, band_b: float, s_b: float, b: int) -> bool:
+    """The sweep's total order: by band, then s, then local index."""
+    return band_a < band_b or (band_a == band_b and (s_a < s_b or (s_a == s_b and a < b)))
+
+
+@kernel
+def _insertion_sort(keys_s: np.ndarray, keys_band: np.ndarray, idx: np.ndarray, n: int, budget: int,
+                    f1: np.ndarray, f2: np.ndarray) -> bool:
+    """Insertion-sort the first ``n`` entries by (band, s, idx), carrying ``f1`` and ``f2`` along; False past
+    ``budget`` moves (the arrays are then a permutation, no longer meaningful as a sort)."""
+    moves = 0
+    for p in range(1, n):
+        sa, ba, a, xa, ya = keys_s[p], keys_band[p], idx[p], f1[p], f2[p]
+        q = p - 1
+        while q >= 0 and _less(ba, sa, a, keys_band[q], keys_s[q], idx[q]):
+            keys_s[q + 1] = keys_s[q]
+            keys_band[q + 1] = keys_band[q]
+            idx[q + 1] = idx[q]
+            f1[q + 1] = f1[q]
+            f2[q + 1] = f2[q]
+            q -= 1
+        keys_s[q + 1] = sa
+        keys_band[q + 1] = ba
+        idx[q + 1] = a
+        f1[q + 1] = xa
+        f2[q + 1] = ya
+        moves += p - 1 - q
+        if moves > budget:
+            return False
+    return True
+
+
+@kernel
+def _cold_order(bodies: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """``rows`` (local indices, increasing) sorted by (band, s, index): stable by s, then stable by band."""
+    by_s = np.argsort(bodies[rows, 0], kind="mergesort")
+    by_band = np.argsort(bodies[rows[by_s], 3], kind="mergesort")
+    return rows[by_s[by_band]]
+
+
+@kernel
+def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.ndarray, prev_band: np.ndarray,
+                 tmp: np.ndarray, split_rows: np.ndarray) -> bool:
     """Sort: ``order[:m]`` becomes the local indices by (band, s, index), ``out[:, :m]`` the columns of ``bodies`` so.
 
     ``bodies`` is (m, 4): s, t, r, band (band as a float). On entry
-    ``order[:prev_len]`` holds an earlier order (any: rows that went are
-    dropped, rows that came appended), the warm start: the bodies are
-    gathered in that order, then insertion-sorted in place (contiguous
-    rows, close to linear when nearly sorted). Past ``WARM_MOVES_PER_BODY``
-    moves per body it sorts cold (stable by s, then stable by band). Either
-    way the result is the unique order by (band, s, index), whatever the
-    warm start was. Returns whether it sorted cold.
+    ``order[:prev_len]`` holds last call's order and ``prev_band[:prev_len]``
+    each body's band then (the warm start; rows that went are dropped,
+    rows that came are new). The bodies that kept their band are gathered
+    in last call's order, nearly sorted, and insertion-sorted (close to
+    linear); the few that changed band, or are new, are sorted apart and
+    merged in. When too many moved it sorts cold (stable by s, then
+    stable by band). Either way the result is the unique order by
+    (band, s, index), whatever the warm start was. ``tmp`` (4, m) and
+    ``split_rows`` (2, m) are scratch. Returns whether it sorted cold.
     """
     m = len(bodies)
     out0, out1, out2, out3 = out[0], out[1], out[2], out[3]
-    k = 0
-    for p in range(prev_len):  # in place: k <= p
-        if order[p] < m:
-            order[k] = order[p]
-            k += 1
-    for row in range(prev_len, m):
-        order[k] = row
-        k += 1
-    if k != m:  # not an order of 0..prev_len-1: start from the rows in turn
-        for row in range(m):
-            order[row] = row
-    for p in range(m):
+    stay = split_rows[0]
+    move = split_rows[1]
+    n_stay = 0
+    n_move = 0
+    seen = 0
+    for p in range(prev_len):  # last order, in turn: rows that kept their band, and the others
         k = order[p]
-        out0[p] = bodies[k, 0]
-        out1[p] = bodies[k, 1]
-        out2[p] = bodies[k, 2]
-        out3[p] = bodies[k, 3]
-    budget = WARM_MOVES_PER_BODY * m + 64
-    moves = 0
-    for p in range(1, m):
-        a = order[p]
-        sa, ta, ra, ba = out0[p], out1[p], out2[p], out3[p]
-        q = p - 1
-        while q >= 0:
-            bb = out3[q]
-            if bb < ba or (bb == ba and (out0[q] < sa or (out0[q] == sa and order[q] < a))):
-                break
-            order[q + 1] = order[q]
-            out0[q + 1] = out0[q]
-            out1[q + 1] = out1[q]
-            out2[q + 1] = out2[q]
-            out3[q + 1] = bb
-            q -= 1
-        order[q + 1] = a
-        out0[q + 1] = sa
-        out1[q + 1] = ta
-        out2[q + 1] = ra
-        out3[q + 1] = ba
-        moves += p - 1 - q
-        if moves > budget:
-            break
-    if moves > budget:  # far from sorted: a cold stable sort by s, then stably by band (ties by index)
-        by_s = np.argsort(bodies[:, 0].copy(), kind="mergesort")
-        by_band = np.argsort(bodies[:, 3][by_s], kind="mergesort")
+        if k < m:
+            seen += 1
+            if prev_band[k] == bodies[k, 3]:
+                stay[n_stay] = k
+                n_stay += 1
+            else:
+                move[n_move] = k
+                n_move += 1
+    if seen != min(prev_len, m):  # prev was not an order of 0..prev_len-1: nothing to warm-start from
+        n_stay = 0
+        n_move = 0
+    else:
+        for k in range(prev_len, m):
+            move[n_move] = k
+            n_move += 1
+    cold = n_stay + n_move != m or n_move > m // 4 + 16
+    if not cold:
+        # the stayers: gathered in last order (nearly sorted), insertion-sorted carrying t and r
+        t_s, t_t, t_r, t_b = tmp[0], tmp[1], tmp[2], tmp[3]
+        for p in range(n_stay):
+            k = stay[p]
+            t_s[p] = bodies[k, 0]
+            t_t[p] = bodies[k, 1]
+            t_r[p] = bodies[k, 2]
+            t_b[p] = bodies[k, 3]
+        cold = not _insertion_sort(t_s, t_b, stay, n_stay, WARM_MOVES_PER_BODY * m + 64, t_t, t_r)
+    if not cold and n_move:
+        # the movers (a few): sorted apart, by insertion while that is cheap, else cold
+        m_s = np.empty(n_move)
+        m_b = np.empty(n_move)
+        m_t = np.empty(n_move)
+        m_r = np.empty(n_move)
+        for p in range(n_move):
+            k = move[p]
+            m_s[p] = bodies[k, 0]
+            m_t[p] = bodies[k, 1]
+            m_r[p] = bodies[k, 2]
+            m_b[p] = bodies[k, 3]
+        if not _insertion_sort(m_s, m_b, move, n_move, WARM_MOVES_PER_BODY * n_move + 64, m_t, m_r):
+            moved = _cold_order(bodies, np.sort(move[:n_move]))
+            for p in range(n_move):
+                k = moved[p]
+                move[p] = k
+                m_s[p] = bodies[k, 0]
+                m_t[p] = bodies[k, 1]
+                m_r[p] = bodies[k, 2]
+                m_b[p] = bodies[k, 3]
+        # merge the two sorted runs
+        t_s, t_t, t_r, t_b = tmp[0], tmp[1], tmp[2], tmp[3]
+        a = 0
+        b = 0
         for p in range(m):
-            k = by_s[by_band[p]]
+            if b >= n_move or (a < n_stay and _less(t_b[a], t_s[a], stay[a], m_b[b], m_s[b], move[b])):
+                order[p] = stay[a]
+                out0[p] = t_s[a]
+                out1[p] = t_t[a]
+                out2[p] = t_r[a]
+                out3[p] = t_b[a]
+                a += 1
+            else:
+                order[p] = move[b]
+                out0[p] = m_s[b]
+                out1[p] = m_t[b]
+                out2[p] = m_r[b]
+                out3[p] = m_b[b]
+                b += 1
+    elif not cold:
+        t_s, t_t, t_r, t_b = tmp[0], tmp[1], tmp[2], tmp[3]
+        for p in range(m):
+            order[p] = stay[p]
+            out0[p] = t_s[p]
+            out1[p] = t_t[p]
+            out2[p] = t_r[p]
+            out3[p] = t_b[p]
+    if cold:
+        every = np.arange(m)
+        sorted_rows = _cold_order(bodies, every)
+        for p in range(m):
+            k = sorted_rows[p]
             order[p] = k
             out0[p] = bodies[k, 0]
             out1[p] = bodies[k, 1]
             out2[p] = bodies[k, 2]
             out3[p] = bodies[k, 3]
-        return True
-    return False
+    for k in range(m):
+        prev_band[k] = bodies[k, 3]
+    return cold
 
 
 @kernel
@@ -211,6 +296,7 @@ def _large_core(pos: np.ndarray, r: np.ndarray, large: np.ndarray, split: int, u
 def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: np.ndarray, split: int,
                 use_layers: bool, layer: np.ndarray, mask: np.ndarray, order: np.ndarray, prev_len: int,
                 r: np.ndarray, large: np.ndarray, bodies: np.ndarray, sorted_bodies: np.ndarray,
+                prev_band: np.ndarray, tmp: np.ndarray, split_rows: np.ndarray,
                 cap_hint: int) -> tuple[np.ndarray, np.ndarray, int, bool]:
     """Bounding-square pairs among ``pos[rows]``: returns (i, j, candidates, sorted cold).
 
@@ -220,10 +306,11 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
     groups swept together); ``use_layers`` keeps only pairs whose layers
     match. ``candidates`` counts the pairs the sweep windows examined.
 
-    ``order[:prev_len]`` is last call's sort (the warm start); on return
-    ``order[:len(rows)]`` is this call's. ``r``, ``large``, ``bodies`` and
-    ``sorted_bodies`` are scratch, at least ``len(rows)`` long (kept by the
-    caller: fresh memory each step costs page faults). ``cap_hint`` is a
+    ``order[:prev_len]`` and ``prev_band[:prev_len]`` are last call's sort
+    and bands (the warm start); on return they are this call's. ``r``,
+    ``large``, ``bodies``, ``sorted_bodies``, ``tmp`` and ``split_rows``
+    are scratch, at least ``len(rows)`` long (kept by the caller: fresh
+    memory each step costs page faults). ``cap_hint`` is a
     guess at the number of pairs (a wrong one costs a retry).
     """
     m = len(rows)
@@ -275,7 +362,7 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
         bodies[k, 1] = t
         bodies[k, 2] = r[k]
         bodies[k, 3] = -1.0 if large[k] else math.floor((t - t0) * scale)
-    cold = _sort_bodies(bodies, order, prev_len, sorted_bodies)
+    cold = _sort_bodies(bodies, order, prev_len, sorted_bodies, prev_band[:m], tmp[:, :m], split_rows[:, :m])
     cap = max(16, cap_hint)
     while True:
         out_i = np.empty(cap, dtype=np.intp)
@@ -417,3 +504,23 @@ def layer_kinds(layer: np.ndarray, mask: np.ndarray, max_kinds: int
         rows[fill[g]] = k
         fill[g] += 1
     return keys[:nk][perm], rows, starts, nk
+
+
+@kernel
+def any_code(edge_x: np.ndarray, edge_y: np.ndarray, code: int) -> bool:
+    """Whether any body has edge strategy ``code`` on either axis."""
+    for k in range(len(edge_x)):
+        if edge_x[k] == code or edge_y[k] == code:
+            return True
+    return False
+
+
+@kernel
+def same_values(kept_layer: np.ndarray, kept_mask: np.ndarray, layer: np.ndarray, mask: np.ndarray) -> bool:
+    """Whether ``layer`` and ``mask`` hold exactly the kept values (same lengths, same entries)."""
+    if len(kept_layer) != len(layer) or len(kept_mask) != len(mask):
+        return False
+    for k in range(len(layer)):
+        if kept_layer[k] != layer[k] or kept_mask[k] != mask[k]:
+            return False
+    return True

@@ -30,6 +30,7 @@ here; the collision system adds ghosts for that (:mod:`popecs.collisions.wrap`).
 """
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -110,7 +111,7 @@ class SweepBroadphase:
         self.last_candidates = 0
         if n < 2:
             return _EMPTY, _EMPTY
-        if margin < 0 or not np.isfinite(margin):
+        if not (margin >= 0 and math.isfinite(margin)):
             raise ValueError(f"broadphase margin must be finite and >= 0, got {margin!r}")
         pos = np.ascontiguousarray(pos, dtype=np.float64)
         radius = np.ascontiguousarray(radius, dtype=np.float64)
@@ -151,7 +152,7 @@ class SweepBroadphase:
         i, j, candidates, cold = _kernels.sweep_pairs(
             pos, radius, half, rows, split, use_layers, layer if layer is not None else _NO_LAYERS,
             mask if mask is not None else _NO_LAYERS, work.order, work.length, work.r, work.large, work.bodies,
-            work.sorted, work.pairs_hint)
+            work.sorted, work.band, work.tmp, work.split, work.pairs_hint)
         work.length = m
         work.pairs_hint = len(i) + (len(i) >> 2) + 16
         self.last_candidates += candidates
@@ -160,12 +161,13 @@ class SweepBroadphase:
         return i, j
 
     def _layer_groups(self, layer: np.ndarray | None, mask: np.ndarray | None) -> list[_Group] | None:
-        """:func:`_layer_groups`, kept while ``layer`` and ``mask`` hold the same values (two N compares, no sort)."""
+        """:func:`_layer_groups`, kept while ``layer`` and ``mask`` hold the same values (one compiled compare)."""
         if layer is None or mask is None:
             return None
+        layer, mask = _as_u32(layer), _as_u32(mask)
         kept_layer, kept_mask = self._group_layer, self._group_mask
-        if (kept_layer is not None and kept_mask is not None and len(kept_layer) == len(layer)
-                and np.array_equal(kept_layer, layer) and np.array_equal(kept_mask, mask)):
+        if kept_layer is not None and kept_mask is not None and _kernels.same_values(kept_layer, kept_mask,
+                                                                                      layer, mask):
             return self._groups
         self._groups, self._filter = _layer_groups(layer, mask)
         self._group_layer, self._group_mask = layer.copy(), mask.copy()
@@ -174,7 +176,7 @@ class SweepBroadphase:
 
 
 class _SweepWork:
-    """One sweep's kept state: last step's sort order (the warm start) and scratch arrays, grown as needed."""
+    """One sweep's kept state: last step's sort order and bands (the warm start) and scratch arrays, grown as needed."""
 
     def __init__(self) -> None:
         self.length = 0  # order[:length] is the last sort
@@ -184,6 +186,9 @@ class _SweepWork:
         self.large = np.empty(0, dtype=np.bool_)
         self.bodies = np.empty((0, 4))
         self.sorted = np.empty((4, 0))
+        self.band = np.empty(0)
+        self.tmp = np.empty((4, 0))
+        self.split = np.empty((2, 0), dtype=np.intp)
 
     def reserve(self, m: int) -> None:
         """Make every array hold at least ``m`` rows (keeping the order)."""
@@ -193,6 +198,11 @@ class _SweepWork:
         order = np.empty(cap, dtype=np.intp)
         order[: self.length] = self.order[: self.length]
         self.order = order
+        band = np.empty(cap)
+        band[: self.length] = self.band[: self.length]
+        self.band = band
+        self.tmp = np.empty((4, cap))
+        self.split = np.empty((2, cap), dtype=np.intp)
         self.r = np.empty(cap)
         self.large = np.empty(cap, dtype=np.bool_)
         self.bodies = np.empty((cap, 4))

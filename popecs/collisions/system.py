@@ -30,13 +30,14 @@ from typing import TYPE_CHECKING, Any
 import esper
 import numpy as np
 
+from popecs.collisions import _kernels
 from popecs.collisions.broadphase import SweepBroadphase
 from popecs.collisions.handlers import (AnyHandler, CollisionHandlerError, ContactEvents, ContactTracker,
                                         HandlerOrDecorator, HandlerRegistry, Phase, Rule, _name, pair_keys)
-from popecs.collisions.narrowphase import Contacts, circle_contacts
+from popecs.collisions.narrowphase import Contacts
 from popecs.collisions.response import resolve
 from popecs.collisions.walls import Wall, WallHits, Walls
-from popecs.collisions.wrap import minimum_image, real_pairs
+from popecs.collisions.wrap import real_pairs
 from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.esper_internals import component_index_token, entities_with
@@ -194,17 +195,14 @@ class CollisionSystem(System):
         stats = CollisionStats(bodies=len(cols))
         self.stats = stats
         tracking = len(self._registry) > 0
-        if not tracking:
+        if not tracking and len(self.tracker.active):
             self.tracker = ContactTracker()
-        if not (tracking and self._registry.uses_walls):
+        if not (tracking and self._registry.uses_walls) and len(self.wall_tracker.active):
             self.wall_tracker = ContactTracker()
         skin = self.skin if tracking else 0.0
         pos, vel, radius = cols.pos, cols.vel, cols.radius
 
-        i, j, shorten = self._candidates(pos, radius, skin)
-        stats.candidates = self.broadphase.last_candidates
-        stats.pairs = len(i)
-        contacts = circle_contacts(pos, radius, i, j, skin=skin, shorten=shorten)
+        contacts, n_overlapping = self._contacts(cols, pos, radius, skin)
         overlapping = contacts.depth > 0
         solid = cols.column(SOLID)
         physical = overlapping & solid[contacts.i] & solid[contacts.j]
@@ -224,31 +222,40 @@ class CollisionSystem(System):
             if len(dead):
                 world.delete_rows_later(dead)
         self.last_contacts = contacts
-        stats.contacts = int(np.count_nonzero(overlapping))
+        stats.contacts = n_overlapping
         if tracking:
             self._dispatch(contacts, overlapping)
 
-    def _candidates(self, pos: np.ndarray, radius: np.ndarray, skin: float) -> tuple[
-            np.ndarray, np.ndarray, Callable[[np.ndarray, np.ndarray, np.ndarray], None] | None]:
-        """Broadphase pairs, including pairs that meet across a wrapping edge (then with a delta shortener)."""
-        world = self.world
-        cols = world.columns
-        ghosts = None
-        if len(radius) > 1:
+    def _contacts(self, cols: Any, pos: np.ndarray, radius: np.ndarray, skin: float) -> tuple[Contacts, int]:
+        """Broadphase then narrowphase (two compiled calls): this step's contacts, and how many overlap.
+
+        Pairs that meet across a wrapping edge are found through ghosts and
+        measured the short way round (see :mod:`popecs.collisions.wrap`).
+        """
+        i, j, wrapping = self._candidates(cols, pos, radius, skin)
+        stats = self.stats
+        stats.candidates = self.broadphase.last_candidates
+        stats.pairs = len(i)
+        border = self.world.border
+        ci, cj, normal, depth, n_overlapping = _kernels.circle_contacts(
+            pos, radius, i, j, skin, wrapping, cols.edge_x, cols.edge_y, WRAP, border.width, border.height)
+        return Contacts(ci, cj, normal, depth), n_overlapping
+
+    def _candidates(self, cols: Any, pos: np.ndarray, radius: np.ndarray, skin: float
+                    ) -> tuple[np.ndarray, np.ndarray, bool]:
+        """Broadphase pairs, including pairs that meet across a wrapping edge (then ``wrapping`` is True)."""
+        layer, mask = cols.layer, cols.mask
+        ex, ey = cols.edge_x, cols.edge_y
+        if len(radius) > 1 and _kernels.any_code(ex, ey, WRAP):
             reach = 2.0 * float(radius.max()) + skin
-            ghosts = wrap_ghosts(world.border, pos, cols.edge_x, cols.edge_y, reach)
-        if ghosts is None:
-            i, j = self.broadphase.pairs(pos, radius, cols.layer, cols.mask, margin=skin)
-            return i, j, None
-        gpos, source = ghosts
-        gi, gj = self.broadphase.pairs(gpos, radius[source], cols.layer[source], cols.mask[source], margin=skin)
-        i, j = real_pairs(source, gi, gj)
-        border, ex, ey = world.border, cols.edge_x, cols.edge_y
-
-        def shorten(d: np.ndarray, a: np.ndarray, b: np.ndarray) -> None:
-            minimum_image(border, d, (ex[a] == WRAP) & (ex[b] == WRAP), (ey[a] == WRAP) & (ey[b] == WRAP))
-
-        return i, j, shorten
+            ghosts = wrap_ghosts(self.world.border, pos, ex, ey, reach)
+            if ghosts is not None:
+                gpos, source = ghosts
+                gi, gj = self.broadphase.pairs(gpos, radius[source], layer[source], mask[source], margin=skin)
+                i, j = real_pairs(source, gi, gj)
+                return i, j, True
+        i, j = self.broadphase.pairs(pos, radius, layer, mask, margin=skin)
+        return i, j, False
 
     # -- handlers -----------------------------------------------------------------
     def _dispatch(self, contacts: Contacts, overlapping: np.ndarray) -> None:

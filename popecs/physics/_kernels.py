@@ -90,7 +90,7 @@ def edges(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, bounciness: np.n
     """
     n = len(radius)
     xmin, xmax, ymin, ymax, x_top, y_top = bounds[0], bounds[1], bounds[2], bounds[3], bounds[4], bounds[5]
-    dead = np.empty(0, dtype=np.intp)
+    dead = np.empty(n, dtype=np.intp)  # allocated once, never regrown in the loop (that would slow every row)
     n_dead = 0
     for k in range(n):
         r, b = radius[k], bounciness[k]
@@ -103,10 +103,6 @@ def edges(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, bounciness: np.n
             pos[k, 1] = py
             vel[k, 1] = vy
         if (hit_x and edge_x[k] == DIE) or (hit_y and edge_y[k] == DIE):
-            if n_dead == len(dead):
-                grown = np.empty(max(16, 2 * n_dead), dtype=np.intp)
-                grown[:n_dead] = dead[:n_dead]
-                dead = grown
             dead[n_dead] = k
             n_dead += 1
     return dead[:n_dead]
@@ -128,7 +124,7 @@ def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, force_acc: np.n
     """
     n = len(radius)
     xmin, xmax, ymin, ymax, x_top, y_top = bounds[0], bounds[1], bounds[2], bounds[3], bounds[4], bounds[5]
-    dead = np.empty(0, dtype=np.intp)
+    dead = np.empty(n, dtype=np.intp)  # allocated once, never regrown in the loop (that would slow every row)
     n_dead = 0
     for k in range(n):
         px0, py0 = pos[k, 0], pos[k, 1]
@@ -165,10 +161,6 @@ def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, force_acc: np.n
         vel[k, 0] = vx
         vel[k, 1] = vy
         if (hit_x and edge_x[k] == DIE) or (hit_y and edge_y[k] == DIE):
-            if n_dead == len(dead):
-                grown = np.empty(max(16, 2 * n_dead), dtype=np.intp)
-                grown[:n_dead] = dead[:n_dead]
-                dead = grown
             dead[n_dead] = k
             n_dead += 1
     return dead[:n_dead]
@@ -178,19 +170,20 @@ def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, force_acc: np.n
 def age(age: np.ndarray, lifetime: np.ndarray, dt: float) -> np.ndarray:
     """``age += dt`` in place; returns the rows whose age reached their lifetime, sorted."""
     n = len(age)
-    expired = np.empty(0, dtype=np.intp)
     count = 0
     for k in range(n):
         a = age[k] + dt
         age[k] = a
         if a >= lifetime[k]:
-            if count == len(expired):
-                grown = np.empty(max(16, 2 * count), dtype=np.intp)
-                grown[:count] = expired[:count]
-                expired = grown
-            expired[count] = k
             count += 1
-    return expired[:count]
+    expired = np.empty(count, dtype=np.intp)
+    if count:
+        count = 0
+        for k in range(n):
+            if age[k] >= lifetime[k]:
+                expired[count] = k
+                count += 1
+    return expired
 
 
 @kernel

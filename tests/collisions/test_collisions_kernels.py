@@ -76,6 +76,22 @@ def test_the_sweep_sorts_once_per_step():
     assert bp.cold_sorts == 1  # the second step started from the first step's order
 
 
+def test_falling_bodies_keep_the_sort_warm():
+    """Bodies crossing bands every step (a square world under gravity) are merged in, never a cold sort."""
+    rng = np.random.default_rng(8)
+    n = 4000
+    pos = rng.uniform(0, 180, (n, 2))
+    radius = np.full(n, 0.5)
+    bp = SweepBroadphase()
+    for step in range(12):
+        i, j = bp.pairs(pos, radius)
+        if step % 4 == 0:
+            fresh = candidate_pairs(pos, radius)
+            assert i.tolist() == fresh[0].tolist() and j.tolist() == fresh[1].tolist()
+        pos[:, 1] -= rng.uniform(0, 0.4, n)  # a good share change band each step
+    assert bp.cold_sorts == 1
+
+
 @settings(max_examples=40, deadline=None)
 @given(st.integers(0, 2**31 - 1), st.integers(0, 400))
 def test_pair_order_is_the_same_whatever_the_history(seed, n):
@@ -90,21 +106,35 @@ def test_pair_order_is_the_same_whatever_the_history(seed, n):
     assert warm[0].tolist() == fresh[0].tolist() and warm[1].tolist() == fresh[1].tolist()
 
 
-def test_sorted_order_is_unique_from_any_warm_start():
-    """The kernel's sort gives the order by (band, s, index) from a sorted, a reversed or a shuffled start."""
-    rng = np.random.default_rng(4)
-    m = 500
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(0, 400), st.sampled_from([0.0, 0.05, 0.3, 1.0]))
+def test_sorted_order_is_unique_from_any_warm_start(seed, m, moved):
+    """The kernel's sort gives the order by (band, s, index) from any earlier order and bands.
+
+    Exact ties in s and band; warm starts sorted, reversed, shuffled, longer
+    and shorter than now; a share ``moved`` of the bodies in another band
+    than last time (the movers sorted apart and merged in).
+    """
+    rng = np.random.default_rng(seed)
     bodies = np.zeros((m, 4))
     bodies[:, 0] = rng.integers(0, 50, m)      # many exact ties in s
+    bodies[:, 1] = rng.normal(size=m)
+    bodies[:, 2] = rng.uniform(0.1, 1, m)
     bodies[:, 3] = rng.integers(-1, 4, m)       # and in band
     want = np.lexsort((np.arange(m), bodies[:, 0], bodies[:, 3]))
-    for start in (want, want[::-1], rng.permutation(m), np.arange(m + 20)[::-1], np.arange(m // 2)):
+    starts = (want, want[::-1], rng.permutation(m), np.arange(m + 20)[::-1], np.arange(m // 2),
+              np.concatenate((want, np.arange(m, m + 5))))
+    for start in starts:
         order = np.empty(m + 40, dtype=np.intp)
         order[: len(start)] = start
+        prev_band = np.empty(m + 40)
+        prev_band[:m] = np.where(rng.random(m) < moved, bodies[:, 3] + 1, bodies[:, 3])
         out = np.empty((4, m))
-        _kernels._sort_bodies(bodies, order, len(start), out)
+        _kernels._sort_bodies(bodies, order, len(start), out, prev_band[:m], np.empty((4, m)),
+                              np.empty((2, m), dtype=np.intp))
         assert order[:m].tolist() == want.tolist()
         assert np.array_equal(out.T, bodies[want])
+        assert np.array_equal(prev_band[:m], bodies[:, 3])
 
 
 @settings(max_examples=40, deadline=None)
