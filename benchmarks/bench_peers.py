@@ -17,6 +17,17 @@ grid (one disc per 2.8-unit cell, so none overlap), the same state for both.
   10 iterations, collision slop 0.1), advanced by ``Space.step(dt)``.
 
 Time is CPU time (``time.process_time``) per step, medians after warm-up.
+popecs's physics and collision loops are numba kernels compiled on their
+first call (or loaded from the on-disk cache). Before any timing, a small
+scene with overlapping discs is stepped once so that every kernel of the
+step is compiled or loaded; its CPU time is the first popecs row's
+``jit_ms`` (a few seconds when the cache is cold, ~0.1-0.5 s to load it),
+and it never falls in a median. Each popecs row also says what its own
+first warm-up step cost (``first_step_ms``). After the timed steps a few
+more popecs steps are timed part by part, to show where the step goes:
+``physics_ms`` (forces, integrate, ageing, lifecycle), ``detect_ms``
+(broadphase + narrowphase) and ``response_ms`` (the rest of the collision
+step: response, walls, edges, bookkeeping).
 Both simulations run forward (no state restored between steps), in
 alternating blocks of steps, so machine load falls on both alike; both take
 the same number of steps, so they end at the same simulated time and each
@@ -133,6 +144,18 @@ class PopecsScene:
         self.world.close()
 
 
+def warm_kernels() -> float:
+    """Step a small scene with overlapping discs once, so every kernel of the step is compiled or loaded; CPU ms."""
+    t0 = time.process_time()
+    rng = np.random.default_rng(1)
+    s = Scene(rng.uniform(0.0, 4.0, (40, 2)), rng.normal(0.0, 50.0, (40, 2)), 4.0, 4.0)
+    sim = PopecsScene(s)
+    sim.step()
+    sim.step()
+    sim.close()
+    return (time.process_time() - t0) * 1000.0
+
+
 def import_pymunk() -> ModuleType:
     """pymunk, or an error that says how to install it."""
     try:
@@ -218,17 +241,58 @@ def cpu_steps(step: Callable[[], None], count: int) -> list[float]:
     return samples
 
 
-def side_by_side(sims: dict[str, Any], *, warmup: int, runs: int, blocks: int) -> dict[str, list[float]]:
-    """Per-step CPU ms of each simulation: ``warmup`` untimed steps each, then ``runs`` timed, in alternating blocks."""
-    for sim in sims.values():
-        for _ in range(warmup):
+def side_by_side(sims: dict[str, Any], *, warmup: int, runs: int, blocks: int
+                 ) -> tuple[dict[str, list[float]], dict[str, float]]:
+    """Per-step CPU ms of each simulation: ``warmup`` untimed steps each, then ``runs`` timed, in alternating blocks.
+
+    Also returns each simulation's first warm-up step (ms): where a compiled
+    kernel is compiled or loaded, outside the timed steps.
+    """
+    first: dict[str, float] = {}
+    for name, sim in sims.items():
+        first[name] = cpu_steps(sim.step, 1)[0]
+        for _ in range(warmup - 1):
             sim.step()
     samples: dict[str, list[float]] = {name: [] for name in sims}
     per_block = [runs // blocks + (k < runs % blocks) for k in range(blocks)]
     for count in per_block:
         for name, sim in sims.items():
             samples[name] += cpu_steps(sim.step, count)
-    return samples
+    return samples, first
+
+
+def breakdown(sim: PopecsScene, steps: int) -> dict[str, float]:
+    """Median CPU ms per part of ``steps`` more popecs steps: physics, detection (broad + narrow), the rest."""
+    from popecs.collisions.system import CollisionSystem
+
+    parts: dict[str, list[float]] = {"physics_ms": [], "detect_ms": [], "response_ms": []}
+    for _ in range(steps):
+        physics = collide = detect = 0.0
+        for system in sim.systems:
+            if isinstance(system, CollisionSystem):
+                inner = system._contacts
+                spent: list[float] = []
+
+                def timed(*args: Any, inner: Any = inner, spent: list[float] = spent) -> Any:
+                    t = time.process_time()
+                    out = inner(*args)
+                    spent.append(time.process_time() - t)
+                    return out
+
+                system._contacts = timed  # type: ignore[method-assign]
+                t0 = time.process_time()
+                system.process(DT)
+                collide += time.process_time() - t0
+                del system._contacts
+                detect += sum(spent)
+            else:
+                t0 = time.process_time()
+                system.process(DT)
+                physics += time.process_time() - t0
+        parts["physics_ms"].append(physics * 1000.0)
+        parts["detect_ms"].append(detect * 1000.0)
+        parts["response_ms"].append((collide - detect) * 1000.0)
+    return {name: round(float(np.median(v)), 3) for name, v in parts.items()}
 
 
 def run(ctx: BenchContext) -> list[Row]:
@@ -236,6 +300,7 @@ def run(ctx: BenchContext) -> list[Row]:
     import_pymunk()  # fail at once, and visibly, when the baseline is missing
     rows: list[Row] = []
     pymunk_ms_per_body = 0.0  # the last pymunk step time per disc, to estimate the next N's cost
+    jit_ms: float | None = warm_kernels()
     for n in ctx.sizes([1_000, 10_000, 100_000], tiny=[200]):
         runs = {1_000: 10, 10_000: 3}.get(n, 1) * ctx.runs() if not ctx.tiny else 2
         warmup = ctx.warmup()
@@ -251,7 +316,7 @@ def run(ctx: BenchContext) -> list[Row]:
             ctx.progress(f"{NAME}: building the pymunk space, n={n}")
             sims["pymunk"] = PymunkScene(s)
         ctx.progress(f"{NAME} [{'+'.join(sims)}] n={n}")
-        samples = side_by_side(sims, warmup=warmup, runs=runs, blocks=1 if ctx.tiny else 4)
+        samples, first = side_by_side(sims, warmup=warmup, runs=runs, blocks=1 if ctx.tiny else 4)
         simulated = (warmup + runs) * DT
         for name, sim in sims.items():
             rows.append(row_from_samples(NAME, name, n, samples[name], baseline="pymunk" if name == "popecs" else None,
@@ -261,6 +326,12 @@ def run(ctx: BenchContext) -> list[Row]:
                                          simulated_s=round(simulated, 3), cover=round(s.cover, 4)))
             if left_out is not None:
                 rows[-1].extra["pymunk"] = left_out  # shown in the table; the target reads "not measured"
+            if name == "popecs":  # the compile (or cache load) fell on the first warm-up step, not the medians
+                if jit_ms is not None:
+                    rows[-1].extra["jit_ms"] = round(jit_ms, 1)
+                    jit_ms = None
+                rows[-1].extra["first_step_ms"] = round(first[name], 2)
+                rows[-1].extra.update(breakdown(sim, 2 if ctx.tiny else max(3, runs // 2)))
             sim.close()
         if "pymunk" in sims:
             pymunk_ms_per_body = rows[-1].median_ms / n

@@ -85,57 +85,50 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
     """Sort: ``order[:m]`` becomes the local indices by (band, s, index), ``out[:, :m]`` the columns of ``bodies`` so.
 
     ``bodies`` is (m, 4): s, t, r, band (band as a float). On entry
-    ``order[:prev_len]`` holds last call's order and ``prev_band[:prev_len]``
-    each body's band then (the warm start; rows that went are dropped,
-    rows that came are new). The bodies that kept their band are gathered
-    in last call's order, nearly sorted, and insertion-sorted (close to
+    ``order[:prev_len]`` holds last call's order (a permutation of
+    ``0..prev_len-1``) and ``prev_band[:prev_len]`` each body's band then:
+    the warm start (rows that went are dropped, rows that came are new). In
+    one pass the bodies that kept their band are gathered in last call's
+    order, nearly sorted, then insertion-sorted where they lie (close to
     linear); the few that changed band, or are new, are sorted apart and
-    merged in. When too many moved it sorts cold (stable by s, then
-    stable by band). Either way the result is the unique order by
-    (band, s, index), whatever the warm start was. ``tmp`` (4, m) and
-    ``split_rows`` (2, m) are scratch. Returns whether it sorted cold.
+    merged in from the back. When too many moved it sorts cold (stable by
+    s, then stable by band). Either way the result is the unique order by
+    (band, s, index), whatever the warm start was; ``prev_band`` is left
+    holding this call's bands. ``tmp`` (4, m) and ``split_rows`` (2, m) are
+    scratch. Returns whether it sorted cold.
     """
     m = len(bodies)
     out0, out1, out2, out3 = out[0], out[1], out[2], out[3]
-    stay = split_rows[0]
     move = split_rows[1]
     n_stay = 0
     n_move = 0
     seen = 0
-    for p in range(prev_len):  # last order, in turn: rows that kept their band, and the others
+    for p in range(prev_len):  # last order, in turn: the rows that kept their band, compacted in place
         k = order[p]
         if k < m:
             seen += 1
-            if prev_band[k] == bodies[k, 3]:
-                stay[n_stay] = k
+            band = bodies[k, 3]
+            if prev_band[k] == band:
+                order[n_stay] = k  # n_stay <= p: in place
+                out0[n_stay] = bodies[k, 0]
+                out1[n_stay] = bodies[k, 1]
+                out2[n_stay] = bodies[k, 2]
+                out3[n_stay] = band
                 n_stay += 1
             else:
                 move[n_move] = k
                 n_move += 1
-    if seen != min(prev_len, m):  # prev was not an order of 0..prev_len-1: nothing to warm-start from
-        n_stay = 0
-        n_move = 0
-    else:
-        for k in range(prev_len, m):
-            move[n_move] = k
-            n_move += 1
-    cold = n_stay + n_move != m or n_move > m // 4 + 16
+            prev_band[k] = band
+    for k in range(prev_len, m):  # rows that came since
+        move[n_move] = k
+        n_move += 1
+        prev_band[k] = bodies[k, 3]
+    cold = seen != min(prev_len, m) or n_stay + n_move != m or n_move > m // 4 + 16
     if not cold:
-        # the stayers: gathered in last order (nearly sorted), insertion-sorted carrying t and r
-        t_s, t_t, t_r, t_b = tmp[0], tmp[1], tmp[2], tmp[3]
-        for p in range(n_stay):
-            k = stay[p]
-            t_s[p] = bodies[k, 0]
-            t_t[p] = bodies[k, 1]
-            t_r[p] = bodies[k, 2]
-            t_b[p] = bodies[k, 3]
-        cold = not _insertion_sort(t_s, t_b, stay, n_stay, WARM_MOVES_PER_BODY * m + 64, t_t, t_r)
+        cold = not _insertion_sort(out0, out3, order, n_stay, WARM_MOVES_PER_BODY * m + 64, out1, out2)
     if not cold and n_move:
         # the movers (a few): sorted apart, by insertion while that is cheap, else cold
-        m_s = np.empty(n_move)
-        m_b = np.empty(n_move)
-        m_t = np.empty(n_move)
-        m_r = np.empty(n_move)
+        m_s, m_t, m_r, m_b = tmp[0], tmp[1], tmp[2], tmp[3]
         for p in range(n_move):
             k = move[p]
             m_s[p] = bodies[k, 0]
@@ -151,33 +144,26 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
                 m_t[p] = bodies[k, 1]
                 m_r[p] = bodies[k, 2]
                 m_b[p] = bodies[k, 3]
-        # merge the two sorted runs
-        t_s, t_t, t_r, t_b = tmp[0], tmp[1], tmp[2], tmp[3]
-        a = 0
-        b = 0
-        for p in range(m):
-            if b >= n_move or (a < n_stay and _less(t_b[a], t_s[a], stay[a], m_b[b], m_s[b], move[b])):
-                order[p] = stay[a]
-                out0[p] = t_s[a]
-                out1[p] = t_t[a]
-                out2[p] = t_r[a]
-                out3[p] = t_b[a]
-                a += 1
+        # merge the movers into the sorted stayers, from the back (the stayers fill the front of out)
+        a = n_stay - 1
+        b = n_move - 1
+        for p in range(m - 1, -1, -1):
+            if b < 0:
+                break  # the stayers left are already in place
+            if a >= 0 and _less(m_b[b], m_s[b], move[b], out3[a], out0[a], order[a]):
+                order[p] = order[a]
+                out0[p] = out0[a]
+                out1[p] = out1[a]
+                out2[p] = out2[a]
+                out3[p] = out3[a]
+                a -= 1
             else:
                 order[p] = move[b]
                 out0[p] = m_s[b]
                 out1[p] = m_t[b]
                 out2[p] = m_r[b]
                 out3[p] = m_b[b]
-                b += 1
-    elif not cold:
-        t_s, t_t, t_r, t_b = tmp[0], tmp[1], tmp[2], tmp[3]
-        for p in range(m):
-            order[p] = stay[p]
-            out0[p] = t_s[p]
-            out1[p] = t_t[p]
-            out2[p] = t_r[p]
-            out3[p] = t_b[p]
+                b -= 1
     if cold:
         every = np.arange(m)
         sorted_rows = _cold_order(bodies, every)
@@ -188,8 +174,7 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
             out1[p] = bodies[k, 1]
             out2[p] = bodies[k, 2]
             out3[p] = bodies[k, 3]
-    for k in range(m):
-        prev_band[k] = bodies[k, 3]
+            prev_band[p] = bodies[p, 3]
     return cold
 
 
@@ -324,13 +309,24 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
     bodies = bodies[:m]
     sorted_bodies = sorted_bodies[:, :m]
     order_m = order[:m]
-    for k in range(m):
-        r[k] = radius[rows[k]] + half_margin
+    lo_x, hi_x, lo_y, hi_y = np.inf, -np.inf, np.inf, -np.inf
+    rmin, rmax = np.inf, 0.0
+    for k in range(m):  # radii and bounds in one pass
+        row = rows[k]
+        rk = radius[row] + half_margin
+        r[k] = rk
         large[k] = False
+        x, y = pos[row, 0], pos[row, 1]
+        lo_x = min(lo_x, x)
+        hi_x = max(hi_x, x)
+        lo_y = min(lo_y, y)
+        hi_y = max(hi_y, y)
+        rmin = min(rmin, rk)
+        rmax = max(rmax, rk)
+    rmax_small = rmax
     # large bodies: far above the median radius, at most MAX_LARGE of them, tested directly
     n_large = 0
-    if m >= 8:
-        rmax = r.max()
+    if m >= 8 and rmax > LARGE_FACTOR * rmin:  # (else none can be: the median is at least rmin)
         med = np.median(r) if m < 4096 else np.median(r[:: max(1, m // 2048)])
         if rmax > LARGE_FACTOR * med:
             for k in range(m):
@@ -340,24 +336,26 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
             if n_large > MAX_LARGE:
                 large[:] = False
                 n_large = 0
+        if n_large:  # the sweep's bounds and rmax are the small bodies'
+            lo_x, hi_x, lo_y, hi_y, rmax_small = np.inf, -np.inf, np.inf, -np.inf, 0.0
+            for k in range(m):
+                if not large[k]:
+                    x, y = pos[rows[k], 0], pos[rows[k], 1]
+                    lo_x = min(lo_x, x)
+                    hi_x = max(hi_x, x)
+                    lo_y = min(lo_y, y)
+                    hi_y = max(hi_y, y)
+                    rmax_small = max(rmax_small, r[k])
     # the sweep's bands: a hair over 2 * rmax (of the small bodies) high, across the short axis
-    lo_x, hi_x, lo_y, hi_y, rmax_small = np.inf, -np.inf, np.inf, -np.inf, 0.0
-    for k in range(m):
-        if not large[k]:
-            x, y = pos[rows[k], 0], pos[rows[k], 1]
-            lo_x = min(lo_x, x)
-            hi_x = max(hi_x, x)
-            lo_y = min(lo_y, y)
-            hi_y = max(hi_y, y)
-            rmax_small = max(rmax_small, r[k])
     along_x = hi_x - lo_x >= hi_y - lo_y  # sweep along the long axis, band across the short one
     axis_s = 0 if along_x else 1
     t0 = lo_y if along_x else lo_x
     scale = (0.5 / rmax_small) * _BAND_SLACK if rmax_small > 0 else 0.0
+    axis_t = 1 - axis_s
     # s, t, r, band: one row per body, gathered once in sorted order
     for k in range(m):
         row = rows[k]
-        t = pos[row, 1 - axis_s]
+        t = pos[row, axis_t]
         bodies[k, 0] = pos[row, axis_s]
         bodies[k, 1] = t
         bodies[k, 2] = r[k]

@@ -109,11 +109,13 @@ def edges(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, bounciness: np.n
 
 
 @kernel
-def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, force_acc: np.ndarray, prev_pos: np.ndarray,
-              heading: np.ndarray, prev_heading: np.ndarray, max_speed: np.ndarray, fixed: np.ndarray,
-              radius: np.ndarray, bounciness: np.ndarray, edge_x: np.ndarray, edge_y: np.ndarray, dt: float,
-              bounds: np.ndarray) -> np.ndarray:
-    """One integration step in place; returns the (non-fixed) rows that hit a ``die`` edge, sorted.
+def integrate(n: int, pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, force_acc: np.ndarray,
+              prev_pos: np.ndarray, heading: np.ndarray, prev_heading: np.ndarray, max_speed: np.ndarray,
+              fixed: np.ndarray, radius: np.ndarray, bounciness: np.ndarray, edge_x: np.ndarray,
+              edge_y: np.ndarray, dt: float, bounds: np.ndarray) -> np.ndarray:
+    """One integration step, in place, of rows ``0..n-1``; returns the (non-fixed) rows that hit a ``die`` edge.
+
+    The arrays may be longer than ``n`` (the columns' whole backing arrays).
 
     ``bounds`` is (xmin, xmax, ymin, ymax, x_top, y_top), the tops being the
     largest floats below xmax and ymax. Per body: remember the position and
@@ -122,7 +124,6 @@ def integrate(pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, force_acc: np.n
     ``x += v * dt`` (a non-finite component goes back, its velocity 0), and
     the edge strategies.
     """
-    n = len(radius)
     xmin, xmax, ymin, ymax, x_top, y_top = bounds[0], bounds[1], bounds[2], bounds[3], bounds[4], bounds[5]
     dead = np.empty(n, dtype=np.intp)  # allocated once, never regrown in the loop (that would slow every row)
     n_dead = 0

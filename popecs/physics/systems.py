@@ -51,11 +51,13 @@ class IntegrateSystem(System):
         """Advance every body by ``dt``."""
         world = self.world
         cols = world.columns
-        if len(cols) == 0:
+        n = len(cols)
+        if n == 0:
             return
-        dead = _kernels.integrate(cols.pos, cols.vel, cols.acc, cols.force_acc, cols.prev_pos, cols.heading,
-                                  cols.prev_heading, cols.max_speed, cols.fixed, cols.radius, cols.bounciness,
-                                  cols.edge_x, cols.edge_y, float(dt), edge_bounds(world.border))
+        raw = cols.raw  # the whole backing arrays: the kernel reads rows 0..n-1 (no slice views to make)
+        dead = _kernels.integrate(n, raw("pos"), raw("vel"), raw("acc"), raw("force_acc"), raw("prev_pos"),
+                                  raw("heading"), raw("prev_heading"), raw("max_speed"), raw("fixed"), raw("radius"),
+                                  raw("bounciness"), raw("edge_x"), raw("edge_y"), float(dt), edge_bounds(world.border))
         if len(dead):
             world.delete_rows_later(dead)
 

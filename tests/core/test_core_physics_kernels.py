@@ -57,7 +57,7 @@ def test_integrate_kernel_matches_the_numpy_reference(seed, n, dt):
 
     a, b = random_columns(seed, n), random_columns(seed, n)
     dead_ref = integrate_reference(a, BORDER, dt)
-    dead = _kernels.integrate(b.pos, b.vel, b.acc, b.force_acc, b.prev_pos, b.heading, b.prev_heading,
+    dead = _kernels.integrate(n, b.pos, b.vel, b.acc, b.force_acc, b.prev_pos, b.heading, b.prev_heading,
                               b.max_speed, b.fixed, b.radius, b.bounciness, b.edge_x, b.edge_y, dt,
                               edge_bounds(BORDER))
     for name in ("pos", "vel", "prev_pos", "prev_heading"):
