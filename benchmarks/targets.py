@@ -67,6 +67,10 @@ TARGETS: tuple[Target, ...] = (
            10_000, 2.0),
     Target(12, "physics + collisions vs pymunk Space.step at 100k: >= 3x", "min_ratio", "peers", "popecs",
            100_000, 3.0),
+    Target(12, "physics + collisions at 100k discs <= 12 ms (room for a 25 ms Ballworld step)", "max_ms", "peers",
+           "popecs", 100_000, 12.0),
+    Target(12, "collisions: broadphase + narrowphase at 100k discs <= 6 ms", "max_extra", "peers", "popecs",
+           100_000, 6.0, key="detect_ms"),
 )
 
 

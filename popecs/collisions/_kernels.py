@@ -35,7 +35,9 @@ MAX_LARGE = 64
 #: a warm-started insertion sort gives up (and sorts cold) after this many moves per body
 WARM_MOVES_PER_BODY = 8
 #: the bands are a hair taller than 2 * rmax, so rounding never puts two touching discs two bands apart
-_BAND_SLACK = 1.0 - 1e-9
+_BAND_SLACK = 1.0 - 1e-6
+#: the sweep runs along y only when the bodies' y span is this much longer than their x span
+_AXIS_BIAS = 1.25
 
 
 @kernel
@@ -186,7 +188,7 @@ def _accept(a: int, b: int, split: int, use_layers: bool, rows: np.ndarray, laye
         return False
     if use_layers:
         ra, rb = rows[a], rows[b]
-        return (layer[ra] & mask[rb]) != 0 and (layer[rb] & mask[ra]) != 0
+        return bool((layer[ra] & mask[rb]) != 0 and (layer[rb] & mask[ra]) != 0)
     return True
 
 
@@ -268,8 +270,8 @@ def _large_core(pos: np.ndarray, r: np.ndarray, large: np.ndarray, split: int, u
             if b == a or (large[b] and b < a):
                 continue
             rr = r[a] + r[b]
-            if abs(xa - pos[rows[b], 0]) < rr and abs(ya - pos[rows[b], 1]) < rr and _accept(a, b, split, use_layers, rows, layer,
-                                                                           mask):
+            xb, yb = pos[rows[b], 0], pos[rows[b], 1]
+            if abs(xa - xb) < rr and abs(ya - yb) < rr and _accept(a, b, split, use_layers, rows, layer, mask):
                 if count < cap:
                     out_i[count] = min(rows[a], rows[b])
                     out_j[count] = max(rows[a], rows[b])
@@ -347,10 +349,16 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
                     hi_y = max(hi_y, y)
                     rmax_small = max(rmax_small, r[k])
     # the sweep's bands: a hair over 2 * rmax (of the small bodies) high, across the short axis
-    along_x = hi_x - lo_x >= hi_y - lo_y  # sweep along the long axis, band across the short one
+    # sweep along the long axis, band across the short one; x unless y is clearly longer, so a square
+    # world does not flip between the two from one step to the next (a flip costs a cold sort)
+    along_x = (hi_x - lo_x) * _AXIS_BIAS >= hi_y - lo_y
     axis_s = 0 if along_x else 1
-    t0 = lo_y if along_x else lo_x
-    scale = (0.5 / rmax_small) * _BAND_SLACK if rmax_small > 0 else 0.0
+    # bands fixed in space, their height 2 * rmax rounded up to a step of 2**(1/4): bodies coming and going
+    # rarely move every band (which would cost a cold sort)
+    scale = 0.0
+    if rmax_small > 0:
+        height = 2.0 * math.pow(2.0, math.ceil(4.0 * math.log2(rmax_small)) / 4.0)
+        scale = _BAND_SLACK / max(height, 2.0 * rmax_small)
     axis_t = 1 - axis_s
     # s, t, r, band: one row per body, gathered once in sorted order
     for k in range(m):
@@ -359,7 +367,7 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
         bodies[k, 0] = pos[row, axis_s]
         bodies[k, 1] = t
         bodies[k, 2] = r[k]
-        bodies[k, 3] = -1.0 if large[k] else math.floor((t - t0) * scale)
+        bodies[k, 3] = -np.inf if large[k] else math.floor(t * scale)
     cold = _sort_bodies(bodies, order, prev_len, sorted_bodies, prev_band[:m], tmp[:, :m], split_rows[:, :m])
     cap = max(16, cap_hint)
     while True:
@@ -507,7 +515,7 @@ def layer_kinds(layer: np.ndarray, mask: np.ndarray, max_kinds: int
 @kernel
 def any_code(edge_x: np.ndarray, edge_y: np.ndarray, code: int) -> bool:
     """Whether any body has edge strategy ``code`` on either axis."""
-    for k in range(len(edge_x)):
+    for k in range(len(edge_x)):  # noqa: SIM110 (numba compiles loops, not any() over a generator)
         if edge_x[k] == code or edge_y[k] == code:
             return True
     return False
@@ -518,7 +526,7 @@ def same_values(kept_layer: np.ndarray, kept_mask: np.ndarray, layer: np.ndarray
     """Whether ``layer`` and ``mask`` hold exactly the kept values (same lengths, same entries)."""
     if len(kept_layer) != len(layer) or len(kept_mask) != len(mask):
         return False
-    for k in range(len(layer)):
+    for k in range(len(layer)):  # noqa: SIM110 (numba compiles loops, not all() over a generator)
         if kept_layer[k] != layer[k] or kept_mask[k] != mask[k]:
             return False
     return True

@@ -23,7 +23,6 @@ to exactly touching, does not flicker between exit and enter.
 from __future__ import annotations
 
 import weakref
-from collections.abc import Callable
 from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, Any
 

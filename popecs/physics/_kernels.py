@@ -28,7 +28,7 @@ BOUNCE, WRAP, CLAMP, DIE = (v.EDGE_CODES[n] for n in ("bounce", "wrap", "clamp",
 @kernel
 def _floor_mod(a: float, w: float) -> float:
     """numpy's float ``np.mod(a, w)``: the remainder with the sign of ``w``."""
-    m = np.fmod(a, w)
+    m = float(np.fmod(a, w))
     if m != 0.0:
         if (w < 0.0) != (m < 0.0):
             m += w
@@ -185,6 +185,24 @@ def age(age: np.ndarray, lifetime: np.ndarray, dt: float) -> np.ndarray:
                 expired[count] = k
                 count += 1
     return expired
+
+
+@kernel
+def set_uniform(n: int, force_acc: np.ndarray, masks: np.ndarray, flag: np.uint32, ax: float, ay: float) -> int:
+    """``force_acc[:n] = 0``, then ``+= (ax, ay)`` on the rows whose ``masks`` have ``flag``, in one pass; how many.
+
+    The first force of a step: the zeroing and its addition at once (``0.0 + ax``, as zero-then-add gives).
+    """
+    count = 0
+    for k in range(n):
+        if masks[k] & flag:
+            force_acc[k, 0] = 0.0 + ax
+            force_acc[k, 1] = 0.0 + ay
+            count += 1
+        else:
+            force_acc[k, 0] = 0.0
+            force_acc[k, 1] = 0.0
+    return count
 
 
 @kernel

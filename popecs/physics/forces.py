@@ -30,6 +30,10 @@ class Force:
         """Acceleration this force gives the bodies in ``rows`` over the next ``dt`` seconds (force / mass)."""
         raise NotImplementedError
 
+    def uniform_acceleration(self) -> tuple[float, float] | None:
+        """The one acceleration this force gives every body it acts on, or None when it varies (the default)."""
+        return None
+
     def add_to(self, force_acc: np.ndarray, columns: Columns, masks: np.ndarray, flag: np.uint32, dt: float) -> None:
         """Add this force's acceleration to ``force_acc`` on the rows whose ``masks`` have ``flag``.
 
@@ -75,12 +79,19 @@ class Gravity(Force):
         """The same acceleration for every body: intensity along the direction."""
         return self._acc
 
+    def uniform_acceleration(self) -> tuple[float, float] | None:
+        """Intensity along the direction (None for a subclass with its own ``acceleration``)."""
+        if type(self).acceleration is not Gravity.acceleration:
+            return None
+        return float(self._acc[0]), float(self._acc[1])
+
     def add_to(self, force_acc: np.ndarray, columns: Columns, masks: np.ndarray, flag: np.uint32, dt: float) -> None:
         """One compiled pass adding the constant acceleration (a subclass's own ``acceleration`` is honoured)."""
-        if type(self).acceleration is not Gravity.acceleration:
+        acc = self.uniform_acceleration()
+        if acc is None:
             super().add_to(force_acc, columns, masks, flag, dt)
             return
-        _kernels.add_uniform(force_acc, masks, flag, float(self._acc[0]), float(self._acc[1]))
+        _kernels.add_uniform(force_acc, masks, flag, acc[0], acc[1])
 
 
 @component

@@ -26,14 +26,23 @@ class ForceSystem(System):
     def process(self, dt: float) -> None:
         """Zero ``force_acc``, then let every world force add its acceleration to the bodies it acts on."""
         cols = self.world.columns
-        force_acc = cols.force_acc
-        force_acc.fill(0.0)
+        n = len(cols)
         forces = self.world.forces
-        if not forces or len(cols) == 0:
+        if not forces or n == 0:
+            cols.force_acc.fill(0.0)
             return
-        masks = cols.forces
-        for bit, force in enumerate(forces.values()):
-            force.add_to(force_acc, cols, masks, np.uint32(1 << bit), dt)
+        raw = cols.raw
+        force_acc, masks = raw("force_acc"), raw("forces")
+        todo = iter(enumerate(forces.values()))
+        first = next(todo)[1]
+        acc = first.uniform_acceleration()
+        if acc is not None:  # the zeroing and the first (uniform) force in one pass
+            _kernels.set_uniform(n, force_acc, masks, np.uint32(1), acc[0], acc[1])
+        else:
+            force_acc[:n] = 0.0
+            first.add_to(force_acc[:n], cols, masks[:n], np.uint32(1), dt)
+        for bit, force in todo:
+            force.add_to(force_acc[:n], cols, masks[:n], np.uint32(1 << bit), dt)
 
 
 class IntegrateSystem(System):

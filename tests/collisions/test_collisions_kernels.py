@@ -180,7 +180,7 @@ def test_layer_kinds_match_numpy_unique(seed, n, kinds):
 @settings(max_examples=40, deadline=None)
 @given(st.integers(0, 2**31 - 1), st.integers(0, 300))
 def test_many_kinds_sweep_once_and_filter_layers_in_the_kernel(seed, n):
-    """More than MAX_GROUPS (layer, mask) kinds: one sweep with the layer test inside still finds brute force's pairs."""
+    """Over MAX_GROUPS (layer, mask) kinds: one sweep with the layer test inside still finds brute force's pairs."""
     pos, radius = scene(seed, n, width=25.0)
     rng = np.random.default_rng(seed)
     layer = (np.uint32(1) << rng.integers(0, 20, n).astype(np.uint32)).astype(np.uint32)

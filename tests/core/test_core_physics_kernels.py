@@ -125,3 +125,28 @@ def test_point_gravity_keeps_its_numpy_form():
     force = PointGravity(10.0, (1.0, 1.0))
     force.add_to(cols.force_acc, cols, np.full(30, 1, np.uint32), np.uint32(1), 0.1)
     assert np.array_equal(cols.force_acc, force.acceleration(cols, slice(None), 0.1))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(0, 200))
+def test_force_system_equals_zeroing_then_adding_each_force(seed, n):
+    """The first uniform force fused with the zeroing gives what zero-then-add gives, bit for bit."""
+    from popecs.ecs import World
+    from popecs.physics import ForceSystem
+
+    world = World(seed=seed, border=BORDER)
+    world.add_force("gravity", Gravity(25.0, (0.2, -1.0)))
+    world.add_force("drag", Drag(0.7, (0.5, 0.0)))
+    world.add_force("pull", PointGravity(3.0, (1.0, 1.0)))
+    cols = world.columns
+    source = random_columns(seed, n, wild=False)
+    if n:
+        world.spawn_many(n, body={"radius": 0.5})
+        for name in ("pos", "vel", "mass", "forces"):
+            cols.column(name)[:] = source.column(name)
+    cols.force_acc[:] = 123.0  # stale values from a step before
+    ForceSystem(world).process(1 / 60)
+    want = np.zeros((n, 2))
+    for bit, force in enumerate(world.forces.values()):
+        Force.add_to(force, want, cols, cols.forces, np.uint32(1 << bit), 1 / 60)
+    assert same(cols.force_acc, want)
