@@ -16,7 +16,7 @@ from benchmarks import bench_peers as peers
 from benchmarks.harness import BenchContext, Row
 from benchmarks.targets import TARGETS, evaluate
 
-PEER_LABELS = [t.label for t in TARGETS if t.name == "peers"]
+PEER_LABELS = [t.label for t in TARGETS if t.name == "peers" and t.kind == "min_ratio"]  # the ratios to pymunk
 
 
 def both(s: peers.Scene) -> tuple[peers.PopecsScene, peers.PymunkScene]:
