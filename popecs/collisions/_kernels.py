@@ -530,3 +530,23 @@ def same_values(kept_layer: np.ndarray, kept_mask: np.ndarray, layer: np.ndarray
         if kept_layer[k] != layer[k] or kept_mask[k] != mask[k]:
             return False
     return True
+
+
+@kernel
+def sweep_contacts(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: np.ndarray, use_layers: bool,
+                   layer: np.ndarray, mask: np.ndarray, order: np.ndarray, prev_len: int, r: np.ndarray,
+                   large: np.ndarray, bodies: np.ndarray, sorted_bodies: np.ndarray, prev_band: np.ndarray,
+                   tmp: np.ndarray, split_rows: np.ndarray, cap_hint: int, skin: float
+                   ) -> tuple[int, int, bool, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """:func:`sweep_pairs` then :func:`circle_contacts` on its pairs, in one call (the collision step's detection).
+
+    Returns (pairs, candidates, sorted cold, i, j, normal, depth, overlapping):
+    exactly what the two calls give, without the round trip through Python
+    (no wrapping: the collision system measures ghost pairs apart).
+    """
+    i, j, candidates, cold = sweep_pairs(pos, radius, half_margin, rows, -1, use_layers, layer, mask, order, prev_len,
+                                         r, large, bodies, sorted_bodies, prev_band, tmp, split_rows, cap_hint)
+    no_edges = np.empty(0, dtype=np.int8)
+    ci, cj, normal, depth, overlapping = circle_contacts(pos, radius, i, j, skin, False, no_edges, no_edges, 0,
+                                                         1.0, 1.0)
+    return len(i), candidates, cold, ci, cj, normal, depth, overlapping

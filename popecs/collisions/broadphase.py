@@ -46,6 +46,7 @@ MAX_GROUPS = 16
 
 _EMPTY = np.empty(0, dtype=np.intp)
 _NO_LAYERS = np.empty(0, dtype=np.uint32)
+_NO_EDGES = np.empty(0, dtype=np.int8)
 _ALL_BITS = np.uint32(0xFFFFFFFF)
 
 
@@ -140,24 +141,63 @@ class SweepBroadphase:
             return i_parts[0], j_parts[0]
         return np.concatenate(i_parts), np.concatenate(j_parts)
 
-    def _sweep(self, slot: tuple[Any, ...], pos: np.ndarray, radius: np.ndarray, half: float, rows: np.ndarray,
-               split: int, layer: np.ndarray | None, mask: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-        """One kernel sweep over ``rows``, warm-started from (and keeping) the order of this ``slot``."""
+    def contacts(self, pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,
+                 mask: np.ndarray | None = None, *, margin: float = 0.0, skin: float = 0.0
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int]:
+        """:meth:`pairs`, then the narrowphase on them: (i, j, normal, depth, pairs, overlapping).
+
+        Exactly ``circle_contacts(pos, radius, *pairs(...), skin=skin)``'s
+        arrays (see :func:`popecs.collisions.narrowphase.circle_contacts`),
+        plus how many broadphase pairs there were and how many contacts
+        overlap. Where every body may meet every other (no layer groups)
+        this is one compiled call.
+        """
+        n = len(radius)
+        pos = np.ascontiguousarray(pos, dtype=np.float64)
+        radius = np.ascontiguousarray(radius, dtype=np.float64)
+        if n >= 2 and margin >= 0 and math.isfinite(margin) and self._layer_groups(layer, mask) is None:
+            self.last_candidates = 0
+            filtering = self._filter and layer is not None and mask is not None
+            if len(self._rows) < n:
+                self._rows = np.arange(2 * n, dtype=np.intp)
+            work = self._work_for(("all",), n)
+            count, candidates, cold, ci, cj, normal, depth, overlapping = _kernels.sweep_contacts(
+                pos, radius, 0.5 * margin, self._rows[:n], filtering,
+                _as_u32(layer) if filtering and layer is not None else _NO_LAYERS,
+                _as_u32(mask) if filtering and mask is not None else _NO_LAYERS, work.order, work.length, work.r,
+                work.large, work.bodies, work.sorted, work.band, work.tmp, work.split, work.pairs_hint, float(skin))
+            self._done(work, n, count, candidates, cold)
+            return ci, cj, normal, depth, count, overlapping
+        i, j = self.pairs(pos, radius, layer, mask, margin=margin)
+        ci, cj, normal, depth, overlapping = _kernels.circle_contacts(pos, radius, i, j, float(skin), False,
+                                                                      _NO_EDGES, _NO_EDGES, 0, 1.0, 1.0)
+        return ci, cj, normal, depth, len(i), overlapping
+
+    def _work_for(self, slot: tuple[Any, ...], m: int) -> _SweepWork:
         work = self._work.get(slot)
         if work is None:
             work = self._work[slot] = _SweepWork()
-        m = len(rows)
         work.reserve(m)
+        return work
+
+    def _done(self, work: _SweepWork, m: int, pairs: int, candidates: int, cold: bool) -> None:
+        work.length = m
+        work.pairs_hint = pairs + (pairs >> 2) + 16
+        self.last_candidates += candidates
+        self.sorts += 1
+        self.cold_sorts += bool(cold)
+
+    def _sweep(self, slot: tuple[Any, ...], pos: np.ndarray, radius: np.ndarray, half: float, rows: np.ndarray,
+               split: int, layer: np.ndarray | None, mask: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """One kernel sweep over ``rows``, warm-started from (and keeping) the order of this ``slot``."""
+        m = len(rows)
+        work = self._work_for(slot, m)
         use_layers = layer is not None and mask is not None
         i, j, candidates, cold = _kernels.sweep_pairs(
             pos, radius, half, rows, split, use_layers, layer if layer is not None else _NO_LAYERS,
             mask if mask is not None else _NO_LAYERS, work.order, work.length, work.r, work.large, work.bodies,
             work.sorted, work.band, work.tmp, work.split, work.pairs_hint)
-        work.length = m
-        work.pairs_hint = len(i) + (len(i) >> 2) + 16
-        self.last_candidates += candidates
-        self.sorts += 1
-        self.cold_sorts += bool(cold)
+        self._done(work, m, len(i), candidates, cold)
         return i, j
 
     def _layer_groups(self, layer: np.ndarray | None, mask: np.ndarray | None) -> list[_Group] | None:

@@ -226,35 +226,30 @@ class CollisionSystem(System):
             self._dispatch(contacts, overlapping)
 
     def _contacts(self, cols: Any, pos: np.ndarray, radius: np.ndarray, skin: float) -> tuple[Contacts, int]:
-        """Broadphase then narrowphase (two compiled calls): this step's contacts, and how many overlap.
+        """Broadphase then narrowphase (one compiled call): this step's contacts, and how many overlap.
 
         Pairs that meet across a wrapping edge are found through ghosts and
         measured the short way round (see :mod:`popecs.collisions.wrap`).
         """
-        i, j, wrapping = self._candidates(cols, pos, radius, skin)
         stats = self.stats
-        stats.candidates = self.broadphase.last_candidates
-        stats.pairs = len(i)
-        border = self.world.border
-        ci, cj, normal, depth, n_overlapping = _kernels.circle_contacts(
-            pos, radius, i, j, skin, wrapping, cols.edge_x, cols.edge_y, WRAP, border.width, border.height)
-        return Contacts(ci, cj, normal, depth), n_overlapping
-
-    def _candidates(self, cols: Any, pos: np.ndarray, radius: np.ndarray, skin: float
-                    ) -> tuple[np.ndarray, np.ndarray, bool]:
-        """Broadphase pairs, including pairs that meet across a wrapping edge (then ``wrapping`` is True)."""
-        layer, mask = cols.layer, cols.mask
         ex, ey = cols.edge_x, cols.edge_y
         if len(radius) > 1 and _kernels.any_code(ex, ey, WRAP):
-            reach = 2.0 * float(radius.max()) + skin
-            ghosts = wrap_ghosts(self.world.border, pos, ex, ey, reach)
+            ghosts = wrap_ghosts(self.world.border, pos, ex, ey, 2.0 * float(radius.max()) + skin)
             if ghosts is not None:
                 gpos, source = ghosts
-                gi, gj = self.broadphase.pairs(gpos, radius[source], layer[source], mask[source], margin=skin)
+                gi, gj = self.broadphase.pairs(gpos, radius[source], cols.layer[source], cols.mask[source],
+                                               margin=skin)
                 i, j = real_pairs(source, gi, gj)
-                return i, j, True
-        i, j = self.broadphase.pairs(pos, radius, layer, mask, margin=skin)
-        return i, j, False
+                stats.candidates = self.broadphase.last_candidates
+                stats.pairs = len(i)
+                border = self.world.border
+                ci, cj, normal, depth, n_overlapping = _kernels.circle_contacts(
+                    pos, radius, i, j, skin, True, ex, ey, WRAP, border.width, border.height)
+                return Contacts(ci, cj, normal, depth), n_overlapping
+        ci, cj, normal, depth, stats.pairs, n_overlapping = self.broadphase.contacts(
+            pos, radius, cols.layer, cols.mask, margin=skin, skin=skin)
+        stats.candidates = self.broadphase.last_candidates
+        return Contacts(ci, cj, normal, depth), n_overlapping
 
     # -- handlers -----------------------------------------------------------------
     def _dispatch(self, contacts: Contacts, overlapping: np.ndarray) -> None:

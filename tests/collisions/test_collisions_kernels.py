@@ -186,3 +186,31 @@ def test_many_kinds_sweep_once_and_filter_layers_in_the_kernel(seed, n):
     layer = (np.uint32(1) << rng.integers(0, 20, n).astype(np.uint32)).astype(np.uint32)
     mask = rng.integers(0, 2**20, n).astype(np.uint32)
     assert as_set(*candidate_pairs(pos, radius, layer, mask)) == as_set(*brute_force_pairs(pos, radius, layer, mask))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(0, 300), st.sampled_from([0.0, 0.01, 0.2]),
+       st.sampled_from(["all", "groups", "many kinds"]), st.booleans())
+def test_fused_detection_equals_pairs_then_narrowphase(seed, n, skin, layers, hoops):
+    """SweepBroadphase.contacts (one call where no groups) gives the very arrays of pairs() + circle_contacts()."""
+    pos, radius = scene(seed, n, width=30.0)
+    rng = np.random.default_rng(seed)
+    if hoops and n > 10:
+        radius[:2] = 5.0  # large bodies, tested directly
+    layer = mask = None
+    if layers == "groups":
+        layer = rng.choice(np.array([1, 2, 4], dtype=np.uint32), n)
+        mask = rng.choice(np.array([2 | 4, 1 | 4, 7], dtype=np.uint32), n)
+    elif layers == "many kinds":
+        layer = (np.uint32(1) << rng.integers(0, 20, n).astype(np.uint32)).astype(np.uint32)
+        mask = rng.integers(0, 2**20, n).astype(np.uint32)
+    bp, ref = SweepBroadphase(), SweepBroadphase()
+    for _ in range(2):
+        ci, cj, normal, depth, pairs, overlapping = bp.contacts(pos, radius, layer, mask, margin=skin, skin=skin)
+        i, j = ref.pairs(pos, radius, layer, mask, margin=skin)
+        want = circle_contacts_reference(pos, radius, i, j, skin=skin)
+        assert pairs == len(i) and bp.last_candidates == ref.last_candidates
+        assert ci.tolist() == want.i.tolist() and cj.tolist() == want.j.tolist()
+        assert normal.tobytes() == want.normal.tobytes() and depth.tobytes() == want.depth.tobytes()
+        assert overlapping == int((want.depth > 0).sum())
+        pos = pos + rng.normal(0, 0.05, pos.shape)
