@@ -6,8 +6,10 @@ length x 12), random velocities. Every timed call (but ``bulk-moving``) starts
 from the same state (restored, untimed), so it times one step of the same world.
 
 - ``bulk``: :class:`popecs.collisions.CollisionSystem.process` on a real
-  World (banded sort-and-sweep broadphase, circle narrowphase, Jacobi
-  response, all over whole columns; no handlers, no walls).
+  World (the banded sort-and-sweep broadphase and the circle narrowphase in
+  one compiled call, then the response; no handlers, no walls). The first
+  call, which compiles or loads the kernels, is in the warm-up, never in a
+  median.
 - ``bulk-moving``: the same, but the bodies move between timed calls (as
   the integrate step would move them), so the warm-started sort has work.
 - ``brute-force``: the same narrowphase and response, but the pairs come

@@ -1,4 +1,10 @@
-"""Physics step (forces + integrate + edges + ageing) in bulk over the columns vs a plain per-entity esper Processor."""
+"""Physics step (forces + integrate + edges + ageing) in bulk over the columns vs a plain per-entity esper Processor.
+
+``bulk`` is popecs's physics systems: gravity and drag each one compiled pass
+(drag's rates from numpy), integrate + edges one pass, ageing one pass
+(numba kernels, compiled or loaded in the warm-up calls, never in a median).
+``per-entity`` is the same physics one entity at a time in a plain esper Processor.
+"""
 from __future__ import annotations
 
 import math
