@@ -5,7 +5,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from popecs.collisions import SweepBroadphase, brute_force_pairs, candidate_pairs, circle_contacts
+from popecs.collisions import SweepBroadphase, brute_force_pairs, candidate_pairs, circle_contacts, collisions_of
 from popecs.collisions import _kernels
 from popecs.collisions.broadphase import MAX_GROUPS, MAX_LARGE
 from popecs.collisions.narrowphase import circle_contacts_reference
@@ -214,3 +214,35 @@ def test_fused_detection_equals_pairs_then_narrowphase(seed, n, skin, layers, ho
         assert normal.tobytes() == want.normal.tobytes() and depth.tobytes() == want.depth.tobytes()
         assert overlapping == int((want.depth > 0).sum())
         pos = pos + rng.normal(0, 0.05, pos.shape)
+
+
+def test_a_world_rebuilt_from_the_same_state_steps_bit_for_bit_alike():
+    """Contacts (so the response's sums) depend on the state only: a fresh collision system, no history, agrees."""
+    from popecs.collisions import collision_plugin
+    from popecs.ecs import World
+    from popecs.physics import Border, Gravity, physics_systems
+
+    def make(pos, vel):
+        world = World(seed=2, border=Border.sized(40.0, 40.0), capacity=len(pos))
+        world.add_force("gravity", Gravity(25.0, (0.0, -1.0)))
+        systems = sorted([*physics_systems(world), collision_plugin(world)], key=lambda s: -s.priority)
+        world.spawn_many(len(pos), body={"radius": 0.5, "bounciness": 0.9, "max_speed": np.inf,
+                                         "forces": ("gravity",)}, positions=pos, velocities=vel)
+        return world, systems
+
+    rng = np.random.default_rng(11)
+    pos, vel = rng.uniform(1, 39, (600, 2)), rng.normal(0, 3, (600, 2))
+    old, old_systems = make(pos, vel)
+    for _ in range(25):  # a history: warm starts, bodies changing bands, falling
+        for system in old_systems:
+            system.process(1 / 120)
+    new, new_systems = make(old.columns.pos.copy(), old.columns.vel.copy())
+    for _ in range(3):
+        for systems in (old_systems, new_systems):
+            for system in systems:
+                system.process(1 / 120)
+        a, b = collisions_of(old).last_contacts, collisions_of(new).last_contacts
+        assert a.i.tolist() == b.i.tolist() and a.j.tolist() == b.j.tolist()
+        assert old.columns.pos.tobytes() == new.columns.pos.tobytes()
+        assert old.columns.vel.tobytes() == new.columns.vel.tobytes()
+    assert collisions_of(old).broadphase.cold_sorts == 1  # the old one sorted warm all along
