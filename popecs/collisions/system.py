@@ -27,7 +27,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, Any
 
-import esper
 import numpy as np
 
 from popecs.collisions.broadphase import SweepBroadphase
@@ -39,7 +38,7 @@ from popecs.collisions.walls import Wall, WallHits, Walls
 from popecs.collisions.wrap import minimum_image, real_pairs
 from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
-from popecs.ecs.esper_internals import component_index_token, entities_with
+from popecs.ecs.kinds import KindIndex
 from popecs.ecs.system import System
 from popecs.physics.border import WRAP, apply_edges, wrap_ghosts
 
@@ -107,7 +106,7 @@ class CollisionSystem(System):
         self.broadphase = SweepBroadphase()
         self.tracker = ContactTracker()
         self.wall_tracker = ContactTracker()  # (entity << 32) | wall index, while a rule names Wall
-        self.kinds = KindIndex()
+        self.kinds: KindIndex = world.kinds  # the world's cached index arrays (world.ids_with / rows_with)
         self.stats = CollisionStats()
         self.last_contacts = Contacts.empty()
         world.add_state_hook("collisions.touching", self._touching_state, self._restore_touching)
@@ -377,8 +376,8 @@ class CollisionSystem(System):
                           key)
 
     def _rows_of(self, entities: np.ndarray) -> np.ndarray:
-        """Column rows of body entities (-1 for one with no row), from a lookup cached with the kinds'."""
-        return self.kinds.rows_of(self.world.columns.entity, entities)
+        """Column rows of body entities (-1 for one with no row), from the world's entity -> row table."""
+        return self.world.rows_of(entities, missing=-1)
 
     def _wall_tables(self) -> dict[str, _PairTable]:
         """This step's body-wall contacts by phase: the walls' hits, plus touching pairs kept within the skin."""
@@ -486,77 +485,6 @@ def _match(kinds: KindIndex, rule: Rule, table: _PairTable) -> tuple[np.ndarray,
 
 def _matching(kinds: KindIndex, rule: Rule, table: _PairTable) -> np.ndarray:
     return _match(kinds, rule, table)[1]
-
-
-class KindIndex:
-    """Per component type, a lookup array "does entity e have it", rebuilt only when esper's component index changes.
-
-    The collision system asks "which of these entities are Balls" with one
-    numpy gather (``member[entities]``) instead of a Python loop over
-    ``has_component``; the arrays are dropped whenever an entity is created
-    or deleted or a component added or removed (see
-    :func:`popecs.ecs.esper_internals.component_index_token`). Memory: one
-    byte per entity id ever given out, per kind a rule names.
-    """
-
-    def __init__(self) -> None:
-        self._token: object | None = None
-        self._member: dict[type, np.ndarray] = {}
-        self._rows: np.ndarray | None = None
-
-    def _check(self) -> bool:
-        token = component_index_token()
-        if token is None or token is not self._token:
-            self._member, self._rows, self._token = {}, None, token
-        return token is not None
-
-    def ids(self, component_type: type) -> np.ndarray:
-        """The ids of the entities that have ``component_type``, sorted."""
-        return np.flatnonzero(self.member(component_type)).astype(np.int64)
-
-    def member(self, component_type: type) -> np.ndarray:
-        """``member[e]``: whether entity ``e`` has ``component_type`` (the last slot, False: any larger id)."""
-        cacheable = self._check()
-        found = self._member.get(component_type)
-        if found is None:
-            members = entities_with(component_type)
-            if members is None:
-                members = {e for e, _ in esper.get_component(component_type)}
-            ids = np.fromiter(members, dtype=np.int64, count=len(members))
-            found = np.zeros(int(ids.max()) + 2 if len(ids) else 1, dtype=bool)
-            found[ids] = True
-            if cacheable:
-                self._member[component_type] = found
-        return found
-
-    def has(self, component_type: type, entities: np.ndarray) -> np.ndarray:
-        """Which of ``entities`` have ``component_type``."""
-        member = self.member(component_type)
-        found: np.ndarray = member[np.minimum(entities, len(member) - 1)]
-        return found
-
-    def rows_of(self, entity_column: np.ndarray, entities: np.ndarray) -> np.ndarray:
-        """The rows of ``entities`` in ``entity_column`` (the columns' entity ids), -1 where absent.
-
-        The entity -> row table is rebuilt when the component index changes
-        (every create and delete does) or when an answer fails its check
-        (``entity_column[row] == entity``, looked at for the asked entities only).
-        """
-        cacheable = self._check()
-        rows: np.ndarray = np.full(len(entities), -1, dtype=np.intp)
-        for _ in range(2):
-            table = self._rows
-            if table is None or not cacheable:
-                n = len(entity_column)
-                table = np.full(int(entity_column.max()) + 2 if n else 1, -1, dtype=np.intp)
-                table[entity_column] = np.arange(n)
-                self._rows = table if cacheable else None
-            rows = table[np.minimum(entities, len(table) - 1)]
-            found = rows >= 0
-            if np.all(rows[found] < len(entity_column)) and np.array_equal(entity_column[rows[found]], entities[found]):
-                return rows
-            self._rows = None
-        return rows
 
 
 def collision_plugin(world: World, **options: Any) -> CollisionSystem:

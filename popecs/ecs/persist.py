@@ -283,6 +283,7 @@ def _apply(world: World, parsed: _Parsed) -> None:
     world._spawn_queue.clear()
     world._delete_queue.clear()
     world.columns.restore(parsed.cols)
+    world._index_rows()
     for entity, comps in sorted(parsed.components):
         set_next_entity_id(entity)
         esper.create_entity(*comps)

@@ -36,6 +36,7 @@ from popecs.ecs import validate as v
 from popecs.ecs.body import BodySpec
 from popecs.ecs.border import Border, WorldShape
 from popecs.ecs.columns import Columns, ColumnSpec
+from popecs.ecs.kinds import KindIndex, RowTable
 from popecs.ecs.handles import (
     HANDLE_TYPES,
     Acceleration,
@@ -148,6 +149,7 @@ def _first_bad(ok: Any) -> int:
 
 
 _ROW = attrgetter("row")
+_ENTITY = attrgetter("entity")
 _MAY_BE_INF = frozenset({"max_speed", "lifetime"})
 _COLUMN_CHECKS: dict[str, Callable[[np.ndarray], tuple[np.ndarray, str]]] = {
     "radius": lambda a: (a > 0, "> 0"),
@@ -172,6 +174,9 @@ class World:
         self.shape = WorldShape.parse(shape) if not isinstance(shape, WorldShape) else shape
         self.columns = Columns(capacity)
         self.columns.on_move = self._row_moved
+        self._row_table = RowTable(capacity)
+        #: cached "which entities / rows have component T" arrays (see :meth:`ids_with`, :meth:`rows_with`)
+        self.kinds = KindIndex(self._esper_members, self._row_table)
         self.rng = np.random.default_rng(self.seed)
         self.time = 0.0
         self.step_count = 0
@@ -207,6 +212,7 @@ class World:
         for ref in self._refs.values():
             ref.row = -1
         self._refs.clear()
+        self._row_table.clear()
         self._spawn_queue.clear()
         self._delete_queue.clear()
         self.columns.clear()
@@ -394,12 +400,57 @@ class World:
         return Lifetime(self._ref(entity))
 
     def row_of(self, entity: int) -> int:
-        """The current column row of ``entity``."""
-        return self._ref(entity).live_row()
+        """The current column row of ``entity`` (DeadEntityError if it has none)."""
+        row = self._row_table.row(int(entity))
+        if row < 0:
+            raise v.DeadEntityError(f"entity {entity} has no body (deleted, or spawned without one)")
+        return row
 
-    def rows_of(self, entities: Any) -> np.ndarray:
-        """Rows of several entities, as an index array."""
-        return np.fromiter((self._ref(int(e)).live_row() for e in entities), dtype=np.intp)
+    def rows_of(self, entities: Any, *, missing: int | None = None) -> np.ndarray:
+        """The column rows of several entities, as an intp array (one gather from the world's entity -> row table).
+
+        An entity without a row (deleted, or spawned without a body) raises
+        DeadEntityError naming it, unless ``missing`` is given: then its row
+        is ``missing`` (e.g. -1).
+        """
+        ids = np.asarray(entities, dtype=np.int64).reshape(-1) if not isinstance(entities, np.ndarray) \
+            else entities.astype(np.int64, copy=False).reshape(-1)
+        rows = self._row_table.lookup(ids)
+        absent = rows < 0
+        if absent.any():
+            if missing is None:
+                raise v.DeadEntityError(f"entity {int(ids[absent][0])} has no body (deleted, or spawned without "
+                                        f"one); {int(absent.sum())} of the {len(ids)} entities have none")
+            rows[absent] = missing
+        return rows
+
+    # -- cached index arrays ----------------------------------------------------
+    def ids_with(self, *component_types: type) -> np.ndarray:
+        """The ids of every entity that has all of ``component_types`` (tags too), ascending int64.
+
+        From a cache rebuilt only when the component index changes (an
+        entity spawned or deleted, a component added or removed): between
+        changes a call costs a dictionary look-up, so systems may ask every
+        step. The array is read-only (copy it to change it).
+        """
+        self.activate()
+        return self.kinds.ids_with(*component_types)
+
+    def rows_with(self, *component_types: type) -> np.ndarray:
+        """The column rows of every body that has all of ``component_types``, ascending intp (read-only).
+
+        ``world.columns.pos[world.rows_with(Ball)]`` are the Balls' positions.
+        Cached like :meth:`ids_with`; entities without a body are left out.
+        Rows move when entities are deleted, so ask again after a flush
+        rather than keeping the array.
+        """
+        self.activate()
+        return self.kinds.rows_with(*component_types)
+
+    def has(self, component_type: type, entities: Any) -> np.ndarray:
+        """Which of ``entities`` have ``component_type``, as a bool array (one gather from the cached index)."""
+        self.activate()
+        return self.kinds.has(component_type, entities)
 
     def component(self, entity: int, component_type: type) -> Any:
         """The ``component_type`` component of ``entity`` (KeyError naming both if absent)."""
@@ -444,6 +495,18 @@ class World:
     # -- internals ------------------------------------------------------------
     def _row_moved(self, entity: int, old_row: int, new_row: int) -> None:
         self._refs[entity].row = new_row
+        self._row_table.put(np.array([entity], dtype=np.int64), np.array([new_row]))
+
+    @staticmethod
+    def _esper_members(component_type: type) -> Any:
+        """The ids of the entities with ``component_type`` (the current esper world's index set)."""
+        found = esper_internals.entities_with(component_type)
+        return found if found is not None else ()
+
+    def _index_rows(self) -> None:
+        """Make the entity -> row table match the columns again (after the columns were replaced wholesale)."""
+        self._row_table.clear()
+        self._row_table.put(self.columns.entity, np.arange(len(self.columns), dtype=np.int32))
 
     def _create(self, count: int, component_lists: list[Any], values: dict[str, Any] | None) -> np.ndarray:
         """Make ``count`` entities with these components and (unless ``values`` is None) rows."""
@@ -454,6 +517,7 @@ class World:
             ids = range(start, start + count)
             columns = self.columns
             rows = columns.append_many(entities, values)
+            self._row_table.put(entities, rows)
             refs = list(map(RowRef, ids, rows.tolist(), itertools.repeat(columns, count)))
             handles = zip(*(map(handle_type, refs) for handle_type in HANDLE_TYPES), strict=False)
             component_lists = [(*comps, *hs) for comps, hs in zip(component_lists, handles, strict=False)]
@@ -470,6 +534,8 @@ class World:
             for ref in gone:
                 ref.row = -1
             moved, new_rows = self.columns.remove_many(rows)
+            self._row_table.drop(np.fromiter(map(_ENTITY, gone), dtype=np.int64, count=len(gone)))
+            self._row_table.put(moved, new_rows)
             # bounded by the number of deletes: the moved rows' handles learn their new rows
             collections.deque(map(setattr, map(refs.__getitem__, moved.tolist()), itertools.repeat("row"),
                                   new_rows.tolist()), maxlen=0)

@@ -4,7 +4,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import popecs.collisions.system as collision_system
 from popecs.collisions import CollisionHandlerError, ContactEvents
 from popecs.ecs import BodySpec, Player, tag
 from popecs.physics import Gravity
@@ -163,8 +162,9 @@ def test_kinds_come_from_a_cached_index_rebuilt_when_components_change(make_sim,
     log = BulkLog()
     sim.collisions.on(Mark, Rock, log, phase="stay", bulk=True)
     calls = []
-    real = collision_system.entities_with
-    monkeypatch.setattr(collision_system, "entities_with", lambda t: calls.append(t) or real(t))
+    real = sim.world.kinds._members
+    monkeypatch.setattr(sim.world.kinds, "_members", lambda t: calls.append(t) or real(t))
+    assert sim.collisions.kinds is sim.world.kinds  # the collision system asks the world's index
     sim.step(10)
     assert log.seen == [] and calls.count(Mark) == 1 and calls.count(Rock) <= 1  # looked up once, not per step
     sim.world.activate()
@@ -180,12 +180,12 @@ def test_kind_index_answers_membership_and_rows_without_python_loops(make_sim):
     sim = make_sim()
     ids = [sim.world.spawn(Ball() if k % 3 else Rock(), body=BodySpec(position=(k, 0), radius=0.1))
            for k in range(10)]
-    index = collision_system.KindIndex()
+    index = sim.world.kinds
     sim.world.activate()
     query = np.array([*ids, 10_000], dtype=np.int64)
     assert index.has(Ball, query).tolist() == [bool(k % 3) for k in range(10)] + [False]
-    np.testing.assert_array_equal(index.ids(Rock), [ids[k] for k in range(10) if k % 3 == 0])
-    assert index.rows_of(sim.world.columns.entity, query).tolist() == [*range(10), -1]
+    np.testing.assert_array_equal(index.ids_with(Rock), [ids[k] for k in range(10) if k % 3 == 0])
+    assert sim.world.rows_of(query, missing=-1).tolist() == [*range(10), -1]
     sim.world.delete(ids[0])  # the last row moves into row 0: the rows follow
-    assert index.rows_of(sim.world.columns.entity, query).tolist() == [-1, *range(1, 9), 0, -1]
+    assert sim.world.rows_of(query, missing=-1).tolist() == [-1, *range(1, 9), 0, -1]
     assert not index.has(Rock, query[:1]).any()
