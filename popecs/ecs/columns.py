@@ -13,6 +13,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from popecs.ecs._kernels import move_rows
+
 
 @dataclass(frozen=True)
 class ColumnSpec:
@@ -63,6 +65,9 @@ class Columns:
         self._specs: dict[str, ColumnSpec] = {}
         self._data: dict[str, np.ndarray] = {}
         self._entity = np.zeros(self._capacity, dtype=np.int64)
+        self._private: dict[str, np.ndarray] = {}
+        self._bytes: list[np.ndarray] | None = None  # every numeric array seen as (rows, row bytes), for moves
+        self._private_default: dict[str, Any] = {}
         self.on_move: Callable[[int, int, int], None] | None = None  # (entity, old_row, new_row)
         for name, spec in (specs or CORE_COLUMNS).items():
             self.add_column(name, spec)
@@ -80,6 +85,30 @@ class Columns:
         arr[...] = spec.default
         self._specs[name] = spec
         self._data[name] = arr
+        self._bytes = None
+
+    def add_private(self, name: str, dtype: Any, default: Any) -> None:
+        """Add a private per-row array: moved with the rows, but not a column (not in ``names`` or snapshots).
+
+        The world keeps its packed bodies' components in two of them (see
+        :mod:`popecs.ecs.packed`). New rows and rows freed by a removal get
+        ``default`` (so an object array lets go of what the gone rows held).
+        """
+        if name in self._private:
+            return
+        arr = np.empty(self._capacity, dtype=dtype)
+        arr[...] = default
+        self._private[name] = arr
+        self._private_default[name] = default
+        self._bytes = None
+
+    def private(self, name: str) -> np.ndarray:
+        """The live slice of private array ``name``."""
+        return self._private[name][: self._n]
+
+    def raw_private(self, name: str) -> np.ndarray:
+        """The whole backing array of private array ``name``, capacity rows long."""
+        return self._private[name]
 
     @property
     def names(self) -> list[str]:
@@ -127,6 +156,8 @@ class Columns:
         self._entity[row] = entity
         for name, arr in self._data.items():
             arr[row] = values[name] if name in values else self._specs[name].default
+        for name, arr in self._private.items():
+            arr[row] = self._private_default[name]
         unknown = set(values) - set(self._data)
         if unknown:
             self._n -= 1
@@ -149,6 +180,8 @@ class Columns:
             self._grow(max(stop, self._capacity * 2))
         for name, arr in self._data.items():
             arr[start:stop] = values[name] if name in values else self._specs[name].default
+        for name, arr in self._private.items():
+            arr[start:stop] = self._private_default[name]
         self._entity[start:stop] = entities
         self._n = stop
         return np.arange(start, stop, dtype=np.intp)
@@ -184,14 +217,28 @@ class Columns:
         doomed_tail[rows[rows >= new_n] - new_n] = True
         movers = np.flatnonzero(~doomed_tail) + new_n
         if len(holes):
-            for arr in self._data.values():
-                arr[holes] = arr[movers]
-            self._entity[holes] = self._entity[movers]
+            holes, movers = holes.astype(np.intp, copy=False), movers.astype(np.intp, copy=False)
+            for block in self._byte_views():
+                move_rows(block, holes, movers)
+            for arr in self._private.values():
+                if arr.dtype == object:
+                    arr[holes] = arr[movers]
+        for name, arr in self._private.items():
+            arr[new_n:n] = self._private_default[name]
         self._n = new_n
         return self._entity[holes].copy(), holes
 
+    def _byte_views(self) -> list[np.ndarray]:
+        """Every numeric array (columns, entity ids, private ones) as a (capacity, row bytes) uint8 view."""
+        if self._bytes is None:
+            arrays = [*self._data.values(), self._entity, *(a for a in self._private.values() if a.dtype != object)]
+            self._bytes = [a.reshape(a.shape[0], -1).view(np.uint8) for a in arrays]
+        return self._bytes
+
     def clear(self) -> None:
         """Drop every row (capacity is kept)."""
+        for name, arr in self._private.items():
+            arr[: self._n] = self._private_default[name]
         self._n = 0
 
     def _grow(self, capacity: int) -> None:
@@ -200,10 +247,16 @@ class Columns:
             new[: self._n] = arr[: self._n]
             new[self._n:] = self._specs[name].default
             self._data[name] = new
+        for name, arr in self._private.items():
+            new = np.empty(capacity, dtype=arr.dtype)
+            new[: self._n] = arr[: self._n]
+            new[self._n:] = self._private_default[name]
+            self._private[name] = new
         ent = np.zeros(capacity, dtype=np.int64)
         ent[: self._n] = self._entity[: self._n]
         self._entity = ent
         self._capacity = capacity
+        self._bytes = None
 
     # -- snapshots ------------------------------------------------------------
     def snapshot(self) -> dict[str, np.ndarray]:
@@ -226,5 +279,7 @@ class Columns:
             if src.shape != (n, *arr.shape[1:]):
                 raise ValueError(f"snapshot column {name!r} has shape {src.shape}, expected {(n, *arr.shape[1:])}")
             arr[:n] = src
+        for name, arr in self._private.items():
+            arr[: max(n, self._n)] = self._private_default[name]
         self._entity[:n] = snap["entity"]
         self._n = n

@@ -9,6 +9,7 @@ tests pin the behaviour, and pyproject pins esper below version 4.
 """
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -92,11 +93,35 @@ def create_entities(component_lists: Sequence[Sequence[Any]]) -> range:
     return ids
 
 
+def add_entities(ids: Sequence[int], component_lists: Sequence[Sequence[Any]]) -> None:
+    """Create entities with exactly these ids (none may exist yet) on the current esper world, at once.
+
+    What a loaded save needs: the same tables and index sets as
+    ``set_next_entity_id(e); esper.create_entity(*components)`` for each pair
+    in turn, with one set update per component type. The next created
+    entity's id is left alone (the caller sets it).
+    """
+    tables = [dict(zip(map(type, comps), comps, strict=False)) for comps in component_lists]
+    dict.update(esper._entities, zip(ids, tables, strict=True))
+    members: dict[type, list[int]] = {}
+    for entity, table in zip(ids, tables, strict=True):
+        for component_type in table:
+            members.setdefault(component_type, []).append(entity)
+    index = esper._components
+    for component_type, found in members.items():
+        comp_set = index.get(component_type)
+        if comp_set is None:
+            index[component_type] = set(found)
+        else:
+            set.update(comp_set, found)
+    esper.clear_cache()
+
+
 def delete_entities(entities: Sequence[int]) -> None:
     """Delete these existing entities from the current esper world at once (``immediate=True`` semantics)."""
     if not len(entities):
         return
-    kinds: set[type] = set().union(*map(esper._entities.pop, entities))
+    kinds: set[type] = set().union(*map(functools.partial(dict.pop, esper._entities), entities))
     index = esper._components
     for component_type in kinds:
         comp_set = index[component_type]
@@ -115,4 +140,6 @@ def existing() -> Callable[[int], bool]:
 
 def entity_count() -> int:
     """How many entities the current esper world holds (dead-but-not-yet-cleared ones excluded)."""
-    return len(esper._entities) - len(esper._dead_entities & esper._entities.keys())
+    table = esper._entities
+    dead = esper._dead_entities
+    return len(table) - (sum(1 for e in dead if e in table) if dead else 0)

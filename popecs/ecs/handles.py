@@ -1,18 +1,20 @@
 """Light esper components that read and write one entity's row of the columns.
 
-Every body entity carries one :class:`RowRef` shared by its
-:class:`Transform`, :class:`Velocity`, :class:`Acceleration`, :class:`Body`
-and :class:`Lifetime` handles. When rows move (a delete swaps the last row
-into the hole) the world updates the RowRef, so handles stay valid; when
-the entity is deleted the RowRef goes dead and any use raises
-:class:`~popecs.ecs.validate.DeadEntityError`.
+A handle (:class:`Transform`, :class:`Velocity`, :class:`Acceleration`,
+:class:`Body`, :class:`Lifetime`) holds a :class:`RowRef`: the entity id and
+the world's entity -> row table. When rows move (a flush fills holes from
+the tail) the world writes the table, so handles stay valid; when the
+entity is deleted its slot says -1 and any use raises
+:class:`~popecs.ecs.validate.DeadEntityError`. Handles are made when asked
+for (``world.body(e)``, ``esper.component_for_entity(e, Body)``), not at
+spawn (see :mod:`popecs.ecs.packed`).
 
 Game code reads like plain objects: ``esper.component_for_entity(e,
 Velocity).x = 3`` or ``world.body(e).velocity.x = 3``.
 """
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from collections.abc import Callable, Iterator
 
 import numpy as np
@@ -20,22 +22,35 @@ import numpy as np
 from popecs.ecs import validate as v
 from popecs.ecs.columns import Columns
 
+if TYPE_CHECKING:
+    from popecs.ecs.kinds import RowTable
+
 
 class RowRef:
-    """Where an entity's hot state lives: its columns and current row (-1 once deleted)."""
+    """Where an entity's hot state lives: its columns and, through the world's entity -> row table, its row.
 
-    __slots__ = ("entity", "row", "columns")
+    ``row`` is -1 once the entity was deleted (or the world reset or
+    reloaded: a new table), so a stale handle never reads another entity's row.
+    """
 
-    def __init__(self, entity: int, row: int, columns: Columns) -> None:
+    __slots__ = ("entity", "rows", "columns")
+
+    def __init__(self, entity: int, rows: RowTable, columns: Columns) -> None:
         self.entity = entity
-        self.row = row
+        self.rows = rows
         self.columns = columns
+
+    @property
+    def row(self) -> int:
+        """The entity's current row (-1: deleted)."""
+        return self.rows.row(self.entity)
 
     def live_row(self) -> int:
         """The current row, or DeadEntityError if the entity was deleted."""
-        if self.row < 0:
+        row = self.rows.row(self.entity)
+        if row < 0:
             raise v.DeadEntityError(f"entity {self.entity} was deleted; its handle can no longer be used")
-        return self.row
+        return row
 
 
 class Vec2View:

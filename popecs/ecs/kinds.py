@@ -104,6 +104,11 @@ class KindIndex:
         self._member: dict[type, np.ndarray] = {}
         self.builds = 0  # how many arrays were built (tests check that answers are cached)
 
+    def use_rows(self, rows: RowTable) -> None:
+        """Answer :meth:`rows_of` from this table from now on (the world made a fresh one) and drop the cache."""
+        self._row_table = rows
+        self._token = None
+
     def _check(self) -> bool:
         """Drop the cache if the component index changed since it was built; whether answers may be cached."""
         token = esper_internals.component_index_token()
@@ -122,7 +127,8 @@ class KindIndex:
         if found is None:
             self.builds += 1
             first = self._members(key[0])
-            ids = np.sort(np.fromiter(first, dtype=np.int64), kind="stable")
+            ids = np.sort(first if isinstance(first, np.ndarray) else np.fromiter(first, dtype=np.int64),
+                          kind="stable")
             for other in key[1:]:
                 ids = ids[self.has(other, ids)]
             found = _frozen(ids)

@@ -19,13 +19,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
-import esper
 import numpy as np
 
 from popecs.ecs.border import Border, WorldShape
 from popecs.ecs.components import COMPONENT_TYPES, component_from_dict, component_to_dict
 from popecs.ecs.esper_internals import next_entity_id, set_next_entity_id
-from popecs.ecs.handles import HANDLE_TYPES, RowRef
 from popecs.ecs.world import World, paused_gc
 
 MAGIC = b"POPECS\x00S"
@@ -49,15 +47,12 @@ def _document(world: World) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
 
 def _document_now(world: World) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     world.activate()
-    handle_types = set(HANDLE_TYPES)
     entities = []
-    for entity in world.entities():
+    for entity, found in world._components_of_all():  # packed bodies are read where they are, not unpacked
         comps: list[list[Any]] = []
         comp: Any
-        for comp in esper.components_for_entity(entity):
+        for comp in found:
             ctype = type(comp)
-            if ctype in handle_types:
-                continue
             if COMPONENT_TYPES.get(ctype.__name__) is not ctype:
                 raise StateError(f"entity {entity} has component {ctype.__module__}.{ctype.__qualname__}, "
                                  "which is not registered with @popecs.ecs.component, so it cannot be saved")
@@ -278,21 +273,7 @@ def _apply(world: World, parsed: _Parsed) -> None:
     """Make ``world`` hold exactly the parsed state."""
     doc = parsed.doc
     world.activate()
-    esper.clear_database()
-    world._refs.clear()
-    world._spawn_queue.clear()
-    world._delete_queue.clear()
-    world.columns.restore(parsed.cols)
-    world._index_rows()
-    for entity, comps in sorted(parsed.components):
-        set_next_entity_id(entity)
-        esper.create_entity(*comps)
-    rows = {e: r for r, e in enumerate(parsed.cols["entity"].tolist())}
-    for entity, row in rows.items():
-        ref = RowRef(entity, row, world.columns)
-        world._refs[entity] = ref
-        for handle_type in HANDLE_TYPES:
-            esper.add_component(entity, handle_type(ref))
+    world._replace_entities(parsed.cols, parsed.components)  # in bulk: bodies packed as spawn_many packs them
     set_next_entity_id(doc["next_entity"])
     world.forces = dict(parsed.forces)
     world.border, world.shape, world.rng = doc["_border"], doc["_shape"], doc["_rng"]

@@ -19,13 +19,11 @@ tests) never see each other's entities.
 """
 from __future__ import annotations
 
-import collections
 import contextlib
 import gc
 import itertools
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
-from operator import attrgetter
 from typing import TYPE_CHECKING, Any, TypeAlias
 
 import esper
@@ -37,6 +35,7 @@ from popecs.ecs.body import BodySpec
 from popecs.ecs.border import Border, WorldShape
 from popecs.ecs.columns import Columns, ColumnSpec
 from popecs.ecs.kinds import KindIndex, RowTable
+from popecs.ecs.packed import COMPONENTS, SIGNATURE, PackedBodies, real_members
 from popecs.ecs.handles import (
     HANDLE_TYPES,
     Acceleration,
@@ -112,6 +111,17 @@ def _merge_singles(queue: list[SpawnRequest]) -> Iterator[SpawnRequest]:
         yield merged() if len(run) > 1 else run[0]
 
 
+def _first(item: tuple[int, Any]) -> int:
+    return item[0]
+
+
+def _distinct(comps: tuple[Any, ...]) -> tuple[Any, ...]:
+    """A packed tuple's components as esper's table would hold them (the last of a repeated type wins)."""
+    if len(comps) < 2 or len({type(c) for c in comps}) == len(comps):
+        return comps
+    return tuple(dict(zip(map(type, comps), comps, strict=True)).values())
+
+
 def _count(count: Any) -> int:
     if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
         raise ValueError(f"count must be a whole number >= 0, got {count!r}")
@@ -148,8 +158,6 @@ def _first_bad(ok: Any) -> int:
     return int(np.flatnonzero(~np.asarray(ok).reshape(len(ok), -1).all(axis=1))[0])
 
 
-_ROW = attrgetter("row")
-_ENTITY = attrgetter("entity")
 _MAY_BE_INF = frozenset({"max_speed", "lifetime"})
 _COLUMN_CHECKS: dict[str, Callable[[np.ndarray], tuple[np.ndarray, str]]] = {
     "radius": lambda a: (a > 0, "> 0"),
@@ -175,19 +183,20 @@ class World:
         self.columns = Columns(capacity)
         self.columns.on_move = self._row_moved
         self._row_table = RowTable(capacity)
+        self._packed = PackedBodies(self.columns, self._row_table)
         #: cached "which entities / rows have component T" arrays (see :meth:`ids_with`, :meth:`rows_with`)
-        self.kinds = KindIndex(self._esper_members, self._row_table)
+        self.kinds = KindIndex(self._members, self._row_table)
         self.rng = np.random.default_rng(self.seed)
         self.time = 0.0
         self.step_count = 0
         self.forces: dict[str, Force] = {}
         self.resources: dict[str, Any] = {}
-        self._refs: dict[int, RowRef] = {}
         self._spawn_queue: list[SpawnRequest] = []
         self._delete_queue: dict[int, None] = {}
         self._state_hooks: dict[str, tuple[Any, Any]] = {}
         self.activate()
         esper.clear_database()
+        self._packed.install()
 
     # -- esper ----------------------------------------------------------------
     def activate(self) -> None:
@@ -209,14 +218,12 @@ class World:
         state hooks are told to forget their state (``put(None)``).
         """
         self.activate()
-        for ref in self._refs.values():
-            ref.row = -1
-        self._refs.clear()
-        self._row_table.clear()
         self._spawn_queue.clear()
         self._delete_queue.clear()
         self.columns.clear()
+        self._fresh_row_table()
         esper.clear_database()
+        self._packed.install()
         if seed is not None:
             self.seed = int(seed)
         self.rng = np.random.default_rng(self.seed)
@@ -308,7 +315,7 @@ class World:
         self.activate()
         if not esper.entity_exists(entity):
             raise KeyError(f"entity {entity} does not exist")
-        self._delete_entities([int(entity)])
+        self._delete_entities(np.array([entity], dtype=np.int64))
         self._delete_queue.pop(entity, None)
 
     def delete_later(self, entity: int) -> None:
@@ -342,9 +349,9 @@ class World:
         self.activate()
         deleted = 0
         if self._delete_queue:
-            queued = list(self._delete_queue)
+            queued = np.fromiter(self._delete_queue, dtype=np.int64, count=len(self._delete_queue))
             self._delete_queue.clear()
-            live = list(filter(esper_internals.existing(), queued))  # bounded by this step's deletes
+            live = queued[self._existing(queued)]
             self._delete_entities(live)
             deleted = len(live)
         spawned = 0
@@ -374,10 +381,8 @@ class World:
 
     # -- handles --------------------------------------------------------------
     def _ref(self, entity: int) -> RowRef:
-        ref = self._refs.get(entity)
-        if ref is None:
-            raise v.DeadEntityError(f"entity {entity} has no body (deleted, or spawned without one)")
-        return ref
+        self.row_of(entity)
+        return RowRef(int(entity), self._row_table, self.columns)
 
     def body(self, entity: int) -> Body:
         """The Body handle of ``entity``."""
@@ -454,15 +459,17 @@ class World:
 
     def component(self, entity: int, component_type: type) -> Any:
         """The ``component_type`` component of ``entity`` (KeyError naming both if absent)."""
-        self.activate()
-        comp = esper.try_component(entity, component_type)
+        comp = self.try_component(entity, component_type)
         if comp is None:
             raise KeyError(f"entity {entity} has no {component_type.__name__} component")
         return comp
 
     def try_component(self, entity: int, component_type: type) -> Any | None:
-        """The component, or None."""
+        """The component, or None (a packed body's is read from its row without unpacking it)."""
         self.activate()
+        row = self._packed.row_of(entity)
+        if row >= 0:
+            return self._packed.component(int(entity), row, component_type)
         return esper.try_component(entity, component_type)
 
     def query(self, *component_types: type) -> Iterator[tuple[int, Any]]:
@@ -494,52 +501,107 @@ class World:
 
     # -- internals ------------------------------------------------------------
     def _row_moved(self, entity: int, old_row: int, new_row: int) -> None:
-        self._refs[entity].row = new_row
         self._row_table.put(np.array([entity], dtype=np.int64), np.array([new_row]))
 
-    @staticmethod
-    def _esper_members(component_type: type) -> Any:
-        """The ids of the entities with ``component_type`` (the current esper world's index set)."""
+    def _members(self, component_type: type) -> np.ndarray:
+        """The ids of the entities with ``component_type``: esper's index set and the packed bodies."""
         found = esper_internals.entities_with(component_type)
-        return found if found is not None else ()
+        real = np.fromiter(real_members(found), dtype=np.int64) if found else np.empty(0, np.int64)
+        return np.concatenate([real, self._packed.ids(component_type)])
+
+    def _fresh_row_table(self) -> None:
+        """A new, empty entity -> row table; handles made before read -1 from the old one (they are dead)."""
+        self._row_table.clear()
+        self._row_table = RowTable(self.columns.raw("pos").shape[0])
+        self._packed.rows = self._row_table
+        self.kinds.use_rows(self._row_table)
 
     def _index_rows(self) -> None:
         """Make the entity -> row table match the columns again (after the columns were replaced wholesale)."""
-        self._row_table.clear()
+        self._fresh_row_table()
         self._row_table.put(self.columns.entity, np.arange(len(self.columns), dtype=np.int32))
+
+    def _replace_entities(self, snapshot: dict[str, np.ndarray], components: list[tuple[int, list[Any]]]) -> None:
+        """Make the world hold exactly these rows and entities (a save being loaded), in bulk.
+
+        The columns become ``snapshot``; each body's components are packed
+        at its row (as :meth:`spawn_many` packs them) and the other entities
+        go to esper in one call. ``components`` pairs each entity id with
+        its components; every id in ``snapshot["entity"]`` must be among them.
+        """
+        self.activate()
+        self._spawn_queue.clear()
+        self._delete_queue.clear()
+        self.columns.clear()
+        esper.clear_database()
+        self.columns.restore(snapshot)
+        self._index_rows()
+        self._packed.install()
+        by_id = dict(components)
+        bodies = self.columns.entity.copy()
+        body_comps = list(map(by_id.pop, bodies.tolist()))
+        if len(bodies):
+            self._packed.pack(bodies, np.arange(len(bodies), dtype=np.intp), body_comps)
+        others = sorted(by_id.items(), key=_first)
+        esper_internals.add_entities([e for e, _ in others], [c for _, c in others])
+
+    def _existing(self, entities: np.ndarray) -> np.ndarray:
+        """Which of ``entities`` exist (like ``esper.entity_exists``), packed bodies decided in bulk."""
+        rows = self._row_table.lookup(entities)
+        has_row = rows >= 0
+        packed = np.zeros(len(entities), dtype=bool)
+        packed[has_row] = self.columns.private(SIGNATURE)[rows[has_row]] >= 0
+        if esper._dead_entities:
+            packed &= ~np.isin(entities, np.fromiter(esper._dead_entities, dtype=np.int64))
+        rest = np.flatnonzero(~packed)
+        if len(rest):  # entities without a body, or unpacked ones: esper's own look-up, bounded by them
+            exists = esper.entity_exists
+            packed[rest] = np.fromiter(map(exists, entities[rest].tolist()), dtype=bool, count=len(rest))
+        return packed
+
+    def _components_of_all(self) -> list[tuple[int, tuple[Any, ...]]]:
+        """Every live entity's components (handles left out), by ascending id, without unpacking any body."""
+        self.activate()
+        table = esper._entities
+        handles = set(HANDLE_TYPES)
+        found = [(e, tuple(c for t, c in dict.items(comps) if t not in handles)) for e, comps in dict.items(table)]
+        sig = self.columns.private(SIGNATURE)
+        rows = np.flatnonzero(sig >= 0)
+        comps = self.columns.private(COMPONENTS)[rows].tolist()
+        found.extend(zip(self.columns.entity[rows].tolist(), map(_distinct, comps), strict=True))
+        found.sort(key=_first)
+        return found
 
     def _create(self, count: int, component_lists: list[Any], values: dict[str, Any] | None) -> np.ndarray:
         """Make ``count`` entities with these components and (unless ``values`` is None) rows."""
         self.activate()
         start = esper_internals.next_entity_id()
         entities = np.arange(start, start + count, dtype=np.int64)
-        if values is not None:
-            ids = range(start, start + count)
-            columns = self.columns
-            rows = columns.append_many(entities, values)
-            self._row_table.put(entities, rows)
-            refs = list(map(RowRef, ids, rows.tolist(), itertools.repeat(columns, count)))
-            handles = zip(*(map(handle_type, refs) for handle_type in HANDLE_TYPES), strict=False)
-            component_lists = [(*comps, *hs) for comps, hs in zip(component_lists, handles, strict=False)]
-            self._refs.update(zip(ids, refs, strict=False))
-        esper_internals.create_entities(component_lists)
+        if values is None:
+            esper_internals.create_entities(component_lists)
+            return entities
+        rows = self.columns.append_many(entities, values)
+        self._row_table.put(entities, rows)
+        self._packed.install()
+        self._packed.pack(entities, rows, component_lists)  # no esper objects per body: see popecs.ecs.packed
+        esper_internals.set_next_entity_id(start + count)
         return entities
 
-    def _delete_entities(self, entities: list[int]) -> None:
-        """Delete these live entities at once: their rows compacted away, their handles dead."""
-        refs = self._refs
-        gone = list(map(refs.pop, filter(refs.__contains__, entities)))
-        if gone:
-            rows = np.fromiter(map(_ROW, gone), dtype=np.intp, count=len(gone))
-            for ref in gone:
-                ref.row = -1
-            moved, new_rows = self.columns.remove_many(rows)
-            self._row_table.drop(np.fromiter(map(_ENTITY, gone), dtype=np.int64, count=len(gone)))
+    def _delete_entities(self, entities: np.ndarray) -> None:
+        """Delete these live entities at once: their rows compacted away (their handles dead), esper told in bulk."""
+        rows = self._row_table.lookup(entities)
+        with_row = rows >= 0
+        body_rows = rows[with_row]
+        signature = self.columns.private(SIGNATURE)[body_rows]
+        self._packed.forget(signature)
+        unpacked = np.ones(len(entities), dtype=bool)
+        unpacked[np.flatnonzero(with_row)[signature >= 0]] = False
+        if len(body_rows):
+            moved, new_rows = self.columns.remove_many(body_rows)
+            self._row_table.drop(entities[with_row])
             self._row_table.put(moved, new_rows)
-            # bounded by the number of deletes: the moved rows' handles learn their new rows
-            collections.deque(map(setattr, map(refs.__getitem__, moved.tolist()), itertools.repeat("row"),
-                                  new_rows.tolist()), maxlen=0)
-        esper_internals.delete_entities(entities)
+        esper_internals.delete_entities(entities[unpacked].tolist())  # bounded by the entities esper holds itself
+        esper.clear_cache()
 
     def _bulk_values(self, count: int, spec: BodySpec | None, positions: Any, velocities: Any,
                      columns: dict[str, Any] | None) -> dict[str, Any] | None:

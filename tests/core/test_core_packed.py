@@ -1,0 +1,148 @@
+"""Packed bodies: no per-entity esper objects at spawn or delete, and every esper / World API answers as before."""
+from __future__ import annotations
+
+import dataclasses
+
+import esper
+import numpy as np
+import pytest
+
+from popecs.ecs import Body, BodySpec, DeadEntityError, Health, Name, Transform, Velocity, World, tag
+from popecs.ecs.handles import HANDLE_TYPES
+from popecs.ecs.persist import dumps, loads, state_digest
+
+Ball = tag("Ball")
+Mark = tag("Mark")
+
+
+@pytest.fixture()
+def world():
+    w = World(seed=5)
+    yield w
+    w.close()
+
+
+def _bulk(world: World, n: int = 30) -> np.ndarray:
+    pos = np.column_stack([np.arange(n, dtype=float), np.zeros(n)])
+    return world.spawn_many(n, lambda: (Name("b"), Ball(), Health(value=2)), body=BodySpec(), positions=pos)
+
+
+def _reference(n: int = 30) -> dict:
+    """What esper held for the same entities before bodies were packed: built by esper.create_entity."""
+    esper.switch_world("packed-reference")
+    esper.clear_database()
+    for _ in range(n):
+        esper.create_entity(Name("b"), Ball(), Health(value=2), *(t(None) for t in HANDLE_TYPES))
+    ref = {
+        "entities": sorted(esper.get_entities()),
+        "balls": sorted(e for e, _ in esper.get_component(Ball)),
+        "bodies": sorted(e for e, _ in esper.get_component(Body)),
+        "pairs": sorted(e for e, _ in esper.get_components(Ball, Transform)),
+        "types": [type(c).__name__ for c in esper.components_for_entity(1)],
+    }
+    esper.switch_world("default")
+    esper.delete_world("packed-reference")
+    return ref
+
+
+def test_spawned_bodies_hold_no_per_entity_esper_objects(world):
+    ids = _bulk(world, 1000)
+    world.activate()
+    assert dict.__len__(esper._entities) == 0  # no table per body ...
+    assert set.__len__(esper._components[Ball]) == 0  # ... and no id in a real index set
+    assert len(esper._entities) == 1000 and len(esper._components[Ball]) == 1000
+    world.delete_rows_later(np.arange(0, 1000, 2))
+    world.spawn_many_later(100, lambda: (Name("c"), Ball()), body=BodySpec())
+    world.flush()
+    assert dict.__len__(esper._entities) == 0 and world.entity_count() == 600
+    assert world.ids_with(Ball).tolist() == [*ids[1::2].tolist(), *range(1001, 1101)]
+
+
+def test_esper_answers_as_it_did_with_one_table_per_body(world):
+    ref = _reference()
+    ids = _bulk(world)
+    world.activate()
+    assert sorted(esper.get_entities()) == ref["entities"] == ids.tolist()
+    assert sorted(e for e, _ in esper.get_component(Ball)) == ref["balls"]
+    assert sorted(e for e, _ in esper.get_component(Body)) == ref["bodies"]
+    assert sorted(e for e, _ in esper.get_components(Ball, Transform)) == ref["pairs"]
+    assert [type(c).__name__ for c in esper.components_for_entity(1)] == ref["types"]
+    e = int(ids[3])
+    assert esper.entity_exists(e) and esper.has_component(e, Velocity) and esper.has_component(e, Ball)
+    assert not esper.has_component(e, Mark) and esper.try_component(e, Mark) is None
+    assert esper.component_for_entity(e, Transform).position == (3.0, 0.0)
+    esper.component_for_entity(e, Velocity).x = 2.5  # a handle made on demand writes the row
+    assert world.columns.vel[world.row_of(e), 0] == 2.5
+    assert world.component(e, Health).value == 2 and world.component(e, Health) is esper.component_for_entity(e, Health)
+    assert dict.__len__(esper._entities) == 0  # reading never unpacked anything
+    assert sorted(e for e, _ in world.query(Ball, Body)) == ids.tolist()
+
+
+def test_changing_a_packed_entity_through_esper_unpacks_it_for_good(world):
+    ids = _bulk(world)
+    world.activate()
+    a, b, c = (int(ids[k]) for k in (2, 5, 9))
+    esper.add_component(a, Mark())
+    health = esper.remove_component(b, Health)
+    esper.component_for_entity(c, Name).value = "renamed"  # a component's own field: stays packed
+    assert dict.__len__(esper._entities) == 2
+    assert esper.has_component(a, Mark) and world.ids_with(Mark).tolist() == [a]
+    assert health.value == 2 and not esper.has_component(b, Health)
+    assert b not in world.ids_with(Health).tolist() and len(world.ids_with(Health)) == len(ids) - 1
+    assert world.component(c, Name).value == "renamed"
+    assert sorted(e for e, _ in esper.get_component(Ball)) == ids.tolist()
+    assert [type(x).__name__ for x in esper.components_for_entity(a)][-1] == "Mark"
+    world.delete_many_later([a, b, int(ids[0])])  # unpacked and packed ones in one flush
+    world.flush()
+    assert not any(map(esper.entity_exists, (a, b, int(ids[0]))))
+    assert len(world.ids_with(Ball)) == len(ids) - 3 and dict.__len__(esper._entities) == 0
+    assert Mark not in esper._components  # like esper: an emptied index set goes
+
+
+def test_handles_follow_rows_and_die_with_their_entity_or_a_reset(world):
+    ids = _bulk(world)
+    handles = {int(e): world.body(e) for e in ids}
+    world.delete_rows_later(np.array([0, 1, 2, 28]))
+    world.flush()
+    for e, h in handles.items():
+        if world.exists(e):
+            assert h.row == world.row_of(e) and h.position == tuple(world.columns.pos[h.row])
+        else:
+            assert not h.alive
+            with pytest.raises(DeadEntityError):
+                _ = h.radius
+    world.reset()
+    fresh = _bulk(world)  # the same ids again: the old handles stay dead
+    assert fresh.tolist() == ids.tolist() and not any(h.alive for h in handles.values())
+
+
+def test_save_and_load_of_packed_and_unpacked_entities(world):
+    ids = _bulk(world, 50)
+    world.spawn(Name("no body"))
+    world.activate()
+    esper.add_component(int(ids[7]), Mark())  # one unpacked body
+    data, digest = dumps(world), state_digest(world)
+    other = World(name="packed-load")
+    try:
+        loads(other, data)
+        assert state_digest(other) == digest
+        other.activate()
+        assert other.ids_with(Mark).tolist() == [int(ids[7])]
+        assert sorted(other.entities()) == sorted(world.entities())
+        other.activate()
+        assert dict.__len__(esper._entities) == 1  # the body-less entity; the bodies were loaded packed
+        for name, column in world.columns.snapshot().items():
+            np.testing.assert_array_equal(other.columns.snapshot()[name], column)
+    finally:
+        other.close()
+
+
+def test_spawn_many_with_mixed_component_types_per_entity(world):
+    kinds = [(Name("a"),), (Name("b"), Ball()), (), (Ball(), Name("c"), Ball())]
+    ids = world.spawn_many(4, [list(k) for k in kinds], body=BodySpec())
+    world.activate()
+    assert world.ids_with(Ball).tolist() == [int(ids[1]), int(ids[3])]
+    assert world.ids_with(Name).tolist() == [int(ids[0]), int(ids[1]), int(ids[3])]
+    assert [type(c).__name__ for c in esper.components_for_entity(int(ids[3]))][:2] == ["Ball", "Name"]
+    assert esper.component_for_entity(int(ids[3]), Ball) is kinds[3][2]  # the last of a type wins, as in esper
+    assert dataclasses.asdict(world.component(int(ids[1]), Name)) == {"value": "b"}
