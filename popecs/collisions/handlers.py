@@ -308,6 +308,27 @@ class ContactTracker:
         self.active = sorted_keys
         return order[~was], order[was], exited
 
+    def classify(self, entity: np.ndarray, ci: np.ndarray, cj: np.ndarray, overlapping: np.ndarray,
+                 depth: np.ndarray, skin: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """One step's contacts (rows ``ci``, ``cj``; ``entity`` the columns' ids) sorted into enter / stay / exit.
+
+        A contact touches when it overlaps, or when its pair touched last
+        step and its gap is under ``skin`` (the hysteresis that keeps a
+        resting pair from flickering). Returns (keys, entered, stayed,
+        exited): every contact's pair key, the indices of the touching
+        contacts that are new and that were touching already (each in key
+        order), and the keys of the pairs that stopped touching; the touching
+        keys become the active set. One compiled pass
+        (:func:`~popecs.collisions._dispatch_kernels.classify_contacts`);
+        :func:`classify_reference` is the same in numpy.
+        """
+        from popecs.collisions._dispatch_kernels import classify_contacts
+
+        keys, entered, stayed, exited, touching = classify_contacts(
+            entity, ci, cj, overlapping, depth, float(skin), self.active)
+        self.active = touching
+        return keys, entered, stayed, exited
+
     def forget(self, keys: np.ndarray) -> None:
         """Drop ``keys`` from the active set (their enter will fire again)."""
         if len(keys):
@@ -321,6 +342,20 @@ class ContactTracker:
     def is_active(self, keys: np.ndarray) -> np.ndarray:
         """Which of ``keys`` were touching last step."""
         return _in_sorted(keys, self.active)
+
+
+def classify_reference(tracker: ContactTracker, entity: np.ndarray, ci: np.ndarray, cj: np.ndarray,
+                       overlapping: np.ndarray, depth: np.ndarray, skin: float
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`ContactTracker.classify` in whole-array numpy (the reference the compiled pass is tested against)."""
+    keys = pair_keys(entity[ci], entity[cj])
+    # touching: overlapping, or within the skin of a pair that touched last step (only those few are looked up)
+    near = np.flatnonzero(~overlapping & (depth > -skin))
+    touching = overlapping.copy()
+    touching[near[tracker.is_active(keys[near])]] = True
+    idx = np.flatnonzero(touching)
+    entered, stayed, exited = tracker.update(keys[idx])
+    return keys, idx[entered], idx[stayed], exited
 
 
 def _in_sorted(values: np.ndarray, sorted_set: np.ndarray) -> np.ndarray:

@@ -29,9 +29,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from popecs.collisions._dispatch_kernels import orient_contacts
 from popecs.collisions.broadphase import SweepBroadphase
 from popecs.collisions.handlers import (AnyHandler, CollisionHandlerError, ContactEvents, ContactTracker,
-                                        HandlerOrDecorator, HandlerRegistry, Phase, Rule, _name, pair_keys)
+                                        HandlerOrDecorator, HandlerRegistry, Phase, Rule, _name)
 from popecs.collisions.narrowphase import Contacts, circle_contacts
 from popecs.collisions.response import resolve
 from popecs.collisions.walls import Wall, WallHits, Walls
@@ -255,22 +256,17 @@ class CollisionSystem(System):
         world, stats = self.world, self.stats
         world.activate()
         entity = world.columns.entity
-        ei, ej = entity[contacts.i], entity[contacts.j]
-        keys = pair_keys(ei, ej)
-        # touching: overlapping, or within the skin of a pair that touched last step (only those few are looked up)
-        near = np.flatnonzero(~overlapping & (contacts.depth > -self.skin))
-        touching = overlapping.copy()
-        touching[near[self.tracker.is_active(keys[near])]] = True
-        idx = np.flatnonzero(touching)
-        stats.contacts = len(idx)
-        entered, stayed, exited = self.tracker.update(keys[idx])
-        entered, stayed = idx[entered], idx[stayed]
+        ci, cj = contacts.i.astype(np.intp, copy=False), contacts.j.astype(np.intp, copy=False)
+        keys, entered, stayed, exited = self.tracker.classify(
+            entity, ci, cj, np.ascontiguousarray(overlapping, dtype=np.bool_),
+            np.ascontiguousarray(contacts.depth, dtype=np.float64), self.skin)
+        stats.contacts = len(entered) + len(stayed)
         stats.enters, stats.stays, stats.exits = len(entered), len(stayed), len(exited)
         phases = {p: self._registry.for_phase(p) for p in ("exit", "enter", "stay")}
         bodies: dict[str, _PairTable] = {}
         for phase, at in (("enter", entered), ("stay", stayed)):
             if any(not _is_wall_rule(r) for r in phases[phase]) and len(at):
-                bodies[phase] = _contact_table(phase, contacts, ei, ej, keys, at)
+                bodies[phase] = _oriented_table(phase, entity, ci, cj, contacts, keys, at)
         if any(not _is_wall_rule(r) for r in phases["exit"]) and len(exited):
             bodies["exit"] = self._exit_table(exited)
         walls = self._wall_tables() if self._registry.uses_walls else {}
@@ -462,6 +458,15 @@ def _contact_table(phase: str, contacts: Contacts, ei: np.ndarray, ej: np.ndarra
     return _PairTable(phase, a, b, ri, rj, normal, depth, keys[at])
 
 
+def _oriented_table(phase: str, entity: np.ndarray, ci: np.ndarray, cj: np.ndarray, contacts: Contacts,
+                    keys: np.ndarray, at: np.ndarray) -> _PairTable:
+    """:func:`_contact_table` in one compiled pass (the numpy form stays as its tested reference)."""
+    lo, hi, row_lo, row_hi, normal, depth, key = orient_contacts(
+        entity, ci, cj, np.ascontiguousarray(contacts.normal, dtype=np.float64),
+        np.ascontiguousarray(contacts.depth, dtype=np.float64), keys, at)
+    return _PairTable(phase, lo, hi, row_lo, row_hi, normal, depth, key)
+
+
 def _is_wall_rule(rule: Rule) -> bool:
     return rule.type_a is Wall or rule.type_b is Wall
 
@@ -474,6 +479,8 @@ def _match(kinds: KindIndex, rule: Rule, table: _PairTable) -> tuple[np.ndarray,
             return np.ones(len(chosen), dtype=bool), chosen
         chosen = np.flatnonzero(kinds.has(rule.type_b, table.lo))
         return np.zeros(len(chosen), dtype=bool), chosen
+    if kinds.every_body(rule.type_a) and kinds.every_body(rule.type_b):  # e.g. Ball with Ball among Balls only
+        return np.ones(len(table.key), dtype=bool), np.arange(len(table.key))
     forward = kinds.has(rule.type_a, table.lo) & kinds.has(rule.type_b, table.hi)
     if rule.type_a is rule.type_b or forward.all():  # a same-kind pair is always forward when it matches
         chosen = np.flatnonzero(forward)

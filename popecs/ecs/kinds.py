@@ -88,16 +88,15 @@ class KindIndex:
     arrays built from it are dropped together whenever the component index
     changes (see :func:`popecs.ecs.esper_internals.component_index_token`)
     and built again on the next question. ``rows`` is the world's
-    :class:`RowTable` and ``entity_column()`` the columns' live ``entity``
-    slice. Memory per type asked about: the id and row arrays, and (for
+    :class:`RowTable` and ``body_count()`` the number of rows. Memory per type asked about: the id and row arrays, and (for
     :meth:`has`) one byte per entity id.
     """
 
     def __init__(self, members: MemberSource | None = None, rows: RowTable | None = None,
-                 entity_column: Callable[[], np.ndarray] | None = None) -> None:
+                 body_count: Callable[[], int] | None = None) -> None:
         self._members = members or _esper_members
         self._row_table = rows
-        self._entity_column = entity_column
+        self._body_count = body_count
         self._token: object | None = None
         self._ids: dict[tuple[type, ...], np.ndarray] = {}
         self._body_rows: dict[tuple[type, ...], np.ndarray] = {}
@@ -172,6 +171,12 @@ class KindIndex:
             if cacheable:
                 self._body_rows[key] = found
         return found
+
+    def every_body(self, component_type: type) -> bool:
+        """Whether every body (every row) has ``component_type`` (then a body's membership needs no look-up)."""
+        if self._body_count is None:
+            return False
+        return len(self.rows_with(component_type)) == self._body_count()
 
     def rows_of(self, entities: Any) -> np.ndarray:
         """The rows of ``entities`` (intp), -1 for one with no row."""

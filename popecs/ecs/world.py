@@ -185,7 +185,7 @@ class World:
         self._row_table = RowTable(capacity)
         self._packed = PackedBodies(self.columns, self._row_table)
         #: cached "which entities / rows have component T" arrays (see :meth:`ids_with`, :meth:`rows_with`)
-        self.kinds = KindIndex(self._members, self._row_table)
+        self.kinds = KindIndex(self._members, self._row_table, self.columns.__len__)
         self.rng = np.random.default_rng(self.seed)
         self.time = 0.0
         self.step_count = 0

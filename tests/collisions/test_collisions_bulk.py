@@ -5,6 +5,9 @@ import numpy as np
 import pytest
 
 from popecs.collisions import CollisionHandlerError, ContactEvents
+from popecs.collisions.handlers import ContactTracker, classify_reference, pair_keys
+from popecs.collisions.narrowphase import Contacts
+from popecs.collisions.system import _contact_table, _oriented_table
 from popecs.ecs import BodySpec, Player, tag
 from popecs.physics import Gravity
 
@@ -189,3 +192,71 @@ def test_kind_index_answers_membership_and_rows_without_python_loops(make_sim):
     sim.world.delete(ids[0])  # the last row moves into row 0: the rows follow
     assert sim.world.rows_of(query, missing=-1).tolist() == [-1, *range(1, 9), 0, -1]
     assert not index.has(Rock, query[:1]).any()
+
+
+def _random_contacts(seed: int, n_rows: int = 400, m: int = 900, skin: float = 0.05):
+    """A shuffled entity column, unique contact pairs with depths around 0, and an active set half from them."""
+    rng = np.random.default_rng(seed)
+    entity = rng.permutation(np.arange(1, 3 * n_rows))[:n_rows].astype(np.int64)
+    pairs = {tuple(sorted(p)) for p in rng.integers(0, n_rows, (3 * m, 2)).tolist() if p[0] != p[1]}
+    chosen = np.array(sorted(pairs), dtype=np.intp)[rng.permutation(len(pairs))[:m]]
+    ci, cj = chosen[:, 0].copy(), chosen[:, 1].copy()
+    depth = rng.uniform(-2 * skin, skin, m)
+    overlapping = depth > 0
+    keys = pair_keys(entity[ci], entity[cj])
+    stale = (rng.integers(1, 1000, 50).astype(np.int64) << 32) | rng.integers(1000, 2000, 50)
+    active = np.unique(np.concatenate([keys[rng.random(m) < 0.5], stale]))
+    angle = rng.uniform(0, 2 * np.pi, m)
+    normal = np.column_stack([np.cos(angle), np.sin(angle)])
+    normal[:5] = [[0.0, 1.0], [1.0, 0.0], [0.0, -1.0], [-0.0, 0.5], [0.5, 0.0]]  # zeros: -0.0 must match too
+    return entity, ci, cj, overlapping, depth, skin, active, normal
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_compiled_classify_matches_the_numpy_reference(seed):
+    entity, ci, cj, overlapping, depth, skin, active, _ = _random_contacts(seed)
+    fast, ref = ContactTracker(), ContactTracker()
+    fast.active, ref.active = active.copy(), active.copy()
+    got = fast.classify(entity, ci, cj, overlapping, depth, skin)
+    want = classify_reference(ref, entity, ci, cj, overlapping, depth, skin)
+    for name, g, w in zip(("keys", "entered", "stayed", "exited"), got, want, strict=True):
+        assert g.dtype == w.dtype or name in ("entered", "stayed"), name
+        np.testing.assert_array_equal(g, w, err_msg=name)
+    np.testing.assert_array_equal(fast.active, ref.active)
+    assert len(got[1]) and len(got[2]) and len(got[3])  # the case exercises every phase
+    got2 = fast.classify(entity, ci, cj, overlapping, depth, skin)  # and a second step from there
+    want2 = classify_reference(ref, entity, ci, cj, overlapping, depth, skin)
+    for g, w in zip(got2, want2, strict=True):
+        np.testing.assert_array_equal(g, w)
+
+
+def test_compiled_contact_table_matches_the_numpy_reference():
+    entity, ci, cj, overlapping, depth, skin, active, normal = _random_contacts(7)
+    contacts = Contacts(ci, cj, normal, depth)
+    keys = pair_keys(entity[ci], entity[cj])
+    at = np.flatnonzero(overlapping)[::2]
+    fast = _oriented_table("stay", entity, ci, cj, contacts, keys, at)
+    ref = _contact_table("stay", contacts, entity[ci], entity[cj], keys, at)
+    for name in ("lo", "hi", "row_lo", "row_hi", "normal", "depth", "key"):
+        g, w = getattr(fast, name), getattr(ref, name)
+        np.testing.assert_array_equal(g, w, err_msg=name)
+        if g.dtype.kind == "f":
+            np.testing.assert_array_equal(np.signbit(g), np.signbit(w), err_msg=name)
+    assert (fast.lo < fast.hi).all()
+
+
+def test_same_kind_rule_takes_only_its_kind_when_not_every_body_has_it(make_sim):
+    sim = make_sim()
+    world = sim.world
+    ids = [world.spawn(Ball(), body=BodySpec(position=(0.6 * k, 0), radius=0.5)) for k in range(6)]
+    log = BulkLog()
+    sim.collisions.on(Ball, Ball, log, phase="stay", bulk=True)
+    sim.step(2)
+    assert {s[2:4] for s in log.seen} == {(ids[k], ids[k + 1]) for k in range(5)}  # every body a Ball: fast path
+    assert world.kinds.every_body(Ball)
+    rock = world.spawn(Rock(), body=BodySpec(position=(0.6 * 2, 0.3), radius=0.5))  # one body that is not a Ball
+    log.seen.clear()
+    sim.step(2)
+    assert not world.kinds.every_body(Ball)
+    assert log.seen and all(rock not in s[2:4] for s in log.seen)
+    assert {s[2:4] for s in log.seen} >= {(ids[k], ids[k + 1]) for k in range(5)}
