@@ -88,8 +88,9 @@ class KindIndex:
     arrays built from it are dropped together whenever the component index
     changes (see :func:`popecs.ecs.esper_internals.component_index_token`)
     and built again on the next question. ``rows`` is the world's
-    :class:`RowTable` and ``body_count()`` the number of rows. Memory per type asked about: the id and row arrays, and (for
-    :meth:`has`) one byte per entity id.
+    :class:`RowTable` and ``body_count()`` the number of rows. Memory per
+    type asked about: the id and row arrays, and (for :meth:`has`) one byte
+    per entity id.
     """
 
     def __init__(self, members: MemberSource | None = None, rows: RowTable | None = None,

@@ -231,7 +231,7 @@ def test_compiled_classify_matches_the_numpy_reference(seed):
 
 
 def test_compiled_contact_table_matches_the_numpy_reference():
-    entity, ci, cj, overlapping, depth, skin, active, normal = _random_contacts(7)
+    entity, ci, cj, overlapping, depth, _skin, _active, normal = _random_contacts(7)
     contacts = Contacts(ci, cj, normal, depth)
     keys = pair_keys(entity[ci], entity[cj])
     at = np.flatnonzero(overlapping)[::2]
