@@ -178,3 +178,59 @@ def test_forged_saves_with_valid_checksums_are_refused_whole(what):
         loads(other.world, data, game="test", where="forged.sav")
     assert state_digest(other.world) == before and len(other.world.columns) == rows
     other.run_steps(5)
+
+
+def _big_world(name: str, n: int = 3000) -> World:
+    """A few thousand bodies of mixed components (one changed through esper), some entities without a body."""
+    import esper
+
+    from popecs.ecs import BodySpec, Name
+
+    world = World(name=name, seed=9, border=Border.sized(400, 12))
+    rng = np.random.default_rng(4)
+    pos = np.column_stack([rng.uniform(1, 399, n), rng.uniform(1, 11, n)])
+    world.spawn_many(n, lambda: (Ball(), Health(value=2)), body=BodySpec(bounciness=0.7), positions=pos,
+                     velocities=rng.normal(size=(n, 2)), columns={"radius": rng.uniform(0.2, 0.6, n)})
+    world.spawn_many(10, lambda: (Name("scenery"),))
+    world.spawn(Score(value=12), Counters({"hoops": 3}), body=dict(position=(2, 1)))
+    world.delete_rows_later(rng.choice(n, 200, replace=False))  # holes filled from the tail: ids out of row order
+    world.flush()
+    world.activate()
+    esper.add_component(int(world.columns.entity[5]), Score(value=1))  # a body changed through esper
+    return world
+
+
+def _components_by_entity(world: World) -> dict:
+    import dataclasses
+
+    return {e: sorted((type(c).__name__, dataclasses.asdict(c)) for c in comps)
+            for e, comps in world._components_of_all()}
+
+
+def test_a_save_of_thousands_of_bodies_loads_in_bulk_to_the_same_state():
+    import esper
+
+    saved = _big_world("persist-big")
+    data, digest = dumps(saved), state_digest(saved)
+    expected_cols, expected_comps = saved.columns.snapshot(), _components_by_entity(saved)
+    expected_ids = saved.entities()
+    other = World(name="persist-big-load", seed=1, border=Border.sized(400, 12))
+    stale = other.body(other.spawn(body=dict(position=(1, 1))))
+    loads(other, data)
+    assert state_digest(other) == digest
+    assert other.entities() == expected_ids
+    got = other.columns.snapshot()
+    assert got.keys() == expected_cols.keys()
+    for name, column in expected_cols.items():
+        np.testing.assert_array_equal(got[name], column, err_msg=name)
+    assert _components_by_entity(other) == expected_comps
+    for e in other.columns.entity[::97].tolist():  # handles onto the loaded rows
+        assert other.body(e).row == other.row_of(e)
+        assert tuple(other.transform(e).position) == tuple(got["pos"][other.row_of(e)])
+    assert not stale.alive  # a handle from before the load is dead, not reading someone else's row
+    other.activate()
+    assert dict.__len__(esper._entities) == 10  # only the body-less entities got esper tables: bodies are packed
+    assert other.ids_with(Score).tolist() == saved.ids_with(Score).tolist()
+    assert int(saved.columns.entity[5]) in other.ids_with(Score).tolist()
+    saved.close()
+    other.close()
