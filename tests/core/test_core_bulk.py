@@ -240,3 +240,60 @@ def test_queued_one_entity_spawns_flush_to_what_immediate_spawns_make():
         assert np.array_equal(snap_a[name], snap_b[name]), name
     assert comps_a == comps_b and digest_a == digest_b
     assert made_a == made_b == [4, 11, 18, 25]
+
+
+def _by_value(world: World) -> dict:
+    return {e: [(type(c).__name__, dataclasses.asdict(c)) for c in comps] for e, comps in world._components_of_all()}
+
+
+def test_deferred_bulk_forms_and_one_entity_forms_agree_flush_after_flush():
+    """spawn_many_later / delete_rows_later / delete_many_later against spawn_later / delete_later, step by step."""
+    one, bulk = World(name="agree-one", seed=3), World(name="agree-bulk", seed=3)
+    rng = np.random.default_rng(11)
+    spec = BodySpec(bounciness=0.6, max_speed=7.0)
+    for step in range(6):
+        n = len(one.columns)
+        k_spawn = int(rng.integers(1, 40))
+        pos, vel = rng.uniform(-9, 9, (k_spawn, 2)), rng.uniform(-1, 1, (k_spawn, 2))
+        radii = rng.uniform(0.2, 0.7, k_spawn)
+        doomed_rows = rng.choice(n, min(n, int(rng.integers(0, 15))), replace=False) if n else np.zeros(0, int)
+        doomed_ids = one.columns.entity[doomed_rows].tolist()
+        for e in doomed_ids:
+            one.delete_later(e)
+        half = len(doomed_rows) // 2
+        bulk.delete_rows_later(bulk.rows_of(doomed_ids[:half]))
+        bulk.delete_many_later(doomed_ids[half:])
+        for p, v, r in zip(pos, vel, radii, strict=True):
+            one.spawn_later(Name(f"s{step}"), Ball(), body=dataclasses.replace(
+                spec, position=tuple(p), velocity=tuple(v), radius=float(r)))
+        bulk.spawn_many_later(k_spawn, lambda step=step: (Name(f"s{step}"), Ball()), body=spec, positions=pos,
+                              velocities=vel, columns={"radius": radii})
+        assert one.flush() == bulk.flush() == (len(doomed_ids), k_spawn)
+        if step == 2:  # an entity changed through esper (unpacked) takes part in the later flushes too
+            for w in (one, bulk):
+                w.activate()
+                esper.add_component(int(w.columns.entity[0]), Health(value=9))
+        snap_one, snap_bulk = one.columns.snapshot(), bulk.columns.snapshot()
+        for name in snap_one:
+            np.testing.assert_array_equal(snap_bulk[name], snap_one[name], err_msg=f"step {step}: {name}")
+        assert one.entities() == bulk.entities()
+        assert _by_value(one) == _by_value(bulk)
+        assert state_digest(one) == state_digest(bulk)
+        for e in bulk.columns.entity[::7].tolist():
+            assert bulk.row_of(e) == one.row_of(e) and bulk.body(e).radius == one.body(e).radius
+    one.close()
+    bulk.close()
+
+
+def test_spawn_many_and_spawn_make_the_same_rows_ids_and_kinds_index():
+    one, many = World(name="idx-one"), World(name="idx-many")
+    for k in range(25):
+        one.spawn(Name("n"), *((Ball(),) if k % 2 else ()), body=BodySpec(position=(k, 0)))
+    many.spawn_many(25, [(Name("n"), *((Ball(),) if k % 2 else ())) for k in range(25)], body=BodySpec(),
+                    positions=np.column_stack([np.arange(25.0), np.zeros(25)]))
+    for T in (Ball, Name):
+        assert one.ids_with(T).tolist() == many.ids_with(T).tolist()
+        assert one.rows_with(T).tolist() == many.rows_with(T).tolist()
+    assert _by_value(one) == _by_value(many) and state_digest(one) == state_digest(many)
+    one.close()
+    many.close()
