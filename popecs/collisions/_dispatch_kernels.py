@@ -15,18 +15,8 @@ from popecs.accel import kernel
 
 
 @kernel
-def classify_contacts(entity: np.ndarray, ci: np.ndarray, cj: np.ndarray, overlapping: np.ndarray,
-                      depth: np.ndarray, skin: float, active: np.ndarray
-                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover
-    """(keys, entered, stayed, exited, touching) for one step's contacts against last step's ``active`` keys.
-
-    ``keys[k]`` is contact k's pair key ((low id << 32) | high id). A contact
-    touches when it overlaps, or when it touched last step (its key is in
-    the sorted ``active``) and its gap is under ``skin``. ``entered`` /
-    ``stayed`` are the touching contacts' indices, new and kept, in key
-    order; ``exited`` the active keys no contact touches now; ``touching``
-    the sorted keys that touch (the next ``active``).
-    """
+def contact_keys(entity: np.ndarray, ci: np.ndarray, cj: np.ndarray) -> np.ndarray:  # pragma: no cover - compiled
+    """Each contact's pair key, (low entity id << 32) | high id, for rows ``ci[k]``, ``cj[k]``."""
     m = ci.shape[0]
     keys = np.empty(m, dtype=np.int64)
     for k in range(m):
@@ -36,7 +26,22 @@ def classify_contacts(entity: np.ndarray, ci: np.ndarray, cj: np.ndarray, overla
             keys[k] = (a << 32) | b
         else:
             keys[k] = (b << 32) | a
-    order = np.argsort(keys)
+    return keys
+
+
+@kernel
+def classify_sorted(keys: np.ndarray, order: np.ndarray, overlapping: np.ndarray, depth: np.ndarray, skin: float,
+                    active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover
+    """(entered, stayed, exited, touching) of contacts with pair ``keys`` (``order`` sorts them) against ``active``.
+
+    A contact touches when it overlaps, or when it touched last step (its
+    key is in the sorted ``active``) and its gap is under ``skin``.
+    ``entered`` / ``stayed`` are the touching contacts' indices, new and
+    kept, in key order; ``exited`` the active keys no contact touches now;
+    ``touching`` the sorted keys that touch (the next ``active``). The sort
+    itself is numpy's (``np.argsort``: several times faster than a compiled one).
+    """
+    m = keys.shape[0]
     n_active = active.shape[0]
     kept = np.zeros(n_active, dtype=np.bool_)
     entered = np.empty(m, dtype=np.intp)
@@ -72,7 +77,7 @@ def classify_contacts(entity: np.ndarray, ci: np.ndarray, cj: np.ndarray, overla
         if not kept[p]:
             exited[n_exit] = active[p]
             n_exit += 1
-    return keys, entered[:n_enter].copy(), stayed[:n_stay].copy(), exited, touching[:n_touch].copy()
+    return entered[:n_enter].copy(), stayed[:n_stay].copy(), exited, touching[:n_touch].copy()
 
 
 @kernel

@@ -71,6 +71,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from popecs.collisions._dispatch_kernels import classify_sorted, contact_keys
 from popecs.collisions.walls import Wall
 
 Phase = Literal["enter", "stay", "exit"]
@@ -318,14 +319,13 @@ class ContactTracker:
         exited): every contact's pair key, the indices of the touching
         contacts that are new and that were touching already (each in key
         order), and the keys of the pairs that stopped touching; the touching
-        keys become the active set. One compiled pass
-        (:func:`~popecs.collisions._dispatch_kernels.classify_contacts`);
-        :func:`classify_reference` is the same in numpy.
+        keys become the active set. Two compiled passes around one numpy
+        sort (:mod:`popecs.collisions._dispatch_kernels`);
+        :func:`classify_reference` is the same in whole-array numpy.
         """
-        from popecs.collisions._dispatch_kernels import classify_contacts
-
-        keys, entered, stayed, exited, touching = classify_contacts(
-            entity, ci, cj, overlapping, depth, float(skin), self.active)
+        keys = contact_keys(entity, ci, cj)
+        entered, stayed, exited, touching = classify_sorted(keys, np.argsort(keys), overlapping, depth, float(skin),
+                                                            self.active)
         self.active = touching
         return keys, entered, stayed, exited
 
