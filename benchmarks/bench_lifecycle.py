@@ -4,8 +4,10 @@ Rows (name ``lifecycle``):
 
 - ``flush/bulk``: at N live bodies, queue 1,000 deletes (``delete_rows_later``)
   and 1,000 spawns (one ``spawn_many_later`` call), then ``flush``; timed
-  together. ``flush/per-entity``: the same through ``delete_later`` and
-  ``spawn_later`` one entity at a time (the old path, kept for small rules).
+  together (making the 1,000 bodies' components included). ``extra.flush_ms``
+  is the median of the ``flush()`` call alone. ``flush/per-entity``: the
+  same through ``delete_later`` and ``spawn_later`` one entity at a time (the
+  old path, kept for small rules).
 - ``startup/game``: ``ConfiguredGame`` of Ballworld with ``rules.extra_balls = N``
   (what ``ballworld --balls N`` does before its first frame) plus its first
   fixed step. ``startup/per-entity``: the same world filled by calling the
@@ -57,7 +59,7 @@ def flush_world(n: int, seed: int = 0) -> World:
     return world
 
 
-def _flush_cycle(world: World, bulk: bool) -> None:
+def _flush_cycle(world: World, bulk: bool, flush_times: list[float] | None = None) -> None:
     rng = world.rng
     n = len(world.columns)
     rows = rng.choice(n, BATCH, replace=False)
@@ -72,7 +74,10 @@ def _flush_cycle(world: World, bulk: bool) -> None:
         for p in pos:
             spec.position = (float(p[0]), float(p[1]))
             world.spawn_later(Name("ball"), Ball(), body=spec)
+    t0 = time.perf_counter()
     world.flush()
+    if flush_times is not None:
+        flush_times.append((time.perf_counter() - t0) * 1000.0)
 
 
 def _ballworld(n: int, per_entity: bool) -> Any:
@@ -102,12 +107,14 @@ def run(ctx: BenchContext) -> list[Row]:
             if bulk and not hasattr(World, "spawn_many"):
                 continue
             world = flush_world(n)
+            flush_times: list[float] = []
 
-            def cycle(world: World = world, bulk: bool = bulk) -> None:
-                _flush_cycle(world, bulk)
+            def cycle(world: World = world, bulk: bool = bulk, flush_times: list[float] = flush_times) -> None:
+                _flush_cycle(world, bulk, flush_times)
 
-            rows.append(timed_row(NAME, f"flush/{variant}", n, cycle, ctx,
-                                  baseline=f"flush/{base}" if base else None))
+            row = timed_row(NAME, f"flush/{variant}", n, cycle, ctx, baseline=f"flush/{base}" if base else None)
+            row.extra["flush_ms"] = round(float(np.median(flush_times[-row.runs:])), 3)
+            rows.append(row)
             world.close()
     for n in ctx.sizes([10_000, 100_000], quick=[100_000], tiny=[500]):
         for variant, per_entity in (("game", False), ("per-entity", True)):

@@ -147,10 +147,22 @@ class PackedBodies:
         esper.clear_cache()
 
     def forget(self, signatures: np.ndarray) -> None:
-        """Packed rows with these signature ids are being deleted: count them out."""
+        """Packed rows with these signature ids are being deleted: count them out.
+
+        Like esper's own deletes, an index set left empty goes from esper's index.
+        """
         packed = signatures[signatures >= 0]
         if len(packed):
-            self.counts -= np.bincount(packed, minlength=len(self.counts))
+            gone = np.bincount(packed, minlength=len(self.counts))
+            self.counts -= gone
+            emptied = np.flatnonzero((gone > 0) & (self.counts == 0))
+            if len(emptied):
+                index = esper._components
+                for k in emptied.tolist():
+                    for component_type in (*self.signatures[k], *HANDLE_TYPES):
+                        found = index.get(component_type)
+                        if type(found) is TypeSet and not len(found):
+                            del index[component_type]
 
     def clear(self) -> None:
         """No body is packed any more (the rows are gone or their entities were cleared from esper)."""

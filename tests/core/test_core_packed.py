@@ -97,6 +97,10 @@ def test_changing_a_packed_entity_through_esper_unpacks_it_for_good(world):
     assert not any(map(esper.entity_exists, (a, b, int(ids[0]))))
     assert len(world.ids_with(Ball)) == len(ids) - 3 and dict.__len__(esper._entities) == 0
     assert Mark not in esper._components  # like esper: an emptied index set goes
+    world.delete_many_later(world.ids_with(Ball))
+    world.flush()
+    assert Ball not in esper._components and Health not in esper._components and Body not in esper._components
+    assert world.entity_count() == 0 and list(esper.get_component(Name)) == []
 
 
 def test_handles_follow_rows_and_die_with_their_entity_or_a_reset(world):
