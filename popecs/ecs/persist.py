@@ -78,7 +78,7 @@ def _document_now(world: World) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         "forces": forces,
         "resources": world.resources,
         "entities": entities,
-        "pending_deletes": sorted(world._delete_queue),
+        "pending_deletes": sorted(world.pending_delete_ids().tolist()),
         "hooks": {name: get() for name, (get, _) in sorted(world._state_hooks.items())},
     }
     return doc, world.columns.snapshot()

@@ -192,7 +192,8 @@ class World:
         self.forces: dict[str, Force] = {}
         self.resources: dict[str, Any] = {}
         self._spawn_queue: list[SpawnRequest] = []
-        self._delete_queue: dict[int, None] = {}
+        self._delete_queue: dict[int, None] = {}       # one-entity requests (and folded bulk ones)
+        self._delete_chunks: list[np.ndarray] = []      # bulk requests not yet folded, in order after the dict's
         self._state_hooks: dict[str, tuple[Any, Any]] = {}
         self.activate()
         esper.clear_database()
@@ -220,6 +221,7 @@ class World:
         self.activate()
         self._spawn_queue.clear()
         self._delete_queue.clear()
+        self._delete_chunks.clear()
         self.columns.clear()
         self._fresh_row_table()
         esper.clear_database()
@@ -316,27 +318,41 @@ class World:
         if not esper.entity_exists(entity):
             raise KeyError(f"entity {entity} does not exist")
         self._delete_entities(np.array([entity], dtype=np.int64))
-        self._delete_queue.pop(entity, None)
+        self._fold_deletes().pop(entity, None)
 
     def delete_later(self, entity: int) -> None:
         """Ask for ``entity`` to be deleted at the next flush (asking twice is harmless)."""
-        self._delete_queue[int(entity)] = None
+        queue = self._fold_deletes() if self._delete_chunks else self._delete_queue
+        queue[int(entity)] = None
 
     def delete_many_later(self, entities: Any) -> None:
-        """Ask for all of ``entities`` to be deleted at the next flush."""
-        self._delete_queue.update(dict.fromkeys(np.asarray(entities, dtype=np.int64).reshape(-1).tolist()))
+        """Ask for all of ``entities`` to be deleted at the next flush (kept as one array until the flush)."""
+        self._delete_chunks.append(np.array(entities, dtype=np.int64).reshape(-1))
 
     def delete_rows_later(self, rows: np.ndarray) -> None:
-        """Ask for the entities at these column rows to be deleted at the next flush."""
-        self._delete_queue.update(dict.fromkeys(self.columns.entity[rows].tolist()))
+        """Ask for the entities at these column rows to be deleted at the next flush (one array, no Python per row)."""
+        self._delete_chunks.append(self.columns.entity[rows].astype(np.int64))
+
+    def _fold_deletes(self) -> dict[int, None]:
+        """The whole delete queue as one ordered dict (bulk requests folded in: a per-entity question needs it)."""
+        if self._delete_chunks:
+            for chunk in self._delete_chunks:
+                self._delete_queue.update(dict.fromkeys(chunk.tolist()))
+            self._delete_chunks.clear()
+        return self._delete_queue
 
     def pending_delete(self, entity: int) -> bool:
         """Whether ``entity`` is queued for deletion."""
-        return entity in self._delete_queue
+        return entity in self._fold_deletes()
 
     def pending_delete_ids(self) -> np.ndarray:
-        """The ids of every entity queued for deletion, as an int64 array (in the order they were queued)."""
-        return np.fromiter(self._delete_queue, dtype=np.int64, count=len(self._delete_queue))
+        """The ids of every entity queued for deletion, as an int64 array (each once, in the order they were queued)."""
+        queue = self._delete_queue
+        if not self._delete_chunks:
+            return np.fromiter(queue, dtype=np.int64, count=len(queue))
+        every = np.concatenate([np.fromiter(queue, dtype=np.int64, count=len(queue)), *self._delete_chunks])
+        _, first = np.unique(every, return_index=True)
+        return every[np.sort(first)]
 
     def flush(self) -> tuple[int, int]:
         """Apply queued deletes, then queued spawns (Pop's order). Returns (deleted, spawned).
@@ -348,9 +364,10 @@ class World:
         """
         self.activate()
         deleted = 0
-        if self._delete_queue:
-            queued = np.fromiter(self._delete_queue, dtype=np.int64, count=len(self._delete_queue))
+        if self._delete_queue or self._delete_chunks:
+            queued = np.unique(self.pending_delete_ids())  # the order deletes were asked in does not matter here
             self._delete_queue.clear()
+            self._delete_chunks.clear()
             live = queued[self._existing(queued)]
             self._delete_entities(live)
             deleted = len(live)
@@ -532,6 +549,7 @@ class World:
         self.activate()
         self._spawn_queue.clear()
         self._delete_queue.clear()
+        self._delete_chunks.clear()
         self.columns.clear()
         esper.clear_database()
         self.columns.restore(snapshot)

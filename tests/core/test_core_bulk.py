@@ -297,3 +297,19 @@ def test_spawn_many_and_spawn_make_the_same_rows_ids_and_kinds_index():
     assert _by_value(one) == _by_value(many) and state_digest(one) == state_digest(many)
     one.close()
     many.close()
+
+
+def test_the_delete_queue_keeps_ask_order_and_answers_per_entity_questions_after_bulk_requests():
+    world = _world_of(20, "queue-order")
+    ids = world.columns.entity.copy()
+    world.delete_later(int(ids[5]))
+    world.delete_rows_later(np.array([2, 5, 9]))  # 5 again: asked twice, queued once
+    world.delete_many_later([int(ids[1]), int(ids[2])])
+    assert world.pending_delete_ids().tolist() == [int(ids[k]) for k in (5, 2, 9, 1)]
+    assert world.pending_delete(int(ids[9])) and not world.pending_delete(int(ids[0]))
+    world.delete_later(int(ids[0]))
+    assert world.pending_delete_ids().tolist() == [int(ids[k]) for k in (5, 2, 9, 1, 0)]
+    assert world.flush() == (5, 0)
+    assert len(world.pending_delete_ids()) == 0 and sorted(world.entities()) == sorted(
+        int(e) for k, e in enumerate(ids) if k not in (0, 1, 2, 5, 9))
+    world.close()
