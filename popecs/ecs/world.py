@@ -365,7 +365,10 @@ class World:
         self.activate()
         deleted = 0
         if self._delete_queue or self._delete_chunks:
-            queued = np.unique(self.pending_delete_ids())  # the order deletes were asked in does not matter here
+            queue = self._delete_queue
+            # each entity once; the order deletes were asked in does not matter here
+            queued = np.unique(np.concatenate([np.fromiter(queue, dtype=np.int64, count=len(queue)),
+                                               *self._delete_chunks]))
             self._delete_queue.clear()
             self._delete_chunks.clear()
             live = queued[self._existing(queued)]
