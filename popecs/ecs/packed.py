@@ -185,6 +185,8 @@ class PackedBodies:
 
     def ids(self, component_type: type | None = None) -> np.ndarray:
         """The ids of the packed bodies (with ``component_type``, if given), in row order."""
+        if component_type is not None and not self.count(component_type):
+            return np.empty(0, dtype=np.int64)  # no packed body has it: no scan of the rows
         sig = self.columns.private(SIGNATURE)
         mask = sig >= 0 if component_type is None else self.lut(component_type)[sig]
         return self.columns.entity[mask]
