@@ -25,6 +25,10 @@ ordinary entry of esper's and its ids join the real index sets, which is
 what every entity was before. Bulk readers (:meth:`World.ids_with`, the
 collision system) never unpack: they read the signature column.
 
+Bodies spawned (or loaded) in groups of fewer than
+:data:`popecs.ecs.world.PACK_MIN` sharing their component types are made
+ordinary esper entities at once (see :meth:`PackedBodies.pack`).
+
 Limits. ``set(esper._components[T])`` and other C-level set operations on a
 :class:`TypeSet` see only its unpacked members (iterate it, or use
 ``world.ids_with(T)``); the world's own code never relies on them.
@@ -38,6 +42,7 @@ from typing import TYPE_CHECKING, Any
 import esper
 import numpy as np
 
+from popecs.ecs import esper_internals
 from popecs.ecs.handles import HANDLE_TYPES, RowRef
 
 if TYPE_CHECKING:
@@ -130,21 +135,47 @@ class PackedBodies:
         return found
 
     # -- pack, count, delete ------------------------------------------------------------
-    def pack(self, entities: np.ndarray, rows: np.ndarray, component_lists: Sequence[Sequence[Any]]) -> None:
-        """Keep these new body entities' components packed at their (freshly appended) rows."""
+    def pack(self, entities: np.ndarray, rows: np.ndarray, component_lists: Sequence[Sequence[Any]], *,
+             min_group: int = 1) -> None:
+        """Keep these new body entities' components packed at their rows (``rows`` ascending, one per entity).
+
+        Entities whose combination of component types fewer than
+        ``min_group`` of them share (a lone player, a few hoops) are made
+        ordinary esper entities instead, with their row handles in their
+        tables: packing buys nothing for a handful, and a rare kind kept in
+        esper's own index set is found without looking at every row.
+        """
         n = len(entities)
         tuples = np.fromiter(map(tuple, component_lists), dtype=object, count=n)
         sig = self._signatures_of(tuples)
         if n:
-            start, stop = int(rows[0]), int(rows[-1]) + 1
-            self.columns.raw_private(COMPONENTS)[start:stop] = tuples
-            self.columns.raw_private(SIGNATURE)[start:stop] = sig
             used = np.bincount(sig, minlength=len(self.counts))
+            packed = used[sig] >= min_group
+            if not packed.all():
+                loose = np.flatnonzero(~packed)
+                self._add_unpacked(entities[loose].tolist(), tuples[loose].tolist())
+                entities, rows, tuples, sig = entities[packed], rows[packed], tuples[packed], sig[packed]
+                used = np.bincount(sig, minlength=len(self.counts))
+            if len(rows) and int(rows[-1]) - int(rows[0]) + 1 == len(rows):  # the usual case: one run of rows
+                start, stop = int(rows[0]), int(rows[-1]) + 1
+                self.columns.raw_private(COMPONENTS)[start:stop] = tuples
+                self.columns.raw_private(SIGNATURE)[start:stop] = sig
+            elif len(rows):
+                self.columns.raw_private(COMPONENTS)[rows] = tuples
+                self.columns.raw_private(SIGNATURE)[rows] = sig
             self.counts += used
             for k in np.flatnonzero(used).tolist():
                 for component_type in (*self.signatures[k], *HANDLE_TYPES):
                     self._index_set(component_type)
         esper.clear_cache()
+
+    def _add_unpacked(self, entities: list[int], component_lists: list[tuple[Any, ...]]) -> None:
+        """Make these body entities ordinary esper entities: their components, then their five row handles."""
+        lists = []
+        for entity, comps in zip(entities, component_lists, strict=True):
+            ref = RowRef(entity, self.rows, self.columns)
+            lists.append((*comps, *(handle_type(ref) for handle_type in HANDLE_TYPES)))
+        esper_internals.add_entities(entities, lists)
 
     def forget(self, signatures: np.ndarray) -> None:
         """Packed rows with these signature ids are being deleted: count them out.

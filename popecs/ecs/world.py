@@ -51,6 +51,10 @@ if TYPE_CHECKING:
 
 _world_ids = itertools.count(1)
 
+#: bodies are packed (see :mod:`popecs.ecs.packed`) when at least this many of one spawn (or of a loaded
+#: save) share their component types; fewer are made ordinary esper entities with their handles
+PACK_MIN = 8
+
 #: what :meth:`World.spawn_many` accepts as components: a per-entity factory, one sequence per entity, or None
 ComponentSource: TypeAlias = "Callable[[], Sequence[Any]] | Sequence[Sequence[Any]] | None"
 
@@ -510,10 +514,9 @@ class World:
         return iter(esper.get_components(*component_types))
 
     def first(self, component_type: type) -> int | None:
-        """The lowest entity id that has ``component_type`` (e.g. the player), or None."""
-        self.activate()
-        found = [e for e, _ in esper.get_component(component_type)]
-        return min(found) if found else None
+        """The lowest entity id that has ``component_type`` (e.g. the player), or None (from the cached index)."""
+        found = self.ids_with(component_type)
+        return int(found[0]) if len(found) else None
 
     def add_column(self, name: str, spec: ColumnSpec) -> None:
         """Add a hot column (for a concern's own per-body numbers)."""
@@ -562,7 +565,7 @@ class World:
         bodies = self.columns.entity.copy()
         body_comps = list(map(by_id.pop, bodies.tolist()))
         if len(bodies):
-            self._packed.pack(bodies, np.arange(len(bodies), dtype=np.intp), body_comps)
+            self._packed.pack(bodies, np.arange(len(bodies), dtype=np.intp), body_comps, min_group=PACK_MIN)
         others = sorted(by_id.items(), key=_first)
         esper_internals.add_entities([e for e, _ in others], [c for _, c in others])
 
@@ -604,7 +607,8 @@ class World:
         rows = self.columns.append_many(entities, values)
         self._row_table.put(entities, rows)
         self._packed.install()
-        self._packed.pack(entities, rows, component_lists)  # no esper objects per body: see popecs.ecs.packed
+        # no esper objects per body (see popecs.ecs.packed); a handful spawned alone stay ordinary esper entities
+        self._packed.pack(entities, rows, component_lists, min_group=PACK_MIN)
         esper_internals.set_next_entity_id(start + count)
         return entities
 

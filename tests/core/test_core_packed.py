@@ -10,6 +10,7 @@ import pytest
 from popecs.ecs import Body, BodySpec, DeadEntityError, Health, Name, Transform, Velocity, World, tag
 from popecs.ecs.handles import HANDLE_TYPES
 from popecs.ecs.persist import dumps, loads, state_digest
+from popecs.ecs.world import PACK_MIN
 
 Ball = tag("Ball")
 Mark = tag("Mark")
@@ -134,19 +135,37 @@ def test_save_and_load_of_packed_and_unpacked_entities(world):
         assert other.ids_with(Mark).tolist() == [int(ids[7])]
         assert sorted(other.entities()) == sorted(world.entities())
         other.activate()
-        assert dict.__len__(esper._entities) == 1  # the body-less entity; the bodies were loaded packed
+        # the body-less entity and the one body with a Mark (its own kind: too few to pack); the rest packed
+        assert dict.__len__(esper._entities) == 2 and int(ids[7]) in dict.keys(esper._entities)
         for name, column in world.columns.snapshot().items():
             np.testing.assert_array_equal(other.columns.snapshot()[name], column)
     finally:
         other.close()
 
 
-def test_spawn_many_with_mixed_component_types_per_entity(world):
-    kinds = [(Name("a"),), (Name("b"), Ball()), (), (Ball(), Name("c"), Ball())]
-    ids = world.spawn_many(4, [list(k) for k in kinds], body=BodySpec())
+def test_a_few_bodies_spawned_alone_are_ordinary_esper_entities(world):
+    player = world.spawn(Name("me"), Health(), body=BodySpec(position=(1, 2)))
+    _bulk(world, PACK_MIN)
     world.activate()
-    assert world.ids_with(Ball).tolist() == [int(ids[1]), int(ids[3])]
-    assert world.ids_with(Name).tolist() == [int(ids[0]), int(ids[1]), int(ids[3])]
+    assert list(dict.keys(esper._entities)) == [player]  # the lone one is esper's; the group of PACK_MIN packed
+    assert type(esper._components[Ball]) is not set and type(esper._components[Health]) is not set
+    table = dict.__getitem__(esper._entities, player)
+    assert [type(c).__name__ for c in table.values()] == ["Name", "Health", *(t.__name__ for t in HANDLE_TYPES)]
+    assert esper.component_for_entity(player, Transform).position == (1.0, 2.0)
+    assert world.first(Name) == player and world.rows_of([player]).tolist() == [0]
+    world.delete_rows_later(np.array([0, 3]))
+    world.flush()
+    assert not esper.entity_exists(player) and world.entity_count() == PACK_MIN - 1
+    assert not table[Body].alive
+
+
+def test_spawn_many_with_mixed_component_types_per_entity(world):
+    kinds = [(Name("a"),), (Name("b"), Ball()), (), (Ball(), Name("c"), Ball())] * PACK_MIN
+    ids = world.spawn_many(len(kinds), [list(k) for k in kinds], body=BodySpec())
+    world.activate()
+    assert world.ids_with(Ball).tolist() == [int(e) for k, e in enumerate(ids) if k % 4 in (1, 3)]
+    assert world.ids_with(Name).tolist() == [int(e) for k, e in enumerate(ids) if k % 4 != 2]
+    assert dict.__len__(esper._entities) == 0
     assert [type(c).__name__ for c in esper.components_for_entity(int(ids[3]))][:2] == ["Ball", "Name"]
     assert esper.component_for_entity(int(ids[3]), Ball) is kinds[3][2]  # the last of a type wins, as in esper
     assert dataclasses.asdict(world.component(int(ids[1]), Name)) == {"value": "b"}

@@ -229,7 +229,9 @@ def test_a_save_of_thousands_of_bodies_loads_in_bulk_to_the_same_state():
         assert tuple(other.transform(e).position) == tuple(got["pos"][other.row_of(e)])
     assert not stale.alive  # a handle from before the load is dead, not reading someone else's row
     other.activate()
-    assert dict.__len__(esper._entities) == 10  # only the body-less entities got esper tables: bodies are packed
+    # esper tables only for the body-less entities and the two bodies of a kind of their own (the player, the
+    # body given a Score through esper): the 2,799 others were loaded packed
+    assert dict.__len__(esper._entities) == 12 and len(other.columns) == 2801
     assert other.ids_with(Score).tolist() == saved.ids_with(Score).tolist()
     assert int(saved.columns.entity[5]) in other.ids_with(Score).tolist()
     saved.close()
