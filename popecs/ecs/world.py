@@ -369,9 +369,9 @@ class World:
         self.activate()
         deleted = 0
         if self._delete_queue or self._delete_chunks:
-            queue = self._delete_queue
+            singles = self._delete_queue
             # each entity once; the order deletes were asked in does not matter here
-            queued = np.unique(np.concatenate([np.fromiter(queue, dtype=np.int64, count=len(queue)),
+            queued = np.unique(np.concatenate([np.fromiter(singles, dtype=np.int64, count=len(singles)),
                                                *self._delete_chunks]))
             self._delete_queue.clear()
             self._delete_chunks.clear()
