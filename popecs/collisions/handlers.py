@@ -212,6 +212,8 @@ class HandlerRegistry:
 
     def __init__(self) -> None:
         self._rules: list[Rule] = []
+        self._by_phase: dict[str, list[Rule]] = {}   # for_phase's answers, made again when the rules change
+        self._walls: bool | None = None
 
     def on(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
            phase: Phase = "enter", bulk: bool = False) -> HandlerOrDecorator:
@@ -235,6 +237,7 @@ class HandlerRegistry:
             raise TypeError(f"collision handler for {type_a.__name__} with {type_b.__name__} must be callable, "
                             f"got {handler!r}")
         self._rules.append(Rule(type_a, type_b, phase, handler, bool(bulk)))
+        self._changed()
         return handler
 
     def on_enter(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
@@ -256,7 +259,11 @@ class HandlerRegistry:
         """Unregister every rule calling ``handler``; returns how many were removed."""
         before = len(self._rules)
         self._rules = [r for r in self._rules if r.handler is not handler]
+        self._changed()
         return before - len(self._rules)
+
+    def _changed(self) -> None:
+        self._by_phase, self._walls = {}, None
 
     @property
     def rules(self) -> tuple[Rule, ...]:
@@ -265,7 +272,10 @@ class HandlerRegistry:
 
     def for_phase(self, phase: str) -> list[Rule]:
         """The rules of one phase, in registration order."""
-        return [r for r in self._rules if r.phase == phase]
+        found = self._by_phase.get(phase)
+        if found is None:
+            found = self._by_phase[phase] = [r for r in self._rules if r.phase == phase]
+        return found
 
     def __len__(self) -> int:
         return len(self._rules)
@@ -273,7 +283,9 @@ class HandlerRegistry:
     @property
     def uses_walls(self) -> bool:
         """Whether some rule has the Wall kind on one side (then wall contacts are tracked)."""
-        return any(r.type_a is Wall or r.type_b is Wall for r in self._rules)
+        if self._walls is None:
+            self._walls = any(r.type_a is Wall or r.type_b is Wall for r in self._rules)
+        return self._walls
 
 
 def pair_keys(entity_i: np.ndarray, entity_j: np.ndarray) -> np.ndarray:
