@@ -13,6 +13,13 @@ removes all of a step's deletes in one pass (:meth:`Columns.remove_many`),
 so its cost follows the number of deletes, and the rows it leaves depend
 only on which entities went.
 
+Bodies made in bulk keep their esper components *packed* beside their
+rows (see :mod:`popecs.ecs.packed`: no esper objects per body until esper
+code changes one), so spawning and deleting them costs no Python per body;
+every esper and World call answers as it did. Systems find bodies by kind
+with the cached index arrays :meth:`World.rows_with` / :meth:`World.ids_with`
+(see :mod:`popecs.ecs.kinds`) instead of looping over :meth:`World.query`.
+
 esper 3 keeps its world in module globals; every World has its own esper
 world name and :meth:`World.activate` switches to it, so two games (or two
 tests) never see each other's entities.
