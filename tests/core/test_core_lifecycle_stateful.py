@@ -5,16 +5,20 @@ Bulk spawns (``spawn_many``, ``spawn_many_later``) and bulk deletes
 forms; a flush compacts all queued deletes at once. The world's rows after a
 flush must be a pure function of its state: a twin world given the same
 requests with the deletes queued in the opposite order ends with the same
-entity in every row.
+entity in every row. Bodies spawned in groups are packed (see
+:mod:`popecs.ecs.packed`); changing one through esper unpacks it, and
+esper's answers and the world's cached index arrays must follow either way.
 """
+import esper
 import numpy as np
 from hypothesis import settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, precondition, rule
 
-from popecs.ecs import DeadEntityError, Health, World
+from popecs.ecs import DeadEntityError, Health, World, tag
 
 coords = st.floats(-5, 5, allow_nan=False)
+Mark = tag("Mark")
 
 
 class LifecycleMachine(RuleBasedStateMachine):
@@ -31,6 +35,8 @@ class LifecycleMachine(RuleBasedStateMachine):
         self.dead_handles = []
         self.queued_spawns: list[list] = []
         self.then_calls: list[list] = []
+        self.no_health: set[int] = set()   # entities whose Health esper.remove_component took
+        self.marked: set[int] = set()      # entities esper.add_component gave a Mark
 
     @rule(x=coords, y=coords, r=st.floats(0.05, 2.0), hp=st.integers(0, 9))
     def spawn(self, x, y, r, hp):
@@ -40,7 +46,7 @@ class LifecycleMachine(RuleBasedStateMachine):
         self.model[e] = (x, y, r)
         self.handles[e] = self.world.body(e)
 
-    @rule(points=st.lists(st.tuples(coords, coords, st.floats(0.05, 2.0)), max_size=12), later=st.booleans())
+    @rule(points=st.lists(st.tuples(coords, coords, st.floats(0.05, 2.0)), max_size=20), later=st.booleans())
     def spawn_many(self, points, later):
         n = len(points)
         pos = np.array([p[:2] for p in points], dtype=float).reshape(n, 2)
@@ -89,6 +95,8 @@ class LifecycleMachine(RuleBasedStateMachine):
         if e in self.twin_deletes:
             self.twin_deletes = [d for d in self.twin_deletes if d != e]
         del self.model[e]
+        self.no_health.discard(e)
+        self.marked.discard(e)
         self.pending.discard(e)
         self.dead_handles.append(self.handles.pop(e))
 
@@ -100,6 +108,18 @@ class LifecycleMachine(RuleBasedStateMachine):
         self.twin_deletes.append(e)
         self.pending.add(e)
 
+    @precondition(lambda self: self.model)
+    @rule(data=st.data(), remove=st.booleans())
+    def change_through_esper(self, data, remove):
+        e = data.draw(st.sampled_from(sorted(self.model)))
+        for world in (self.world, self.twin):
+            world.activate()
+            if remove and e not in self.no_health:
+                assert esper.remove_component(e, Health) is not None
+            elif not remove:
+                esper.add_component(e, Mark())
+        (self.no_health if remove else self.marked).add(e)
+
     @rule()
     def flush(self):
         before = self.world._spawn_queue[:]
@@ -110,6 +130,8 @@ class LifecycleMachine(RuleBasedStateMachine):
         assert deleted == len(self.pending)
         assert spawned == sum(r.count for r in before)
         for e in self.pending:
+            self.no_health.discard(e)
+            self.marked.discard(e)
             del self.model[e]
             self.dead_handles.append(self.handles.pop(e))
         self.pending.clear()
@@ -141,6 +163,19 @@ class LifecycleMachine(RuleBasedStateMachine):
             assert tuple(self.handles[e].position) == (x, y)
             assert self.handles[e].radius == r
             assert self.world.row_of(e) == self.handles[e].row
+
+    @invariant()
+    def esper_and_the_index_agree_with_the_model(self):
+        healthy = sorted(set(self.model) - self.no_health)
+        for world in (self.world, self.twin):
+            world.activate()
+            assert sorted(e for e, _ in esper.get_component(Health)) == healthy
+            assert world.ids_with(Health).tolist() == healthy
+            assert world.ids_with(Mark).tolist() == sorted(self.marked)
+            assert world.rows_with(Health).tolist() == sorted(world.rows_of(healthy).tolist())
+            assert world.entity_count() == len(self.model)
+            for e in list(self.model)[:5]:
+                assert esper.entity_exists(e) and world.has(Health, [e])[0] == (e not in self.no_health)
 
     @invariant()
     def rows_depend_only_on_the_state(self):
