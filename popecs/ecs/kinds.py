@@ -102,6 +102,7 @@ class KindIndex:
         self._ids: dict[tuple[type, ...], np.ndarray] = {}
         self._body_rows: dict[tuple[type, ...], np.ndarray] = {}
         self._member: dict[type, np.ndarray] = {}
+        self._other: dict[Any, Any] = {}
         self.builds = 0  # how many arrays were built (tests check that answers are cached)
 
     def use_rows(self, rows: RowTable) -> None:
@@ -113,8 +114,18 @@ class KindIndex:
         """Drop the cache if the component index changed since it was built; whether answers may be cached."""
         token = esper_internals.component_index_token()
         if token is None or token is not self._token:
-            self._ids, self._body_rows, self._member, self._token = {}, {}, {}, token
+            self._ids, self._body_rows, self._member, self._other, self._token = {}, {}, {}, {}, token
         return token is not None
+
+    def cached(self, key: Any, build: Callable[[], Any]) -> Any:
+        """``build()``, kept under ``key`` until the component index changes (for answers derived from it)."""
+        cacheable = self._check()
+        found = self._other.get(key)
+        if found is None:
+            found = build()
+            if cacheable:
+                self._other[key] = found
+        return found
 
     # -- ids --------------------------------------------------------------------
     def ids_with(self, *component_types: type) -> np.ndarray:

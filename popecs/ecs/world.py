@@ -516,9 +516,35 @@ class World:
         the columns instead (``world.columns.pos[rows]``).
         """
         self.activate()
-        if len(component_types) == 1:
-            return iter(esper.get_component(component_types[0]))
-        return iter(esper.get_components(*component_types))
+        if not component_types:
+            return iter(())
+        if not any(map(self._packed.count, component_types)):  # no packed body has them: esper's own (cached) query
+            if len(component_types) == 1:
+                return iter(esper.get_component(component_types[0]))
+            return iter(esper.get_components(*component_types))
+        return iter(self.kinds.cached(("query", component_types), lambda: self._query_now(component_types)))
+
+    def _query_now(self, component_types: tuple[type, ...]) -> list[tuple[int, Any]]:
+        """:meth:`query` over esper's own entities and the packed bodies, reading packed ones where they are."""
+        table = esper._entities
+        found: list[tuple[int, Any]] = []
+        first = esper._components.get(component_types[0])
+        for entity in real_members(first) if first is not None else ():
+            comps = dict.__getitem__(table, entity)
+            if all(t in comps for t in component_types):
+                picked = tuple(comps[t] for t in component_types)
+                found.append((entity, picked[0] if len(picked) == 1 else picked))
+        packed = self._packed
+        sig = self.columns.private(SIGNATURE)
+        match = np.ones(len(sig), dtype=bool)
+        for component_type in component_types:
+            match &= packed.lut(component_type)[sig]
+        rows = np.flatnonzero(match)
+        entities = self.columns.entity[rows].tolist()
+        for entity, row in zip(entities, rows.tolist(), strict=True):
+            picked = tuple(packed.component(entity, row, t) for t in component_types)
+            found.append((entity, picked[0] if len(picked) == 1 else picked))
+        return found
 
     def first(self, component_type: type) -> int | None:
         """The lowest entity id that has ``component_type`` (e.g. the player), or None (from the cached index)."""

@@ -169,3 +169,24 @@ def test_spawn_many_with_mixed_component_types_per_entity(world):
     assert [type(c).__name__ for c in esper.components_for_entity(int(ids[3]))][:2] == ["Ball", "Name"]
     assert esper.component_for_entity(int(ids[3]), Ball) is kinds[3][2]  # the last of a type wins, as in esper
     assert dataclasses.asdict(world.component(int(ids[1]), Name)) == {"value": "b"}
+
+
+def test_world_query_reads_packed_bodies_where_they_are(world, monkeypatch):
+    ids = _bulk(world, 40)
+    loner = world.spawn(Health(value=7), Mark(), body=BodySpec(position=(5, 5)))  # an ordinary esper entity
+    world.activate()
+    esper.add_component(int(ids[3]), Mark())  # and one unpacked body
+    expected = {e: h for e, h in esper.get_component(Health)}
+    expected_pairs = sorted(e for e, _ in esper.get_components(Mark, Health))
+    monkeypatch.setattr(type(world._packed), "view", lambda *a: (_ for _ in ()).throw(AssertionError("unpacked")))
+    got = dict(world.query(Health))
+    assert got.keys() == expected.keys() and all(got[e] is expected[e] for e in got)
+    assert sorted(e for e, _ in world.query(Mark, Health)) == expected_pairs == sorted([int(ids[3]), loner])
+    bodies = dict(world.query(Ball, Body))
+    assert sorted(bodies) == sorted(int(e) for e in ids)
+    assert all(b.row == world.row_of(e) for e, (_, b) in bodies.items())
+    first = world.query(Health)
+    assert list(world.query(Health)) == list(first)  # cached until the index changes
+    world.delete_many_later(ids[:5])
+    world.flush()
+    assert sorted(e for e, _ in world.query(Health)) == sorted([*ids[5:].tolist(), loner])
