@@ -512,8 +512,10 @@ class World:
             for entity, (arrow, _player) in world.query(Arrow, Player): ...
 
         Tags work too (``world.query(tag("Enemy"))``). It is a Python loop over
-        matching entities: fine for a few, slow for thousands; bulk systems use
-        the columns instead (``world.columns.pos[rows]``).
+        matching entities (made once, then kept until the component index
+        changes): fine for a few, slow for thousands; bulk systems use
+        :meth:`rows_with` and the columns instead (``world.columns.pos[rows]``).
+        Packed bodies are read where they are, not unpacked.
         """
         self.activate()
         if not component_types:
