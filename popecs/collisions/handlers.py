@@ -71,6 +71,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from popecs.collisions._dispatch_kernels import classify_sorted, contact_keys
 from popecs.collisions.walls import Wall
 
 Phase = Literal["enter", "stay", "exit"]
@@ -211,6 +212,8 @@ class HandlerRegistry:
 
     def __init__(self) -> None:
         self._rules: list[Rule] = []
+        self._by_phase: dict[str, list[Rule]] = {}   # for_phase's answers, made again when the rules change
+        self._walls: bool | None = None
 
     def on(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
            phase: Phase = "enter", bulk: bool = False) -> HandlerOrDecorator:
@@ -234,6 +237,7 @@ class HandlerRegistry:
             raise TypeError(f"collision handler for {type_a.__name__} with {type_b.__name__} must be callable, "
                             f"got {handler!r}")
         self._rules.append(Rule(type_a, type_b, phase, handler, bool(bulk)))
+        self._changed()
         return handler
 
     def on_enter(self, type_a: type, type_b: type, handler: AnyHandler | None = None, *,
@@ -255,7 +259,11 @@ class HandlerRegistry:
         """Unregister every rule calling ``handler``; returns how many were removed."""
         before = len(self._rules)
         self._rules = [r for r in self._rules if r.handler is not handler]
+        self._changed()
         return before - len(self._rules)
+
+    def _changed(self) -> None:
+        self._by_phase, self._walls = {}, None
 
     @property
     def rules(self) -> tuple[Rule, ...]:
@@ -264,7 +272,10 @@ class HandlerRegistry:
 
     def for_phase(self, phase: str) -> list[Rule]:
         """The rules of one phase, in registration order."""
-        return [r for r in self._rules if r.phase == phase]
+        found = self._by_phase.get(phase)
+        if found is None:
+            found = self._by_phase[phase] = [r for r in self._rules if r.phase == phase]
+        return found
 
     def __len__(self) -> int:
         return len(self._rules)
@@ -272,7 +283,9 @@ class HandlerRegistry:
     @property
     def uses_walls(self) -> bool:
         """Whether some rule has the Wall kind on one side (then wall contacts are tracked)."""
-        return any(r.type_a is Wall or r.type_b is Wall for r in self._rules)
+        if self._walls is None:
+            self._walls = any(r.type_a is Wall or r.type_b is Wall for r in self._rules)
+        return self._walls
 
 
 def pair_keys(entity_i: np.ndarray, entity_j: np.ndarray) -> np.ndarray:
@@ -308,6 +321,26 @@ class ContactTracker:
         self.active = sorted_keys
         return order[~was], order[was], exited
 
+    def classify(self, entity: np.ndarray, ci: np.ndarray, cj: np.ndarray, overlapping: np.ndarray,
+                 depth: np.ndarray, skin: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """One step's contacts (rows ``ci``, ``cj``; ``entity`` the columns' ids) sorted into enter / stay / exit.
+
+        A contact touches when it overlaps, or when its pair touched last
+        step and its gap is under ``skin`` (the hysteresis that keeps a
+        resting pair from flickering). Returns (keys, entered, stayed,
+        exited): every contact's pair key, the indices of the touching
+        contacts that are new and that were touching already (each in key
+        order), and the keys of the pairs that stopped touching; the touching
+        keys become the active set. Two compiled passes around one numpy
+        sort (:mod:`popecs.collisions._dispatch_kernels`);
+        :func:`classify_reference` is the same in whole-array numpy.
+        """
+        keys = contact_keys(entity, ci, cj)
+        entered, stayed, exited, touching = classify_sorted(keys, np.argsort(keys), overlapping, depth, float(skin),
+                                                            self.active)
+        self.active = touching
+        return keys, entered, stayed, exited
+
     def forget(self, keys: np.ndarray) -> None:
         """Drop ``keys`` from the active set (their enter will fire again)."""
         if len(keys):
@@ -321,6 +354,20 @@ class ContactTracker:
     def is_active(self, keys: np.ndarray) -> np.ndarray:
         """Which of ``keys`` were touching last step."""
         return _in_sorted(keys, self.active)
+
+
+def classify_reference(tracker: ContactTracker, entity: np.ndarray, ci: np.ndarray, cj: np.ndarray,
+                       overlapping: np.ndarray, depth: np.ndarray, skin: float
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`ContactTracker.classify` in whole-array numpy (the reference the compiled pass is tested against)."""
+    keys = pair_keys(entity[ci], entity[cj])
+    # touching: overlapping, or within the skin of a pair that touched last step (only those few are looked up)
+    near = np.flatnonzero(~overlapping & (depth > -skin))
+    touching = overlapping.copy()
+    touching[near[tracker.is_active(keys[near])]] = True
+    idx = np.flatnonzero(touching)
+    entered, stayed, exited = tracker.update(keys[idx])
+    return keys, idx[entered], idx[stayed], exited
 
 
 def _in_sorted(values: np.ndarray, sorted_set: np.ndarray) -> np.ndarray:

@@ -26,20 +26,20 @@ import weakref
 from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, Any
 
-import esper
 import numpy as np
 
 from popecs.collisions import _kernels
+from popecs.collisions._dispatch_kernels import orient_contacts
 from popecs.collisions.broadphase import SweepBroadphase
 from popecs.collisions.handlers import (AnyHandler, CollisionHandlerError, ContactEvents, ContactTracker,
-                                        HandlerOrDecorator, HandlerRegistry, Phase, Rule, _name, pair_keys)
+                                        HandlerOrDecorator, HandlerRegistry, Phase, Rule, _name)
 from popecs.collisions.narrowphase import Contacts
 from popecs.collisions.response import resolve
 from popecs.collisions.walls import Wall, WallHits, Walls
 from popecs.collisions.wrap import real_pairs
 from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
-from popecs.ecs.esper_internals import component_index_token, entities_with
+from popecs.ecs.kinds import KindIndex
 from popecs.ecs.system import System
 from popecs.physics.border import WRAP, apply_edges, wrap_ghosts
 
@@ -107,7 +107,7 @@ class CollisionSystem(System):
         self.broadphase = SweepBroadphase()
         self.tracker = ContactTracker()
         self.wall_tracker = ContactTracker()  # (entity << 32) | wall index, while a rule names Wall
-        self.kinds = KindIndex()
+        self.kinds: KindIndex = world.kinds  # the world's cached index arrays (world.ids_with / rows_with)
         self.stats = CollisionStats()
         self.last_contacts = Contacts.empty()
         world.add_state_hook("collisions.touching", self._touching_state, self._restore_touching)
@@ -257,22 +257,17 @@ class CollisionSystem(System):
         world, stats = self.world, self.stats
         world.activate()
         entity = world.columns.entity
-        ei, ej = entity[contacts.i], entity[contacts.j]
-        keys = pair_keys(ei, ej)
-        # touching: overlapping, or within the skin of a pair that touched last step (only those few are looked up)
-        near = np.flatnonzero(~overlapping & (contacts.depth > -self.skin))
-        touching = overlapping.copy()
-        touching[near[self.tracker.is_active(keys[near])]] = True
-        idx = np.flatnonzero(touching)
-        stats.contacts = len(idx)
-        entered, stayed, exited = self.tracker.update(keys[idx])
-        entered, stayed = idx[entered], idx[stayed]
+        ci, cj = contacts.i.astype(np.intp, copy=False), contacts.j.astype(np.intp, copy=False)
+        keys, entered, stayed, exited = self.tracker.classify(
+            entity, ci, cj, np.ascontiguousarray(overlapping, dtype=np.bool_),
+            np.ascontiguousarray(contacts.depth, dtype=np.float64), self.skin)
+        stats.contacts = len(entered) + len(stayed)
         stats.enters, stats.stays, stats.exits = len(entered), len(stayed), len(exited)
         phases = {p: self._registry.for_phase(p) for p in ("exit", "enter", "stay")}
         bodies: dict[str, _PairTable] = {}
         for phase, at in (("enter", entered), ("stay", stayed)):
             if any(not _is_wall_rule(r) for r in phases[phase]) and len(at):
-                bodies[phase] = _contact_table(phase, contacts, ei, ej, keys, at)
+                bodies[phase] = _oriented_table(phase, entity, ci, cj, contacts, keys, at)
         if any(not _is_wall_rule(r) for r in phases["exit"]) and len(exited):
             bodies["exit"] = self._exit_table(exited)
         walls = self._wall_tables() if self._registry.uses_walls else {}
@@ -378,8 +373,8 @@ class CollisionSystem(System):
                           key)
 
     def _rows_of(self, entities: np.ndarray) -> np.ndarray:
-        """Column rows of body entities (-1 for one with no row), from a lookup cached with the kinds'."""
-        return self.kinds.rows_of(self.world.columns.entity, entities)
+        """Column rows of body entities (-1 for one with no row), from the world's entity -> row table."""
+        return self.world.rows_of(entities, missing=-1)
 
     def _wall_tables(self) -> dict[str, _PairTable]:
         """This step's body-wall contacts by phase: the walls' hits, plus touching pairs kept within the skin."""
@@ -464,6 +459,15 @@ def _contact_table(phase: str, contacts: Contacts, ei: np.ndarray, ej: np.ndarra
     return _PairTable(phase, a, b, ri, rj, normal, depth, keys[at])
 
 
+def _oriented_table(phase: str, entity: np.ndarray, ci: np.ndarray, cj: np.ndarray, contacts: Contacts,
+                    keys: np.ndarray, at: np.ndarray) -> _PairTable:
+    """:func:`_contact_table` in one compiled pass (the numpy form stays as its tested reference)."""
+    lo, hi, row_lo, row_hi, normal, depth, key = orient_contacts(
+        entity, ci, cj, np.ascontiguousarray(contacts.normal, dtype=np.float64),
+        np.ascontiguousarray(contacts.depth, dtype=np.float64), keys, at)
+    return _PairTable(phase, lo, hi, row_lo, row_hi, normal, depth, key)
+
+
 def _is_wall_rule(rule: Rule) -> bool:
     return rule.type_a is Wall or rule.type_b is Wall
 
@@ -476,6 +480,8 @@ def _match(kinds: KindIndex, rule: Rule, table: _PairTable) -> tuple[np.ndarray,
             return np.ones(len(chosen), dtype=bool), chosen
         chosen = np.flatnonzero(kinds.has(rule.type_b, table.lo))
         return np.zeros(len(chosen), dtype=bool), chosen
+    if kinds.every_body(rule.type_a) and kinds.every_body(rule.type_b):  # e.g. Ball with Ball among Balls only
+        return np.ones(len(table.key), dtype=bool), np.arange(len(table.key))
     forward = kinds.has(rule.type_a, table.lo) & kinds.has(rule.type_b, table.hi)
     if rule.type_a is rule.type_b or forward.all():  # a same-kind pair is always forward when it matches
         chosen = np.flatnonzero(forward)
@@ -487,77 +493,6 @@ def _match(kinds: KindIndex, rule: Rule, table: _PairTable) -> tuple[np.ndarray,
 
 def _matching(kinds: KindIndex, rule: Rule, table: _PairTable) -> np.ndarray:
     return _match(kinds, rule, table)[1]
-
-
-class KindIndex:
-    """Per component type, a lookup array "does entity e have it", rebuilt only when esper's component index changes.
-
-    The collision system asks "which of these entities are Balls" with one
-    numpy gather (``member[entities]``) instead of a Python loop over
-    ``has_component``; the arrays are dropped whenever an entity is created
-    or deleted or a component added or removed (see
-    :func:`popecs.ecs.esper_internals.component_index_token`). Memory: one
-    byte per entity id ever given out, per kind a rule names.
-    """
-
-    def __init__(self) -> None:
-        self._token: object | None = None
-        self._member: dict[type, np.ndarray] = {}
-        self._rows: np.ndarray | None = None
-
-    def _check(self) -> bool:
-        token = component_index_token()
-        if token is None or token is not self._token:
-            self._member, self._rows, self._token = {}, None, token
-        return token is not None
-
-    def ids(self, component_type: type) -> np.ndarray:
-        """The ids of the entities that have ``component_type``, sorted."""
-        return np.flatnonzero(self.member(component_type)).astype(np.int64)
-
-    def member(self, component_type: type) -> np.ndarray:
-        """``member[e]``: whether entity ``e`` has ``component_type`` (the last slot, False: any larger id)."""
-        cacheable = self._check()
-        found = self._member.get(component_type)
-        if found is None:
-            members = entities_with(component_type)
-            if members is None:
-                members = {e for e, _ in esper.get_component(component_type)}
-            ids = np.fromiter(members, dtype=np.int64, count=len(members))
-            found = np.zeros(int(ids.max()) + 2 if len(ids) else 1, dtype=bool)
-            found[ids] = True
-            if cacheable:
-                self._member[component_type] = found
-        return found
-
-    def has(self, component_type: type, entities: np.ndarray) -> np.ndarray:
-        """Which of ``entities`` have ``component_type``."""
-        member = self.member(component_type)
-        found: np.ndarray = member[np.minimum(entities, len(member) - 1)]
-        return found
-
-    def rows_of(self, entity_column: np.ndarray, entities: np.ndarray) -> np.ndarray:
-        """The rows of ``entities`` in ``entity_column`` (the columns' entity ids), -1 where absent.
-
-        The entity -> row table is rebuilt when the component index changes
-        (every create and delete does) or when an answer fails its check
-        (``entity_column[row] == entity``, looked at for the asked entities only).
-        """
-        cacheable = self._check()
-        rows: np.ndarray = np.full(len(entities), -1, dtype=np.intp)
-        for _ in range(2):
-            table = self._rows
-            if table is None or not cacheable:
-                n = len(entity_column)
-                table = np.full(int(entity_column.max()) + 2 if n else 1, -1, dtype=np.intp)
-                table[entity_column] = np.arange(n)
-                self._rows = table if cacheable else None
-            rows = table[np.minimum(entities, len(table) - 1)]
-            found = rows >= 0
-            if np.all(rows[found] < len(entity_column)) and np.array_equal(entity_column[rows[found]], entities[found]):
-                return rows
-            self._rows = None
-        return rows
 
 
 def collision_plugin(world: World, **options: Any) -> CollisionSystem:

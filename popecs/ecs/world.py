@@ -13,19 +13,24 @@ removes all of a step's deletes in one pass (:meth:`Columns.remove_many`),
 so its cost follows the number of deletes, and the rows it leaves depend
 only on which entities went.
 
+Bodies made in bulk keep their esper components *packed* beside their
+rows (see :mod:`popecs.ecs.packed`: no esper objects per body until esper
+code changes one), so spawning and deleting them costs no Python per body;
+every esper and World call answers as it did. Systems find bodies by kind
+with the cached index arrays :meth:`World.rows_with` / :meth:`World.ids_with`
+(see :mod:`popecs.ecs.kinds`) instead of looping over :meth:`World.query`.
+
 esper 3 keeps its world in module globals; every World has its own esper
 world name and :meth:`World.activate` switches to it, so two games (or two
 tests) never see each other's entities.
 """
 from __future__ import annotations
 
-import collections
 import contextlib
 import gc
 import itertools
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
-from operator import attrgetter
 from typing import TYPE_CHECKING, Any, TypeAlias
 
 import esper
@@ -36,6 +41,8 @@ from popecs.ecs import validate as v
 from popecs.ecs.body import BodySpec
 from popecs.ecs.border import Border, WorldShape
 from popecs.ecs.columns import Columns, ColumnSpec
+from popecs.ecs.kinds import KindIndex, RowTable
+from popecs.ecs.packed import COMPONENTS, SIGNATURE, PackedBodies, real_members
 from popecs.ecs.handles import (
     HANDLE_TYPES,
     Acceleration,
@@ -50,6 +57,10 @@ if TYPE_CHECKING:
     from popecs.physics.forces import Force
 
 _world_ids = itertools.count(1)
+
+#: bodies are packed (see :mod:`popecs.ecs.packed`) when at least this many of one spawn (or of a loaded
+#: save) share their component types; fewer are made ordinary esper entities with their handles
+PACK_MIN = 8
 
 #: what :meth:`World.spawn_many` accepts as components: a per-entity factory, one sequence per entity, or None
 ComponentSource: TypeAlias = "Callable[[], Sequence[Any]] | Sequence[Sequence[Any]] | None"
@@ -111,6 +122,17 @@ def _merge_singles(queue: list[SpawnRequest]) -> Iterator[SpawnRequest]:
         yield merged() if len(run) > 1 else run[0]
 
 
+def _first(item: tuple[int, Any]) -> int:
+    return item[0]
+
+
+def _distinct(comps: tuple[Any, ...]) -> tuple[Any, ...]:
+    """A packed tuple's components as esper's table would hold them (the last of a repeated type wins)."""
+    if len(comps) < 2 or len({type(c) for c in comps}) == len(comps):
+        return comps
+    return tuple(dict(zip(map(type, comps), comps, strict=True)).values())
+
+
 def _count(count: Any) -> int:
     if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
         raise ValueError(f"count must be a whole number >= 0, got {count!r}")
@@ -147,7 +169,6 @@ def _first_bad(ok: Any) -> int:
     return int(np.flatnonzero(~np.asarray(ok).reshape(len(ok), -1).all(axis=1))[0])
 
 
-_ROW = attrgetter("row")
 _MAY_BE_INF = frozenset({"max_speed", "lifetime"})
 _COLUMN_CHECKS: dict[str, Callable[[np.ndarray], tuple[np.ndarray, str]]] = {
     "radius": lambda a: (a > 0, "> 0"),
@@ -172,17 +193,22 @@ class World:
         self.shape = WorldShape.parse(shape) if not isinstance(shape, WorldShape) else shape
         self.columns = Columns(capacity)
         self.columns.on_move = self._row_moved
+        self._row_table = RowTable(capacity)
+        self._packed = PackedBodies(self.columns, self._row_table)
+        #: cached "which entities / rows have component T" arrays (see :meth:`ids_with`, :meth:`rows_with`)
+        self.kinds = KindIndex(self._members, self._row_table, self.columns.__len__)
         self.rng = np.random.default_rng(self.seed)
         self.time = 0.0
         self.step_count = 0
         self.forces: dict[str, Force] = {}
         self.resources: dict[str, Any] = {}
-        self._refs: dict[int, RowRef] = {}
         self._spawn_queue: list[SpawnRequest] = []
-        self._delete_queue: dict[int, None] = {}
+        self._delete_queue: dict[int, None] = {}       # one-entity requests (and folded bulk ones)
+        self._delete_chunks: list[np.ndarray] = []      # bulk requests not yet folded, in order after the dict's
         self._state_hooks: dict[str, tuple[Any, Any]] = {}
         self.activate()
         esper.clear_database()
+        self._packed.install()
 
     # -- esper ----------------------------------------------------------------
     def activate(self) -> None:
@@ -204,13 +230,13 @@ class World:
         state hooks are told to forget their state (``put(None)``).
         """
         self.activate()
-        for ref in self._refs.values():
-            ref.row = -1
-        self._refs.clear()
         self._spawn_queue.clear()
         self._delete_queue.clear()
+        self._delete_chunks.clear()
         self.columns.clear()
+        self._fresh_row_table()
         esper.clear_database()
+        self._packed.install()
         if seed is not None:
             self.seed = int(seed)
         self.rng = np.random.default_rng(self.seed)
@@ -302,28 +328,42 @@ class World:
         self.activate()
         if not esper.entity_exists(entity):
             raise KeyError(f"entity {entity} does not exist")
-        self._delete_entities([int(entity)])
-        self._delete_queue.pop(entity, None)
+        self._delete_entities(np.array([entity], dtype=np.int64))
+        self._fold_deletes().pop(entity, None)
 
     def delete_later(self, entity: int) -> None:
         """Ask for ``entity`` to be deleted at the next flush (asking twice is harmless)."""
-        self._delete_queue[int(entity)] = None
+        queue = self._fold_deletes() if self._delete_chunks else self._delete_queue
+        queue[int(entity)] = None
 
     def delete_many_later(self, entities: Any) -> None:
-        """Ask for all of ``entities`` to be deleted at the next flush."""
-        self._delete_queue.update(dict.fromkeys(np.asarray(entities, dtype=np.int64).reshape(-1).tolist()))
+        """Ask for all of ``entities`` to be deleted at the next flush (kept as one array until the flush)."""
+        self._delete_chunks.append(np.array(entities, dtype=np.int64).reshape(-1))
 
     def delete_rows_later(self, rows: np.ndarray) -> None:
-        """Ask for the entities at these column rows to be deleted at the next flush."""
-        self._delete_queue.update(dict.fromkeys(self.columns.entity[rows].tolist()))
+        """Ask for the entities at these column rows to be deleted at the next flush (one array, no Python per row)."""
+        self._delete_chunks.append(self.columns.entity[rows].astype(np.int64))
+
+    def _fold_deletes(self) -> dict[int, None]:
+        """The whole delete queue as one ordered dict (bulk requests folded in: a per-entity question needs it)."""
+        if self._delete_chunks:
+            for chunk in self._delete_chunks:
+                self._delete_queue.update(dict.fromkeys(chunk.tolist()))
+            self._delete_chunks.clear()
+        return self._delete_queue
 
     def pending_delete(self, entity: int) -> bool:
         """Whether ``entity`` is queued for deletion."""
-        return entity in self._delete_queue
+        return entity in self._fold_deletes()
 
     def pending_delete_ids(self) -> np.ndarray:
-        """The ids of every entity queued for deletion, as an int64 array (in the order they were queued)."""
-        return np.fromiter(self._delete_queue, dtype=np.int64, count=len(self._delete_queue))
+        """The ids of every entity queued for deletion, as an int64 array (each once, in the order they were queued)."""
+        queue = self._delete_queue
+        if not self._delete_chunks:
+            return np.fromiter(queue, dtype=np.int64, count=len(queue))
+        every = np.concatenate([np.fromiter(queue, dtype=np.int64, count=len(queue)), *self._delete_chunks])
+        _, first = np.unique(every, return_index=True)
+        return every[np.sort(first)]
 
     def flush(self) -> tuple[int, int]:
         """Apply queued deletes, then queued spawns (Pop's order). Returns (deleted, spawned).
@@ -335,10 +375,14 @@ class World:
         """
         self.activate()
         deleted = 0
-        if self._delete_queue:
-            queued = list(self._delete_queue)
+        if self._delete_queue or self._delete_chunks:
+            singles = self._delete_queue
+            # each entity once; the order deletes were asked in does not matter here
+            queued = np.unique(np.concatenate([np.fromiter(singles, dtype=np.int64, count=len(singles)),
+                                               *self._delete_chunks]))
             self._delete_queue.clear()
-            live = list(filter(esper_internals.existing(), queued))  # bounded by this step's deletes
+            self._delete_chunks.clear()
+            live = queued[self._existing(queued)]
             self._delete_entities(live)
             deleted = len(live)
         spawned = 0
@@ -368,10 +412,8 @@ class World:
 
     # -- handles --------------------------------------------------------------
     def _ref(self, entity: int) -> RowRef:
-        ref = self._refs.get(entity)
-        if ref is None:
-            raise v.DeadEntityError(f"entity {entity} has no body (deleted, or spawned without one)")
-        return ref
+        self.row_of(entity)
+        return RowRef(int(entity), self._row_table, self.columns)
 
     def body(self, entity: int) -> Body:
         """The Body handle of ``entity``."""
@@ -394,24 +436,71 @@ class World:
         return Lifetime(self._ref(entity))
 
     def row_of(self, entity: int) -> int:
-        """The current column row of ``entity``."""
-        return self._ref(entity).live_row()
+        """The current column row of ``entity`` (DeadEntityError if it has none)."""
+        row = self._row_table.row(int(entity))
+        if row < 0:
+            raise v.DeadEntityError(f"entity {entity} has no body (deleted, or spawned without one)")
+        return row
 
-    def rows_of(self, entities: Any) -> np.ndarray:
-        """Rows of several entities, as an index array."""
-        return np.fromiter((self._ref(int(e)).live_row() for e in entities), dtype=np.intp)
+    def rows_of(self, entities: Any, *, missing: int | None = None) -> np.ndarray:
+        """The column rows of several entities, as an intp array (one gather from the world's entity -> row table).
+
+        An entity without a row (deleted, or spawned without a body) raises
+        DeadEntityError naming it, unless ``missing`` is given: then its row
+        is ``missing`` (e.g. -1).
+        """
+        ids = np.asarray(entities, dtype=np.int64).reshape(-1) if not isinstance(entities, np.ndarray) \
+            else entities.astype(np.int64, copy=False).reshape(-1)
+        rows = self._row_table.lookup(ids)
+        absent = rows < 0
+        if absent.any():
+            if missing is None:
+                raise v.DeadEntityError(f"entity {int(ids[absent][0])} has no body (deleted, or spawned without "
+                                        f"one); {int(absent.sum())} of the {len(ids)} entities have none")
+            rows[absent] = missing
+        return rows
+
+    # -- cached index arrays ----------------------------------------------------
+    def ids_with(self, *component_types: type) -> np.ndarray:
+        """The ids of every entity that has all of ``component_types`` (tags too), ascending int64.
+
+        From a cache rebuilt only when the component index changes (an
+        entity spawned or deleted, a component added or removed): between
+        changes a call costs a dictionary look-up, so systems may ask every
+        step. The array is read-only (copy it to change it).
+        """
+        self.activate()
+        return self.kinds.ids_with(*component_types)
+
+    def rows_with(self, *component_types: type) -> np.ndarray:
+        """The column rows of every body that has all of ``component_types``, ascending intp (read-only).
+
+        ``world.columns.pos[world.rows_with(Ball)]`` are the Balls' positions.
+        Cached like :meth:`ids_with`; entities without a body are left out.
+        Rows move when entities are deleted, so ask again after a flush
+        rather than keeping the array.
+        """
+        self.activate()
+        return self.kinds.rows_with(*component_types)
+
+    def has(self, component_type: type, entities: Any) -> np.ndarray:
+        """Which of ``entities`` have ``component_type``, as a bool array (one gather from the cached index)."""
+        self.activate()
+        return self.kinds.has(component_type, entities)
 
     def component(self, entity: int, component_type: type) -> Any:
         """The ``component_type`` component of ``entity`` (KeyError naming both if absent)."""
-        self.activate()
-        comp = esper.try_component(entity, component_type)
+        comp = self.try_component(entity, component_type)
         if comp is None:
             raise KeyError(f"entity {entity} has no {component_type.__name__} component")
         return comp
 
     def try_component(self, entity: int, component_type: type) -> Any | None:
-        """The component, or None."""
+        """The component, or None (a packed body's is read from its row without unpacking it)."""
         self.activate()
+        row = self._packed.row_of(entity)
+        if row >= 0:
+            return self._packed.component(int(entity), row, component_type)
         return esper.try_component(entity, component_type)
 
     def query(self, *component_types: type) -> Iterator[tuple[int, Any]]:
@@ -423,19 +512,46 @@ class World:
             for entity, (arrow, _player) in world.query(Arrow, Player): ...
 
         Tags work too (``world.query(tag("Enemy"))``). It is a Python loop over
-        matching entities: fine for a few, slow for thousands; bulk systems use
-        the columns instead (``world.columns.pos[rows]``).
+        matching entities (made once, then kept until the component index
+        changes): fine for a few, slow for thousands; bulk systems use
+        :meth:`rows_with` and the columns instead (``world.columns.pos[rows]``).
+        Packed bodies are read where they are, not unpacked.
         """
         self.activate()
-        if len(component_types) == 1:
-            return iter(esper.get_component(component_types[0]))
-        return iter(esper.get_components(*component_types))
+        if not component_types:
+            return iter(())
+        if not any(map(self._packed.count, component_types)):  # no packed body has them: esper's own (cached) query
+            if len(component_types) == 1:
+                return iter(esper.get_component(component_types[0]))
+            return iter(esper.get_components(*component_types))
+        return iter(self.kinds.cached(("query", component_types), lambda: self._query_now(component_types)))
+
+    def _query_now(self, component_types: tuple[type, ...]) -> list[tuple[int, Any]]:
+        """:meth:`query` over esper's own entities and the packed bodies, reading packed ones where they are."""
+        table = esper._entities
+        found: list[tuple[int, Any]] = []
+        first = esper._components.get(component_types[0])
+        for entity in real_members(first) if first is not None else ():
+            comps = dict.__getitem__(table, entity)
+            if all(t in comps for t in component_types):
+                picked = tuple(comps[t] for t in component_types)
+                found.append((entity, picked[0] if len(picked) == 1 else picked))
+        packed = self._packed
+        sig = self.columns.private(SIGNATURE)
+        match = np.ones(len(sig), dtype=bool)
+        for component_type in component_types:
+            match &= packed.lut(component_type)[sig]
+        rows = np.flatnonzero(match)
+        entities = self.columns.entity[rows].tolist()
+        for entity, row in zip(entities, rows.tolist(), strict=True):
+            picked = tuple(packed.component(entity, row, t) for t in component_types)
+            found.append((entity, picked[0] if len(picked) == 1 else picked))
+        return found
 
     def first(self, component_type: type) -> int | None:
-        """The lowest entity id that has ``component_type`` (e.g. the player), or None."""
-        self.activate()
-        found = [e for e, _ in esper.get_component(component_type)]
-        return min(found) if found else None
+        """The lowest entity id that has ``component_type`` (e.g. the player), or None (from the cached index)."""
+        found = self.ids_with(component_type)
+        return int(found[0]) if len(found) else None
 
     def add_column(self, name: str, spec: ColumnSpec) -> None:
         """Add a hot column (for a concern's own per-body numbers)."""
@@ -443,37 +559,109 @@ class World:
 
     # -- internals ------------------------------------------------------------
     def _row_moved(self, entity: int, old_row: int, new_row: int) -> None:
-        self._refs[entity].row = new_row
+        self._row_table.put(np.array([entity], dtype=np.int64), np.array([new_row]))
+
+    def _members(self, component_type: type) -> np.ndarray:
+        """The ids of the entities with ``component_type``: esper's index set and the packed bodies."""
+        found = esper_internals.entities_with(component_type)
+        real = np.fromiter(real_members(found), dtype=np.int64) if found else np.empty(0, np.int64)
+        return np.concatenate([real, self._packed.ids(component_type)])
+
+    def _fresh_row_table(self) -> None:
+        """A new, empty entity -> row table; handles made before read -1 from the old one (they are dead)."""
+        self._row_table.clear()
+        self._row_table = RowTable(self.columns.raw("pos").shape[0])
+        self._packed.rows = self._row_table
+        self.kinds.use_rows(self._row_table)
+
+    def _index_rows(self) -> None:
+        """Make the entity -> row table match the columns again (after the columns were replaced wholesale)."""
+        self._fresh_row_table()
+        self._row_table.put(self.columns.entity, np.arange(len(self.columns), dtype=np.int32))
+
+    def _replace_entities(self, snapshot: dict[str, np.ndarray], components: list[tuple[int, list[Any]]]) -> None:
+        """Make the world hold exactly these rows and entities (a save being loaded), in bulk.
+
+        The columns become ``snapshot``; each body's components are packed
+        at its row (as :meth:`spawn_many` packs them) and the other entities
+        go to esper in one call. ``components`` pairs each entity id with
+        its components; every id in ``snapshot["entity"]`` must be among them.
+        """
+        self.activate()
+        self._spawn_queue.clear()
+        self._delete_queue.clear()
+        self._delete_chunks.clear()
+        self.columns.clear()
+        esper.clear_database()
+        self.columns.restore(snapshot)
+        self._index_rows()
+        self._packed.install()
+        by_id = dict(components)
+        bodies = self.columns.entity.copy()
+        body_comps = list(map(by_id.pop, bodies.tolist()))
+        if len(bodies):
+            self._packed.pack(bodies, np.arange(len(bodies), dtype=np.intp), body_comps, min_group=PACK_MIN)
+        others = sorted(by_id.items(), key=_first)
+        esper_internals.add_entities([e for e, _ in others], [c for _, c in others])
+
+    def _existing(self, entities: np.ndarray) -> np.ndarray:
+        """Which of ``entities`` exist (like ``esper.entity_exists``), packed bodies decided in bulk."""
+        rows = self._row_table.lookup(entities)
+        has_row = rows >= 0
+        packed = np.zeros(len(entities), dtype=bool)
+        packed[has_row] = self.columns.private(SIGNATURE)[rows[has_row]] >= 0
+        if esper._dead_entities:
+            packed &= ~np.isin(entities, np.fromiter(esper._dead_entities, dtype=np.int64))
+        rest = np.flatnonzero(~packed)
+        if len(rest):  # entities without a body, or unpacked ones: esper's own look-up, bounded by them
+            exists = esper.entity_exists
+            packed[rest] = np.fromiter(map(exists, entities[rest].tolist()), dtype=bool, count=len(rest))
+        return packed
+
+    def _components_of_all(self) -> list[tuple[int, tuple[Any, ...]]]:
+        """Every live entity's components (handles left out), by ascending id, without unpacking any body."""
+        self.activate()
+        table = esper._entities
+        handles = set(HANDLE_TYPES)
+        found = [(e, tuple(c for t, c in dict.items(comps) if t not in handles)) for e, comps in dict.items(table)]
+        sig = self.columns.private(SIGNATURE)
+        rows = np.flatnonzero(sig >= 0)
+        comps = self.columns.private(COMPONENTS)[rows].tolist()
+        found.extend(zip(self.columns.entity[rows].tolist(), map(_distinct, comps), strict=True))
+        found.sort(key=_first)
+        return found
 
     def _create(self, count: int, component_lists: list[Any], values: dict[str, Any] | None) -> np.ndarray:
         """Make ``count`` entities with these components and (unless ``values`` is None) rows."""
         self.activate()
         start = esper_internals.next_entity_id()
         entities = np.arange(start, start + count, dtype=np.int64)
-        if values is not None:
-            ids = range(start, start + count)
-            columns = self.columns
-            rows = columns.append_many(entities, values)
-            refs = list(map(RowRef, ids, rows.tolist(), itertools.repeat(columns, count)))
-            handles = zip(*(map(handle_type, refs) for handle_type in HANDLE_TYPES), strict=False)
-            component_lists = [(*comps, *hs) for comps, hs in zip(component_lists, handles, strict=False)]
-            self._refs.update(zip(ids, refs, strict=False))
-        esper_internals.create_entities(component_lists)
+        if values is None:
+            esper_internals.create_entities(component_lists)
+            return entities
+        rows = self.columns.append_many(entities, values)
+        self._row_table.put(entities, rows)
+        self._packed.install()
+        # no esper objects per body (see popecs.ecs.packed); a handful spawned alone stay ordinary esper entities
+        self._packed.pack(entities, rows, component_lists, min_group=PACK_MIN)
+        esper_internals.set_next_entity_id(start + count)
         return entities
 
-    def _delete_entities(self, entities: list[int]) -> None:
-        """Delete these live entities at once: their rows compacted away, their handles dead."""
-        refs = self._refs
-        gone = list(map(refs.pop, filter(refs.__contains__, entities)))
-        if gone:
-            rows = np.fromiter(map(_ROW, gone), dtype=np.intp, count=len(gone))
-            for ref in gone:
-                ref.row = -1
-            moved, new_rows = self.columns.remove_many(rows)
-            # bounded by the number of deletes: the moved rows' handles learn their new rows
-            collections.deque(map(setattr, map(refs.__getitem__, moved.tolist()), itertools.repeat("row"),
-                                  new_rows.tolist()), maxlen=0)
-        esper_internals.delete_entities(entities)
+    def _delete_entities(self, entities: np.ndarray) -> None:
+        """Delete these live entities at once: their rows compacted away (their handles dead), esper told in bulk."""
+        rows = self._row_table.lookup(entities)
+        with_row = rows >= 0
+        body_rows = rows[with_row]
+        signature = self.columns.private(SIGNATURE)[body_rows]
+        self._packed.forget(signature)
+        unpacked = np.ones(len(entities), dtype=bool)
+        unpacked[np.flatnonzero(with_row)[signature >= 0]] = False
+        if len(body_rows):
+            moved, new_rows = self.columns.remove_many(body_rows)
+            self._row_table.drop(entities[with_row])
+            self._row_table.put(moved, new_rows)
+        esper_internals.delete_entities(entities[unpacked].tolist())  # bounded by the entities esper holds itself
+        esper.clear_cache()
 
     def _bulk_values(self, count: int, spec: BodySpec | None, positions: Any, velocities: Any,
                      columns: dict[str, Any] | None) -> dict[str, Any] | None:
