@@ -16,6 +16,15 @@ taken out of "input", so "input" is the engine's input cost alone.
 Rows: name "ballworld", N = extra balls, variant = a category below or
 "frame" (the whole frame, timed around it); ``extra["systems"]`` lists the
 profiler names a category sums.
+
+Step rows (issue #12), at 10k and 100k extra balls: "step" is one whole
+fixed step of the configured game (``game.step()``: input with the
+autopilot, listeners, forces, integration, collisions, rules, animation,
+lifecycle), timed around it, no camera, HUD or drawing; "step/CATEGORY"
+is one category's share of it, and "step-rest" the step less physics and
+collisions (forces, integrate, collisions): what the game's own systems
+cost. The player is given a health no bump can use up, so the game never
+ends (a game over freezes the simulation and would time an idle world).
 """
 from __future__ import annotations
 
@@ -26,7 +35,8 @@ from typing import Any
 from benchmarks.harness import BenchContext, Row, profiler_snapshot, row_from_samples
 
 NAME = "ballworld"
-DESCRIPTION = "one Ballworld frame (2 fixed steps + camera + HUD + draw at 1280x720) per system, N extra balls"
+DESCRIPTION = ("one Ballworld frame (2 fixed steps + camera + HUD + draw at 1280x720) per system, N extra balls; "
+               "one whole fixed step at 10k and 100k")
 WIDTH, HEIGHT = 1280, 720
 STEPS_PER_FRAME = 2
 
@@ -52,18 +62,22 @@ ORDER = ("input", "autopilot", "listeners", "forces", "integrate", "collisions",
          "lifecycle", "camera", "hud", "render")
 
 
-def build(n: int, autopilot: bool = True) -> tuple[Any, Any]:
-    """A configured Ballworld with ``n`` extra balls and its headless renderer."""
+#: the categories "step-rest" leaves out: physics and collisions
+PHYSICS = ("forces", "integrate", "collisions")
+
+
+def build_game(n: int, autopilot: bool = True, immortal: bool = False) -> Any:
+    """A configured Ballworld with ``n`` extra balls (the autopilot timed on its own; ``immortal``: no game over)."""
     from games.ballworld import CONFIG
     from games.ballworld.autopilot import autopilot as pilot
     from popecs.config.game import ConfiguredGame
     from popecs.config.loader import load_config
     from popecs.input import ScriptedInput
-    from popecs.loop.runner import make_renderer
-    from popecs.render.context import create_headless
 
     cfg = load_config(CONFIG)
     cfg.rules["extra_balls"] = n
+    if immortal:
+        cfg.prefabs["player"]["health"] = dict(cfg.prefabs["player"]["health"], value=1e12, maximum=1e12)
     game = ConfiguredGame(cfg)
     if autopilot:
         record = game.profiler.record
@@ -75,6 +89,58 @@ def build(n: int, autopilot: bool = True) -> tuple[Any, Any]:
             return out
 
         game.input.source = ScriptedInput.autopilot(timed_pilot)
+    return game
+
+
+def measure_steps(game: Any, runs: int, warmup: int) -> tuple[list[float], list[dict[str, float]]]:
+    """Step times (ms) and per-system snapshots of ``runs`` fixed steps after ``warmup`` steps."""
+    game.run_steps(warmup)
+    totals, snapshots = [], []
+    for _ in range(runs):
+        game.profiler.reset()
+        t0 = time.perf_counter()
+        game.step()
+        totals.append((time.perf_counter() - t0) * 1000.0)
+        snapshots.append(profiler_snapshot(game.profiler))
+    return totals, snapshots
+
+
+def step_rows(ctx: BenchContext) -> list[Row]:
+    """The "step", "step/CATEGORY" and "step-rest" rows at 10k and 100k extra balls."""
+    rows: list[Row] = []
+    for n in ctx.sizes([10_000, 100_000], tiny=[200]):
+        ctx.progress(f"{NAME}: building the game with {n:,} extra balls (steps only)")
+        game = build_game(n, immortal=True)
+        try:
+            ctx.progress(f"{NAME} [step] n={n}")
+            totals, snapshots = measure_steps(game, ctx.runs(full=40, quick=15), max(ctx.warmup(), 5))
+            per_cat: dict[str, list[float]] = defaultdict(list)
+            members: dict[str, set[str]] = defaultdict(set)
+            rest: list[float] = []
+            for snap in snapshots:
+                cats = categorize(snap)
+                for cat, ms in cats.items():
+                    per_cat[cat].append(ms)
+                rest.append(sum(ms for cat, ms in cats.items() if cat not in PHYSICS))
+                for name in snap:
+                    members[CATEGORIES.get(name, name)].add(name)
+            for cat in [c for c in ORDER if c in per_cat] + sorted(c for c in per_cat if c not in ORDER):
+                rows.append(row_from_samples(NAME, f"step/{cat}", n, per_cat[cat],
+                                             systems="+".join(sorted(members[cat]))))
+            rows.append(row_from_samples(NAME, "step-rest", n, rest, leaves_out="+".join(PHYSICS)))
+            rows.append(row_from_samples(NAME, "step", n, totals, bodies=len(game.world.columns),
+                                         game_over=bool(game.game_over)))
+        finally:
+            game.world.close()
+    return rows
+
+
+def build(n: int, autopilot: bool = True) -> tuple[Any, Any]:
+    """A configured Ballworld with ``n`` extra balls and its headless renderer."""
+    from popecs.loop.runner import make_renderer
+    from popecs.render.context import create_headless
+
+    game = build_game(n, autopilot)
     renderer = make_renderer(game, create_headless(WIDTH, HEIGHT))
     return game, renderer
 
@@ -150,7 +216,7 @@ def run(ctx: BenchContext) -> list[Row]:
             renderer.release()
             renderer.surface.release()
             game.world.close()
-    return rows
+    return rows + step_rows(ctx)
 
 
 if __name__ == "__main__":

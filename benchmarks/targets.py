@@ -67,6 +67,8 @@ TARGETS: tuple[Target, ...] = (
            10_000, 2.0),
     Target(12, "physics + collisions vs pymunk Space.step at 100k: >= 3x", "min_ratio", "peers", "popecs",
            100_000, 3.0),
+    Target(12, "ballworld: a whole step with 100k balls (autopilot included) <= 25 ms", "max_ms", "ballworld", "step",
+           100_000, 25.0),
 )
 
 
