@@ -11,16 +11,19 @@ fields after the tunables hold the listener's running state.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
+from operator import attrgetter
 from typing import Any
-from collections.abc import Mapping
+
+import numpy as np
 
 from popecs.ecs import priorities
 from popecs.ecs import validate as v
 from popecs.ecs.components import component
-from popecs.ecs.handles import Body
 from popecs.ecs.system import System
 from popecs.input.state import InputState
+from popecs.loop import lookup
 
 _EPS = 1e-9
 
@@ -29,6 +32,33 @@ def _direction(state: InputState, left: str, right: str, down: str = "", up: str
     x = (1.0 if state.is_down(right) else 0.0) - (1.0 if state.is_down(left) else 0.0)
     y = (1.0 if up and state.is_down(up) else 0.0) - (1.0 if down and state.is_down(down) else 0.0)
     return x, y
+
+
+def _field(listeners: Sequence[Any], name: str, dtype: Any) -> np.ndarray:
+    """One field of every listener, as an array (a C-level map over the listeners: bounded by them)."""
+    return np.fromiter(map(attrgetter(name), listeners), dtype=dtype, count=len(listeners))
+
+
+def _per_listener(listeners: Sequence[Any], names: tuple[str, ...], value: Any, dtype: Any) -> np.ndarray:
+    """``value(*settings)`` for every listener, where settings are its ``names`` fields (action names).
+
+    Worked out once per distinct setting, so the input is asked a handful
+    of times however many listeners share it.
+    """
+    memo: dict[tuple[Any, ...], Any] = {}
+
+    def of(settings: tuple[Any, ...]) -> Any:
+        found = memo.get(settings, memo)
+        if found is memo:
+            found = memo[settings] = value(*settings)
+        return found
+
+    settings = zip(*(map(attrgetter(name), listeners) for name in names), strict=True)
+    return np.fromiter(map(of, settings), dtype=dtype, count=len(listeners))
+
+
+def _rows(rows: Any) -> np.ndarray:
+    return np.asarray(rows, dtype=np.intp).reshape(-1)
 
 
 @component
@@ -104,30 +134,55 @@ class Hopper:
         self.hop_actions = tuple(actions)
 
     def listen(self, state: InputState, cols: Any, row: int, dt: float, now: float) -> None:
-        """Set this step's vx and own acceleration for the body at ``row``."""
-        x, _ = _direction(state, self.left_action, self.right_action)
-        cols.vel[row, 0] = x * self.walk_speed
-        held = state.any_down(self.hop_actions)
-        if self.standing(cols, row):
-            self.chain = 0
-        chain_ok = self.max_chain == 0 or self.chain < self.max_chain
-        if held and not self.hop_held and chain_ok and now - self.last_hop >= self.hop_wait - _EPS:
-            self.last_hop = now
-            self.chain += 1
-            self.thrust_left = self.hop_time
-            self.forced_left = self.hop_min_time
-            self.hops += 1
-        if not held:  # released: the hop ends once its minimum thrust is spent
-            self.thrust_left = min(self.thrust_left, self.forced_left)
-        ay = 0.0
-        if self.thrust_left > _EPS and dt > 0:
-            used = min(dt, self.thrust_left)
-            ay = self.hop_acceleration * used / dt
-            self.thrust_left = max(0.0, self.thrust_left - used)
-            self.forced_left = max(0.0, self.forced_left - used)
-            ay = self._under_ceiling(ay, cols, row, dt)
-        self.hop_held = held
-        cols.acc[row] = (0.0, ay)
+        """Set this step's vx and own acceleration for the body at ``row`` (:meth:`listen_many` of one)."""
+        Hopper.listen_many([self], state, cols, [row], dt, now)
+
+    @staticmethod
+    def listen_many(hoppers: Sequence[Hopper], state: InputState, cols: Any, rows: Any, dt: float,
+                    now: float) -> None:
+        """Set this step's vx and own acceleration of the bodies at ``rows``, ``hoppers[k]`` driving ``rows[k]``.
+
+        Whole-array numpy over the rows; the hoppers' running state is read
+        into arrays and written back (one attribute map per field).
+        """
+        rows = _rows(rows)
+        if not len(rows):
+            return
+        n = len(rows)
+        x = _per_listener(hoppers, ("left_action", "right_action"),
+                          lambda left, right: _direction(state, left, right)[0], float)
+        cols.vel[rows, 0] = x * _field(hoppers, "walk_speed", float)
+        held = _per_listener(hoppers, ("hop_actions",), state.any_down, bool)
+        ground = np.fromiter((np.nan if h.ground is None else h.ground for h in hoppers), float, n)
+        bottom = cols.pos[rows, 1] - cols.radius[rows]
+        standing = (bottom <= ground + 1e-6) & (cols.vel[rows, 1] <= _EPS)  # no ground (NaN): never standing
+        chain = np.where(standing, 0, _field(hoppers, "chain", np.int64))
+        max_chain = _field(hoppers, "max_chain", np.int64)
+        last_hop = _field(hoppers, "last_hop", float)
+        hop_held = _field(hoppers, "hop_held", bool)
+        start = held & ~hop_held & ((max_chain == 0) | (chain < max_chain))
+        start &= now - last_hop >= _field(hoppers, "hop_wait", float) - _EPS
+        last_hop = np.where(start, now, last_hop)
+        chain = chain + start
+        thrust = np.where(start, _field(hoppers, "hop_time", float), _field(hoppers, "thrust_left", float))
+        forced = np.where(start, _field(hoppers, "hop_min_time", float), _field(hoppers, "forced_left", float))
+        hops = _field(hoppers, "hops", np.int64) + start
+        thrust = np.where(held, thrust, np.minimum(thrust, forced))  # released: ends once its minimum is spent
+        ay = np.zeros(n)
+        pushing = (thrust > _EPS) & (dt > 0)
+        if pushing.any():
+            used = np.minimum(dt, thrust)
+            ay = np.where(pushing, _field(hoppers, "hop_acceleration", float) * used / (dt if dt > 0 else 1.0), 0.0)
+            thrust = np.where(pushing, np.maximum(0.0, thrust - used), thrust)
+            forced = np.where(pushing, np.maximum(0.0, forced - used), forced)
+            ay = np.where(pushing, Hopper._under_ceiling_many(ay, _field(hoppers, "ceiling", float), cols, rows, dt),
+                          ay)
+        cols.acc[rows, 0] = 0.0
+        cols.acc[rows, 1] = ay
+        # the running state back into the components: one pass over the hoppers (bounded by them)
+        for hopper, values in zip(hoppers, zip(held.tolist(), last_hop.tolist(), thrust.tolist(), hops.tolist(),
+                                               forced.tolist(), chain.tolist(), strict=True), strict=True):
+            hopper.hop_held, hopper.last_hop, hopper.thrust_left, hopper.hops, hopper.forced_left, hopper.chain = values
 
     def standing(self, cols: Any, row: int) -> bool:
         """Whether the body at ``row`` stands on the ground (its bottom there, not rising)."""
@@ -136,22 +191,23 @@ class Hopper:
         bottom = float(cols.pos[row, 1]) - float(cols.radius[row])
         return bottom <= self.ground + 1e-6 and float(cols.vel[row, 1]) <= _EPS
 
-    def _under_ceiling(self, ay: float, cols: Any, row: int, dt: float) -> float:
-        """The thrust ``ay`` cut so that the coming rise keeps the body's top at or below ``ceiling``."""
-        if self.ceiling == math.inf:
-            return ay
-        room = self.ceiling - float(cols.pos[row, 1]) - float(cols.radius[row])
-        g = -float(cols.force_acc[row, 1])  # the downward pull
-        vy = float(cols.vel[row, 1])
-        if room <= 0:
-            return 0.0
-        if g <= _EPS:  # nothing pulls down: rise at most to the ceiling in this step
-            return max(0.0, min(ay, (room / dt - vy) / dt))
-        # semi-implicit Euler rises about v^2/(2g) + v dt/2 from speed v: the largest v that stays under
-        # (the root of v^2 + g dt v - 2 g room = 0), less one step of gravity as a margin
-        gdt = g * dt
-        v_max = (-gdt + math.sqrt(gdt * gdt + 8.0 * g * room)) / 2.0 - gdt
-        return max(0.0, min(ay, (v_max - vy) / dt + g))
+    @staticmethod
+    def _under_ceiling_many(ay: np.ndarray, ceiling: np.ndarray, cols: Any, rows: np.ndarray,
+                            dt: float) -> np.ndarray:
+        """The thrusts ``ay`` cut so that the coming rise keeps each body's top at or below its ``ceiling``."""
+        room = ceiling - cols.pos[rows, 1] - cols.radius[rows]
+        g = -cols.force_acc[rows, 1]  # the downward pull
+        vy = cols.vel[rows, 1]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            free = np.maximum(0.0, np.minimum(ay, (room / dt - vy) / dt))  # nothing pulls down: at most to the ceiling
+            # semi-implicit Euler rises about v^2/(2g) + v dt/2 from speed v: the largest v that stays under
+            # (the root of v^2 + g dt v - 2 g room = 0), less one step of gravity as a margin
+            gdt = g * dt
+            v_max = (-gdt + np.sqrt(gdt * gdt + 8.0 * g * room)) / 2.0 - gdt
+            pulled = np.maximum(0.0, np.minimum(ay, (v_max - vy) / dt + g))
+        cut = np.where(room <= 0, 0.0, np.where(g <= _EPS, free, pulled))
+        out: np.ndarray = np.where(ceiling == math.inf, ay, cut)
+        return out
 
 
 @component
@@ -178,19 +234,30 @@ class Arrow:
         self.acceleration = v.non_negative("Arrow.acceleration", self.acceleration)
 
     def listen(self, state: InputState, cols: Any, row: int, dt: float, now: float) -> None:
-        """Set this step's velocity or own acceleration for the body at ``row``."""
-        x, y = _direction(state, "left", "right", "down", "up")
+        """Set this step's velocity or own acceleration for the body at ``row`` (:meth:`listen_many` of one)."""
+        Arrow.listen_many([self], state, cols, [row], dt, now)
+
+    @staticmethod
+    def listen_many(arrows: Sequence[Arrow], state: InputState, cols: Any, rows: Any, dt: float, now: float) -> None:
+        """Set this step's velocity or own acceleration of the bodies at ``rows``, ``arrows[k]`` driving ``rows[k]``."""
+        rows = _rows(rows)
+        if not len(rows):
+            return
+        x, y = _direction(state, "left", "right", "down", "up")  # the same keys for every arrow
         norm = math.hypot(x, y)
         if norm:
             x, y = x / norm, y / norm
-            if self.face:
-                cols.heading[row] = math.atan2(y, x)
-        if self.mode == "velocity":
-            cols.acc[row] = (0.0, 0.0)
-            if norm or self.stop_when_idle:
-                cols.vel[row] = (x * self.speed, y * self.speed)
-        else:
-            cols.acc[row] = (x * self.acceleration, y * self.acceleration)
+            faces = rows[_field(arrows, "face", bool)]
+            cols.heading[faces] = math.atan2(y, x)
+        by_velocity = np.fromiter((a.mode == "velocity" for a in arrows), bool, len(rows))  # bounded by the arrows
+        speed = _field(arrows, "speed", float)
+        accel = _field(arrows, "acceleration", float)
+        moved = by_velocity & (bool(norm) | _field(arrows, "stop_when_idle", bool))
+        mv = rows[moved]
+        cols.vel[mv, 0] = x * speed[moved]
+        cols.vel[mv, 1] = y * speed[moved]
+        cols.acc[rows, 0] = np.where(by_velocity, 0.0, x * accel)
+        cols.acc[rows, 1] = np.where(by_velocity, 0.0, y * accel)
 
 
 @component
@@ -215,26 +282,43 @@ class Scooter:
         self.brake = v.non_negative("Scooter.brake", self.brake)
 
     def listen(self, state: InputState, cols: Any, row: int, dt: float, now: float) -> None:
-        """Turn, then set this step's own acceleration for the body at ``row``."""
+        """Turn, then set this step's own acceleration for the body at ``row`` (:meth:`listen_many` of one)."""
+        Scooter.listen_many([self], state, cols, [row], dt, now)
+
+    @staticmethod
+    def listen_many(scooters: Sequence[Scooter], state: InputState, cols: Any, rows: Any, dt: float,
+                    now: float) -> None:
+        """Turn, then set the own acceleration of the bodies at ``rows`` (``scooters[k]`` drives ``rows[k]``)."""
+        rows = _rows(rows)
+        if not len(rows):
+            return
         turn, push = _direction(state, "right", "left", "down", "up")  # left = +1 (counter-clockwise)
-        heading = float(cols.heading[row]) + turn * self.turn_rate * dt
-        cols.heading[row] = heading
-        hx, hy = math.cos(heading), math.sin(heading)
-        vx, vy = cols.vel[row]
-        speed = math.hypot(vx, vy)
-        if self.align_velocity and speed:
-            sign = 1.0 if vx * hx + vy * hy >= 0 else -1.0
-            cols.vel[row] = (sign * speed * hx, sign * speed * hy)
-            vx, vy = cols.vel[row]
-        ax = ay = 0.0
+        heading = cols.heading[rows] + turn * _field(scooters, "turn_rate", float) * dt
+        cols.heading[rows] = heading
+        hx, hy = np.cos(heading), np.sin(heading)
+        vx, vy = cols.vel[rows, 0], cols.vel[rows, 1]
+        speed = np.hypot(vx, vy)
+        align = _field(scooters, "align_velocity", bool) & (speed != 0)
+        sign = np.where(vx * hx + vy * hy >= 0, 1.0, -1.0)
+        vx = np.where(align, sign * speed * hx, vx)
+        vy = np.where(align, sign * speed * hy, vy)
+        ax, ay = np.zeros(len(rows)), np.zeros(len(rows))
         if push > 0:
-            ax, ay = self.thrust * hx, self.thrust * hy
-        elif push < 0 and speed:
-            if speed <= self.brake * dt:
-                cols.vel[row] = (0.0, 0.0)
-            else:
-                ax, ay = -self.brake * vx / speed, -self.brake * vy / speed
-        cols.acc[row] = (ax, ay)
+            thrust = _field(scooters, "thrust", float)
+            ax, ay = thrust * hx, thrust * hy
+        elif push < 0:
+            brake = _field(scooters, "brake", float)
+            stops = (speed != 0) & (speed <= brake * dt)
+            slows = (speed != 0) & ~stops
+            with np.errstate(invalid="ignore", divide="ignore"):
+                ax = np.where(slows, -brake * vx / speed, 0.0)
+                ay = np.where(slows, -brake * vy / speed, 0.0)
+            vx = np.where(stops, 0.0, vx)
+            vy = np.where(stops, 0.0, vy)
+        cols.vel[rows, 0] = vx
+        cols.vel[rows, 1] = vy
+        cols.acc[rows, 0] = ax
+        cols.acc[rows, 1] = ay
 
 
 #: configuration name -> listener component type
@@ -271,8 +355,15 @@ class ListenerSystem(System):
     """Runs every listener component on its body once per step (priorities.LISTENERS).
 
     A listener on an entity without a body is ignored. ``types`` lists the
-    listener component types to run (a game may add its own: any @component
-    dataclass with ``listen(state, columns, row, dt, now)``).
+    listener component types to run, in order. Each type runs over all of
+    its bodies at once: ``listen_many(listeners, state, columns, rows, dt,
+    now)`` (Hopper, Arrow and Scooter have one). A game's own listener type
+    (any @component dataclass) may define ``listen_many`` too; one with
+    only ``listen(state, columns, row, dt, now)`` is called once per body.
+
+    The listeners and their rows come from cached index arrays (see
+    :mod:`popecs.loop.lookup`), rebuilt only when entities or components
+    come or go, so a step with nothing new does no per-entity look-up.
     """
 
     priority = priorities.LISTENERS
@@ -281,13 +372,37 @@ class ListenerSystem(System):
         super().__init__(world)
         self.types = tuple(types) if types is not None else tuple(LISTENER_TYPES.values())
 
+    def listeners(self, listener_type: type) -> tuple[list[Any], np.ndarray]:
+        """The ``listener_type`` components on bodies and their rows (cached until entities or components change)."""
+        world = self.world
+
+        def build() -> tuple[list[Any], np.ndarray]:
+            ids = lookup.ids_with(world, listener_type)
+            rows = lookup.rows_of(world, ids)
+            keep = rows >= 0
+            # one component look-up per listener, only when the index changed (bounded by the listeners)
+            comps = [world.component(e, listener_type) for e in ids[keep].tolist()]
+            return comps, rows[keep]
+
+        found: tuple[list[Any], np.ndarray] = lookup.cached(world, ("listeners", listener_type), build)
+        return found
+
     def process(self, dt: float) -> None:
         world = self.world
         state = InputState.of(world)
         cols = world.columns
         now = world.time
-        for listener_type in self.types:
-            for _entity, (listener, body) in world.query(listener_type, Body):
-                if isinstance(listener, Hopper) and listener.ground is None:
-                    listener.ground = float(world.border.ymin)  # a hopper stands on the border's bottom
-                listener.listen(state, cols, body.row, dt, now)
+        for listener_type in self.types:  # bounded by the listener kinds (three built in)
+            comps, rows = self.listeners(listener_type)
+            if not comps:
+                continue
+            if listener_type is Hopper:
+                for hopper in comps:  # bounded by the hoppers: the None grounds once, then never again
+                    if hopper.ground is None:
+                        hopper.ground = float(world.border.ymin)  # a hopper stands on the border's bottom
+            bulk = getattr(listener_type, "listen_many", None)
+            if bulk is not None:
+                bulk(comps, state, cols, rows, dt, now)
+            else:
+                for listener, row in zip(comps, rows.tolist(), strict=True):  # a game's own per-row listener
+                    listener.listen(state, cols, row, dt, now)
