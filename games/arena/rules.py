@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from popecs.collisions.handlers import ContactEvents
 from popecs.config.schema import Field
 from popecs.ecs.components import Counters, Health, Player, Score, tag
@@ -27,16 +29,19 @@ def setup(game: Any) -> None:
 
     def take_gems(world: World, events: ContactEvents) -> None:
         """Every gem a ship touched this step scores, goes, and comes back elsewhere."""
-        for ship in events.entity_a.tolist():  # one event per gem touched this step (a handful)
-            world.component(ship, Score).add(rules["gem_score"])
-            world.component(ship, Counters).bump("gems")
+        ships, gems = np.unique(events.entity_a, return_counts=True)
+        for ship, count in zip(ships.tolist(), gems.tolist(), strict=True):  # bounded by the ships (players)
+            world.component(ship, Score).add(rules["gem_score"] * count)
+            world.component(ship, Counters).bump("gems", count)
         world.delete_rows_later(events.row_b)
-        for _ in range(len(events)):
-            game.spawners.spawn_one(game.config.spawners["gems"])
+        if len(events):
+            game.spawners.spawn_many(game.config.spawners["gems"], len(events))  # as len(events) spawn_one calls
 
     def rocks_hit_ship(world: World, events: ContactEvents) -> None:
         """Each rock that hit a ship this step hurts it (Pop's safe-wait keeps one hit in 0.3 s)."""
-        for ship in events.entity_a.tolist():  # one event per rock on a ship this step (a handful)
+        # one event per rock on a ship this step (bounded by the rocks around the ships' bodies), in order:
+        # Pop's safe-wait keeps only the first hit of a step
+        for ship in events.entity_a.tolist():
             world.component(ship, Health).damage(rules["rock_damage"], world.time)
 
     game.collisions.on(Player, Gem, take_gems, bulk=True)

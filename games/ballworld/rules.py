@@ -107,8 +107,9 @@ def setup(game: Any) -> None:
         cols = world.columns
         bottom = cols.pos[events.row_a, 1] - cols.radius[events.row_a]
         jumped = np.asarray(bottom > cols.pos[events.row_b, 1])  # is_jump, for all the balls at once
-        # one event per ball touching the player this step (a handful): score and damage in event order, as
-        # Pop's safe-wait and health-for-points depend on it; the tests and deletes above are in bulk
+        # one event per ball touching a player this step (bounded by the balls around the players' bodies):
+        # score and damage in event order, as Pop's safe-wait and health-for-points depend on it; the tests,
+        # the deletes and the replacements are in bulk
         for player, was_jump in zip(events.entity_a.tolist(), jumped.tolist(), strict=True):
             counters = world.component(player, Counters)
             if was_jump:
@@ -118,8 +119,7 @@ def setup(game: Any) -> None:
                 world.component(player, Health).damage(rules["bump_damage"], world.time)
                 counters.bump("bumps")
         world.delete_rows_later(events.row_b)
-        for _ in range(len(events)):
-            replace_ball(game)
+        replace_balls(game, len(events))
 
     def player_reaches_hoop(world: World, events: ContactEvents) -> None:
         """Hoop score, and back to the start (one event per player in a hoop: bounded by the players)."""
@@ -137,10 +137,20 @@ def setup(game: Any) -> None:
     game.collisions.on(Player, Hoop, player_reaches_hoop, bulk=True)
 
 
+def replace_balls(game: Any, count: int) -> None:
+    """``count`` new balls to the right of the player (at the next flush), in one bulk spawn.
+
+    The same balls as ``count`` calls of :func:`replace_ball` (the spawner
+    draws each ball's numbers from one row of the world's RNG).
+    """
+    if count > 0:
+        spec = game.config.spawners["balls"]
+        game.spawners.spawn_many(spec, count, x_range=tuple(game.config.rules["replacement_offset"]))
+
+
 def replace_ball(game: Any) -> None:
-    """A new ball to the right of the player (at the next flush)."""
-    spec = game.config.spawners["balls"]
-    game.spawners.spawn_one(spec, x_range=tuple(game.config.rules["replacement_offset"]))
+    """A new ball to the right of the player (at the next flush): :func:`replace_balls` of one."""
+    replace_balls(game, 1)
 
 
 def _check_grace(game: Any) -> None:

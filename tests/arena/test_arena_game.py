@@ -78,3 +78,30 @@ def test_same_seed_same_digest():
     b.run_steps(600)
     assert state_digest(a.world) == state_digest(b.world)
     assert all(math.isfinite(v) for v in a.world.columns.pos.ravel())
+
+
+def test_gems_taken_in_one_step_score_each_and_come_back_in_one_spawn(monkeypatch):
+    """Several gems under the ship in one step: each scores, and all come back through one bulk spawner call."""
+    game = make(seed=3)
+    w, ship = game.world, game.player
+    for e, _ in list(w.query(Rock)) + list(w.query(Gem)):
+        w.delete(e)
+    game.config.spawners["rocks"]["rate"] = 0.0
+    spec = game.config.spawners["gems"]
+    game.spawners.spawn_many(spec, 4, later=False)
+    gems = sorted(e for e, _ in w.query(Gem))
+    at = w.body(ship).position
+    for k, gem in enumerate(gems):
+        body = w.body(gem)
+        body.position = (at.x + 0.1 * k, at.y)
+        body.velocity = (0.0, 0.0)
+    calls = []
+    real = game.spawners.spawn_many
+    monkeypatch.setattr(game.spawners, "spawn_many", lambda s, n, **kw: calls.append(n) or real(s, n, **kw))
+    before = w.component(ship, Score).value
+    game.step()
+    assert calls == [4]
+    assert w.component(ship, Score).value == before + 4 * game.config.rules["gem_score"]
+    assert w.component(ship, Counters)["gems"] == 4
+    assert sorted(e for e, _ in w.query(Gem)) != gems and len(list(w.query(Gem))) == 4
+    w.close()

@@ -238,3 +238,52 @@ def test_restart_forgets_the_old_world_but_keeps_the_clock():
     assert w.step_count == steps and w.resources["restarts"] == 1
     assert w.resources.get("spawned", {}).get("ball", 0) < 999
     assert game.collisions.tracker.active.size == 0
+
+
+def test_replacing_balls_in_bulk_makes_the_balls_one_at_a_time_makes():
+    """replace_balls(game, 5) queues the same five balls (same RNG draws, ids, rows) as five replace_ball calls."""
+    from games.ballworld.rules import replace_ball, replace_balls
+    from popecs.ecs.persist import state_digest
+
+    digests = []
+    for bulk in (True, False):
+        game = make_game(seed=4)
+        try:
+            game.run_steps(10)
+            if bulk:
+                replace_balls(game, 5)
+            else:
+                for _ in range(5):
+                    replace_ball(game)
+            assert len(game.world._spawn_queue) == (1 if bulk else 5)
+            game.world.flush()
+            digests.append(state_digest(game.world))
+        finally:
+            game.world.close()
+    assert digests[0] == digests[1]
+
+
+def test_many_balls_met_in_one_step_are_replaced_by_one_spawn(monkeypatch):
+    """Balls met in one step go and come back through one bulk spawner call, whatever their number."""
+    game = make_game(seed=2)
+    try:
+        clear_balls(game)
+        world = game.world
+        p = world.body(game.player)
+        game.spawners.spawn_many(game.config.spawners["balls"], 3, later=False)  # three balls, put on the player
+        cols = world.columns
+        ball_rows = np.flatnonzero(cols.entity != game.player)
+        ball_rows = ball_rows[~cols.fixed[ball_rows]]
+        cols.pos[ball_rows, 0] = p.position.x + np.array([-0.3, 0.0, 0.3])
+        cols.pos[ball_rows, 1] = p.position.y
+        cols.vel[ball_rows] = 0.0
+        calls = []
+        real = game.spawners.spawn_many
+        monkeypatch.setattr(game.spawners, "spawn_many", lambda spec, n, **kw: calls.append(n) or real(spec, n, **kw))
+        game.step()
+        assert calls == [3]
+        counters = world.component(game.player, Counters)
+        assert counters["jumps"] + counters["bumps"] == 3
+        assert len(balls(game)) == 3  # the three came back
+    finally:
+        game.world.close()
