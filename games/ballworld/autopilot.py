@@ -23,6 +23,7 @@ import numpy as np
 from popecs.ecs.components import Player
 from popecs.ecs.world import World
 from popecs.input.listeners import Hopper
+from popecs.loop import lookup
 
 from games.ballworld import _kernels
 from games.ballworld.rules import Hoop
@@ -60,12 +61,15 @@ def plan_scores(jumps: np.ndarray, bumps: np.ndarray, hooped: np.ndarray) -> np.
 
 def hooped(world: World, player: int, px: np.ndarray, py: np.ndarray) -> np.ndarray:
     """Per plan, whether its path (``(steps, plans)`` arrays) enters a hoop (counted once, whatever the hoops)."""
-    pr = float(world.columns.radius[world.row_of(player)])
-    found = np.zeros(px.shape[1], bool)
-    for entity, _ in world.query(Hoop):  # bounded by the hoops (one per level)
-        hx, hy = world.body(entity).position
-        radius = float(world.columns.radius[world.row_of(entity)])
-        found |= (np.hypot(px - hx, py - hy) < pr + radius).any(0)
+    cols = world.columns
+    pr = float(cols.radius[world.row_of(player)])
+    rows = lookup.rows_of(world, lookup.ids_with(world, Hoop))
+    rows = rows[rows >= 0]
+    if not len(rows):
+        return np.zeros(px.shape[1], bool)
+    hx, hy, hr = cols.pos[rows, 0], cols.pos[rows, 1], cols.radius[rows]
+    inside = np.hypot(px[..., None] - hx, py[..., None] - hy) < pr + hr  # (steps, plans, hoops)
+    found: np.ndarray = inside.any(axis=(0, 2))
     return found
 
 
@@ -127,7 +131,7 @@ def _can_start(world: World, hopper: Hopper, row: int) -> bool:
 
 def autopilot(world: World, step: int) -> set[str]:
     """This step's actions for the player."""
-    player = world.first(Player)
+    player = lookup.first_with(world, Player)
     if player is None:
         return set()
     hopper = world.try_component(player, Hopper)

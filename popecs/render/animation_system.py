@@ -12,8 +12,9 @@ The whole step is bulk numpy over the MD2 rows: clocks, facing and the
 state choice for every critter at once, with each model's state ids looked
 up from per-model tables built once (:class:`StateTable`). The one Python
 loop left is over the entities that hold a :class:`Health` component (an
-esper object, not a column): it is bounded by the number of Health holders
-(the player, bosses), not by the number of critters.
+esper object, not a column; found from the cached index): it is bounded by
+the number of Health holders (the player, bosses), not by the number of
+critters.
 """
 from __future__ import annotations
 
@@ -27,6 +28,7 @@ from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.components import Health
 from popecs.ecs.system import System
+from popecs.loop import lookup
 from popecs.render.animation import AnimationSet
 from popecs.render.components import KIND_CODES
 
@@ -115,22 +117,22 @@ class MD2AnimationSystem(System):
     def _health(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(dead, hurt) masks over ``rows``: zero health, and hit within ``pain_time``.
 
-        Loops over Health holders only (esper keeps them as objects).
+        The Health holders come from the cached index (see
+        :mod:`popecs.loop.lookup`); their flags are read in one pass over
+        them (esper keeps Health as objects): bounded by the Health holders
+        (the player, bosses), not by the critters.
         """
         world = self.world
-        world.activate()
         dead = np.zeros(len(rows), dtype=bool)
         hurt = np.zeros(len(rows), dtype=bool)
-        holders = world.query(Health)
-        found = [(e, h.value <= 0, world.time - h.last_hit < self.pain_time) for e, h in holders]
-        if not found:
+        ents = lookup.ids_with(world, Health)  # ascending
+        if not len(ents):
             return dead, hurt
-        ents = np.array([f[0] for f in found], dtype=np.int64)
-        flags = np.array([f[1:] for f in found], dtype=bool).reshape(-1, 2)
+        holders = lookup.cached(world, ("health", id(self)),
+                                lambda: [world.component(e, Health) for e in ents.tolist()])
+        now, pain = world.time, self.pain_time
+        flags = np.array([(h.value <= 0, now - h.last_hit < pain) for h in holders], dtype=bool).reshape(-1, 2)
         # match the MD2 rows' entities against the holders (sorted search, no per-row Python)
-        order = np.argsort(ents)
-        ents = ents[order]
-        flags = flags[order]
         mine = world.columns.entity[rows].astype(np.int64)
         at = np.clip(np.searchsorted(ents, mine), 0, len(ents) - 1)
         has = ents[at] == mine

@@ -1,0 +1,59 @@
+"""A Ballworld step finds its entities from cached index arrays: no esper query or scan of the entities per step."""
+from __future__ import annotations
+
+import collections
+
+import esper
+
+from games.ballworld.autopilot import autopilot
+from games.ballworld.rules import Ball
+from popecs.ecs.world import World
+from popecs.loop import lookup
+
+from ballworld_helpers import clear_balls, make_game
+
+SCANS = {"get_component": esper, "get_components": esper, "query": World, "first": World, "entities": World}
+
+
+def _count_scans(monkeypatch):
+    calls: collections.Counter[str] = collections.Counter()
+    for name, owner in SCANS.items():
+        real = getattr(owner, name)
+
+        def counted(*args, _real=real, _name=name, **kwargs):
+            calls[_name] += 1
+            return _real(*args, **kwargs)
+
+        monkeypatch.setattr(owner, name, counted)
+    return calls
+
+
+def test_steady_steps_and_status_scan_no_entities(monkeypatch):
+    """With nothing spawned or deleted, 20 steps with the autopilot plus the HUD status ask esper for no query."""
+    game = make_game(autopilot, seed=1)
+    try:
+        clear_balls(game)
+        game.run_steps(3)
+        calls = _count_scans(monkeypatch)
+        game.run_steps(20)
+        game.status()
+        assert sum(calls.values()) == 0, dict(calls)
+    finally:
+        game.world.close()
+
+
+def test_index_changes_rebuild_only_from_the_holders(monkeypatch):
+    """A step after spawns and deletes rebuilds the lookups from esper's index of each type, not by a query."""
+    game = make_game(autopilot, seed=2, extra_balls=500)
+    try:
+        game.run_steps(30)
+        calls = _count_scans(monkeypatch)
+        game.run_steps(30)  # balls come and go every few steps
+        assert sum(calls.values()) == 0, dict(calls)
+        monkeypatch.undo()
+        world = game.world
+        assert lookup.ids_with(world, Ball).tolist() == sorted(e for e, _ in world.query(Ball))
+        rows = lookup.rows_of(world, lookup.ids_with(world, Ball))
+        assert (world.columns.entity[rows] == lookup.ids_with(world, Ball)).all()
+    finally:
+        game.world.close()
