@@ -123,7 +123,7 @@ def setup(game: Any) -> None:
 
     def player_reaches_hoop(world: World, events: ContactEvents) -> None:
         """Hoop score, and back to the start (one event per player in a hoop: bounded by the players)."""
-        for player in events.entity_a.tolist():
+        for player in events.entity_a.tolist():  # bounded by the players
             if world.pending_delete(player):
                 continue
             world.component(player, Score).add(rules["hoop_score"], world.component(player, Health))

@@ -132,7 +132,7 @@ class SpawnerSystem(System):
 
     def process(self, dt: float) -> None:
         budget = self.world.resources.setdefault("spawners", {})
-        for name, spec in self.spawners.items():
+        for name, spec in self.spawners.items():  # bounded by the configured spawners
             factors = self.tuning(name)
             credit = float(budget.get(name, 0.0)) + spec["rate"] * factors["rate"] * dt
             due = int(credit)
@@ -154,7 +154,7 @@ class SpawnerSystem(System):
         """How many ``prefab`` bodies wait in the world's spawn queue (one numpy count per request)."""
         index = self.prefabs.names.index(prefab)
         queued = 0
-        for request in self.world._spawn_queue:
+        for request in self.world._spawn_queue:  # bounded by this step's spawn requests (bulk ones count once)
             values = request.values
             if values is not None and PREFAB_COLUMN in values:
                 queued += int(np.count_nonzero(np.broadcast_to(values[PREFAB_COLUMN], (request.count,)) == index))

@@ -79,7 +79,7 @@ class InputState:
         current = sample.actions
         pressed = sorted(current.difference(down))
         released = sorted(set(down).difference(current))
-        for action in released:
+        for action in released:  # bounded by the actions (a few keys change per step)
             data["last_hold"][action] = now - down.pop(action)
         for action in pressed:
             down[action] = float(now)

@@ -95,7 +95,7 @@ class Game:
         dt = 0.0 if self.game_over else step
         record = self.profiler.record
         try:
-            for system in self.systems:
+            for system in self.systems:  # bounded by the systems (a dozen)
                 t0 = time.perf_counter()
                 system.process(step if system.keeps_time else dt)
                 record(system.name, (time.perf_counter() - t0) * 1000.0)

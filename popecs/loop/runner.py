@@ -75,7 +75,7 @@ def hud_update(game: ConfiguredGame, renderer: WorldRenderer, fps: float | None,
     status = game.status()
     hud_cfg = game.config.hud
     parts = []
-    for key in hud_cfg["fields"]:
+    for key in hud_cfg["fields"]:  # bounded by the HUD's configured fields
         value = status.get(key)
         if isinstance(value, float) and value.is_integer():
             value = int(value)

@@ -63,7 +63,7 @@ class Backdrop:
         previous = ctx.scissor
         ctx.scissor = (x, y + max(0, rows_below), w, h - max(0, rows_below))
         try:
-            for pos, radius, colors in (self.clouds, self.hills):
+            for pos, radius, colors in (self.clouds, self.hills):  # two layers, each one draw
                 if len(radius):
                     sprites.draw_polygons(camera, SIDES, pos, radius, colors)
         finally:

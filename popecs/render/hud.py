@@ -164,7 +164,7 @@ class Hud:
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         uniform(self.program, "u_viewport").value = (float(viewport[0]), float(viewport[1]))
         uniform(self.program, "u_texture").value = 0
-        for item in self._items.values():
+        for item in self._items.values():  # bounded by the HUD's text items (status, fps, message, timings)
             if not item.text:
                 continue
             tex = self._texture(item)

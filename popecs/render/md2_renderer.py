@@ -203,7 +203,7 @@ class MD2Renderer:
         fb = np.clip(np.broadcast_to(np.asarray(frame_b), (n,)).astype(int), 0, last)
         self._begin(prog, mesh, view)
         vertex = np.empty((mesh.num_vertices, 6), dtype=np.float32)
-        for i in range(n):
+        for i in range(n):  # the per-critter baseline of the benchmarks: no game draws through it
             t = np.float32(blend[i])
             pa, pb = um.positions[fa[i]], um.positions[fb[i]]
             na, nb = um.normals[fa[i]], um.normals[fb[i]]

@@ -278,7 +278,7 @@ class SpriteRenderer:
         colors = np.broadcast_to(colors / 255.0 if colors.dtype == np.uint8 else colors, (n, 4))
         self._begin(prog, camera)
         u_pos, u_size, u_color = uniform(prog, "u_pos"), uniform(prog, "u_size"), uniform(prog, "u_color")
-        for i in range(n):
+        for i in range(n):  # the per-entity baseline of the benchmarks: no game draws through it
             u_pos.value = (positions[i, 0], positions[i, 1])
             u_size.value = radii[i]
             u_color.value = tuple(colors[i])

@@ -221,7 +221,7 @@ class WorldRenderer:
             self.backdrop.draw(self.sprites, self.camera, floor=self.world.border.ymin)
         if self.ground is not None:
             self._draw_ground()
-        for batch in self.pack(alpha):
+        for batch in self.pack(alpha):  # bounded by the batches: circles + polygon shapes + MD2 models
             self._draw_batch(batch)
         self.hud.draw(surface.size)
         return self.stats
@@ -323,7 +323,7 @@ class WorldRenderer:
         if not len(idx):
             return
         values = key[src[idx]]
-        for value in np.unique(values).tolist():
+        for value in np.unique(values).tolist():  # bounded by the distinct shapes / models in view
             sel = idx[values == value]
             yield int(value), sel, src[sel]
 
@@ -334,6 +334,6 @@ class WorldRenderer:
 
     def release(self) -> None:
         """Free GPU resources."""
-        for mesh in self.meshes:
+        for mesh in self.meshes:  # release only, not per frame
             mesh.release()
         self.sprites.release()
