@@ -22,6 +22,7 @@ from popecs.ecs import priorities
 from popecs.ecs import validate as v
 from popecs.ecs.components import component
 from popecs.ecs.system import System
+from popecs.input import _kernels
 from popecs.input.state import InputState
 from popecs.loop import lookup
 
@@ -142,47 +143,26 @@ class Hopper:
                     now: float) -> None:
         """Set this step's vx and own acceleration of the bodies at ``rows``, ``hoppers[k]`` driving ``rows[k]``.
 
-        Whole-array numpy over the rows; the hoppers' running state is read
-        into arrays and written back (one attribute map per field).
+        One compiled loop over the rows (:func:`popecs.input._kernels.hopper_step`);
+        the hoppers' settings and running state go in as arrays and the
+        state comes back into the components.
         """
         rows = _rows(rows)
         if not len(rows):
             return
-        n = len(rows)
-        x = _per_listener(hoppers, ("left_action", "right_action"),
-                          lambda left, right: _direction(state, left, right)[0], float)
-        cols.vel[rows, 0] = x * _field(hoppers, "walk_speed", float)
+        walk_dir = _per_listener(hoppers, ("left_action", "right_action"),
+                                 lambda left, right: _direction(state, left, right)[0], float)
         held = _per_listener(hoppers, ("hop_actions",), state.any_down, bool)
-        ground = np.fromiter((np.nan if h.ground is None else h.ground for h in hoppers), float, n)
-        bottom = cols.pos[rows, 1] - cols.radius[rows]
-        standing = (bottom <= ground + 1e-6) & (cols.vel[rows, 1] <= _EPS)  # no ground (NaN): never standing
-        chain = np.where(standing, 0, _field(hoppers, "chain", np.int64))
-        max_chain = _field(hoppers, "max_chain", np.int64)
-        last_hop = _field(hoppers, "last_hop", float)
-        hop_held = _field(hoppers, "hop_held", bool)
-        start = held & ~hop_held & ((max_chain == 0) | (chain < max_chain))
-        start &= now - last_hop >= _field(hoppers, "hop_wait", float) - _EPS
-        last_hop = np.where(start, now, last_hop)
-        chain = chain + start
-        thrust = np.where(start, _field(hoppers, "hop_time", float), _field(hoppers, "thrust_left", float))
-        forced = np.where(start, _field(hoppers, "hop_min_time", float), _field(hoppers, "forced_left", float))
-        hops = _field(hoppers, "hops", np.int64) + start
-        thrust = np.where(held, thrust, np.minimum(thrust, forced))  # released: ends once its minimum is spent
-        ay = np.zeros(n)
-        pushing = (thrust > _EPS) & (dt > 0)
-        if pushing.any():
-            used = np.minimum(dt, thrust)
-            ay = np.where(pushing, _field(hoppers, "hop_acceleration", float) * used / (dt if dt > 0 else 1.0), 0.0)
-            thrust = np.where(pushing, np.maximum(0.0, thrust - used), thrust)
-            forced = np.where(pushing, np.maximum(0.0, forced - used), forced)
-            ay = np.where(pushing, Hopper._under_ceiling_many(ay, _field(hoppers, "ceiling", float), cols, rows, dt),
-                          ay)
-        cols.acc[rows, 0] = 0.0
-        cols.acc[rows, 1] = ay
-        # the running state back into the components: one pass over the hoppers (bounded by them)
-        for hopper, values in zip(hoppers, zip(held.tolist(), last_hop.tolist(), thrust.tolist(), hops.tolist(),
-                                               forced.tolist(), chain.tolist(), strict=True), strict=True):
-            hopper.hop_held, hopper.last_hop, hopper.thrust_left, hopper.hops, hopper.forced_left, hopper.chain = values
+        # settings and running state as arrays: one pass over the hoppers each way (bounded by the hoppers)
+        settings = np.array([(h.walk_speed, h.hop_acceleration, h.hop_time, h.hop_wait, h.hop_min_time, h.ceiling,
+                              np.nan if h.ground is None else h.ground, h.max_chain) for h in hoppers], dtype=float)
+        running = np.array([(h.hop_held, h.last_hop, h.thrust_left, h.hops, h.forced_left, h.chain)
+                            for h in hoppers], dtype=float)
+        _kernels.hopper_step(settings, running, walk_dir, held, rows, cols.pos, cols.vel, cols.acc, cols.force_acc,
+                             cols.radius, float(dt), float(now))
+        for hopper, (hop_held, last_hop, thrust, hops, forced, chain) in zip(hoppers, running.tolist(), strict=True):
+            hopper.hop_held, hopper.last_hop, hopper.thrust_left = bool(hop_held), last_hop, thrust
+            hopper.hops, hopper.forced_left, hopper.chain = int(hops), forced, int(chain)
 
     def standing(self, cols: Any, row: int) -> bool:
         """Whether the body at ``row`` stands on the ground (its bottom there, not rising)."""
@@ -190,25 +170,6 @@ class Hopper:
             return False
         bottom = float(cols.pos[row, 1]) - float(cols.radius[row])
         return bottom <= self.ground + 1e-6 and float(cols.vel[row, 1]) <= _EPS
-
-    @staticmethod
-    def _under_ceiling_many(ay: np.ndarray, ceiling: np.ndarray, cols: Any, rows: np.ndarray,
-                            dt: float) -> np.ndarray:
-        """The thrusts ``ay`` cut so that the coming rise keeps each body's top at or below its ``ceiling``."""
-        room = ceiling - cols.pos[rows, 1] - cols.radius[rows]
-        g = -cols.force_acc[rows, 1]  # the downward pull
-        vy = cols.vel[rows, 1]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            free = np.maximum(0.0, np.minimum(ay, (room / dt - vy) / dt))  # nothing pulls down: at most to the ceiling
-            # semi-implicit Euler rises about v^2/(2g) + v dt/2 from speed v: the largest v that stays under
-            # (the root of v^2 + g dt v - 2 g room = 0), less one step of gravity as a margin
-            gdt = g * dt
-            v_max = (-gdt + np.sqrt(gdt * gdt + 8.0 * g * room)) / 2.0 - gdt
-            pulled = np.maximum(0.0, np.minimum(ay, (v_max - vy) / dt + g))
-        cut = np.where(room <= 0, 0.0, np.where(g <= _EPS, free, pulled))
-        out: np.ndarray = np.where(ceiling == math.inf, ay, cut)
-        return out
-
 
 @component
 @dataclass
@@ -293,32 +254,8 @@ class Scooter:
         if not len(rows):
             return
         turn, push = _direction(state, "right", "left", "down", "up")  # left = +1 (counter-clockwise)
-        heading = cols.heading[rows] + turn * _field(scooters, "turn_rate", float) * dt
-        cols.heading[rows] = heading
-        hx, hy = np.cos(heading), np.sin(heading)
-        vx, vy = cols.vel[rows, 0], cols.vel[rows, 1]
-        speed = np.hypot(vx, vy)
-        align = _field(scooters, "align_velocity", bool) & (speed != 0)
-        sign = np.where(vx * hx + vy * hy >= 0, 1.0, -1.0)
-        vx = np.where(align, sign * speed * hx, vx)
-        vy = np.where(align, sign * speed * hy, vy)
-        ax, ay = np.zeros(len(rows)), np.zeros(len(rows))
-        if push > 0:
-            thrust = _field(scooters, "thrust", float)
-            ax, ay = thrust * hx, thrust * hy
-        elif push < 0:
-            brake = _field(scooters, "brake", float)
-            stops = (speed != 0) & (speed <= brake * dt)
-            slows = (speed != 0) & ~stops
-            with np.errstate(invalid="ignore", divide="ignore"):
-                ax = np.where(slows, -brake * vx / speed, 0.0)
-                ay = np.where(slows, -brake * vy / speed, 0.0)
-            vx = np.where(stops, 0.0, vx)
-            vy = np.where(stops, 0.0, vy)
-        cols.vel[rows, 0] = vx
-        cols.vel[rows, 1] = vy
-        cols.acc[rows, 0] = ax
-        cols.acc[rows, 1] = ay
+        settings = np.array([(c.turn_rate, c.thrust, c.brake, c.align_velocity) for c in scooters], dtype=float)
+        _kernels.scooter_step(settings, turn, push, rows, cols.vel, cols.acc, cols.heading, float(dt))
 
 
 #: configuration name -> listener component type
@@ -374,28 +311,37 @@ class ListenerSystem(System):
 
     def listeners(self, listener_type: type) -> tuple[list[Any], np.ndarray]:
         """The ``listener_type`` components on bodies and their rows (cached until entities or components change)."""
+        for kind, comps, rows in self._kinds():
+            if kind is listener_type:
+                return comps, rows
+        return self._find(listener_type)
+
+    def _find(self, listener_type: type) -> tuple[list[Any], np.ndarray]:
         world = self.world
+        ids = lookup.ids_with(world, listener_type)
+        rows = lookup.rows_of(world, ids)
+        keep = rows >= 0
+        # one component look-up per listener, only when the index changed (bounded by the listeners)
+        return [world.component(e, listener_type) for e in ids[keep].tolist()], rows[keep]
 
-        def build() -> tuple[list[Any], np.ndarray]:
-            ids = lookup.ids_with(world, listener_type)
-            rows = lookup.rows_of(world, ids)
-            keep = rows >= 0
-            # one component look-up per listener, only when the index changed (bounded by the listeners)
-            comps = [world.component(e, listener_type) for e in ids[keep].tolist()]
-            return comps, rows[keep]
+    def _kinds(self) -> list[tuple[type, list[Any], np.ndarray]]:
+        """(kind, components, rows) of every kind in ``types`` that has listeners on bodies, in order."""
+        def build() -> list[tuple[type, list[Any], np.ndarray]]:
+            found = [(kind, *self._find(kind)) for kind in self.types]  # bounded by the listener kinds
+            return [(kind, comps, rows) for kind, comps, rows in found if comps]
 
-        found: tuple[list[Any], np.ndarray] = lookup.cached(world, ("listeners", listener_type), build)
-        return found
+        kinds: list[tuple[type, list[Any], np.ndarray]] = lookup.cached(self.world, ("listeners", self.types), build)
+        return kinds
 
     def process(self, dt: float) -> None:
         world = self.world
+        kinds = self._kinds()
+        if not kinds:
+            return
         state = InputState.of(world)
         cols = world.columns
         now = world.time
-        for listener_type in self.types:  # bounded by the listener kinds (three built in)
-            comps, rows = self.listeners(listener_type)
-            if not comps:
-                continue
+        for listener_type, comps, rows in kinds:  # bounded by the listener kinds (three built in)
             if listener_type is Hopper:
                 for hopper in comps:  # bounded by the hoppers: the None grounds once, then never again
                     if hopper.ground is None:

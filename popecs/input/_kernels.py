@@ -1,0 +1,104 @@
+"""Compiled loops of the listeners (see :mod:`popecs.input.listeners`): one call per listener kind and step.
+
+Each takes the kind's settings and running state as arrays (one row per
+listener), the rows of the bodies they drive and the columns, and writes
+the columns (and the running state) in place. They are the bulk form of
+Pop's per-body listeners, in the same order of operations, so one body
+through a kernel gets exactly what the per-body code gave it.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from popecs.accel import kernel
+
+#: columns of the hopper settings array
+WALK, HOP_ACC, HOP_TIME, HOP_WAIT, HOP_MIN, CEILING, GROUND, MAX_CHAIN = range(8)
+#: columns of the hopper running-state array
+HELD, LAST_HOP, THRUST, HOPS, FORCED, CHAIN = range(6)
+
+_EPS = 1e-9
+
+
+@kernel
+def _under_ceiling(ay: float, ceiling: float, y: float, r: float, g: float, vy: float, dt: float) -> float:
+    """The thrust ``ay`` cut so that the coming rise keeps the body's top at or below ``ceiling``."""
+    if ceiling == math.inf:
+        return ay
+    room = ceiling - y - r
+    if room <= 0:
+        return 0.0
+    if g <= _EPS:  # nothing pulls down: rise at most to the ceiling in this step
+        return max(0.0, min(ay, (room / dt - vy) / dt))
+    # semi-implicit Euler rises about v^2/(2g) + v dt/2 from speed v: the largest v that stays under
+    # (the root of v^2 + g dt v - 2 g room = 0), less one step of gravity as a margin
+    gdt = g * dt
+    v_max = (-gdt + math.sqrt(gdt * gdt + 8.0 * g * room)) / 2.0 - gdt
+    return max(0.0, min(ay, (v_max - vy) / dt + g))
+
+
+@kernel
+def hopper_step(settings: np.ndarray, state: np.ndarray, walk_dir: np.ndarray, held: np.ndarray,
+                rows: np.ndarray, pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, force_acc: np.ndarray,
+                radius: np.ndarray, dt: float, now: float) -> None:
+    """One step of every hopper: walk, start / hold / end hops, thrust under the ceiling (see ``Hopper``)."""
+    for k in range(len(rows)):
+        row = rows[k]
+        s, st = settings[k], state[k]
+        vel[row, 0] = walk_dir[k] * s[WALK]
+        chain = st[CHAIN]
+        ground = s[GROUND]  # NaN: no ground, never standing
+        if pos[row, 1] - radius[row] <= ground + 1e-6 and vel[row, 1] <= _EPS:
+            chain = 0.0
+        max_chain = s[MAX_CHAIN]
+        chain_ok = max_chain == 0 or chain < max_chain
+        thrust, forced = st[THRUST], st[FORCED]
+        if held[k] and st[HELD] == 0 and chain_ok and now - st[LAST_HOP] >= s[HOP_WAIT] - _EPS:
+            st[LAST_HOP] = now
+            chain += 1
+            thrust = s[HOP_TIME]
+            forced = s[HOP_MIN]
+            st[HOPS] += 1
+        if not held[k]:  # released: the hop ends once its minimum thrust is spent
+            thrust = min(thrust, forced)
+        ay = 0.0
+        if thrust > _EPS and dt > 0:
+            used = min(dt, thrust)
+            ay = s[HOP_ACC] * used / dt
+            thrust = max(0.0, thrust - used)
+            forced = max(0.0, forced - used)
+            ay = _under_ceiling(ay, s[CEILING], pos[row, 1], radius[row], -force_acc[row, 1], vel[row, 1], dt)
+        st[HELD] = 1.0 if held[k] else 0.0
+        st[THRUST], st[FORCED], st[CHAIN] = thrust, forced, chain
+        acc[row, 0] = 0.0
+        acc[row, 1] = ay
+
+
+@kernel
+def scooter_step(settings: np.ndarray, turn: float, push: float, rows: np.ndarray, vel: np.ndarray,
+                 acc: np.ndarray, heading: np.ndarray, dt: float) -> None:
+    """One step of every scooter: turn, align the velocity, thrust or brake (settings: turn_rate, thrust,
+    brake, align_velocity as 0/1)."""
+    for k in range(len(rows)):
+        row = rows[k]
+        turn_rate, thrust, brake, align = settings[k, 0], settings[k, 1], settings[k, 2], settings[k, 3]
+        h = heading[row] + turn * turn_rate * dt
+        heading[row] = h
+        hx, hy = math.cos(h), math.sin(h)
+        vx, vy = vel[row, 0], vel[row, 1]
+        speed = math.hypot(vx, vy)
+        if align != 0 and speed != 0:
+            sign = 1.0 if vx * hx + vy * hy >= 0 else -1.0
+            vx, vy = sign * speed * hx, sign * speed * hy
+            vel[row, 0], vel[row, 1] = vx, vy
+        ax = ay = 0.0
+        if push > 0:
+            ax, ay = thrust * hx, thrust * hy
+        elif push < 0 and speed != 0:
+            if speed <= brake * dt:
+                vel[row, 0], vel[row, 1] = 0.0, 0.0
+            else:
+                ax, ay = -brake * vx / speed, -brake * vy / speed
+        acc[row, 0], acc[row, 1] = ax, ay
