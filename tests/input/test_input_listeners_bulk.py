@@ -5,8 +5,8 @@ kept here verbatim (as functions of the listener). Two identical worlds of
 many hoppers, arrows and scooters with varied settings run the same
 recorded script: one with the ListenerSystem, one calling the reference on
 each row. Hoppers and arrows agree bit for bit; scooters to 1e-12 (the
-reference's ``math.hypot`` is CPython's own, numpy's ``hypot`` the C
-library's: they may differ in the last bit).
+reference's ``math.hypot`` is CPython's own, the compiled kernel calls the
+C library's: the two may differ in the last bit).
 """
 from __future__ import annotations
 
