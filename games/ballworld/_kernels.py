@@ -78,7 +78,7 @@ _X, _Y, _VX, _VY, _AX, _AY, _VMAX, _R, _BOUNCE, _REACH2, _GROW = range(11)
 def ball_contacts(pos: np.ndarray, vel: np.ndarray, force_acc: np.ndarray, acc: np.ndarray,
                   radius: np.ndarray, bounciness: np.ndarray, max_speed: np.ndarray, fixed: np.ndarray,
                   player_row: int, px: np.ndarray, py: np.ndarray, groups: np.ndarray, pr: float, dt: float,
-                  sight: float, walk_speed: float, margin: float, ymin: float, prefilter: bool
+                  sight: float, margin: float, ymin: float, prefilter: bool
                   ) -> tuple[np.ndarray, np.ndarray, int]:
     """Per plan, how many balls the player first meets from above (jumps) and otherwise (bumps); and how many looked at.
 
@@ -93,9 +93,11 @@ def ball_contacts(pos: np.ndarray, vel: np.ndarray, force_acc: np.ndarray, acc: 
     never changes the counts:
 
     - a ball whose x cannot come within touching reach of the player's
-      over the horizon is not predicted at all: over K steps a ball's x
-      moves at most ``|vx| T + |ax| dt^2 K (K + 1) / 2``, and never faster
-      than its speed limit (the limit and a bounce only slow it);
+      (of every plan, over the horizon) is not predicted at all: over K
+      steps a ball's x moves at most ``|vx| T + |ax| dt^2 K (K + 1) / 2``,
+      never faster than its speed limit (the limit and a bounce only slow
+      it), and not to the right when both vx and ax point left (nor the
+      other way);
     - at a step, a run of plans looks only at the balls inside the box
       around its player positions grown by the touching reach.
     """
@@ -110,6 +112,7 @@ def ball_contacts(pos: np.ndarray, vel: np.ndarray, force_acc: np.ndarray, acc: 
             box[k, j, 0], box[k, j, 1] = px[k, a:b].min(), px[k, a:b].max()
             box[k, j, 2], box[k, j, 3] = py[k, a:b].min(), py[k, a:b].max()
     px0 = pos[player_row, 0]
+    player_x0, player_x1 = px.min(), px.max()  # every plan's player x over the whole horizon
     span = steps * dt
     drift = dt * dt * steps * (steps + 1) / 2
     # pass 1: the balls to predict, their numbers gathered into one array
@@ -122,9 +125,14 @@ def ball_contacts(pos: np.ndarray, vel: np.ndarray, force_acc: np.ndarray, acc: 
         if not dx < sight:
             continue
         if prefilter:
-            # x moves at most |vx| T + |ax| dt^2 K (K + 1) / 2, and never faster than the speed limit
-            travel = min(abs(vel[i, 0]) * span + abs(force_acc[i, 0] + acc[i, 0]) * drift, max_speed[i] * span)
-            if dx > (pr + margin + walk_speed * span + radius[i] + travel) * (1 + 1e-9) + 1e-6:
+            # over the horizon x moves at most |vx| T + |ax| dt^2 K (K + 1) / 2, never faster than the speed
+            # limit, and never against both vx and ax (the limit scales vx, a bounce only turns vy)
+            vx, ax = vel[i, 0], force_acc[i, 0] + acc[i, 0]
+            travel = min(abs(vx) * span + abs(ax) * drift, max_speed[i] * span) * (1 + 1e-9) + 1e-6
+            lo = -travel if (vx < 0 or ax < 0) else 0.0
+            hi = travel if (vx > 0 or ax > 0) else 0.0
+            reach = pr + radius[i] + margin + 1e-6
+            if pos[i, 0] + lo > player_x1 + reach or pos[i, 0] + hi < player_x0 - reach:
                 continue
         rows[n] = i
         n += 1

@@ -113,7 +113,7 @@ def plan_counts(world: World, player: int, hopper: Hopper, *,
     prow = world.row_of(player)
     jumps, bumps, _ = _kernels.ball_contacts(
         cols.pos, cols.vel, cols.force_acc, cols.acc, cols.radius, cols.bounciness, cols.max_speed, cols.fixed,
-        prow, px, py, _GROUPS, float(cols.radius[prow]), PLAN_DT, SIGHT, abs(float(hopper.walk_speed)), MARGIN,
+        prow, px, py, _GROUPS, float(cols.radius[prow]), PLAN_DT, SIGHT, MARGIN,
         float(world.border.ymin), prefilter)
     return jumps, bumps, hooped(world, player, px, py)
 

@@ -40,8 +40,8 @@ def _looked_at(world, player, hopper, prefilter=True):
     prow = world.row_of(player)
     return _kernels.ball_contacts(
         cols.pos, cols.vel, cols.force_acc, cols.acc, cols.radius, cols.bounciness, cols.max_speed, cols.fixed,
-        prow, px, py, ap._GROUPS, float(cols.radius[prow]), ap.PLAN_DT, ap.SIGHT, abs(hopper.walk_speed),
-        ap.MARGIN, float(world.border.ymin), prefilter)[2]
+        prow, px, py, ap._GROUPS, float(cols.radius[prow]), ap.PLAN_DT, ap.SIGHT, ap.MARGIN, float(world.border.ymin),
+        prefilter)[2]
 
 
 def _same_counts(world, player, hopper):
