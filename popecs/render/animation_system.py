@@ -20,7 +20,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from operator import itemgetter
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -117,21 +118,23 @@ class MD2AnimationSystem(System):
     def _health(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(dead, hurt) masks over ``rows``: zero health, and hit within ``pain_time``.
 
-        The Health holders come from the cached index (see
-        :mod:`popecs.loop.lookup`); their flags are read in one pass over
-        them (esper keeps Health as objects): bounded by the Health holders
-        (the player, bosses), not by the critters.
+        The Health holders are found once per change of the component index
+        and kept (see :mod:`popecs.loop.lookup`); their flags are read in one
+        pass over them (esper keeps Health as objects): bounded by the
+        Health holders (the player, bosses), not by the critters.
         """
         world = self.world
         dead = np.zeros(len(rows), dtype=bool)
         hurt = np.zeros(len(rows), dtype=bool)
-        ents = lookup.ids_with(world, Health)  # ascending
+        def holders() -> tuple[np.ndarray, list[Any]]:  # one pass over the holders, when the index changed
+            found = sorted(world.query(Health), key=itemgetter(0))
+            return np.array([e for e, _ in found], dtype=np.int64), [h for _, h in found]
+
+        ents, comps = lookup.cached(world, ("health", id(self)), holders)
         if not len(ents):
             return dead, hurt
-        holders = lookup.cached(world, ("health", id(self)),
-                                lambda: [world.component(e, Health) for e in ents.tolist()])
         now, pain = world.time, self.pain_time
-        flags = np.array([(h.value <= 0, now - h.last_hit < pain) for h in holders], dtype=bool).reshape(-1, 2)
+        flags = np.array([(h.value <= 0, now - h.last_hit < pain) for h in comps], dtype=bool).reshape(-1, 2)
         # match the MD2 rows' entities against the holders (sorted search, no per-row Python)
         mine = world.columns.entity[rows].astype(np.int64)
         at = np.clip(np.searchsorted(ents, mine), 0, len(ents) - 1)

@@ -21,7 +21,8 @@ def _count_scans(monkeypatch):
         real = getattr(owner, name)
 
         def counted(*args, _real=real, _name=name, **kwargs):
-            calls[_name] += 1
+            types = [a.__name__ for a in args if isinstance(a, type)]
+            calls[f"{_name}({', '.join(types)})"] += 1
             return _real(*args, **kwargs)
 
         monkeypatch.setattr(owner, name, counted)
@@ -43,13 +44,18 @@ def test_steady_steps_and_status_scan_no_entities(monkeypatch):
 
 
 def test_index_changes_rebuild_only_from_the_holders(monkeypatch):
-    """A step after spawns and deletes rebuilds the lookups from esper's index of each type, not by a query."""
+    """Steps with spawns and deletes rebuild the lookups from the holders of each type, never from every entity.
+
+    The only query left is the animation's over the Health holders (the
+    player), at most once a step and only when the index changed.
+    """
     game = make_game(autopilot, seed=2, extra_balls=500)
     try:
         game.run_steps(30)
         calls = _count_scans(monkeypatch)
         game.run_steps(30)  # balls come and go every few steps
-        assert sum(calls.values()) == 0, dict(calls)
+        assert set(calls) <= {"query(Health)", "get_component(Health)"}, dict(calls)  # world.query asks esper
+        assert 0 < calls["query(Health)"] <= 30
         monkeypatch.undo()
         world = game.world
         assert lookup.ids_with(world, Ball).tolist() == sorted(e for e, _ in world.query(Ball))
