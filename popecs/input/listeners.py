@@ -171,6 +171,7 @@ class Hopper:
         bottom = float(cols.pos[row, 1]) - float(cols.radius[row])
         return bottom <= self.ground + 1e-6 and float(cols.vel[row, 1]) <= _EPS
 
+
 @component
 @dataclass
 class Arrow:
