@@ -70,10 +70,6 @@ def player_paths(walk: np.ndarray, hop_at: np.ndarray, steps: int, dt: float,
     return px_out, py_out
 
 
-#: the per-ball numbers of :func:`ball_contacts`, one row per ball (one array: no aliasing between them)
-_X, _Y, _VX, _VY, _AX, _AY, _VMAX, _R, _BOUNCE, _REACH2, _GROW = range(11)
-
-
 @kernel
 def ball_contacts(pos: np.ndarray, vel: np.ndarray, force_acc: np.ndarray, acc: np.ndarray,
                   radius: np.ndarray, bounciness: np.ndarray, max_speed: np.ndarray, fixed: np.ndarray,
@@ -115,7 +111,7 @@ def ball_contacts(pos: np.ndarray, vel: np.ndarray, force_acc: np.ndarray, acc: 
     player_x0, player_x1 = px.min(), px.max()  # every plan's player x over the whole horizon
     span = steps * dt
     drift = dt * dt * steps * (steps + 1) / 2
-    # pass 1: the balls to predict, their numbers gathered into one array
+    # pass 1: the balls to predict
     rows = np.empty(len(radius), np.int64)
     n = 0
     for i in range(len(radius)):
@@ -136,39 +132,44 @@ def ball_contacts(pos: np.ndarray, vel: np.ndarray, force_acc: np.ndarray, acc: 
                 continue
         rows[n] = i
         n += 1
-    ball = np.empty((n, 11))
+    # the balls' numbers, one array each, made here: the compiler knows they overlap nothing, so the loop that
+    # moves the balls runs several balls per instruction
+    bx, by, bvx, bvy = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    bax, bay, bmax, br, bb = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    reach2, grow = np.empty(n), np.empty(n)
     for c in range(n):
         i = rows[c]
-        ball[c, _X], ball[c, _Y], ball[c, _VX], ball[c, _VY] = pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1]
-        ball[c, _AX], ball[c, _AY] = force_acc[i, 0] + acc[i, 0], force_acc[i, 1] + acc[i, 1]
-        ball[c, _VMAX], ball[c, _R], ball[c, _BOUNCE] = max_speed[i], radius[i], bounciness[i]
+        bx[c], by[c], bvx[c], bvy[c] = pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1]
+        bax[c], bay[c] = force_acc[i, 0] + acc[i, 0], force_acc[i, 1] + acc[i, 1]
+        bmax[c], br[c], bb[c] = max_speed[i], radius[i], bounciness[i]
         reach = pr + radius[i] + margin
-        ball[c, _REACH2], ball[c, _GROW] = reach * reach, reach + 1e-6
+        reach2[c], grow[c] = reach * reach, reach + 1e-6
     touched = np.zeros((n_plans, n), np.bool_)
     inside = np.empty(CHUNK, np.int64)
     near = np.empty(CHUNK, np.int64)
     # pass 2, a chunk of balls at a time (small enough to stay in the CPU's first cache), step by step:
-    # every ball of the chunk moves (balls inside the loop over steps, so their updates overlap in the CPU),
-    # then each run of plans looks only at the balls inside its box
+    # every ball of the chunk moves, then each run of plans looks only at the balls inside its box
     for c0 in range(0, n, CHUNK):
         c1 = min(n, c0 + CHUNK)
         for k in range(steps):
+            for c in range(c0, c1):  # branch-free (selects), so it vectorises
+                vx, vy = bvx[c] + bax[c] * dt, bvy[c] + bay[c] * dt
+                speed2 = vx * vx + vy * vy  # squares, not hypot: a tenth of the time
+                limit = bmax[c]
+                scale = limit / max(math.sqrt(speed2), 1e-12)
+                over = speed2 > limit * limit
+                vx = vx * scale if over else vx
+                vy = vy * scale if over else vy
+                x, y = bx[c] + vx * dt, by[c] + vy * dt
+                r = br[c]
+                low = y - r < ymin
+                y = 2 * (ymin + r) - y if low else y
+                vy = abs(vy) * bb[c] if low else vy
+                bx[c], by[c], bvx[c], bvy[c] = x, y, vx, vy
             x0, x1, y0, y1 = box[k, n_groups, 0], box[k, n_groups, 1], box[k, n_groups, 2], box[k, n_groups, 3]
             m = 0
             for c in range(c0, c1):
-                vx, vy = ball[c, _VX] + ball[c, _AX] * dt, ball[c, _VY] + ball[c, _AY] * dt
-                speed2 = vx * vx + vy * vy  # squares, not hypot: a tenth of the time
-                limit = ball[c, _VMAX]
-                if speed2 > limit * limit:
-                    scale = limit / max(math.sqrt(speed2), 1e-12)
-                    vx, vy = vx * scale, vy * scale
-                x, y = ball[c, _X] + vx * dt, ball[c, _Y] + vy * dt
-                r = ball[c, _R]
-                if y - r < ymin:
-                    y = 2 * (ymin + r) - y
-                    vy = abs(vy) * ball[c, _BOUNCE]
-                ball[c, _X], ball[c, _Y], ball[c, _VX], ball[c, _VY] = x, y, vx, vy
-                g = ball[c, _GROW]
+                g, x, y = grow[c], bx[c], by[c]
                 inside[m] = c  # kept only where it lies in the box around every plan (branch-free)
                 m += (not prefilter) | ((x0 - g < x) & (x < x1 + g) & (y0 - g < y) & (y < y1 + g))
             for j in range(n_groups):
@@ -176,7 +177,7 @@ def ball_contacts(pos: np.ndarray, vel: np.ndarray, force_acc: np.ndarray, acc: 
                 q = 0
                 for t in range(m):
                     c = inside[t]
-                    g, x, y = ball[c, _GROW], ball[c, _X], ball[c, _Y]
+                    g, x, y = grow[c], bx[c], by[c]
                     near[q] = c
                     q += (not prefilter) | ((gx0 - g < x) & (x < gx1 + g) & (gy0 - g < y) & (y < gy1 + g))
                 for p in range(groups[j], groups[j + 1]):
@@ -185,9 +186,9 @@ def ball_contacts(pos: np.ndarray, vel: np.ndarray, force_acc: np.ndarray, acc: 
                     n_jumps = n_bumps = 0
                     for t in range(q):
                         c = near[t]
-                        y = ball[c, _Y]
-                        dx, dy = ball[c, _X] - qx, y - qy
-                        hit = (dx * dx + dy * dy < ball[c, _REACH2]) & (not touched[p, c])  # a first touch
+                        y = by[c]
+                        dx, dy = bx[c] - qx, y - qy
+                        hit = (dx * dx + dy * dy < reach2[c]) & (not touched[p, c])  # a first touch
                         touched[p, c] |= hit
                         above = top > y
                         n_jumps += hit & above
