@@ -71,6 +71,8 @@ TARGETS: tuple[Target, ...] = (
            "popecs", 100_000, 12.0),
     Target(12, "collisions: broadphase + narrowphase at 100k discs <= 6 ms", "max_extra", "peers", "popecs",
            100_000, 6.0, key="detect_ms"),
+    Target(12, "ballworld: a whole step with 100k balls (autopilot included) <= 25 ms", "max_ms", "ballworld", "step",
+           100_000, 25.0),
 )
 
 

@@ -11,16 +11,20 @@ fields after the tunables hold the listener's running state.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
+from operator import attrgetter
 from typing import Any
-from collections.abc import Mapping
+
+import numpy as np
 
 from popecs.ecs import priorities
 from popecs.ecs import validate as v
 from popecs.ecs.components import component
-from popecs.ecs.handles import Body
 from popecs.ecs.system import System
+from popecs.input import _kernels
 from popecs.input.state import InputState
+from popecs.loop import lookup
 
 _EPS = 1e-9
 
@@ -29,6 +33,33 @@ def _direction(state: InputState, left: str, right: str, down: str = "", up: str
     x = (1.0 if state.is_down(right) else 0.0) - (1.0 if state.is_down(left) else 0.0)
     y = (1.0 if up and state.is_down(up) else 0.0) - (1.0 if down and state.is_down(down) else 0.0)
     return x, y
+
+
+def _field(listeners: Sequence[Any], name: str, dtype: Any) -> np.ndarray:
+    """One field of every listener, as an array (a C-level map over the listeners: bounded by them)."""
+    return np.fromiter(map(attrgetter(name), listeners), dtype=dtype, count=len(listeners))
+
+
+def _per_listener(listeners: Sequence[Any], names: tuple[str, ...], value: Any, dtype: Any) -> np.ndarray:
+    """``value(*settings)`` for every listener, where settings are its ``names`` fields (action names).
+
+    Worked out once per distinct setting, so the input is asked a handful
+    of times however many listeners share it.
+    """
+    memo: dict[tuple[Any, ...], Any] = {}
+
+    def of(settings: tuple[Any, ...]) -> Any:
+        found = memo.get(settings, memo)
+        if found is memo:
+            found = memo[settings] = value(*settings)
+        return found
+
+    settings = zip(*(map(attrgetter(name), listeners) for name in names), strict=True)
+    return np.fromiter(map(of, settings), dtype=dtype, count=len(listeners))
+
+
+def _rows(rows: Any) -> np.ndarray:
+    return np.asarray(rows, dtype=np.intp).reshape(-1)
 
 
 @component
@@ -104,30 +135,34 @@ class Hopper:
         self.hop_actions = tuple(actions)
 
     def listen(self, state: InputState, cols: Any, row: int, dt: float, now: float) -> None:
-        """Set this step's vx and own acceleration for the body at ``row``."""
-        x, _ = _direction(state, self.left_action, self.right_action)
-        cols.vel[row, 0] = x * self.walk_speed
-        held = state.any_down(self.hop_actions)
-        if self.standing(cols, row):
-            self.chain = 0
-        chain_ok = self.max_chain == 0 or self.chain < self.max_chain
-        if held and not self.hop_held and chain_ok and now - self.last_hop >= self.hop_wait - _EPS:
-            self.last_hop = now
-            self.chain += 1
-            self.thrust_left = self.hop_time
-            self.forced_left = self.hop_min_time
-            self.hops += 1
-        if not held:  # released: the hop ends once its minimum thrust is spent
-            self.thrust_left = min(self.thrust_left, self.forced_left)
-        ay = 0.0
-        if self.thrust_left > _EPS and dt > 0:
-            used = min(dt, self.thrust_left)
-            ay = self.hop_acceleration * used / dt
-            self.thrust_left = max(0.0, self.thrust_left - used)
-            self.forced_left = max(0.0, self.forced_left - used)
-            ay = self._under_ceiling(ay, cols, row, dt)
-        self.hop_held = held
-        cols.acc[row] = (0.0, ay)
+        """Set this step's vx and own acceleration for the body at ``row`` (:meth:`listen_many` of one)."""
+        Hopper.listen_many([self], state, cols, [row], dt, now)
+
+    @staticmethod
+    def listen_many(hoppers: Sequence[Hopper], state: InputState, cols: Any, rows: Any, dt: float,
+                    now: float) -> None:
+        """Set this step's vx and own acceleration of the bodies at ``rows``, ``hoppers[k]`` driving ``rows[k]``.
+
+        One compiled loop over the rows (:func:`popecs.input._kernels.hopper_step`);
+        the hoppers' settings and running state go in as arrays and the
+        state comes back into the components.
+        """
+        rows = _rows(rows)
+        if not len(rows):
+            return
+        walk_dir = _per_listener(hoppers, ("left_action", "right_action"),
+                                 lambda left, right: _direction(state, left, right)[0], float)
+        held = _per_listener(hoppers, ("hop_actions",), state.any_down, bool)
+        # settings and running state as arrays: one pass over the hoppers each way (bounded by the hoppers)
+        settings = np.array([(h.walk_speed, h.hop_acceleration, h.hop_time, h.hop_wait, h.hop_min_time, h.ceiling,
+                              np.nan if h.ground is None else h.ground, h.max_chain) for h in hoppers], dtype=float)
+        running = np.array([(h.hop_held, h.last_hop, h.thrust_left, h.hops, h.forced_left, h.chain)
+                            for h in hoppers], dtype=float)
+        _kernels.hopper_step(settings, running, walk_dir, held, rows, cols.pos, cols.vel, cols.acc, cols.force_acc,
+                             cols.radius, float(dt), float(now))
+        for hopper, (hop_held, last_hop, thrust, hops, forced, chain) in zip(hoppers, running.tolist(), strict=True):
+            hopper.hop_held, hopper.last_hop, hopper.thrust_left = bool(hop_held), last_hop, thrust
+            hopper.hops, hopper.forced_left, hopper.chain = int(hops), forced, int(chain)
 
     def standing(self, cols: Any, row: int) -> bool:
         """Whether the body at ``row`` stands on the ground (its bottom there, not rising)."""
@@ -135,23 +170,6 @@ class Hopper:
             return False
         bottom = float(cols.pos[row, 1]) - float(cols.radius[row])
         return bottom <= self.ground + 1e-6 and float(cols.vel[row, 1]) <= _EPS
-
-    def _under_ceiling(self, ay: float, cols: Any, row: int, dt: float) -> float:
-        """The thrust ``ay`` cut so that the coming rise keeps the body's top at or below ``ceiling``."""
-        if self.ceiling == math.inf:
-            return ay
-        room = self.ceiling - float(cols.pos[row, 1]) - float(cols.radius[row])
-        g = -float(cols.force_acc[row, 1])  # the downward pull
-        vy = float(cols.vel[row, 1])
-        if room <= 0:
-            return 0.0
-        if g <= _EPS:  # nothing pulls down: rise at most to the ceiling in this step
-            return max(0.0, min(ay, (room / dt - vy) / dt))
-        # semi-implicit Euler rises about v^2/(2g) + v dt/2 from speed v: the largest v that stays under
-        # (the root of v^2 + g dt v - 2 g room = 0), less one step of gravity as a margin
-        gdt = g * dt
-        v_max = (-gdt + math.sqrt(gdt * gdt + 8.0 * g * room)) / 2.0 - gdt
-        return max(0.0, min(ay, (v_max - vy) / dt + g))
 
 
 @component
@@ -178,19 +196,30 @@ class Arrow:
         self.acceleration = v.non_negative("Arrow.acceleration", self.acceleration)
 
     def listen(self, state: InputState, cols: Any, row: int, dt: float, now: float) -> None:
-        """Set this step's velocity or own acceleration for the body at ``row``."""
-        x, y = _direction(state, "left", "right", "down", "up")
+        """Set this step's velocity or own acceleration for the body at ``row`` (:meth:`listen_many` of one)."""
+        Arrow.listen_many([self], state, cols, [row], dt, now)
+
+    @staticmethod
+    def listen_many(arrows: Sequence[Arrow], state: InputState, cols: Any, rows: Any, dt: float, now: float) -> None:
+        """Set this step's velocity or own acceleration of the bodies at ``rows``, ``arrows[k]`` driving ``rows[k]``."""
+        rows = _rows(rows)
+        if not len(rows):
+            return
+        x, y = _direction(state, "left", "right", "down", "up")  # the same keys for every arrow
         norm = math.hypot(x, y)
         if norm:
             x, y = x / norm, y / norm
-            if self.face:
-                cols.heading[row] = math.atan2(y, x)
-        if self.mode == "velocity":
-            cols.acc[row] = (0.0, 0.0)
-            if norm or self.stop_when_idle:
-                cols.vel[row] = (x * self.speed, y * self.speed)
-        else:
-            cols.acc[row] = (x * self.acceleration, y * self.acceleration)
+            faces = rows[_field(arrows, "face", bool)]
+            cols.heading[faces] = math.atan2(y, x)
+        by_velocity = np.fromiter((a.mode == "velocity" for a in arrows), bool, len(rows))  # bounded by the arrows
+        speed = _field(arrows, "speed", float)
+        accel = _field(arrows, "acceleration", float)
+        moved = by_velocity & (bool(norm) | _field(arrows, "stop_when_idle", bool))
+        mv = rows[moved]
+        cols.vel[mv, 0] = x * speed[moved]
+        cols.vel[mv, 1] = y * speed[moved]
+        cols.acc[rows, 0] = np.where(by_velocity, 0.0, x * accel)
+        cols.acc[rows, 1] = np.where(by_velocity, 0.0, y * accel)
 
 
 @component
@@ -215,26 +244,19 @@ class Scooter:
         self.brake = v.non_negative("Scooter.brake", self.brake)
 
     def listen(self, state: InputState, cols: Any, row: int, dt: float, now: float) -> None:
-        """Turn, then set this step's own acceleration for the body at ``row``."""
+        """Turn, then set this step's own acceleration for the body at ``row`` (:meth:`listen_many` of one)."""
+        Scooter.listen_many([self], state, cols, [row], dt, now)
+
+    @staticmethod
+    def listen_many(scooters: Sequence[Scooter], state: InputState, cols: Any, rows: Any, dt: float,
+                    now: float) -> None:
+        """Turn, then set the own acceleration of the bodies at ``rows`` (``scooters[k]`` drives ``rows[k]``)."""
+        rows = _rows(rows)
+        if not len(rows):
+            return
         turn, push = _direction(state, "right", "left", "down", "up")  # left = +1 (counter-clockwise)
-        heading = float(cols.heading[row]) + turn * self.turn_rate * dt
-        cols.heading[row] = heading
-        hx, hy = math.cos(heading), math.sin(heading)
-        vx, vy = cols.vel[row]
-        speed = math.hypot(vx, vy)
-        if self.align_velocity and speed:
-            sign = 1.0 if vx * hx + vy * hy >= 0 else -1.0
-            cols.vel[row] = (sign * speed * hx, sign * speed * hy)
-            vx, vy = cols.vel[row]
-        ax = ay = 0.0
-        if push > 0:
-            ax, ay = self.thrust * hx, self.thrust * hy
-        elif push < 0 and speed:
-            if speed <= self.brake * dt:
-                cols.vel[row] = (0.0, 0.0)
-            else:
-                ax, ay = -self.brake * vx / speed, -self.brake * vy / speed
-        cols.acc[row] = (ax, ay)
+        settings = np.array([(c.turn_rate, c.thrust, c.brake, c.align_velocity) for c in scooters], dtype=float)
+        _kernels.scooter_step(settings, turn, push, rows, cols.vel, cols.acc, cols.heading, float(dt))
 
 
 #: configuration name -> listener component type
@@ -271,8 +293,15 @@ class ListenerSystem(System):
     """Runs every listener component on its body once per step (priorities.LISTENERS).
 
     A listener on an entity without a body is ignored. ``types`` lists the
-    listener component types to run (a game may add its own: any @component
-    dataclass with ``listen(state, columns, row, dt, now)``).
+    listener component types to run, in order. Each type runs over all of
+    its bodies at once: ``listen_many(listeners, state, columns, rows, dt,
+    now)`` (Hopper, Arrow and Scooter have one). A game's own listener type
+    (any @component dataclass) may define ``listen_many`` too; one with
+    only ``listen(state, columns, row, dt, now)`` is called once per body.
+
+    The listeners and their rows come from cached index arrays (see
+    :mod:`popecs.loop.lookup`), rebuilt only when entities or components
+    come or go, so a step with nothing new does no per-entity look-up.
     """
 
     priority = priorities.LISTENERS
@@ -281,13 +310,46 @@ class ListenerSystem(System):
         super().__init__(world)
         self.types = tuple(types) if types is not None else tuple(LISTENER_TYPES.values())
 
+    def listeners(self, listener_type: type) -> tuple[list[Any], np.ndarray]:
+        """The ``listener_type`` components on bodies and their rows (cached until entities or components change)."""
+        for kind, comps, rows in self._kinds():
+            if kind is listener_type:
+                return comps, rows
+        return self._find(listener_type)
+
+    def _find(self, listener_type: type) -> tuple[list[Any], np.ndarray]:
+        world = self.world
+        ids = lookup.ids_with(world, listener_type)
+        rows = lookup.rows_of(world, ids)
+        keep = rows >= 0
+        # one component look-up per listener, only when the index changed (bounded by the listeners)
+        return [world.component(e, listener_type) for e in ids[keep].tolist()], rows[keep]
+
+    def _kinds(self) -> list[tuple[type, list[Any], np.ndarray]]:
+        """(kind, components, rows) of every kind in ``types`` that has listeners on bodies, in order."""
+        def build() -> list[tuple[type, list[Any], np.ndarray]]:
+            found = [(kind, *self._find(kind)) for kind in self.types]  # bounded by the listener kinds
+            return [(kind, comps, rows) for kind, comps, rows in found if comps]
+
+        kinds: list[tuple[type, list[Any], np.ndarray]] = lookup.cached(self.world, ("listeners", self.types), build)
+        return kinds
+
     def process(self, dt: float) -> None:
         world = self.world
+        kinds = self._kinds()
+        if not kinds:
+            return
         state = InputState.of(world)
         cols = world.columns
         now = world.time
-        for listener_type in self.types:
-            for _entity, (listener, body) in world.query(listener_type, Body):
-                if isinstance(listener, Hopper) and listener.ground is None:
-                    listener.ground = float(world.border.ymin)  # a hopper stands on the border's bottom
-                listener.listen(state, cols, body.row, dt, now)
+        for listener_type, comps, rows in kinds:  # bounded by the listener kinds (three built in)
+            if listener_type is Hopper:
+                for hopper in comps:  # bounded by the hoppers: the None grounds once, then never again
+                    if hopper.ground is None:
+                        hopper.ground = float(world.border.ymin)  # a hopper stands on the border's bottom
+            bulk = getattr(listener_type, "listen_many", None)
+            if bulk is not None:
+                bulk(comps, state, cols, rows, dt, now)
+            else:
+                for listener, row in zip(comps, rows.tolist(), strict=True):  # a game's own per-row listener
+                    listener.listen(state, cols, row, dt, now)
