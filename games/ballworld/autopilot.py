@@ -23,7 +23,6 @@ import numpy as np
 from popecs.ecs.components import Player
 from popecs.ecs.world import World
 from popecs.input.listeners import Hopper
-from popecs.loop import lookup
 
 from games.ballworld import _kernels
 from games.ballworld.rules import Hoop
@@ -63,7 +62,7 @@ def hooped(world: World, player: int, px: np.ndarray, py: np.ndarray) -> np.ndar
     """Per plan, whether its path (``(steps, plans)`` arrays) enters a hoop (counted once, whatever the hoops)."""
     cols = world.columns
     pr = float(cols.radius[world.row_of(player)])
-    rows = lookup.rows_of(world, lookup.ids_with(world, Hoop))
+    rows = world.rows_of(world.ids_with(Hoop), missing=-1)
     rows = rows[rows >= 0]
     if not len(rows):
         return np.zeros(px.shape[1], bool)
@@ -131,7 +130,7 @@ def _can_start(world: World, hopper: Hopper, row: int) -> bool:
 
 def autopilot(world: World, step: int) -> set[str]:
     """This step's actions for the player."""
-    player = lookup.first_with(world, Player)
+    player = world.first(Player)
     if player is None:
         return set()
     hopper = world.try_component(player, Hopper)

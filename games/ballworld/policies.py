@@ -23,7 +23,6 @@ from collections.abc import Callable
 import numpy as np
 
 from popecs.ecs.components import Player
-from popecs.loop import lookup
 
 #: what a policy looks like to the engine
 PolicyFn = Callable[[Any, int], set[str]]
@@ -111,7 +110,7 @@ class ReactiveHuman(_Tapper):
 
     def time_to_contact(self, world: Any) -> float:
         """The player's guess of the seconds until the nearest ball ahead touches it (inf: none coming)."""
-        player = lookup.first_with(world, Player)
+        player = world.first(Player)
         if player is None:
             return float("inf")
         cols = world.columns

@@ -26,7 +26,6 @@ from popecs.ecs.system import System
 from popecs.ecs.world import World
 from popecs.input.plugin import input_plugin
 from popecs.input.state import InputState
-from popecs.loop import lookup
 from popecs.loop.game import Game
 from popecs.physics.border import Border, WorldShape
 from popecs.physics.forces import FORCE_TYPES
@@ -164,7 +163,7 @@ class ConfiguredGame(Game):
     @property
     def player(self) -> int | None:
         """The player entity (lowest id with Player), or None (from the cached index: no scan of the entities)."""
-        return lookup.first_with(self.world, Player)
+        return self.world.first(Player)
 
     def player_health(self) -> Health | None:
         """The player's Health component, if any."""

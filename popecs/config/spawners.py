@@ -8,7 +8,6 @@ import numpy as np
 from popecs.ecs import priorities
 from popecs.ecs.components import Player
 from popecs.ecs.system import System
-from popecs.loop import lookup
 
 if TYPE_CHECKING:
     from popecs.config.prefabs import Prefabs
@@ -94,7 +93,7 @@ class SpawnerSystem(System):
 
         x = draw(x_range or spec["x"])
         if spec["relative_to"] == "player":
-            player = lookup.first_with(world, Player)
+            player = world.first(Player)
             if player is not None:
                 x = x + world.body(player).position.x
         r = draw(spec["radius"]) if has_radius else np.full(count, float(prefab["radius"]))

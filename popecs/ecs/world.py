@@ -483,6 +483,16 @@ class World:
         self.activate()
         return self.kinds.rows_with(*component_types)
 
+    def cached(self, key: Any, build: Callable[[], Any]) -> Any:
+        """``build()``, kept under ``key`` until the component index changes (answers derived from the index).
+
+        For a system's own derived lookups (e.g. "the listener components of
+        each kind, in id order"): built again on the first call after an
+        entity is spawned or deleted or a component added or removed.
+        """
+        self.activate()
+        return self.kinds.cached(key, build)
+
     def has(self, component_type: type, entities: Any) -> np.ndarray:
         """Which of ``entities`` have ``component_type``, as a bool array (one gather from the cached index)."""
         self.activate()

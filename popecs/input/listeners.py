@@ -24,7 +24,6 @@ from popecs.ecs.components import component
 from popecs.ecs.system import System
 from popecs.input import _kernels
 from popecs.input.state import InputState
-from popecs.loop import lookup
 
 _EPS = 1e-9
 
@@ -300,7 +299,7 @@ class ListenerSystem(System):
     only ``listen(state, columns, row, dt, now)`` is called once per body.
 
     The listeners and their rows come from cached index arrays (see
-    :mod:`popecs.loop.lookup`), rebuilt only when entities or components
+    :meth:`popecs.ecs.World.ids_with`), rebuilt only when entities or components
     come or go, so a step with nothing new does no per-entity look-up.
     """
 
@@ -319,8 +318,8 @@ class ListenerSystem(System):
 
     def _find(self, listener_type: type) -> tuple[list[Any], np.ndarray]:
         world = self.world
-        ids = lookup.ids_with(world, listener_type)
-        rows = lookup.rows_of(world, ids)
+        ids = world.ids_with(listener_type)
+        rows = world.rows_of(ids, missing=-1)
         keep = rows >= 0
         # one component look-up per listener, only when the index changed (bounded by the listeners)
         return [world.component(e, listener_type) for e in ids[keep].tolist()], rows[keep]
@@ -331,7 +330,7 @@ class ListenerSystem(System):
             found = [(kind, *self._find(kind)) for kind in self.types]  # bounded by the listener kinds
             return [(kind, comps, rows) for kind, comps, rows in found if comps]
 
-        kinds: list[tuple[type, list[Any], np.ndarray]] = lookup.cached(self.world, ("listeners", self.types), build)
+        kinds: list[tuple[type, list[Any], np.ndarray]] = self.world.cached(("listeners", self.types), build)
         return kinds
 
     def process(self, dt: float) -> None:

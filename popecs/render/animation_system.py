@@ -29,7 +29,6 @@ from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.components import Health
 from popecs.ecs.system import System
-from popecs.loop import lookup
 from popecs.render.animation import AnimationSet
 from popecs.render.components import KIND_CODES
 
@@ -119,7 +118,7 @@ class MD2AnimationSystem(System):
         """(dead, hurt) masks over ``rows``: zero health, and hit within ``pain_time``.
 
         The Health holders are found once per change of the component index
-        and kept (see :mod:`popecs.loop.lookup`); their flags are read in one
+        and kept (see :meth:`popecs.ecs.World.ids_with`); their flags are read in one
         pass over them (esper keeps Health as objects): bounded by the
         Health holders (the player, bosses), not by the critters.
         """
@@ -130,7 +129,7 @@ class MD2AnimationSystem(System):
             found = sorted(world.query(Health), key=itemgetter(0))
             return np.array([e for e, _ in found], dtype=np.int64), [h for _, h in found]
 
-        ents, comps = lookup.cached(world, ("health", id(self)), holders)
+        ents, comps = world.cached(("health", id(self)), holders)
         if not len(ents):
             return dead, hurt
         now, pain = world.time, self.pain_time

@@ -8,11 +8,11 @@ import esper
 from games.ballworld.autopilot import autopilot
 from games.ballworld.rules import Ball
 from popecs.ecs.world import World
-from popecs.loop import lookup
 
 from ballworld_helpers import clear_balls, make_game
 
-SCANS = {"get_component": esper, "get_components": esper, "query": World, "first": World, "entities": World}
+# World.first is not here: it answers from the cached index (World.ids_with), no scan
+SCANS = {"get_component": esper, "get_components": esper, "query": World, "entities": World}
 
 
 def _count_scans(monkeypatch):
@@ -58,8 +58,8 @@ def test_index_changes_rebuild_only_from_the_holders(monkeypatch):
         assert 0 < calls["query(Health)"] <= 30
         monkeypatch.undo()
         world = game.world
-        assert lookup.ids_with(world, Ball).tolist() == sorted(e for e, _ in world.query(Ball))
-        rows = lookup.rows_of(world, lookup.ids_with(world, Ball))
-        assert (world.columns.entity[rows] == lookup.ids_with(world, Ball)).all()
+        assert world.ids_with(Ball).tolist() == sorted(e for e, _ in world.query(Ball))
+        rows = world.rows_of(world.ids_with(Ball), missing=-1)
+        assert (world.columns.entity[rows] == world.ids_with(Ball)).all()
     finally:
         game.world.close()

@@ -244,15 +244,22 @@ def test_one_row_listen_is_listen_many_of_one():
 
 
 def test_listener_lookups_are_cached_between_index_changes(monkeypatch):
-    """A step with no entity or component change asks esper for no listener (the rows come from the cache)."""
-    from popecs.loop import lookup
+    """A step with no entity or component change asks for no listener kind's ids (the rows come from the cache)."""
+    from popecs.ecs.world import World
 
     game = build(crowd(), reference=False, source=ScriptedInput.steps(SCRIPT))
     try:
         game.run_steps(2)
         calls = []
-        real = lookup.ids_with
-        monkeypatch.setattr(lookup, "ids_with", lambda *a: calls.append(a) or real(*a))
+        real = World.ids_with
+        kinds = set(game.get_system(ListenerSystem).types)
+
+        def counted(world, *types):
+            if kinds.intersection(types):
+                calls.append(types)
+            return real(world, *types)
+
+        monkeypatch.setattr(World, "ids_with", counted)
         game.run_steps(5)
         assert calls == []
         game.world.spawn(Hopper(), body=dict(position=(5.0, 0.5)))
