@@ -29,12 +29,18 @@ logic (which rows, which bodies) in Python.
 """
 from __future__ import annotations
 
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any, TypeVar, cast
 
 import numba
 
-__all__ = ["kernel"]
+__all__ = ["COMPILE_NOTICE", "compile_notice", "kernel"]
+
+#: what :func:`compile_notice` says when a block is still running after its delay
+COMPILE_NOTICE = ("compiling popecs's kernels for this machine (first run only: the machine code is cached "
+                  "for the next start) ...")
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -42,3 +48,29 @@ F = TypeVar("F", bound=Callable[..., Any])
 def kernel(fn: F) -> F:
     """Compile ``fn`` (a loop over numpy arrays) with numba, cached on disk; typed as ``fn`` itself for mypy."""
     return cast(F, numba.njit(cache=True, nogil=True)(fn))
+
+
+@contextmanager
+def compile_notice(say: Callable[[str], None], *, delay: float = 2.0) -> Iterator[None]:
+    """Run the block; if it is still running after ``delay`` seconds, call ``say(COMPILE_NOTICE)`` once.
+
+    Wrap a game's first step in it: on a machine whose kernel cache is cold
+    the first step compiles every kernel it meets (seconds), and a player
+    staring at a still window or a silent terminal should be told why. On a
+    warm cache the step ends long before the delay and nothing is said.
+    """
+    done = threading.Event()
+
+    def notice() -> None:
+        if not done.is_set():
+            say(COMPILE_NOTICE)
+
+    timer = threading.Timer(delay, notice)
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        done.set()
+        timer.cancel()
+        timer.join()  # cancelled: the thread wakes and ends at once

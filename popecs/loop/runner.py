@@ -17,6 +17,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 from collections.abc import Callable
 
+from popecs.accel import compile_notice
+
 if TYPE_CHECKING:
     from popecs.config.game import ConfiguredGame
     from popecs.input.sources import InputSource
@@ -211,7 +213,11 @@ def run_headless(game: ConfiguredGame, options: RunOptions,
     bar = progress(total=frames, desc="running", unit="frame", enabled=options.progress)
     try:
         for frame in range(frames):
-            game.run_steps(steps_per_frame)
+            if frame == 0:
+                with compile_notice(log.warning):  # a cold kernel cache compiles during the first step
+                    game.run_steps(steps_per_frame)
+            else:
+                game.run_steps(steps_per_frame)
             if on_frame is not None:
                 on_frame(frame)
             last = frame == frames - 1
@@ -271,7 +277,11 @@ def run_window(game: ConfiguredGame, surface: GlfwWindow, options: RunOptions, k
         now = clock()
         frame_dt, last = now - last, now
         watcher.poll(game.world)
-        alpha = game.advance(frame_dt)
+        if frames == 0:
+            with compile_notice(log.warning):  # a cold kernel cache compiles during the first step
+                alpha = game.advance(frame_dt)
+        else:
+            alpha = game.advance(frame_dt)
         draw_frame(game, renderer, alpha, rate.fps, options.profile)
         if recorder is not None and frames % options.record_every == 0:
             recorder.add(surface, at=now - start)
