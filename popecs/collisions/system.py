@@ -34,14 +34,15 @@ from popecs.collisions.broadphase import SweepBroadphase
 from popecs.collisions.handlers import (AnyHandler, CollisionHandlerError, ContactEvents, ContactTracker,
                                         HandlerOrDecorator, HandlerRegistry, Phase, Rule, _name, pair_keys)
 from popecs.collisions.narrowphase import Contacts, circle_contacts
-from popecs.collisions.response import resolve
+from popecs.collisions.response import (CONTACT_MARGIN, POSITION_ITERATIONS, REST_STEPS, SOLVERS,
+                                        VELOCITY_ITERATIONS, check_iterations, respond)
 from popecs.collisions.walls import Wall, WallHits, Walls
 from popecs.collisions.wrap import minimum_image, real_pairs
 from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.esper_internals import component_index_token, entities_with
 from popecs.ecs.system import System
-from popecs.physics.border import WRAP, apply_edges, wrap_ghosts
+from popecs.physics.border import WRAP, wrap_ghosts
 
 if TYPE_CHECKING:
     from popecs.ecs.world import World
@@ -93,15 +94,28 @@ class CollisionSystem(System):
 
     priority = priorities.COLLISIONS
 
-    def __init__(self, world: World, *, skin: float = 0.01, separation: float = 1.0) -> None:
+    def __init__(self, world: World, *, skin: float = 0.01, separation: float = 1.0,
+                 velocity_iterations: int = VELOCITY_ITERATIONS, position_iterations: int = POSITION_ITERATIONS,
+                 rest_steps: float = REST_STEPS, contact_margin: float = CONTACT_MARGIN,
+                 solver: str = "iterated") -> None:
         super().__init__(world)
         if not (np.isfinite(skin) and skin >= 0):
             raise ValueError(f"CollisionSystem skin must be finite and >= 0, got {skin!r}")
         if not 0.0 <= separation <= 1.0:
             raise ValueError(f"CollisionSystem separation must be in [0, 1], got {separation!r}")
+        check_iterations("CollisionSystem", velocity_iterations, position_iterations, rest_steps)
+        if not (np.isfinite(contact_margin) and contact_margin >= 0):
+            raise ValueError(f"CollisionSystem contact_margin must be finite and >= 0, got {contact_margin!r}")
+        if solver not in SOLVERS:
+            raise ValueError(f"CollisionSystem solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
         world.add_column(SOLID, SOLID_SPEC)
         self.skin = float(skin)
         self.separation = float(separation)
+        self.velocity_iterations = int(velocity_iterations)
+        self.position_iterations = int(position_iterations)
+        self.rest_steps = float(rest_steps)
+        self.contact_margin = float(contact_margin) if solver == "iterated" else 0.0
+        self.solver = solver
         self._registry = HandlerRegistry()  # internal: register through on() / on_enter() / ...
         self.walls = Walls()
         self.broadphase = SweepBroadphase()
@@ -198,7 +212,7 @@ class CollisionSystem(System):
             self.tracker = ContactTracker()
         if not (tracking and self._registry.uses_walls):
             self.wall_tracker = ContactTracker()
-        skin = self.skin if tracking else 0.0
+        skin = max(self.skin if tracking else 0.0, self.contact_margin)  # pairs this near reach the solver
         pos, vel, radius = cols.pos, cols.vel, cols.radius
 
         i, j, shorten = self._candidates(pos, radius, skin)
@@ -206,23 +220,12 @@ class CollisionSystem(System):
         stats.pairs = len(i)
         contacts = circle_contacts(pos, radius, i, j, skin=skin, shorten=shorten)
         overlapping = contacts.depth > 0
-        solid = cols.column(SOLID)
-        physical = overlapping & solid[contacts.i] & solid[contacts.j]
-        stats.physical = int(np.count_nonzero(physical))
-        fixed = cols.fixed
-        if stats.physical:
-            resolve(pos, vel, cols.mass, cols.bounciness, fixed | cols.absorber,
-                    contacts.select(physical), separation=self.separation)
-        if len(self.walls):
-            b = world.border
-            stats.wall_hits = self.walls.apply(pos, cols.prev_pos, vel, radius, cols.bounciness, solid & ~fixed,
-                                               cols.layer, cols.mask, (0.5 * b.width, 0.5 * b.height))
-        if stats.physical or stats.wall_hits:
-            # pushing apart may have nudged a body past the border: the edge strategies have the last word
-            # (a whole-column check, ~40 us at 10k; only bodies past an edge are touched)
-            dead = apply_edges(world.border, pos, vel, radius, cols.bounciness, cols.edge_x, cols.edge_y)
-            if len(dead):
-                world.delete_rows_later(dead)
+        stats.physical, stats.wall_hits, dead = respond(
+            cols, world.border, self.walls, contacts, cols.column(SOLID), dt, solver=self.solver,
+            separation=self.separation, margin=self.contact_margin, velocity_iterations=self.velocity_iterations,
+            position_iterations=self.position_iterations, rest_steps=self.rest_steps)
+        if len(dead):
+            world.delete_rows_later(dead)
         self.last_contacts = contacts
         stats.contacts = int(np.count_nonzero(overlapping))
         if tracking:

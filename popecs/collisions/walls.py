@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from popecs.collisions.response import Planes
 from popecs.ecs import validate as v
 
 #: how many times one body may be resolved against walls in one step (corners, wall pairs)
@@ -170,6 +171,47 @@ class Walls:
                                         for f in ("row", "wall", "normal", "depth")))
         return len(self.last_hits)
 
+    def planes(self, rows: np.ndarray, pos: np.ndarray, radius: np.ndarray, active: np.ndarray, layer: np.ndarray,
+               mask: np.ndarray) -> tuple[Planes, np.ndarray]:
+        """The walls as constraints for the contact solver, for the ``active`` ones of ``rows``; and their wall indices.
+
+        One plane per (body, wall) whose bounding boxes come within the
+        body's radius of each other (layers matching): the wall face the body
+        is outside of (or, from inside, the nearest), normal from the body
+        into the wall, depth its overlap now (negative: the gap). A body
+        beyond a corner on both axes gets no plane from that wall.
+        """
+        if not self._walls or len(rows) == 0:
+            return Planes.empty(), np.empty(0, dtype=np.intp)
+        rows = rows[active[rows]]
+        r = radius[rows][:, None]
+        p = np.take(pos, rows, axis=0).reshape(-1, 2)
+        box = self._box
+        lo, hi = p - 2 * r, p + 2 * r  # the body's box grown by its radius: the reach of one step's pushes
+        meet = (lo[:, 0:1] < box[None, :, 2]) & (hi[:, 0:1] > box[None, :, 0])
+        meet &= (lo[:, 1:2] < box[None, :, 3]) & (hi[:, 1:2] > box[None, :, 1])
+        b, w = np.nonzero(meet)
+        body = rows[b]
+        ok = ((layer[body] & self._mask[w]) != 0) & ((self._layer[w] & mask[body]) != 0)
+        body, w = body[ok], w[ok]
+        gap, normal, across = self._faces(body, w, pos, radius)
+        keep = across <= 0  # within the face's span on the other axis
+        body, w = body[keep], w[keep]
+        return Planes(body, normal[keep], -gap[keep], self._bounce[w]), w
+
+    def record(self, rows: np.ndarray, walls: np.ndarray, normal: np.ndarray, depth: np.ndarray) -> None:
+        """Add the contact solver's hits (body rows, wall indices, normals into the wall, depths) to :attr:`last_hits`.
+
+        They come after the swept test's hits; a body that both hit a wall and
+        was held off it by the solver is in both (the first counts for events).
+        """
+        hits = WallHits(rows, walls, normal.reshape(-1, 2), depth)
+        if len(hits) == 0:
+            return
+        last = self.last_hits
+        self.last_hits = WallHits(*(np.concatenate([getattr(last, f), getattr(hits, f)])
+                                    for f in ("row", "wall", "normal", "depth")))
+
     def gaps(self, rows: np.ndarray, walls: np.ndarray, pos: np.ndarray,
              radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """How far each body's box is from its wall (negative: inside), and the normal from body to wall.
@@ -177,6 +219,12 @@ class Walls:
         For the pairs (``rows[k]``, ``walls[k]``); the collision system keeps
         a wall contact touching while this gap is under its skin.
         """
+        gap, normal, _ = self._faces(rows, walls, pos, radius)
+        return gap, normal
+
+    def _faces(self, rows: np.ndarray, walls: np.ndarray, pos: np.ndarray,
+               radius: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(gap, normal, across) of each body's box to its wall's: on the axis it is farthest out, and on the other."""
         r = radius[rows][:, None]
         lo = self._box[walls, 0:2] - r
         hi = self._box[walls, 2:4] + r
@@ -188,7 +236,7 @@ class Walls:
         gap = out[k, axis]
         normal = np.zeros((len(rows), 2))
         normal[k, axis] = np.where(below[k, axis] >= above[k, axis], 1.0, -1.0)
-        return gap, normal
+        return gap, normal, out[k, 1 - axis]
 
     def _candidates(self, rows: np.ndarray, start: np.ndarray, pos: np.ndarray, radius: np.ndarray,
                     layer: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

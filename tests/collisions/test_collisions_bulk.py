@@ -76,14 +76,14 @@ def test_bulk_rules_get_exactly_the_events_the_one_pair_rules_get(make_sim):
     bulk_sim, bulk_logs = run_crowd(make_sim, bulk=True)
     for (a, b, phase), pair, bulk in zip(RULES, pair_logs, bulk_logs, strict=True):
         assert bulk.seen == pair.seen, f"{a.__name__}-{b.__name__} {phase}"
-    assert sum(len(p.seen) for p in pair_logs) > 500
+    assert sum(len(p.seen) for p in pair_logs) > 100
     assert {s[1] for p in pair_logs for s in p.seen} == {"enter", "stay", "exit"}
     for name in ("pos", "vel"):
         np.testing.assert_array_equal(pair_sim.world.columns.column(name), bulk_sim.world.columns.column(name))
     # one call per rule and step, never an empty batch
     assert all(len(batch) > 0 for log in bulk_logs for batch in log.batches)
     steps = [log.seen[k][0] for log in bulk_logs for k in range(len(log.seen))]
-    assert max(len(log.batches) for log in bulk_logs) <= 240 and len(steps) > 500
+    assert max(len(log.batches) for log in bulk_logs) <= 240 and len(steps) > 100
 
 
 def test_a_batch_is_arrays_in_the_registered_order_with_rows_normals_and_depths(make_sim):
@@ -123,7 +123,7 @@ def test_a_bulk_batch_leaves_out_entities_an_earlier_rule_deleted(make_sim):
 
 def test_a_raising_bulk_handler_names_the_rule_and_batch_and_later_rules_fire_next_step(make_sim):
     def world_with(raising: bool):
-        sim = make_sim()
+        sim = make_sim(separation=0.5)  # half of each overlap left: the pairs still touch on the next step
         sim.world.spawn(Ball(), body=BodySpec(position=(0, 0), velocity=(1, 0), radius=0.5))
         sim.world.spawn(Ball(), body=BodySpec(position=(0.8, 0), radius=0.5))
         sim.world.spawn(Rock(), body=BodySpec(position=(-0.8, 0), radius=0.5))

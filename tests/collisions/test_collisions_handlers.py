@@ -147,7 +147,7 @@ def test_layers_decide_which_pairs_meet(make_sim):
 
 
 def _crash_world(make_sim, raising: bool):
-    sim = make_sim()
+    sim = make_sim(separation=0.5)  # half of each overlap left: the pairs still touch on the next step
     player = sim.world.spawn(Player(), body=BodySpec(position=(0, 0), velocity=(1, 0), radius=0.5))
     ball = sim.world.spawn(Ball(), body=BodySpec(position=(0.8, 0), velocity=(-1, 0), radius=0.5))
     other = sim.world.spawn(Ball(), body=BodySpec(position=(-0.8, 0), radius=0.5))
