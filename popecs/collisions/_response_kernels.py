@@ -1,16 +1,38 @@
-"""The compiled loop of the iterated collision response (see :mod:`popecs.collisions.response`).
+"""The compiled loops of the iterated collision response (see :mod:`popecs.collisions.response`).
 
-One kernel, :func:`solve_contacts`, does the whole response of a step:
-gather the constraints (body-body contacts, wall planes given by the caller,
-border-edge planes it finds itself), then velocity passes (sequential
-impulses) and position passes (projection), each pass alternating its
-direction over the constraint list. Everything is plain IEEE arithmetic in
-a fixed order, so the result depends only on the inputs.
+:func:`solve_contacts` does the whole response of a step:
 
-Constraint ``k`` joins body ``a[k]`` to body ``b[k]`` (``b[k] < 0``: a static
-obstacle, a wall face or a border edge, at rest and of infinite mass) along
-the unit normal ``n[k]`` from a to b. ``u = (v_a - v_b) . n`` is the
-approach speed, ``depth`` the overlap.
+1. gather the constraints: body-body contacts, the wall planes the caller
+   gives, and border-edge planes it finds itself for the bodies in contact;
+2. copy the bodies they touch into a small local table (in row order, so
+   the copies read memory in order), so the passes read memory that sits together;
+3. split the constraints into islands (bodies linked by contacts; immovable
+   bodies and obstacles link nothing) and, per island, run velocity passes
+   (sequential impulses) then, once every island is done, position passes
+   (projection), alternating direction, until a pass changes less than
+   the tolerance or the pass limit is reached;
+4. shock propagation for resting contacts under acceleration (see below);
+5. write the local table back.
+
+Constraint ``k`` joins local body ``a[k]`` to local body ``b[k]`` (``b[k] <
+0``: a static obstacle, a wall face or a border edge, at rest and of
+infinite mass) along the unit normal ``n[k]`` from a to b; ``u = (v_a - v_b)
+. n`` is the approach speed, ``depth`` the overlap. Islands do not interact,
+so solving them one after the other gives the same result as any other
+order; inside an island the order is the constraint order. Everything is
+plain IEEE arithmetic in a fixed order: the result depends only on the
+inputs.
+
+Shock propagation (Guendelman, Bridson and Fedkiw 2003): a resting contact
+(no bounce this step) between accelerating bodies whose normal runs along
+their acceleration has a lower body. After the velocity passes, and again
+after the position passes, one sweep visits those contacts from the bottom
+up (by height along the acceleration) and lets each lower body hold the one
+above as if it were immovable, revisiting one body's supports up to
+``SHOCK_PASSES`` times (a ball wedged between a wall and a neighbour). A
+pile's weight then reaches the floor in one sweep instead of the many passes
+plain Gauss-Seidel needs. Impacts, bodies with no acceleration and contacts
+across the acceleration take no part, so the two-body laws are untouched.
 """
 from __future__ import annotations
 
@@ -18,24 +40,27 @@ import numpy as np
 
 from popecs.accel import kernel
 
-#: a pass stops the iteration when its largest change is below this fraction of the step's scale
+#: a pass stops an island's iteration when its largest change is below this fraction of the step's scale
 TOLERANCE = 1e-9
 #: a resting contact whose normal is steeper than this (cosine to the acceleration) has a lower body
 SHOCK_SLOPE = 0.2
 #: how many times the shock sweep may revisit one body's supports (a ball wedged against a wall)
 SHOCK_PASSES = 8
+#: islands with at most this many shock contacts are ordered by insertion sort
+SMALL_SORT = 32
 
 
 @kernel
-def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: np.ndarray, immovable: np.ndarray,
-                   solid: np.ndarray, acc: np.ndarray, force_acc: np.ndarray,
+def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: np.ndarray, fixed: np.ndarray,
+                   absorber: np.ndarray, solid: np.ndarray, acc: np.ndarray, force_acc: np.ndarray,
                    ci: np.ndarray, cj: np.ndarray, cn: np.ndarray, cdepth: np.ndarray,
                    prow: np.ndarray, pn: np.ndarray, pdepth: np.ndarray, pbounce: np.ndarray,
-                   bounds: np.ndarray, edge_x: np.ndarray, edge_y: np.ndarray, edge_bounce: np.ndarray,
+                   bounds: tuple[float, float, float, float], edge_x: np.ndarray, edge_y: np.ndarray, edge_bounce: np.ndarray,
                    radius: np.ndarray, margin: float, dt: float, rest_steps: float, separation: float,
                    velocity_iterations: int, position_iterations: int, plane_held: np.ndarray) -> int:
     """Solve the step's contacts in place on ``pos`` and ``vel``; returns the number of physical body contacts.
 
+    ``fixed`` and ``absorber`` rows are immovable (infinite mass).
     Body contacts ``ci, cj, cn, cdepth`` take part when both rows are
     ``solid``, at least one can move and they overlap (depth > 0) or come
     within ``margin`` (then only so the solve cannot push one into the
@@ -44,143 +69,149 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
     the body into the wall) are given by the caller; ``plane_held[p]`` is set
     to the deepest overlap plane ``p`` held back (0: it only stopped an
     approach), or -1 where it did nothing. Border-edge planes are found here,
-    for the rows of the physical contacts within a radius of an edge whose
-    code has a finite ``edge_bounce`` (``bounds``: xmin, xmax, ymin, ymax).
-    ``acc``/``force_acc`` (empty: none) give each body's acceleration, for the
-    rest speed ``rest_steps * dt * |a|`` under which a contact does not bounce.
+    for the movable bodies of the used contacts within a radius of an edge
+    whose code has a finite ``edge_bounce`` (``bounds``: xmin, xmax, ymin,
+    ymax; ``edge_x`` empty: no edges). ``acc``/``force_acc`` (empty: none)
+    give each body's acceleration, for the rest speed ``rest_steps * dt *
+    |a|`` under which a contact does not bounce.
     """
     n_body = len(ci)
     n_wall = len(prow)
-    # -- which body contacts take part -------------------------------------------------
+    has_acc = len(acc) > 0
+    for p in range(n_wall):
+        plane_held[p] = -1.0
+    if n_body == 0 and n_wall == 0:
+        return 0
+
+    # -- the local table: every body of the contacts and planes, gathered once, in row order --------------
+    rows, li, lj, lp = _local_rows(ci, cj, prow, len(pos))
+    n_loc = len(rows)
+    lpos = np.empty((n_loc, 2))
+    lvel = np.empty((n_loc, 2))
+    lw = np.empty(n_loc)
+    lbounce = np.empty(n_loc)
+    lsolid = np.empty(n_loc, dtype=np.bool_)
+    lacc = np.zeros((n_loc, 2))
+    for q in range(n_loc):
+        row = rows[q]
+        lpos[q, 0] = pos[row, 0]
+        lpos[q, 1] = pos[row, 1]
+        lvel[q, 0] = vel[row, 0]
+        lvel[q, 1] = vel[row, 1]
+        lw[q] = 0.0 if (fixed[row] or absorber[row]) else 1.0 / mass[row]
+        lbounce[q] = bounce[row]
+        lsolid[q] = solid[row]
+        if has_acc:
+            lacc[q, 0] = acc[row, 0] + force_acc[row, 0]
+            lacc[q, 1] = acc[row, 1] + force_acc[row, 1]
+
+    # -- which body contacts take part: both solid, one movable, overlapping or within the margin -----------
     use = np.zeros(n_body, dtype=np.bool_)
     physical = 0
+    n_use = 0
     for k in range(n_body):
-        i = ci[k]
-        j = cj[k]
-        if not (solid[i] and solid[j]):
+        i = li[k]
+        j = lj[k]
+        if not (lsolid[i] and lsolid[j]):
             continue
         if cdepth[k] > 0.0:
             physical += 1
-        if cdepth[k] > -margin and not (immovable[i] and immovable[j]):
+        if cdepth[k] > -margin and (lw[i] > 0.0 or lw[j] > 0.0):
             use[k] = True
-    n_use = 0
-    for k in range(n_body):
-        if use[k]:
             n_use += 1
-    # -- border-edge planes for the rows in those contacts, one per (row, side) ---------------
-    keys = np.empty(2 * n_use * 4, dtype=np.int64)
-    n_keys = 0
-    has_edges = len(edge_x) > 0
-    for k in range(n_body):
-        if not (use[k] and has_edges):
-            continue
-        for side_of_pair in range(2):
-            row = ci[k] if side_of_pair == 0 else cj[k]
-            if immovable[row]:
-                continue
-            r = radius[row]
-            for axis in range(2):
-                code = edge_x[row] if axis == 0 else edge_y[row]
-                if not np.isfinite(edge_bounce[code]):
-                    continue
-                lo = bounds[2 * axis] + r
-                hi = bounds[2 * axis + 1] - r
-                if lo > hi:
-                    continue  # a body wider than the border: left to the edge strategies
-                p = pos[row, axis]
-                if p - lo < r:
-                    keys[n_keys] = row * 4 + axis * 2
-                    n_keys += 1
-                if hi - p < r:
-                    keys[n_keys] = row * 4 + axis * 2 + 1
-                    n_keys += 1
-    edge_keys = np.unique(keys[:n_keys])
-    n_edge = len(edge_keys)
 
-    # -- the constraint table ------------------------------------------------------------------
+    # -- border-edge planes: one per movable local body and side within a radius of it --------------
+    n_edge = 0
+    edge_of = np.empty(4 * n_loc if len(edge_x) > 0 else 0, dtype=np.intp)  # local body * 4 + axis * 2 + high
+    for q in range(n_loc if len(edge_x) > 0 else 0):
+        row = rows[q]
+        if lw[q] == 0.0:
+            continue
+        r = radius[row]
+        for axis in range(2):
+            code = edge_x[row] if axis == 0 else edge_y[row]
+            if not np.isfinite(edge_bounce[code]):
+                continue
+            lo = bounds[2 * axis] + r
+            hi = bounds[2 * axis + 1] - r
+            if lo > hi:
+                continue  # a body wider than the border: left to the edge strategies
+            if lpos[q, axis] - lo < r:
+                edge_of[n_edge] = q * 4 + axis * 2
+                n_edge += 1
+            if hi - lpos[q, axis] < r:
+                edge_of[n_edge] = q * 4 + axis * 2 + 1
+                n_edge += 1
+
+    # -- the constraint table -----------------------------------------------------------------------------
     m = n_use + n_wall + n_edge
     a = np.empty(m, dtype=np.intp)
     b = np.empty(m, dtype=np.intp)
-    nx = np.empty(m)
-    ny = np.empty(m)
+    nx = np.zeros(m)
+    ny = np.zeros(m)
     depth0 = np.empty(m)
     e = np.empty(m)
-    wa = np.empty(m)
-    wb = np.empty(m)
-    start = np.empty(m)   # (p_b - p_a) . n at the start (p_b = 0 for obstacles)
-    target = np.empty(m)  # the approach speed u may not exceed this after the velocity passes
-    resid = np.empty(m)   # the overlap the position passes leave
-    lam = np.zeros(m)     # accumulated normal impulse (>= 0)
-    has_acc = len(acc) > 0
     c = 0
     for k in range(n_body):
-        if not use[k]:
-            continue
-        a[c] = ci[k]
-        b[c] = cj[k]
-        nx[c] = cn[k, 0]
-        ny[c] = cn[k, 1]
-        depth0[c] = cdepth[k]
-        e[c] = bounce[ci[k]] * bounce[cj[k]]
-        c += 1
+        if use[k]:
+            a[c] = li[k]
+            b[c] = lj[k]
+            nx[c] = cn[k, 0]
+            ny[c] = cn[k, 1]
+            depth0[c] = cdepth[k]
+            e[c] = lbounce[a[c]] * lbounce[b[c]]
+            c += 1
     for k in range(n_wall):
-        a[c] = prow[k]
+        a[c] = lp[k]
         b[c] = -1
         nx[c] = pn[k, 0]
         ny[c] = pn[k, 1]
         depth0[c] = pdepth[k]
-        e[c] = pbounce[k] * bounce[prow[k]]
+        e[c] = pbounce[k] * lbounce[a[c]]
         c += 1
     for k in range(n_edge):
-        key = edge_keys[k]
-        row = key // 4
-        axis = (key // 2) % 2
-        high = key % 2
+        q = edge_of[k] // 4
+        axis = (edge_of[k] // 2) % 2
+        high = edge_of[k] % 2
+        row = rows[q]
         r = radius[row]
         code = edge_x[row] if axis == 0 else edge_y[row]
-        a[c] = row
+        a[c] = q
         b[c] = -1
-        nx[c] = 0.0
-        ny[c] = 0.0
-        if high == 1:
-            depth0[c] = pos[row, axis] - (bounds[2 * axis + 1] - r)
-            if axis == 0:
-                nx[c] = 1.0
-            else:
-                ny[c] = 1.0
+        sign = 1.0 if high == 1 else -1.0
+        if axis == 0:
+            nx[c] = sign
         else:
-            depth0[c] = (bounds[2 * axis] + r) - pos[row, axis]
-            if axis == 0:
-                nx[c] = -1.0
-            else:
-                ny[c] = -1.0
-        e[c] = edge_bounce[code] * bounce[row]
+            ny[c] = sign
+        if high == 1:
+            depth0[c] = lpos[q, axis] - (bounds[2 * axis + 1] - r)
+        else:
+            depth0[c] = (bounds[2 * axis] + r) - lpos[q, axis]
+        e[c] = edge_bounce[code] * lbounce[q]
         c += 1
 
+    # -- targets: the approach speed each constraint may keep, and the overlap it may leave ----------------
+    wa = np.empty(m)
+    wb = np.zeros(m)
+    start = np.empty(m)   # (p_b - p_a) . n at the start (p_b = 0 for obstacles)
+    target = np.empty(m)  # the approach speed u may not exceed this after the velocity passes
+    resid = np.zeros(m)   # the overlap the position passes leave
+    lam = np.zeros(m)     # accumulated normal impulse (>= 0)
     vscale = 0.0
     pscale = 0.0
     for k in range(m):
         i = a[k]
         j = b[k]
-        wa[k] = 0.0 if immovable[i] else 1.0 / mass[i]
-        ax = 0.0
-        ay = 0.0
-        if has_acc:
-            ax = acc[i, 0] + force_acc[i, 0]
-            ay = acc[i, 1] + force_acc[i, 1]
-        a_mag = np.sqrt(ax * ax + ay * ay)
+        wa[k] = lw[i]
+        a_mag = np.sqrt(lacc[i, 0] * lacc[i, 0] + lacc[i, 1] * lacc[i, 1])
         if j >= 0:
-            wb[k] = 0.0 if immovable[j] else 1.0 / mass[j]
-            u0 = (vel[i, 0] - vel[j, 0]) * nx[k] + (vel[i, 1] - vel[j, 1]) * ny[k]
-            start[k] = (pos[j, 0] - pos[i, 0]) * nx[k] + (pos[j, 1] - pos[i, 1]) * ny[k]
-            if has_acc:
-                bx = acc[j, 0] + force_acc[j, 0]
-                by = acc[j, 1] + force_acc[j, 1]
-                a_mag = max(a_mag, np.sqrt(bx * bx + by * by))
+            wb[k] = lw[j]
+            u0 = (lvel[i, 0] - lvel[j, 0]) * nx[k] + (lvel[i, 1] - lvel[j, 1]) * ny[k]
+            start[k] = (lpos[j, 0] - lpos[i, 0]) * nx[k] + (lpos[j, 1] - lpos[i, 1]) * ny[k]
+            a_mag = max(a_mag, np.sqrt(lacc[j, 0] * lacc[j, 0] + lacc[j, 1] * lacc[j, 1]))
         else:
-            wb[k] = 0.0
-            u0 = vel[i, 0] * nx[k] + vel[i, 1] * ny[k]
-            start[k] = -(pos[i, 0] * nx[k] + pos[i, 1] * ny[k])
+            u0 = lvel[i, 0] * nx[k] + lvel[i, 1] * ny[k]
+            start[k] = -(lpos[i, 0] * nx[k] + lpos[i, 1] * ny[k])
         rest = rest_steps * dt * a_mag
         if depth0[k] > 0.0:
             # overlapping: stop the approach, bouncing back e * u0 when it came in faster than the rest speed
@@ -190,52 +221,164 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
             # ballistic bodies (no acceleration), not touching: no velocity constraint (they bounce when they
             # meet); only the position passes keep the solve from pushing one into the other unseen
             target[k] = np.inf
-            resid[k] = 0.0
         elif j < 0:
             # a wall or edge not touched: the body keeps its own approach (the wall or edge bounces it), but
             # the solve may not drive it in (its gap is only the mirrored overshoot of its last bounce)
             target[k] = max(u0, 0.0)
-            resid[k] = 0.0
         else:
             # accelerating bodies within the margin: one that will meet the other this step, faster than
             # the rest speed, bounces now; otherwise the solve may close the gap but leave no approach
             gap_speed = -depth0[k] / dt if dt > 0.0 else 0.0
             target[k] = -e[k] * u0 if u0 > max(rest, gap_speed) else gap_speed
-            resid[k] = 0.0
         vscale = max(vscale, abs(u0), rest)
         pscale = max(pscale, abs(depth0[k]))
     vtol = TOLERANCE * vscale
     ptol = TOLERANCE * pscale
-    for p in range(n_wall):
-        plane_held[p] = -1.0
 
-    # -- shock propagation: which side holds the other up, and the order from the bottom up ---------------
-    # A resting contact under acceleration (no bounce) whose normal runs along the acceleration has a
-    # lower body; one last sweep, from the bottom up, lets each lower body hold the one above as if it
-    # were immovable, so a pile's weight reaches the floor in one sweep instead of many passes.
+    # -- islands: constraints linked through movable bodies, each solved on its own ---------------------
+    parent = np.arange(n_loc)
+    for k in range(m):
+        i = a[k]
+        j = b[k]
+        if j >= 0 and lw[i] > 0.0 and lw[j] > 0.0:
+            ri = _root(parent, i)
+            rj = _root(parent, j)
+            if ri != rj:
+                parent[max(ri, rj)] = min(ri, rj)
+    island = np.empty(m, dtype=np.intp)
+    for k in range(m):
+        island[k] = _root(parent, a[k] if lw[a[k]] > 0.0 else b[k])
+    first, members = _by_island(island, n_loc)
+
+    # -- velocity passes (sequential impulses), then the shock sweep ----------------------------------------
+    _velocity_passes(members, first, velocity_iterations, True, a, b, nx, ny, wa, wb, target, lam, lvel, vtol)
+    sa, sb, shock, groups = _shock_order(a, b, nx, ny, wa, wb, target, lacc, lpos, island, n_loc)
+    _velocity_passes(shock, groups, SHOCK_PASSES, False, a, b, nx, ny, sa, sb, target, lam, lvel, vtol)
+
+    # -- position passes (projection by inverse mass), then the shock sweep --------------------------------
+    _position_passes(members, first, position_iterations, True, a, b, nx, ny, wa, wb, depth0, start, resid, lpos,
+                     n_use, plane_held, ptol)
+    _position_passes(shock, groups, SHOCK_PASSES, False, a, b, nx, ny, sa, sb, depth0, start, resid, lpos,
+                     n_use, plane_held, ptol)
+
+    for p in range(n_wall):
+        if lam[n_use + p] > 0.0 and plane_held[p] < 0.0:
+            plane_held[p] = 0.0
+    for q in range(n_loc):
+        if lw[q] > 0.0:
+            row = rows[q]
+            pos[row, 0] = lpos[q, 0]
+            pos[row, 1] = lpos[q, 1]
+            vel[row, 0] = lvel[q, 0]
+            vel[row, 1] = lvel[q, 1]
+    return physical
+
+
+@kernel
+def _local_rows(ci: np.ndarray, cj: np.ndarray, prow: np.ndarray,
+                n_rows: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(rows, li, lj, lp): the distinct rows of ``ci``, ``cj`` and ``prow`` in row order, and each one's index there.
+
+    Few rows against many: a sort of the rows named; otherwise a mark in a
+    table of every row and one scan in row order (no sort). Both give the
+    same answer; the gathers that follow then read memory in order.
+    """
+    n = 2 * len(ci) + len(prow)
+    named = np.empty(n, dtype=np.intp)
+    named[0:len(ci)] = ci
+    named[len(ci):2 * len(ci)] = cj
+    named[2 * len(ci):] = prow
+    if n * max(1.0, np.log2(n + 1.0)) * 4.0 < n_rows:
+        ordered = np.sort(named)
+        count = 0
+        for k in range(n):
+            if k == 0 or ordered[k] != ordered[k - 1]:
+                ordered[count] = ordered[k]
+                count += 1
+        rows = ordered[:count].copy()
+        at = np.searchsorted(rows, named)
+    else:
+        local = np.full(n_rows, -1, dtype=np.intp)
+        for k in range(n):
+            local[named[k]] = 0
+        count = 0
+        for row in range(n_rows):
+            if local[row] == 0:
+                count += 1
+        rows = np.empty(count, dtype=np.intp)
+        q = 0
+        for row in range(n_rows):
+            if local[row] == 0:
+                local[row] = q
+                rows[q] = row
+                q += 1
+        at = np.empty(n, dtype=np.intp)
+        for k in range(n):
+            at[k] = local[named[k]]
+    return rows, at[0:len(ci)], at[len(ci):2 * len(ci)], at[2 * len(ci):]
+
+
+@kernel
+def _root(parent: np.ndarray, q: int) -> int:
+    """The island root of local body ``q`` (union-find, with path halving)."""
+    while parent[q] != q:
+        parent[q] = parent[parent[q]]
+        q = parent[q]
+    return q
+
+
+@kernel
+def _by_island(island: np.ndarray, n_islands: int) -> tuple[np.ndarray, np.ndarray]:
+    """(first, members): constraint indices grouped by island, in constraint order within each (a counting sort).
+
+    Island ``s`` owns ``members[first[s]:first[s + 1]]``.
+    """
+    first = np.zeros(n_islands + 1, dtype=np.intp)
+    for k in range(len(island)):
+        first[island[k] + 1] += 1
+    for s in range(n_islands):
+        first[s + 1] += first[s]
+    fill = first[:-1].copy()
+    members = np.empty(len(island), dtype=np.intp)
+    for k in range(len(island)):
+        members[fill[island[k]]] = k
+        fill[island[k]] += 1
+    return first, members
+
+
+@kernel
+def _shock_order(a: np.ndarray, b: np.ndarray, nx: np.ndarray, ny: np.ndarray, wa: np.ndarray, wb: np.ndarray,
+                 target: np.ndarray, lacc: np.ndarray, lpos: np.ndarray, island: np.ndarray,
+                 n_islands: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(sa, sb, shock, groups): the shock sweep's inverse masses (the lower body's set to 0), its constraints
+    (island by island, bottom up by the moving body's height, ties by body, then constraint order) and the
+    bounds of each run of constraints that move one body (``shock[groups[g]:groups[g + 1]]``).
+    """
+    m = len(a)
     sa = wa.copy()
     sb = wb.copy()
     mover = np.full(m, -1, dtype=np.intp)
     height = np.zeros(m)
-    any_shock = False
+    count = 0
     for k in range(m):
         i = a[k]
         j = b[k]
-        if not has_acc or target[k] < 0.0:
-            continue  # no acceleration, or an impact that bounces: both bodies take their share
-        gx = acc[i, 0] + force_acc[i, 0]
-        gy = acc[i, 1] + force_acc[i, 1]
+        if target[k] < 0.0 or wa[k] + wb[k] == 0.0:
+            continue  # an impact that bounces (both bodies take their share), or nothing to move
+        gx = lacc[i, 0]
+        gy = lacc[i, 1]
         if j >= 0:
-            gx += acc[j, 0] + force_acc[j, 0]
-            gy += acc[j, 1] + force_acc[j, 1]
+            gx += lacc[j, 0]
+            gy += lacc[j, 1]
         g = np.sqrt(gx * gx + gy * gy)
         if g == 0.0:
-            continue
+            continue  # no acceleration: no up or down
         down = (gx * nx[k] + gy * ny[k]) / g  # > 0: b is below a
-        if j < 0:
-            if wa[k] > 0.0:
-                mover[k] = i
-        elif down > SHOCK_SLOPE and wb[k] > 0.0 and wa[k] > 0.0:
+        if j < 0 or wb[k] == 0.0:
+            mover[k] = i  # an obstacle or an immovable body: a support of body a, whatever its slope
+        elif wa[k] == 0.0:
+            mover[k] = j
+        elif down > SHOCK_SLOPE and wa[k] > 0.0 and wb[k] > 0.0:
             sb[k] = 0.0
             mover[k] = i
         elif down < -SHOCK_SLOPE and wa[k] > 0.0 and wb[k] > 0.0:
@@ -243,109 +386,134 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
             mover[k] = j
         if mover[k] >= 0:
             q = mover[k]
-            height[k] = -(gx * pos[q, 0] + gy * pos[q, 1]) / g  # lower along the acceleration: smaller
-            any_shock = True
-    if any_shock:
-        # bottom up by the moving body's height; one body's constraints together (ties: by body)
-        by_body = np.argsort(mover, kind="mergesort")
-        order = by_body[np.argsort(height[by_body], kind="mergesort")]
-        shock = order[mover[order] >= 0]
-    forward = np.arange(m)
-    backward = forward[::-1].copy()
-
-    # -- velocity passes: sequential impulses, accumulated impulse clamped >= 0 ----------------
-    for it in range(velocity_iterations):
-        if _velocity_sweep(forward if it % 2 == 0 else backward, a, b, nx, ny, wa, wb, target, lam, vel) <= vtol:
-            break
-    if any_shock:
-        for group in _groups(shock, mover):
-            for _ in range(SHOCK_PASSES):
-                if _velocity_sweep(group, a, b, nx, ny, sa, sb, target, lam, vel) <= vtol:
-                    break
-
-    # -- position passes: project overlaps apart by inverse mass -----------------------------------
-    for it in range(position_iterations):
-        if _position_sweep(forward if it % 2 == 0 else backward, a, b, nx, ny, wa, wb, depth0, start, resid, pos,
-                           n_use, plane_held) <= ptol:
-            break
-    if any_shock:
-        for group in _groups(shock, mover):
-            for _ in range(SHOCK_PASSES):
-                if _position_sweep(group, a, b, nx, ny, sa, sb, depth0, start, resid, pos, n_use,
-                                   plane_held) <= ptol:
-                    break
-    for p in range(n_wall):
-        if lam[n_use + p] > 0.0 and plane_held[p] < 0.0:
-            plane_held[p] = 0.0
-    return physical
+            height[k] = -(gx * lpos[q, 0] + gy * lpos[q, 1]) / g  # lower along the acceleration: smaller
+            count += 1
+    picked = np.empty(count, dtype=np.intp)
+    where = np.empty(count, dtype=np.intp)
+    c = 0
+    for k in range(m):
+        if mover[k] >= 0:
+            picked[c] = k
+            where[c] = island[k]
+            c += 1
+    first, order = _by_island(where, n_islands)
+    shock = picked[order]
+    for s in range(n_islands):
+        lo, hi = first[s], first[s + 1]
+        if hi - lo > 1:
+            _sort_bottom_up(shock, lo, hi, height, mover)
+    groups = np.empty(count + 1, dtype=np.intp)
+    n_groups = 0
+    for c in range(count):
+        if c == 0 or mover[shock[c]] != mover[shock[c - 1]]:
+            groups[n_groups] = c
+            n_groups += 1
+    groups[n_groups] = count
+    return sa, sb, shock, groups[:n_groups + 1]
 
 
 @kernel
-def _velocity_sweep(order: np.ndarray, a: np.ndarray, b: np.ndarray, nx: np.ndarray, ny: np.ndarray,
-                    wa: np.ndarray, wb: np.ndarray, target: np.ndarray, lam: np.ndarray, vel: np.ndarray) -> float:
-    """One Gauss-Seidel pass of the velocity constraints in ``order``; returns the largest velocity change."""
-    biggest = 0.0
-    for k in order:
-        i = a[k]
-        j = b[k]
-        w = wa[k] + wb[k]
-        if w == 0.0:
-            continue  # an immovable body against a static obstacle
-        if j >= 0:
-            u = (vel[i, 0] - vel[j, 0]) * nx[k] + (vel[i, 1] - vel[j, 1]) * ny[k]
-        else:
-            u = vel[i, 0] * nx[k] + vel[i, 1] * ny[k]
-        new = max(lam[k] + (u - target[k]) / w, 0.0)
-        d = new - lam[k]
-        if d == 0.0:
-            continue
-        lam[k] = new
-        vel[i, 0] -= d * wa[k] * nx[k]
-        vel[i, 1] -= d * wa[k] * ny[k]
-        if j >= 0:
-            vel[j, 0] += d * wb[k] * nx[k]
-            vel[j, 1] += d * wb[k] * ny[k]
-        biggest = max(biggest, abs(d) * w)
-    return biggest
+def _sort_bottom_up(shock: np.ndarray, lo: int, hi: int, height: np.ndarray, mover: np.ndarray) -> None:
+    """Sort ``shock[lo:hi]`` stably by (height, mover) of its constraints."""
+    n = hi - lo
+    if n <= SMALL_SORT:
+        for x in range(lo + 1, hi):
+            k = shock[x]
+            y = x - 1
+            while y >= lo and (height[shock[y]] > height[k]
+                               or (height[shock[y]] == height[k] and mover[shock[y]] > mover[k])):
+                shock[y + 1] = shock[y]
+                y -= 1
+            shock[y + 1] = k
+        return
+    part = shock[lo:hi].copy()
+    part = part[np.argsort(mover[part], kind="mergesort")]
+    part = part[np.argsort(height[part], kind="mergesort")]
+    shock[lo:hi] = part
 
 
 @kernel
-def _position_sweep(order: np.ndarray, a: np.ndarray, b: np.ndarray, nx: np.ndarray, ny: np.ndarray,
-                    wa: np.ndarray, wb: np.ndarray, depth0: np.ndarray, start: np.ndarray, resid: np.ndarray,
-                    pos: np.ndarray, n_use: int, plane_held: np.ndarray) -> float:
-    """One projection pass of the overlaps in ``order``; returns the largest push."""
-    biggest = 0.0
+def _velocity_passes(order: np.ndarray, first: np.ndarray, iterations: int, alternate: bool, a: np.ndarray,
+                     b: np.ndarray, nx: np.ndarray, ny: np.ndarray, wa: np.ndarray, wb: np.ndarray,
+                     target: np.ndarray, lam: np.ndarray, vel: np.ndarray, tol: float) -> None:
+    """Gauss-Seidel passes over the velocity constraints, group by group (``order[first[s]:first[s + 1]]``).
+
+    Each group gets up to ``iterations`` passes (every other one backward
+    when ``alternate``), stopping after one whose largest velocity change is
+    at most ``tol``.
+    """
+    for s in range(len(first) - 1):
+        lo = first[s]
+        hi = first[s + 1]
+        for it in range(iterations if hi > lo else 0):
+            backward = alternate and it % 2 == 1
+            biggest = 0.0
+            for step in range(hi - lo):
+                k = order[hi - 1 - step] if backward else order[lo + step]
+                i = a[k]
+                j = b[k]
+                w = wa[k] + wb[k]
+                if w == 0.0:
+                    continue  # an immovable body against a static obstacle
+                if j >= 0:
+                    u = (vel[i, 0] - vel[j, 0]) * nx[k] + (vel[i, 1] - vel[j, 1]) * ny[k]
+                else:
+                    u = vel[i, 0] * nx[k] + vel[i, 1] * ny[k]
+                new = max(lam[k] + (u - target[k]) / w, 0.0)
+                d = new - lam[k]
+                if d == 0.0:
+                    continue
+                lam[k] = new
+                vel[i, 0] -= d * wa[k] * nx[k]
+                vel[i, 1] -= d * wa[k] * ny[k]
+                if j >= 0:
+                    vel[j, 0] += d * wb[k] * nx[k]
+                    vel[j, 1] += d * wb[k] * ny[k]
+                biggest = max(biggest, abs(d) * w)
+            if biggest <= tol:
+                break
+
+
+@kernel
+def _position_passes(order: np.ndarray, first: np.ndarray, iterations: int, alternate: bool, a: np.ndarray,
+                     b: np.ndarray, nx: np.ndarray, ny: np.ndarray, wa: np.ndarray, wb: np.ndarray,
+                     depth0: np.ndarray, start: np.ndarray, resid: np.ndarray, pos: np.ndarray, n_use: int,
+                     plane_held: np.ndarray, tol: float) -> None:
+    """Projection passes over the overlaps, group by group, as :func:`_velocity_passes` does for velocities.
+
+    Each constraint measures the overlap the earlier pushes left (its depth
+    at the start less how far its bodies moved apart along its normal) and
+    pushes it down to its residual, shared by inverse mass.
+    """
     n_wall = len(plane_held)
-    for k in order:
-        i = a[k]
-        j = b[k]
-        if j >= 0:
-            now = (pos[j, 0] - pos[i, 0]) * nx[k] + (pos[j, 1] - pos[i, 1]) * ny[k]
-        else:
-            now = -(pos[i, 0] * nx[k] + pos[i, 1] * ny[k])
-        over = depth0[k] - (now - start[k])
-        push = over - resid[k]
-        w = wa[k] + wb[k]
-        if push <= 0.0 or w == 0.0:
-            continue
-        pos[i, 0] -= push * (wa[k] / w) * nx[k]
-        pos[i, 1] -= push * (wa[k] / w) * ny[k]
-        if j >= 0:
-            pos[j, 0] += push * (wb[k] / w) * nx[k]
-            pos[j, 1] += push * (wb[k] / w) * ny[k]
-        if n_use <= k < n_use + n_wall:
-            plane_held[k - n_use] = max(plane_held[k - n_use], over)
-        biggest = max(biggest, push)
-    return biggest
-
-
-@kernel
-def _groups(order: np.ndarray, mover: np.ndarray) -> list[np.ndarray]:
-    """``order`` cut into runs of constraints that move the same body."""
-    out = []
-    start = 0
-    for k in range(1, len(order) + 1):
-        if k == len(order) or mover[order[k]] != mover[order[start]]:
-            out.append(order[start:k])
-            start = k
-    return out
+    for s in range(len(first) - 1):
+        lo = first[s]
+        hi = first[s + 1]
+        for it in range(iterations if hi > lo else 0):
+            backward = alternate and it % 2 == 1
+            biggest = 0.0
+            for step in range(hi - lo):
+                k = order[hi - 1 - step] if backward else order[lo + step]
+                i = a[k]
+                j = b[k]
+                w = wa[k] + wb[k]
+                if w == 0.0:
+                    continue
+                if j >= 0:
+                    now = (pos[j, 0] - pos[i, 0]) * nx[k] + (pos[j, 1] - pos[i, 1]) * ny[k]
+                else:
+                    now = -(pos[i, 0] * nx[k] + pos[i, 1] * ny[k])
+                over = depth0[k] - (now - start[k])
+                push = over - resid[k]
+                if push <= 0.0:
+                    continue
+                pos[i, 0] -= push * (wa[k] / w) * nx[k]
+                pos[i, 1] -= push * (wa[k] / w) * ny[k]
+                if j >= 0:
+                    pos[j, 0] += push * (wb[k] / w) * nx[k]
+                    pos[j, 1] += push * (wb[k] / w) * ny[k]
+                if n_use <= k < n_use + n_wall:
+                    plane_held[k - n_use] = max(plane_held[k - n_use], over)
+                biggest = max(biggest, push)
+            if biggest <= tol:
+                break

@@ -88,9 +88,8 @@ _NO_NORMALS = np.empty((0, 2))
 _NO_VALUES = np.empty(0)
 _NO_EDGES = np.empty(0, dtype=np.int8)
 #: per edge code (bounce, wrap, clamp, die): the restitution factor of that edge as a plane, NaN: no plane
-_EDGE_BOUNCE = np.array([1.0, np.nan, 0.0, np.nan])
-_NO_EDGE_BOUNCE = np.array([np.nan, np.nan, np.nan, np.nan])
-_NO_BOUNDS = np.zeros(4)
+EDGE_BOUNCE = np.array([1.0, np.nan, 0.0, np.nan])
+_NO_BOUNDS = (0.0, 0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -119,9 +118,9 @@ class Planes:
 
 @dataclass(frozen=True)
 class Edges:
-    """The border as solver constraints: ``bounds`` (xmin, xmax, ymin, ymax) and each row's edge codes."""
+    """The border as solver constraints: its bounds and each row's edge codes (``bounce`` and ``clamp`` hold)."""
 
-    bounds: np.ndarray
+    border: Border
     edge_x: np.ndarray
     edge_y: np.ndarray
 
@@ -166,22 +165,33 @@ def solve(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounciness: np.nda
     if not 0.0 <= separation <= 1.0:
         raise ValueError(f"separation must be in [0, 1], got {separation!r}")
     check_iterations("solve", velocity_iterations, position_iterations, rest_steps)
+    if edges is not None and radius is None:
+        raise ValueError("solve needs the radius column to hold bodies at the border's edges")
+    return _solve(pos, vel, mass, bounciness, immovable, immovable,
+                  solid if solid is not None else np.ones(len(pos), dtype=np.bool_), contacts, radius, acc, force_acc,
+                  planes, edges, margin, dt, separation, velocity_iterations, position_iterations, rest_steps)
+
+
+def _solve(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounciness: np.ndarray, fixed: np.ndarray,
+           absorber: np.ndarray, solid: np.ndarray, contacts: Contacts, radius: np.ndarray | None,
+           acc: np.ndarray | None, force_acc: np.ndarray | None, planes: Planes | None, edges: Edges | None,
+           margin: float, dt: float, separation: float, velocity_iterations: int, position_iterations: int,
+           rest_steps: float) -> tuple[int, np.ndarray]:
+    """:func:`solve` without the checks: the arrays straight to the kernel."""
     planes = planes if planes is not None else Planes.empty()
     held = np.empty(len(planes))
-    if len(contacts) == 0:
-        return 0, np.full(len(planes), -1.0)
     if edges is None:
-        bounds, edge_x, edge_y, edge_bounce = _NO_BOUNDS, _NO_EDGES, _NO_EDGES, _NO_EDGE_BOUNCE
+        bounds, edge_x, edge_y = _NO_BOUNDS, _NO_EDGES, _NO_EDGES
     else:
-        if radius is None:
-            raise ValueError("solve needs the radius column to hold bodies at the border's edges")
-        bounds, edge_x, edge_y, edge_bounce = edges.bounds, edges.edge_x, edges.edge_y, _EDGE_BOUNCE
+        b = edges.border
+        bounds = (float(b.xmin), float(b.xmax), float(b.ymin), float(b.ymax))
+        edge_x, edge_y = edges.edge_x, edges.edge_y
+    normal = contacts.normal if contacts.normal.flags.c_contiguous else np.ascontiguousarray(contacts.normal)
     physical = solve_contacts(
-        pos, vel, mass, bounciness, immovable, solid if solid is not None else np.ones(len(pos), dtype=np.bool_),
-        acc if acc is not None else _NO_ACC, force_acc if force_acc is not None else _NO_ACC,
-        contacts.i, contacts.j, np.ascontiguousarray(contacts.normal), contacts.depth,
+        pos, vel, mass, bounciness, fixed, absorber, solid, acc if acc is not None else _NO_ACC,
+        force_acc if force_acc is not None else _NO_ACC, contacts.i, contacts.j, normal, contacts.depth,
         planes.row, np.ascontiguousarray(planes.normal), planes.depth, planes.bounciness,
-        bounds, edge_x, edge_y, edge_bounce, radius if radius is not None else _NO_VALUES, float(margin),
+        bounds, edge_x, edge_y, EDGE_BOUNCE, radius if radius is not None else _NO_VALUES, float(margin),
         float(dt), float(rest_steps), float(separation), int(velocity_iterations), int(position_iterations), held)
     return int(physical), held
 
@@ -204,34 +214,32 @@ def respond(columns: Columns, border: Border, walls: Walls, contacts: Contacts, 
     the walls, then the edges), kept for comparison.
     """
     cols = columns
-    pos, vel, radius, fixed = cols.pos, cols.vel, cols.radius, cols.fixed
-    immovable = fixed | cols.absorber
-    wrap_span = (0.5 * border.width, 0.5 * border.height)
+    pos, vel, radius, bounciness = cols.pos, cols.vel, cols.radius, cols.bounciness
+    fixed, absorber = cols.fixed, cols.absorber
     wall_hits = 0
     if solver == "jacobi":
         physical_rows = (contacts.depth > 0) & solid[contacts.i] & solid[contacts.j]
         physical = int(np.count_nonzero(physical_rows))
         if physical:
-            resolve_jacobi(pos, vel, cols.mass, cols.bounciness, immovable, contacts.select(physical_rows),
+            resolve_jacobi(pos, vel, cols.mass, bounciness, fixed | absorber, contacts.select(physical_rows),
                            separation=separation)
         if len(walls):
-            wall_hits = walls.apply(pos, cols.prev_pos, vel, radius, cols.bounciness, solid & ~fixed,
-                                    cols.layer, cols.mask, wrap_span)
+            wall_hits = walls.apply(pos, cols.prev_pos, vel, radius, bounciness, solid & ~fixed, cols.layer,
+                                    cols.mask, (0.5 * border.width, 0.5 * border.height))
     else:
-        if len(walls):
-            wall_hits = walls.apply(pos, cols.prev_pos, vel, radius, cols.bounciness, solid & ~fixed,
-                                    cols.layer, cols.mask, wrap_span)
-        planes, plane_walls = Planes.empty(), _NO_ROWS
-        if len(walls) and len(contacts):
-            touching = contacts.depth > 0
-            rows = np.unique(np.concatenate((contacts.i[touching], contacts.j[touching])))
-            planes, plane_walls = walls.planes(rows, pos, radius, solid & ~immovable, cols.layer, cols.mask)
-        edges = Edges(np.array([border.xmin, border.xmax, border.ymin, border.ymax]), cols.edge_x, cols.edge_y)
-        physical, held = solve(pos, vel, cols.mass, cols.bounciness, immovable, contacts, solid=solid, radius=radius,
-                               acc=cols.acc, force_acc=cols.force_acc, planes=planes, edges=edges, margin=margin, dt=dt,
-                               separation=separation, velocity_iterations=velocity_iterations,
-                               position_iterations=position_iterations, rest_steps=rest_steps)
-        if len(planes) and (held >= 0).any():
+        planes, plane_walls = None, _NO_ROWS
+        if len(walls):  # the swept test first (nothing tunnels), then the walls as constraints of the solve
+            wall_hits = walls.apply(pos, cols.prev_pos, vel, radius, bounciness, solid & ~fixed, cols.layer,
+                                    cols.mask, (0.5 * border.width, 0.5 * border.height))
+            if len(contacts):
+                near = contacts.depth > -margin
+                rows = np.unique(np.concatenate((contacts.i[near], contacts.j[near])))
+                planes, plane_walls = walls.planes(rows, pos, radius, solid & ~(fixed | absorber), cols.layer,
+                                                   cols.mask)
+        physical, held = _solve(pos, vel, cols.mass, bounciness, fixed, absorber, solid, contacts, radius, cols.acc,
+                                cols.force_acc, planes, Edges(border, cols.edge_x, cols.edge_y), margin, dt,
+                                separation, velocity_iterations, position_iterations, rest_steps)
+        if planes is not None and len(planes) and (held >= 0).any():
             at = np.flatnonzero(held >= 0)
             walls.record(planes.row[at], plane_walls[at], planes.normal[at], held[at])
             wall_hits = len(walls.last_hits)
@@ -239,7 +247,7 @@ def respond(columns: Columns, border: Border, walls: Walls, contacts: Contacts, 
     if physical or wall_hits:
         # pushing apart may have nudged a body past the border: the edge strategies have the last word
         # (a whole-column check, ~40 us at 10k; only bodies past an edge are touched)
-        dead = apply_edges(border, pos, vel, radius, cols.bounciness, cols.edge_x, cols.edge_y)
+        dead = apply_edges(border, pos, vel, radius, bounciness, cols.edge_x, cols.edge_y)
     return physical, wall_hits, dead
 
 
