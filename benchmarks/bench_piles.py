@@ -16,10 +16,11 @@ under the physics systems:
   bounciness 1, some fixed bodies): ``momentum_error`` and ``energy_error``
   are the worst relative errors (the target: <= 1e-12).
 
-Timing rows (``respond`` / ``jacobi`` baseline): the response alone on the
-contacts of a dense scene of N bodies (radii 0.3-0.8 covering 40% of a
-12-high world, so N = 1k/10k/100k give ~0.2 N contacts), from the same
-state each call.
+Timing rows (``respond`` / ``jacobi`` baseline): the response alone
+(:func:`popecs.collisions.response.resolve` against
+:func:`~popecs.collisions.response.resolve_jacobi`) on the overlapping
+contacts of N discs of radius 0.5 placed at random over 10% of a 12-high
+world (~0.19 N contacts: ~19k at 100k), from the same state each call.
 """
 from __future__ import annotations
 
@@ -199,21 +200,21 @@ def isolated_pairs(count: int = 2000, seed: int = 9,
     return worst_p, worst_e
 
 
-def dense_world(n: int, seed: int = 0) -> tuple[World, CollisionSystem, dict[str, np.ndarray]]:
-    """``n`` discs (radii 0.3-0.8) covering 40% of a 12-high world: ~0.2 contacts per body."""
+def contact_world(n: int, seed: int = 0) -> tuple[World, CollisionSystem, dict[str, np.ndarray]]:
+    """``n`` discs of radius 0.5 placed at random over 10% of a 12-high world (the peers' disc and cover).
+
+    Random placement (not the peers' grid) gives ~0.19 overlapping contacts
+    per body (~19k at 100k), a mix of pairs and small clusters.
+    """
     rng = np.random.default_rng(seed)
-    radius = rng.uniform(0.3, 0.8, n)
     height = 12.0
-    length = math.pi * float((radius**2).sum()) / (0.4 * height)
+    length = math.pi * 0.25 * n / (0.1 * height)
     world = World(seed=seed, border=Border.sized(length, height), capacity=n)
     system = collision_plugin(world)
-    world.spawn_many(n, body=BodySpec(bounciness=0.9, max_speed=100.0))
+    world.spawn_many(n, body=BodySpec(radius=0.5, bounciness=0.9, max_speed=100.0),
+                     positions=np.column_stack([rng.uniform(0, length, n), rng.uniform(0, height, n)]),
+                     velocities=rng.normal(0, 3, (n, 2)))
     cols = world.columns
-    cols.pos[:] = np.column_stack([rng.uniform(0, length, n), rng.uniform(0, height, n)])
-    cols.prev_pos[:] = cols.pos
-    cols.vel[:] = rng.normal(0, 2, (n, 2))
-    cols.radius[:] = radius
-    cols.mass[:] = radius**3
     return world, system, {"pos": cols.pos.copy(), "vel": cols.vel.copy()}
 
 
@@ -247,7 +248,7 @@ def run(ctx: BenchContext) -> list[Row]:
                         extra={"momentum_error": float(f"{p_err:.3g}"), "energy_error": float(f"{e_err:.3g}")}))
 
     for n in ctx.sizes([1_000, 10_000, 100_000], tiny=[1_000]):
-        world, system, start = dense_world(n)
+        world, system, start = contact_world(n)
         cols = world.columns
         i, j = system.broadphase.pairs(cols.pos, cols.radius, cols.layer, cols.mask)
         contacts = circle_contacts(cols.pos, cols.radius, i, j)

@@ -120,12 +120,23 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
             use[k] = True
             n_use += 1
 
-    # -- border-edge planes: one per movable local body and side within a radius of it --------------
+    # -- how many constraints each movable body is in (a contact alone in its island is solved at once) -----
+    degree = np.zeros(n_loc, dtype=np.intp)
+    for k in range(n_body):
+        if use[k]:
+            if lw[li[k]] > 0.0:
+                degree[li[k]] += 1
+            if lw[lj[k]] > 0.0:
+                degree[lj[k]] += 1
+    for k in range(n_wall):
+        degree[lp[k]] += 1
+
+    # -- border-edge planes: one per movable body of the used contacts and side within a radius of it -------
     n_edge = 0
     edge_of = np.empty(4 * n_loc if len(edge_x) > 0 else 0, dtype=np.intp)  # local body * 4 + axis * 2 + high
     for q in range(n_loc if len(edge_x) > 0 else 0):
         row = rows[q]
-        if lw[q] == 0.0:
+        if lw[q] == 0.0 or degree[q] == 0:
             continue
         r = radius[row]
         for axis in range(2):
@@ -139,9 +150,34 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
             if lpos[q, axis] - lo < r:
                 edge_of[n_edge] = q * 4 + axis * 2
                 n_edge += 1
+                degree[q] += 1
             if hi - lpos[q, axis] < r:
                 edge_of[n_edge] = q * 4 + axis * 2 + 1
                 n_edge += 1
+                degree[q] += 1
+
+    # -- a contact alone in its island: its one pass now (the same arithmetic the passes below would do) ---
+    vscale = 0.0
+    pscale = 0.0
+    for k in range(n_body):
+        i = li[k]
+        j = lj[k]
+        if not use[k] or (lw[i] > 0.0 and degree[i] != 1) or (lw[j] > 0.0 and degree[j] != 1):
+            continue
+        use[k] = False
+        n_use -= 1
+        nxk = cn[k, 0]
+        nyk = cn[k, 1]
+        u0 = (lvel[i, 0] - lvel[j, 0]) * nxk + (lvel[i, 1] - lvel[j, 1]) * nyk
+        start_k = (lpos[j, 0] - lpos[i, 0]) * nxk + (lpos[j, 1] - lpos[i, 1]) * nyk
+        a_mag = max(np.sqrt(lacc[i, 0] * lacc[i, 0] + lacc[i, 1] * lacc[i, 1]),
+                    np.sqrt(lacc[j, 0] * lacc[j, 0] + lacc[j, 1] * lacc[j, 1]))
+        rest = rest_steps * dt * a_mag
+        target_k, resid_k = _target(u0, cdepth[k], lbounce[i] * lbounce[j], rest, False, dt, separation)
+        vscale = max(vscale, abs(u0), rest)
+        pscale = max(pscale, abs(cdepth[k]))
+        _impulse(i, j, nxk, nyk, lw[i], lw[j], target_k, 0.0, lvel)
+        _push(i, j, nxk, nyk, lw[i], lw[j], cdepth[k], start_k, resid_k, lpos)
 
     # -- the constraint table -----------------------------------------------------------------------------
     m = n_use + n_wall + n_edge
@@ -190,51 +226,6 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
         e[c] = edge_bounce[code] * lbounce[q]
         c += 1
 
-    # -- targets: the approach speed each constraint may keep, and the overlap it may leave ----------------
-    wa = np.empty(m)
-    wb = np.zeros(m)
-    start = np.empty(m)   # (p_b - p_a) . n at the start (p_b = 0 for obstacles)
-    target = np.empty(m)  # the approach speed u may not exceed this after the velocity passes
-    resid = np.zeros(m)   # the overlap the position passes leave
-    lam = np.zeros(m)     # accumulated normal impulse (>= 0)
-    vscale = 0.0
-    pscale = 0.0
-    for k in range(m):
-        i = a[k]
-        j = b[k]
-        wa[k] = lw[i]
-        a_mag = np.sqrt(lacc[i, 0] * lacc[i, 0] + lacc[i, 1] * lacc[i, 1])
-        if j >= 0:
-            wb[k] = lw[j]
-            u0 = (lvel[i, 0] - lvel[j, 0]) * nx[k] + (lvel[i, 1] - lvel[j, 1]) * ny[k]
-            start[k] = (lpos[j, 0] - lpos[i, 0]) * nx[k] + (lpos[j, 1] - lpos[i, 1]) * ny[k]
-            a_mag = max(a_mag, np.sqrt(lacc[j, 0] * lacc[j, 0] + lacc[j, 1] * lacc[j, 1]))
-        else:
-            u0 = lvel[i, 0] * nx[k] + lvel[i, 1] * ny[k]
-            start[k] = -(lpos[i, 0] * nx[k] + lpos[i, 1] * ny[k])
-        rest = rest_steps * dt * a_mag
-        if depth0[k] > 0.0:
-            # overlapping: stop the approach, bouncing back e * u0 when it came in faster than the rest speed
-            target[k] = -e[k] * u0 if u0 > rest else 0.0
-            resid[k] = (1.0 - separation) * depth0[k]
-        elif rest == 0.0:
-            # ballistic bodies (no acceleration), not touching: no velocity constraint (they bounce when they
-            # meet); only the position passes keep the solve from pushing one into the other unseen
-            target[k] = np.inf
-        elif j < 0:
-            # a wall or edge not touched: the body keeps its own approach (the wall or edge bounces it), but
-            # the solve may not drive it in (its gap is only the mirrored overshoot of its last bounce)
-            target[k] = max(u0, 0.0)
-        else:
-            # accelerating bodies within the margin: one that will meet the other this step, faster than
-            # the rest speed, bounces now; otherwise the solve may close the gap but leave no approach
-            gap_speed = -depth0[k] / dt if dt > 0.0 else 0.0
-            target[k] = -e[k] * u0 if u0 > max(rest, gap_speed) else gap_speed
-        vscale = max(vscale, abs(u0), rest)
-        pscale = max(pscale, abs(depth0[k]))
-    vtol = TOLERANCE * vscale
-    ptol = TOLERANCE * pscale
-
     # -- islands: constraints linked through movable bodies, each solved on its own ---------------------
     parent = np.arange(n_loc)
     for k in range(m):
@@ -249,21 +240,84 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
     for k in range(m):
         island[k] = _root(parent, a[k] if lw[a[k]] > 0.0 else b[k])
     first, members = _by_island(island, n_loc)
+    # the constraints laid out island by island, the bodies in order of first use: the passes read in order
+    a = a[members]
+    b = b[members]
+    nx = nx[members]
+    ny = ny[members]
+    depth0 = depth0[members]
+    e = e[members]
+    island = island[members]
+    wall_of = np.full(m, -1, dtype=np.intp)  # which wall plane each constraint is (-1: none)
+    for k in range(m):
+        if n_use <= members[k] < n_use + n_wall:
+            wall_of[k] = members[k] - n_use
+    renum = np.full(n_loc, -1, dtype=np.intp)
+    old = np.empty(n_loc, dtype=np.intp)
+    q = 0
+    for k in range(m):
+        for body in (a[k], b[k]):
+            if body >= 0 and renum[body] < 0:
+                renum[body] = q
+                old[q] = body
+                q += 1
+    for body in range(n_loc):
+        if renum[body] < 0:
+            renum[body] = q
+            old[q] = body
+            q += 1
+    for k in range(m):
+        a[k] = renum[a[k]]
+        if b[k] >= 0:
+            b[k] = renum[b[k]]
+    lpos = lpos[old]
+    lvel = lvel[old]
+    lw = lw[old]
+    lacc = lacc[old]
+    rows = rows[old]
+    in_order = np.arange(m)
+
+    # -- targets: the approach speed each constraint may keep, and the overlap it may leave ----------------
+    wa = np.empty(m)
+    wb = np.zeros(m)
+    start = np.empty(m)   # (p_b - p_a) . n at the start (p_b = 0 for obstacles)
+    target = np.empty(m)  # the approach speed u may not exceed this after the velocity passes
+    resid = np.zeros(m)   # the overlap the position passes leave
+    lam = np.zeros(m)     # accumulated normal impulse (>= 0)
+    for k in range(m):
+        i = a[k]
+        j = b[k]
+        wa[k] = lw[i]
+        a_mag = np.sqrt(lacc[i, 0] * lacc[i, 0] + lacc[i, 1] * lacc[i, 1])
+        if j >= 0:
+            wb[k] = lw[j]
+            u0 = (lvel[i, 0] - lvel[j, 0]) * nx[k] + (lvel[i, 1] - lvel[j, 1]) * ny[k]
+            start[k] = (lpos[j, 0] - lpos[i, 0]) * nx[k] + (lpos[j, 1] - lpos[i, 1]) * ny[k]
+            a_mag = max(a_mag, np.sqrt(lacc[j, 0] * lacc[j, 0] + lacc[j, 1] * lacc[j, 1]))
+        else:
+            u0 = lvel[i, 0] * nx[k] + lvel[i, 1] * ny[k]
+            start[k] = -(lpos[i, 0] * nx[k] + lpos[i, 1] * ny[k])
+        rest = rest_steps * dt * a_mag
+        target[k], resid[k] = _target(u0, depth0[k], e[k], rest, j < 0, dt, separation)
+        vscale = max(vscale, abs(u0), rest)
+        pscale = max(pscale, abs(depth0[k]))
+    vtol = TOLERANCE * vscale
+    ptol = TOLERANCE * pscale
 
     # -- velocity passes (sequential impulses), then the shock sweep ----------------------------------------
-    _velocity_passes(members, first, velocity_iterations, True, a, b, nx, ny, wa, wb, target, lam, lvel, vtol)
-    sa, sb, shock, groups = _shock_order(a, b, nx, ny, wa, wb, target, lacc, lpos, island, n_loc)
+    _velocity_passes(in_order, first, velocity_iterations, True, a, b, nx, ny, wa, wb, target, lam, lvel, vtol)
+    sa, sb, shock, groups = _shock_order(a, b, nx, ny, wa, wb, target, lacc, lpos, island, first, has_acc)
     _velocity_passes(shock, groups, SHOCK_PASSES, False, a, b, nx, ny, sa, sb, target, lam, lvel, vtol)
 
     # -- position passes (projection by inverse mass), then the shock sweep --------------------------------
-    _position_passes(members, first, position_iterations, True, a, b, nx, ny, wa, wb, depth0, start, resid, lpos,
-                     n_use, plane_held, ptol)
+    _position_passes(in_order, first, position_iterations, True, a, b, nx, ny, wa, wb, depth0, start, resid, lpos,
+                     wall_of, plane_held, ptol)
     _position_passes(shock, groups, SHOCK_PASSES, False, a, b, nx, ny, sa, sb, depth0, start, resid, lpos,
-                     n_use, plane_held, ptol)
+                     wall_of, plane_held, ptol)
 
-    for p in range(n_wall):
-        if lam[n_use + p] > 0.0 and plane_held[p] < 0.0:
-            plane_held[p] = 0.0
+    for k in range(m):
+        if wall_of[k] >= 0 and lam[k] > 0.0 and plane_held[wall_of[k]] < 0.0:
+            plane_held[wall_of[k]] = 0.0
     for q in range(n_loc):
         if lw[q] > 0.0:
             row = rows[q]
@@ -348,13 +402,17 @@ def _by_island(island: np.ndarray, n_islands: int) -> tuple[np.ndarray, np.ndarr
 
 @kernel
 def _shock_order(a: np.ndarray, b: np.ndarray, nx: np.ndarray, ny: np.ndarray, wa: np.ndarray, wb: np.ndarray,
-                 target: np.ndarray, lacc: np.ndarray, lpos: np.ndarray, island: np.ndarray,
-                 n_islands: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                 target: np.ndarray, lacc: np.ndarray, lpos: np.ndarray, island: np.ndarray, first: np.ndarray,
+                 has_acc: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(sa, sb, shock, groups): the shock sweep's inverse masses (the lower body's set to 0), its constraints
     (island by island, bottom up by the moving body's height, ties by body, then constraint order) and the
     bounds of each run of constraints that move one body (``shock[groups[g]:groups[g + 1]]``).
+
+    Only islands of two or more constraints take part (one constraint is
+    met exactly by its one pass), and only with accelerations (``has_acc``).
     """
-    m = len(a)
+    m = len(a) if has_acc else 0
+    n_islands = len(first) - 1
     sa = wa.copy()
     sb = wb.copy()
     mover = np.full(m, -1, dtype=np.intp)
@@ -365,6 +423,8 @@ def _shock_order(a: np.ndarray, b: np.ndarray, nx: np.ndarray, ny: np.ndarray, w
         j = b[k]
         if target[k] < 0.0 or wa[k] + wb[k] == 0.0:
             continue  # an impact that bounces (both bodies take their share), or nothing to move
+        if first[island[k] + 1] - first[island[k]] < 2:
+            continue  # alone in its island
         gx = lacc[i, 0]
         gy = lacc[i, 1]
         if j >= 0:
@@ -396,10 +456,10 @@ def _shock_order(a: np.ndarray, b: np.ndarray, nx: np.ndarray, ny: np.ndarray, w
             picked[c] = k
             where[c] = island[k]
             c += 1
-    first, order = _by_island(where, n_islands)
+    starts, order = _by_island(where, n_islands)
     shock = picked[order]
     for s in range(n_islands):
-        lo, hi = first[s], first[s + 1]
+        lo, hi = starts[s], starts[s + 1]
         if hi - lo > 1:
             _sort_bottom_up(shock, lo, hi, height, mover)
     groups = np.empty(count + 1, dtype=np.intp)
@@ -433,6 +493,76 @@ def _sort_bottom_up(shock: np.ndarray, lo: int, hi: int, height: np.ndarray, mov
 
 
 @kernel
+def _target(u0: float, depth0: float, e: float, rest: float, obstacle: bool, dt: float,
+            separation: float) -> tuple[float, float]:
+    """(target, resid): the approach speed a constraint may keep after the velocity passes, the overlap it may keep.
+
+    ``u0`` is its approach speed at the start, ``rest`` its rest speed,
+    ``obstacle`` whether the other side is a wall or edge.
+    """
+    if depth0 > 0.0:
+        # overlapping: stop the approach, bouncing back e * u0 when it came in faster than the rest speed
+        return (-e * u0 if u0 > rest else 0.0), (1.0 - separation) * depth0
+    if rest == 0.0:
+        # ballistic bodies (no acceleration), not touching: no velocity constraint (they bounce when they
+        # meet); only the position passes keep the solve from pushing one into the other unseen
+        return np.inf, 0.0
+    if obstacle:
+        # a wall or edge not touched: the body keeps its own approach (the wall or edge bounces it), but
+        # the solve may not drive it in (its gap is only the mirrored overshoot of its last bounce)
+        return max(u0, 0.0), 0.0
+    # accelerating bodies within the margin: one that will meet the other this step, faster than the rest
+    # speed, bounces now; otherwise the solve may close the gap but leave no approach
+    gap_speed = -depth0 / dt if dt > 0.0 else 0.0
+    return (-e * u0 if u0 > max(rest, gap_speed) else gap_speed), 0.0
+
+
+@kernel
+def _impulse(i: int, j: int, nx: float, ny: float, wa: float, wb: float, target: float, lam: float,
+             vel: np.ndarray) -> float:
+    """One constraint's sequential impulse: the accumulated impulse ``lam`` moved towards ``target``; returns the new one."""
+    w = wa + wb
+    if w == 0.0:
+        return lam  # an immovable body against a static obstacle
+    if j >= 0:
+        u = (vel[i, 0] - vel[j, 0]) * nx + (vel[i, 1] - vel[j, 1]) * ny
+    else:
+        u = vel[i, 0] * nx + vel[i, 1] * ny
+    new = max(lam + (u - target) / w, 0.0)
+    d = new - lam
+    if d != 0.0:
+        vel[i, 0] -= d * wa * nx
+        vel[i, 1] -= d * wa * ny
+        if j >= 0:
+            vel[j, 0] += d * wb * nx
+            vel[j, 1] += d * wb * ny
+    return new
+
+
+@kernel
+def _push(i: int, j: int, nx: float, ny: float, wa: float, wb: float, depth0: float, start: float, resid: float,
+          pos: np.ndarray) -> float:
+    """One constraint's projection: the overlap left now pushed down to ``resid``; returns the overlap before (or -1)."""
+    w = wa + wb
+    if w == 0.0:
+        return -1.0
+    if j >= 0:
+        now = (pos[j, 0] - pos[i, 0]) * nx + (pos[j, 1] - pos[i, 1]) * ny
+    else:
+        now = -(pos[i, 0] * nx + pos[i, 1] * ny)
+    over = depth0 - (now - start)
+    push = over - resid
+    if push <= 0.0:
+        return -1.0
+    pos[i, 0] -= push * (wa / w) * nx
+    pos[i, 1] -= push * (wa / w) * ny
+    if j >= 0:
+        pos[j, 0] += push * (wb / w) * nx
+        pos[j, 1] += push * (wb / w) * ny
+    return over
+
+
+@kernel
 def _velocity_passes(order: np.ndarray, first: np.ndarray, iterations: int, alternate: bool, a: np.ndarray,
                      b: np.ndarray, nx: np.ndarray, ny: np.ndarray, wa: np.ndarray, wb: np.ndarray,
                      target: np.ndarray, lam: np.ndarray, vel: np.ndarray, tol: float) -> None:
@@ -440,36 +570,19 @@ def _velocity_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
 
     Each group gets up to ``iterations`` passes (every other one backward
     when ``alternate``), stopping after one whose largest velocity change is
-    at most ``tol``.
+    at most ``tol``; a group of one constraint gets one pass (it is met).
     """
     for s in range(len(first) - 1):
         lo = first[s]
         hi = first[s + 1]
-        for it in range(iterations if hi > lo else 0):
+        for it in range(iterations if hi - lo > 1 else hi - lo):  # one constraint: met in one pass
             backward = alternate and it % 2 == 1
             biggest = 0.0
             for step in range(hi - lo):
                 k = order[hi - 1 - step] if backward else order[lo + step]
-                i = a[k]
-                j = b[k]
-                w = wa[k] + wb[k]
-                if w == 0.0:
-                    continue  # an immovable body against a static obstacle
-                if j >= 0:
-                    u = (vel[i, 0] - vel[j, 0]) * nx[k] + (vel[i, 1] - vel[j, 1]) * ny[k]
-                else:
-                    u = vel[i, 0] * nx[k] + vel[i, 1] * ny[k]
-                new = max(lam[k] + (u - target[k]) / w, 0.0)
-                d = new - lam[k]
-                if d == 0.0:
-                    continue
+                new = _impulse(a[k], b[k], nx[k], ny[k], wa[k], wb[k], target[k], lam[k], vel)
+                biggest = max(biggest, abs(new - lam[k]) * (wa[k] + wb[k]))
                 lam[k] = new
-                vel[i, 0] -= d * wa[k] * nx[k]
-                vel[i, 1] -= d * wa[k] * ny[k]
-                if j >= 0:
-                    vel[j, 0] += d * wb[k] * nx[k]
-                    vel[j, 1] += d * wb[k] * ny[k]
-                biggest = max(biggest, abs(d) * w)
             if biggest <= tol:
                 break
 
@@ -477,7 +590,7 @@ def _velocity_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
 @kernel
 def _position_passes(order: np.ndarray, first: np.ndarray, iterations: int, alternate: bool, a: np.ndarray,
                      b: np.ndarray, nx: np.ndarray, ny: np.ndarray, wa: np.ndarray, wb: np.ndarray,
-                     depth0: np.ndarray, start: np.ndarray, resid: np.ndarray, pos: np.ndarray, n_use: int,
+                     depth0: np.ndarray, start: np.ndarray, resid: np.ndarray, pos: np.ndarray, wall_of: np.ndarray,
                      plane_held: np.ndarray, tol: float) -> None:
     """Projection passes over the overlaps, group by group, as :func:`_velocity_passes` does for velocities.
 
@@ -485,35 +598,19 @@ def _position_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
     at the start less how far its bodies moved apart along its normal) and
     pushes it down to its residual, shared by inverse mass.
     """
-    n_wall = len(plane_held)
     for s in range(len(first) - 1):
         lo = first[s]
         hi = first[s + 1]
-        for it in range(iterations if hi > lo else 0):
+        for it in range(iterations if hi - lo > 1 else hi - lo):  # one constraint: met in one pass
             backward = alternate and it % 2 == 1
             biggest = 0.0
             for step in range(hi - lo):
                 k = order[hi - 1 - step] if backward else order[lo + step]
-                i = a[k]
-                j = b[k]
-                w = wa[k] + wb[k]
-                if w == 0.0:
+                over = _push(a[k], b[k], nx[k], ny[k], wa[k], wb[k], depth0[k], start[k], resid[k], pos)
+                if over < 0.0:
                     continue
-                if j >= 0:
-                    now = (pos[j, 0] - pos[i, 0]) * nx[k] + (pos[j, 1] - pos[i, 1]) * ny[k]
-                else:
-                    now = -(pos[i, 0] * nx[k] + pos[i, 1] * ny[k])
-                over = depth0[k] - (now - start[k])
-                push = over - resid[k]
-                if push <= 0.0:
-                    continue
-                pos[i, 0] -= push * (wa[k] / w) * nx[k]
-                pos[i, 1] -= push * (wa[k] / w) * ny[k]
-                if j >= 0:
-                    pos[j, 0] += push * (wb[k] / w) * nx[k]
-                    pos[j, 1] += push * (wb[k] / w) * ny[k]
-                if n_use <= k < n_use + n_wall:
-                    plane_held[k - n_use] = max(plane_held[k - n_use], over)
-                biggest = max(biggest, push)
+                if wall_of[k] >= 0:
+                    plane_held[wall_of[k]] = max(plane_held[wall_of[k]], over)
+                biggest = max(biggest, over - resid[k])
             if biggest <= tol:
                 break
