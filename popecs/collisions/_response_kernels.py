@@ -238,7 +238,7 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
                 parent[max(ri, rj)] = min(ri, rj)
     island = np.empty(m, dtype=np.intp)
     for k in range(m):
-        island[k] = _root(parent, a[k] if lw[a[k]] > 0.0 else b[k])
+        island[k] = _root(parent, a[k] if (lw[a[k]] > 0.0 or b[k] < 0) else b[k])
     first, members = _by_island(island, n_loc)
     # the constraints laid out island by island, the bodies in order of first use: the passes read in order
     a = a[members]
