@@ -16,6 +16,10 @@ under the physics systems:
   bounciness 1, some fixed bodies): ``momentum_error`` and ``energy_error``
   are the worst relative errors (the target: <= 1e-12).
 
+The quality rows' time is wall ms per step of the whole scene (physics,
+collisions and the measuring; per impact for ``pairs``), ratio against the
+same scene under ``jacobi``: a loaded machine makes these rough.
+
 Timing rows (``respond`` / ``jacobi`` baseline): the response alone
 (:func:`popecs.collisions.response.resolve` against
 :func:`~popecs.collisions.response.resolve_jacobi`) on the overlapping
@@ -27,6 +31,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import time
 from collections.abc import Callable
 from typing import Any
 
@@ -231,20 +236,28 @@ def run(ctx: BenchContext) -> list[Row]:
         ("pile-wall", lambda legacy: pile_scene(wall=True, legacy=legacy), "overlap"),
         ("gas", lambda legacy: gas_scene(legacy=legacy), "drift"),
     ]
+    steps = round(seconds / DT)
     for label, make, key in scenes:
         for legacy in (False, True):
             variant = f"{label}/{'jacobi' if legacy else 'iterated'}"
             ctx.progress(f"{NAME} [{variant}]")
             sim = make(legacy)
+            t0 = time.perf_counter()
             value = run_for_overlap(sim, seconds) if key == "overlap" else run_for_drift(sim, seconds)
+            per_step = (time.perf_counter() - t0) * 1000.0 / steps  # whole steps, the measuring included
             count = len(sim.world.columns)
             sim.world.close()
-            rows.append(Row(NAME, variant, count, 0.0, 0.0, 0.0, 1, extra={key: round(value, 6)}))
+            rows.append(Row(NAME, variant, count, per_step, per_step, per_step, steps,
+                            baseline=f"{label}/jacobi" if not legacy else None,
+                            extra={key: round(value, 6), "simulated_s": seconds}))
+    count = 200 if ctx.tiny else 2000
     for legacy in (False, True):
         variant = f"pairs/{'jacobi' if legacy else 'iterated'}"
         ctx.progress(f"{NAME} [{variant}]")
-        p_err, e_err = isolated_pairs(200 if ctx.tiny else 2000, respond=resolve_jacobi if legacy else resolve)
-        rows.append(Row(NAME, variant, 2, 0.0, 0.0, 0.0, 1,
+        t0 = time.perf_counter()
+        p_err, e_err = isolated_pairs(count, respond=resolve_jacobi if legacy else resolve)
+        per_pair = (time.perf_counter() - t0) * 1000.0 / count
+        rows.append(Row(NAME, variant, 2, per_pair, per_pair, per_pair, count,
                         extra={"momentum_error": float(f"{p_err:.3g}"), "energy_error": float(f"{e_err:.3g}")}))
 
     for n in ctx.sizes([1_000, 10_000, 100_000], tiny=[1_000]):

@@ -67,6 +67,20 @@ TARGETS: tuple[Target, ...] = (
            10_000, 2.0),
     Target(12, "physics + collisions vs pymunk Space.step at 100k: >= 3x", "min_ratio", "peers", "popecs",
            100_000, 3.0),
+    Target(12, "piles: 10 balls stacked 10 s on the floor, every overlap <= 5% of the radius sum", "max_extra",
+           "piles", "stack/iterated", 10, 0.05, key="overlap"),
+    Target(12, "piles: 10 balls stacked 10 s on a wall, every overlap <= 5% of the radius sum", "max_extra",
+           "piles", "stack-wall/iterated", 10, 0.05, key="overlap"),
+    Target(12, "piles: a 60-ball pile, 10 s, every overlap <= 5% of the radius sum", "max_extra", "piles",
+           "pile/iterated", 60, 0.05, key="overlap"),
+    Target(12, "piles: a 60-ball pile on a wall, 10 s, every overlap <= 5% of the radius sum", "max_extra", "piles",
+           "pile-wall/iterated", 60, 0.05, key="overlap"),
+    Target(12, "piles: an elastic gas drifts <= 1% in kinetic energy over 10 s", "max_extra", "piles",
+           "gas/iterated", 300, 0.01, key="drift"),
+    Target(12, "piles: isolated pairs still exact (momentum, relative error <= 1e-12)", "max_extra", "piles",
+           "pairs/iterated", 2, 1e-12, key="momentum_error"),
+    Target(12, "piles: isolated pairs still exact (energy at bounciness 1, relative error <= 1e-12)", "max_extra",
+           "piles", "pairs/iterated", 2, 1e-12, key="energy_error"),
 )
 
 
