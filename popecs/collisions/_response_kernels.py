@@ -2,8 +2,10 @@
 
 :func:`solve_contacts` does the whole response of a step:
 
-1. gather the constraints: body-body contacts, the wall planes the caller
-   gives, and border-edge planes it finds itself for the bodies in contact;
+1. solve at once, on the columns, every contact alone in its island (a lone
+   pair: one pass meets its one constraint; the same arithmetic as below);
+   gather the other constraints: body-body contacts, the wall planes the
+   caller gives, and border-edge planes it finds itself for their bodies;
 2. copy the bodies they touch into a small local table (in row order, so
    the copies read memory in order), so the passes read memory that sits together;
 3. split the constraints into islands (bodies linked by contacts; immovable
@@ -41,7 +43,8 @@ import numpy as np
 from popecs.accel import kernel
 
 #: a pass stops an island's iteration when its largest change is below this fraction of the step's scale
-TOLERANCE = 1e-9
+#: (the largest approach speed, or overlap, of the step's constraints)
+TOLERANCE = 1e-3
 #: a resting contact whose normal is steeper than this (cosine to the acceleration) has a lower body
 SHOCK_SLOPE = 0.2
 #: how many times the shock sweep may revisit one body's supports (a ball wedged against a wall)
@@ -82,8 +85,81 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
         plane_held[p] = -1.0
     if n_body == 0 and n_wall == 0:
         return 0
+    has_edges = len(edge_x) > 0
 
-    # -- the local table: every body of the contacts and planes, gathered once, in row order --------------
+    # -- which contacts take part (both solid, one movable, overlapping or within the margin), and how many
+    # constraints each movable row is in: a contact alone in its island is solved at once, on the columns
+    degree = np.zeros(len(pos), dtype=np.int32)
+    taking = np.zeros(n_body, dtype=np.bool_)
+    physical = 0
+    for k in range(n_body):
+        i = ci[k]
+        j = cj[k]
+        if not (solid[i] and solid[j]):
+            continue
+        if cdepth[k] > 0.0:
+            physical += 1
+        free_i = not (fixed[i] or absorber[i])
+        free_j = not (fixed[j] or absorber[j])
+        if cdepth[k] > -margin and (free_i or free_j):
+            taking[k] = True
+            if free_i:
+                degree[i] += 1
+            if free_j:
+                degree[j] += 1
+    for k in range(n_wall):
+        degree[prow[k]] += 1
+    vscale = 0.0
+    pscale = 0.0
+    n_rest = 0
+    for k in range(n_body):
+        if not taking[k]:
+            continue
+        i = ci[k]
+        j = cj[k]
+        wi = 0.0 if (fixed[i] or absorber[i]) else 1.0 / mass[i]
+        wj = 0.0 if (fixed[j] or absorber[j]) else 1.0 / mass[j]
+        if ((wi > 0.0 and (degree[i] != 1 or (has_edges and _near_edge(i, pos, radius, edge_x, edge_y, edge_bounce,
+                                                                          bounds))))
+                or (wj > 0.0 and (degree[j] != 1 or (has_edges and _near_edge(j, pos, radius, edge_x, edge_y,
+                                                                                 edge_bounce, bounds))))):
+            n_rest += 1
+            continue
+        # alone in its island: its one pass now (the same arithmetic the passes below would do)
+        taking[k] = False
+        nxk = cn[k, 0]
+        nyk = cn[k, 1]
+        u0 = (vel[i, 0] - vel[j, 0]) * nxk + (vel[i, 1] - vel[j, 1]) * nyk
+        start_k = (pos[j, 0] - pos[i, 0]) * nxk + (pos[j, 1] - pos[i, 1]) * nyk
+        a_mag = 0.0
+        if has_acc:
+            gx = acc[i, 0] + force_acc[i, 0]
+            gy = acc[i, 1] + force_acc[i, 1]
+            hx = acc[j, 0] + force_acc[j, 0]
+            hy = acc[j, 1] + force_acc[j, 1]
+            a_mag = max(np.sqrt(gx * gx + gy * gy), np.sqrt(hx * hx + hy * hy))
+        rest = rest_steps * dt * a_mag
+        target_k, resid_k = _target(u0, cdepth[k], bounce[i] * bounce[j], rest, False, dt, separation)
+        vscale = max(vscale, abs(u0), rest)
+        pscale = max(pscale, abs(cdepth[k]))
+        _impulse(i, j, nxk, nyk, wi, wj, target_k, 0.0, vel)
+        _push(i, j, nxk, nyk, wi, wj, cdepth[k], start_k, resid_k, pos)
+    if n_rest == 0 and n_wall == 0:
+        return physical
+    # the rest (contacts in clusters, bodies on walls and edges) through the islands below
+    keep = np.empty(n_rest, dtype=np.intp)
+    c = 0
+    for k in range(n_body):
+        if taking[k]:
+            keep[c] = k
+            c += 1
+    ci = ci[keep]
+    cj = cj[keep]
+    cn = cn[keep]
+    cdepth = cdepth[keep]
+    n_body = n_rest
+
+    # -- the local table: every body of those contacts and planes, gathered once, in row order --------------
     rows, li, lj, lp = _local_rows(ci, cj, prow, len(pos))
     n_loc = len(rows)
     lpos = np.empty((n_loc, 2))
@@ -105,38 +181,26 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
             lacc[q, 0] = acc[row, 0] + force_acc[row, 0]
             lacc[q, 1] = acc[row, 1] + force_acc[row, 1]
 
-    # -- which body contacts take part: both solid, one movable, overlapping or within the margin -----------
-    use = np.zeros(n_body, dtype=np.bool_)
-    physical = 0
-    n_use = 0
-    for k in range(n_body):
-        i = li[k]
-        j = lj[k]
-        if not (lsolid[i] and lsolid[j]):
-            continue
-        if cdepth[k] > 0.0:
-            physical += 1
-        if cdepth[k] > -margin and (lw[i] > 0.0 or lw[j] > 0.0):
-            use[k] = True
-            n_use += 1
+    use = np.ones(n_body, dtype=np.bool_)
+    n_use = n_body
 
     # -- how many constraints each movable body is in (a contact alone in its island is solved at once) -----
-    degree = np.zeros(n_loc, dtype=np.intp)
+    ldegree = np.zeros(n_loc, dtype=np.intp)
     for k in range(n_body):
         if use[k]:
             if lw[li[k]] > 0.0:
-                degree[li[k]] += 1
+                ldegree[li[k]] += 1
             if lw[lj[k]] > 0.0:
-                degree[lj[k]] += 1
+                ldegree[lj[k]] += 1
     for k in range(n_wall):
-        degree[lp[k]] += 1
+        ldegree[lp[k]] += 1
 
     # -- border-edge planes: one per movable body of the used contacts and side within a radius of it -------
     n_edge = 0
-    edge_of = np.empty(4 * n_loc if len(edge_x) > 0 else 0, dtype=np.intp)  # local body * 4 + axis * 2 + high
-    for q in range(n_loc if len(edge_x) > 0 else 0):
+    edge_of = np.empty(4 * n_loc if has_edges else 0, dtype=np.intp)  # local body * 4 + axis * 2 + high
+    for q in range(n_loc if has_edges else 0):
         row = rows[q]
-        if lw[q] == 0.0 or degree[q] == 0:
+        if lw[q] == 0.0 or ldegree[q] == 0:
             continue
         r = radius[row]
         for axis in range(2):
@@ -150,34 +214,11 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
             if lpos[q, axis] - lo < r:
                 edge_of[n_edge] = q * 4 + axis * 2
                 n_edge += 1
-                degree[q] += 1
+                ldegree[q] += 1
             if hi - lpos[q, axis] < r:
                 edge_of[n_edge] = q * 4 + axis * 2 + 1
                 n_edge += 1
-                degree[q] += 1
-
-    # -- a contact alone in its island: its one pass now (the same arithmetic the passes below would do) ---
-    vscale = 0.0
-    pscale = 0.0
-    for k in range(n_body):
-        i = li[k]
-        j = lj[k]
-        if not use[k] or (lw[i] > 0.0 and degree[i] != 1) or (lw[j] > 0.0 and degree[j] != 1):
-            continue
-        use[k] = False
-        n_use -= 1
-        nxk = cn[k, 0]
-        nyk = cn[k, 1]
-        u0 = (lvel[i, 0] - lvel[j, 0]) * nxk + (lvel[i, 1] - lvel[j, 1]) * nyk
-        start_k = (lpos[j, 0] - lpos[i, 0]) * nxk + (lpos[j, 1] - lpos[i, 1]) * nyk
-        a_mag = max(np.sqrt(lacc[i, 0] * lacc[i, 0] + lacc[i, 1] * lacc[i, 1]),
-                    np.sqrt(lacc[j, 0] * lacc[j, 0] + lacc[j, 1] * lacc[j, 1]))
-        rest = rest_steps * dt * a_mag
-        target_k, resid_k = _target(u0, cdepth[k], lbounce[i] * lbounce[j], rest, False, dt, separation)
-        vscale = max(vscale, abs(u0), rest)
-        pscale = max(pscale, abs(cdepth[k]))
-        _impulse(i, j, nxk, nyk, lw[i], lw[j], target_k, 0.0, lvel)
-        _push(i, j, nxk, nyk, lw[i], lw[j], cdepth[k], start_k, resid_k, lpos)
+                ldegree[q] += 1
 
     # -- the constraint table -----------------------------------------------------------------------------
     m = n_use + n_wall + n_edge
@@ -326,6 +367,24 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
             vel[row, 0] = lvel[q, 0]
             vel[row, 1] = lvel[q, 1]
     return physical
+
+
+@kernel
+def _near_edge(row: int, pos: np.ndarray, radius: np.ndarray, edge_x: np.ndarray, edge_y: np.ndarray,
+               edge_bounce: np.ndarray, bounds: tuple[float, float, float, float]) -> bool:
+    """Whether ``row`` is within its radius of a border edge that holds it (an edge plane of the solve)."""
+    r = radius[row]
+    for axis in range(2):
+        code = edge_x[row] if axis == 0 else edge_y[row]
+        if not np.isfinite(edge_bounce[code]):
+            continue
+        lo = bounds[2 * axis] + r
+        hi = bounds[2 * axis + 1] - r
+        if lo > hi:
+            continue
+        if pos[row, axis] - lo < r or hi - pos[row, axis] < r:
+            return True
+    return False
 
 
 @kernel
