@@ -58,10 +58,11 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
                    absorber: np.ndarray, solid: np.ndarray, acc: np.ndarray, force_acc: np.ndarray,
                    ci: np.ndarray, cj: np.ndarray, cn: np.ndarray, cdepth: np.ndarray,
                    prow: np.ndarray, pn: np.ndarray, pdepth: np.ndarray, pbounce: np.ndarray,
-                   bounds: tuple[float, float, float, float], edge_x: np.ndarray, edge_y: np.ndarray, edge_bounce: np.ndarray,
+                   bounds: tuple[float, float, float, float], edge_x: np.ndarray, edge_y: np.ndarray,
+                   edge_bounce: np.ndarray,
                    radius: np.ndarray, margin: float, dt: float, rest_steps: float, separation: float,
                    velocity_iterations: int, position_iterations: int, plane_held: np.ndarray) -> int:
-    """Solve the step's contacts in place on ``pos`` and ``vel``; returns the number of physical body contacts.
+    """Solve the step's contacts in place on ``pos`` and ``vel``; returns how many physical body contacts there were.
 
     ``fixed`` and ``absorber`` rows are immovable (infinite mass).
     Body contacts ``ci, cj, cn, cdepth`` take part when both rows are
@@ -579,15 +580,12 @@ def _target(u0: float, depth0: float, e: float, rest: float, obstacle: bool, dt:
 @kernel
 def _impulse(i: int, j: int, nx: float, ny: float, wa: float, wb: float, target: float, lam: float,
              vel: np.ndarray) -> float:
-    """One constraint's sequential impulse: the accumulated impulse ``lam`` moved towards ``target``; returns the new one."""
+    """One constraint's sequential impulse: the accumulated ``lam`` moved towards ``target``; returns the new one."""
     w = wa + wb
     if w == 0.0:
         return lam  # an immovable body against a static obstacle
-    if j >= 0:
-        u = (vel[i, 0] - vel[j, 0]) * nx + (vel[i, 1] - vel[j, 1]) * ny
-    else:
-        u = vel[i, 0] * nx + vel[i, 1] * ny
-    new = max(lam + (u - target) / w, 0.0)
+    u = (vel[i, 0] - vel[j, 0]) * nx + (vel[i, 1] - vel[j, 1]) * ny if j >= 0 else vel[i, 0] * nx + vel[i, 1] * ny
+    new: float = max(lam + (u - target) / w, 0.0)
     d = new - lam
     if d != 0.0:
         vel[i, 0] -= d * wa * nx
@@ -601,15 +599,12 @@ def _impulse(i: int, j: int, nx: float, ny: float, wa: float, wb: float, target:
 @kernel
 def _push(i: int, j: int, nx: float, ny: float, wa: float, wb: float, depth0: float, start: float, resid: float,
           pos: np.ndarray) -> float:
-    """One constraint's projection: the overlap left now pushed down to ``resid``; returns the overlap before (or -1)."""
+    """One constraint's projection: the overlap left pushed down to ``resid``; returns the overlap before (or -1)."""
     w = wa + wb
     if w == 0.0:
         return -1.0
-    if j >= 0:
-        now = (pos[j, 0] - pos[i, 0]) * nx + (pos[j, 1] - pos[i, 1]) * ny
-    else:
-        now = -(pos[i, 0] * nx + pos[i, 1] * ny)
-    over = depth0 - (now - start)
+    now = (pos[j, 0] - pos[i, 0]) * nx + (pos[j, 1] - pos[i, 1]) * ny if j >= 0 else -(pos[i, 0] * nx + pos[i, 1] * ny)
+    over: float = depth0 - (now - start)
     push = over - resid
     if push <= 0.0:
         return -1.0

@@ -200,7 +200,8 @@ SOLVERS = ("iterated", "jacobi")
 
 
 def respond(columns: Columns, border: Border, walls: Walls, contacts: Contacts, solid: np.ndarray, dt: float, *,
-            solver: str = "iterated", separation: float = 1.0, margin: float = CONTACT_MARGIN, velocity_iterations: int = VELOCITY_ITERATIONS,
+            solver: str = "iterated", separation: float = 1.0, margin: float = CONTACT_MARGIN,
+            velocity_iterations: int = VELOCITY_ITERATIONS,
             position_iterations: int = POSITION_ITERATIONS, rest_steps: float = REST_STEPS
             ) -> tuple[int, int, np.ndarray]:
     """The collision system's whole physical response to one step's ``contacts``, on the world's columns.

@@ -213,7 +213,7 @@ class CollisionSystem(System):
         if not (tracking and self._registry.uses_walls):
             self.wall_tracker = ContactTracker()
         skin = max(self.skin if tracking else 0.0, self.contact_margin)  # pairs this near reach the solver
-        pos, vel, radius = cols.pos, cols.vel, cols.radius
+        pos, radius = cols.pos, cols.radius
 
         i, j, shorten = self._candidates(pos, radius, skin)
         stats.candidates = self.broadphase.last_candidates

@@ -1,4 +1,4 @@
-"""Piles that rest: the iterated response holds stacks and piles on floors, keeps a gas's energy, keeps the two-body laws.
+"""Piles that rest: stacks and piles held on floors, a gas's energy kept, the two-body laws kept, the kernel checked.
 
 The scenes are the benchmark's (``benchmarks/bench_piles.py``); ``SOLVER``
 names the response they run with (``"jacobi"``: the previous one, on which
@@ -398,7 +398,8 @@ def test_the_kernel_matches_the_plain_python_reference(seed):
                    velocity_iterations=6, position_iterations=5)
     pos, vel = s["pos"].copy(), s["vel"].copy()
     got_physical, got_held = solve(pos, vel, s["mass"], s["bounce"], s["fixed"] | s["absorber"], s["contacts"],
-                                   solid=s["solid"], radius=s["radius"], acc=s["acc"], force_acc=np.zeros_like(s["acc"]),
+                                   solid=s["solid"], radius=s["radius"], acc=s["acc"],
+                                   force_acc=np.zeros_like(s["acc"]),
                                    planes=s["planes"], edges=Edges(s["border"], s["edge_x"], s["edge_y"]),
                                    margin=options["margin"], dt=options["dt"], separation=options["separation"],
                                    velocity_iterations=options["velocity_iterations"],
