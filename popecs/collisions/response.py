@@ -32,7 +32,19 @@ the overlaps apart by inverse mass, each contact measuring the overlap the
 earlier pushes left. A ball squeezed between two others therefore gets
 pushes that do not cancel, and a stack passes its weight down to the floor
 within one step. An isolated pair meets its one constraint in the first
-pass, so the two-body laws above hold as before (to rounding).
+pass, so the two-body laws above hold as before (to rounding). Bodies
+linked by contacts form islands, each iterated on its own until a pass
+changes less than 0.1% of the step's largest approach speed (or overlap),
+and resting contacts under acceleration get a last bottom-up *shock
+propagation* sweep (see the kernels' module), so a pile's weight reaches the
+floor in one sweep.
+
+Contacts closer than ``contact_margin`` but not yet overlapping take part
+too: the position passes keep the solve from pushing a body into a
+neighbour it would not otherwise see, and, under acceleration, the
+velocity passes let them close the gap but keep no approach (one that
+would meet its neighbour this step faster than the rest speed bounces
+now, a step early).
 
 **The floor.** Static walls and the border's ``bounce`` and ``clamp`` edges
 are constraints in the same passes, as bodies of infinite mass at rest
@@ -40,8 +52,8 @@ are constraints in the same passes, as bodies of infinite mass at rest
 within a radius of one). So the bottom ball of a stack, pushed down by the
 balls above it, is held by the floor inside the iteration, not corrected
 after it. An obstacle not yet touched only keeps the solve from driving a
-body into it faster than would close the gap in one step; a body's own
-approach is left alone (its bounce is the wall's and the edge's business).
+body into it; a body's own approach is left alone (its bounce is the
+wall's and the edge's business).
 
 **Resting contacts.** A contact bounces only when its approach speed ``u0``
 exceeds its *rest speed* ``rest_steps * dt * |a|``, where ``|a|`` is the
@@ -53,8 +65,8 @@ acceleration (a gas, an isolated pair) bounces at any speed: the two-body
 laws stay exact there.
 
 Every pass is plain IEEE arithmetic in a fixed order (a numba kernel,
-:mod:`popecs.collisions._response_kernels`), and a pass that changes
-nothing stops the iteration: the result depends only on the inputs.
+:mod:`popecs.collisions._response_kernels`) and no state is kept between
+steps: the result depends only on the inputs.
 :func:`resolve_jacobi` is the previous response (every change computed from
 the start state and summed), kept as the baseline of ``benchmarks/bench_piles.py``.
 """
