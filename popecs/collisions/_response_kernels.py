@@ -44,7 +44,7 @@ from popecs.accel import kernel
 
 #: a pass stops an island's iteration when its largest change is below this fraction of the step's scale
 #: (the largest approach speed, or overlap, of the step's constraints)
-TOLERANCE = 1e-3
+TOLERANCE = 1e-2
 #: a resting contact whose normal is steeper than this (cosine to the acceleration) has a lower body
 SHOCK_SLOPE = 0.2
 #: how many times the shock sweep may revisit one body's supports (a ball wedged against a wall)
@@ -143,8 +143,9 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
         target_k, resid_k = _target(u0, cdepth[k], bounce[i] * bounce[j], rest, False, dt, separation)
         vscale = max(vscale, abs(u0), rest)
         pscale = max(pscale, abs(cdepth[k]))
-        _impulse(i, j, nxk, nyk, wi, wj, target_k, 0.0, vel)
-        _push(i, j, nxk, nyk, wi, wj, cdepth[k], start_k, resid_k, pos)
+        w = wi + wj
+        _impulse(i, j, nxk, nyk, wi, wj, 1.0 / w, target_k, 0.0, vel)
+        _push(i, j, nxk, nyk, wi / w, wj / w, cdepth[k], start_k, resid_k, pos)
     if n_rest == 0 and n_wall == 0:
         return physical
     # the rest (contacts in clusters, bodies on walls and edges) through the islands below
@@ -330,9 +331,10 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
         i = a[k]
         j = b[k]
         wa[k] = lw[i]
-        a_mag = np.sqrt(lacc[i, 0] * lacc[i, 0] + lacc[i, 1] * lacc[i, 1])
         if j >= 0:
             wb[k] = lw[j]
+        a_mag = np.sqrt(lacc[i, 0] * lacc[i, 0] + lacc[i, 1] * lacc[i, 1])
+        if j >= 0:
             u0 = (lvel[i, 0] - lvel[j, 0]) * nx[k] + (lvel[i, 1] - lvel[j, 1]) * ny[k]
             start[k] = (lpos[j, 0] - lpos[i, 0]) * nx[k] + (lpos[j, 1] - lpos[i, 1]) * ny[k]
             a_mag = max(a_mag, np.sqrt(lacc[j, 0] * lacc[j, 0] + lacc[j, 1] * lacc[j, 1]))
@@ -345,16 +347,18 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
         pscale = max(pscale, abs(depth0[k]))
     vtol = TOLERANCE * vscale
     ptol = TOLERANCE * pscale
+    iw, fa, fb = _shares(wa, wb)
 
     # -- velocity passes (sequential impulses), then the shock sweep ----------------------------------------
-    _velocity_passes(in_order, first, velocity_iterations, True, a, b, nx, ny, wa, wb, target, lam, lvel, vtol)
+    _velocity_passes(in_order, first, velocity_iterations, True, a, b, nx, ny, wa, wb, iw, target, lam, lvel, vtol)
     sa, sb, shock, groups = _shock_order(a, b, nx, ny, wa, wb, target, lacc, lpos, island, first, has_acc)
-    _velocity_passes(shock, groups, SHOCK_PASSES, False, a, b, nx, ny, sa, sb, target, lam, lvel, vtol)
+    siw, sfa, sfb = _shares(sa, sb)
+    _velocity_passes(shock, groups, SHOCK_PASSES, False, a, b, nx, ny, sa, sb, siw, target, lam, lvel, vtol)
 
     # -- position passes (projection by inverse mass), then the shock sweep --------------------------------
-    _position_passes(in_order, first, position_iterations, True, a, b, nx, ny, wa, wb, depth0, start, resid, lpos,
+    _position_passes(in_order, first, position_iterations, True, a, b, nx, ny, fa, fb, depth0, start, resid, lpos,
                      wall_of, plane_held, ptol)
-    _position_passes(shock, groups, SHOCK_PASSES, False, a, b, nx, ny, sa, sb, depth0, start, resid, lpos,
+    _position_passes(shock, groups, SHOCK_PASSES, False, a, b, nx, ny, sfa, sfb, depth0, start, resid, lpos,
                      wall_of, plane_held, ptol)
 
     for k in range(m):
@@ -578,14 +582,36 @@ def _target(u0: float, depth0: float, e: float, rest: float, obstacle: bool, dt:
 
 
 @kernel
-def _impulse(i: int, j: int, nx: float, ny: float, wa: float, wb: float, target: float, lam: float,
+def _shares(wa: np.ndarray, wb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(iw, fa, fb) per constraint: ``1 / (wa + wb)`` and each side's share ``wa / (wa + wb)``, ``wb / (wa + wb)``.
+
+    All 0 where neither side can move. Computed once per step, so the passes
+    multiply instead of dividing (a division is the slow step of a pass).
+    """
+    m = len(wa)
+    iw = np.zeros(m)
+    fa = np.zeros(m)
+    fb = np.zeros(m)
+    for k in range(m):
+        w = wa[k] + wb[k]
+        if w > 0.0:
+            iw[k] = 1.0 / w
+            fa[k] = wa[k] / w
+            fb[k] = wb[k] / w
+    return iw, fa, fb
+
+
+@kernel
+def _impulse(i: int, j: int, nx: float, ny: float, wa: float, wb: float, iw: float, target: float, lam: float,
              vel: np.ndarray) -> float:
-    """One constraint's sequential impulse: the accumulated ``lam`` moved towards ``target``; returns the new one."""
-    w = wa + wb
-    if w == 0.0:
+    """One constraint's sequential impulse: the accumulated ``lam`` moved towards ``target``; returns the new one.
+
+    ``iw`` is ``1 / (wa + wb)`` (0: neither side can move).
+    """
+    if iw == 0.0:
         return lam  # an immovable body against a static obstacle
     u = (vel[i, 0] - vel[j, 0]) * nx + (vel[i, 1] - vel[j, 1]) * ny if j >= 0 else vel[i, 0] * nx + vel[i, 1] * ny
-    new: float = max(lam + (u - target) / w, 0.0)
+    new: float = max(lam + (u - target) * iw, 0.0)
     d = new - lam
     if d != 0.0:
         vel[i, 0] -= d * wa * nx
@@ -597,28 +623,30 @@ def _impulse(i: int, j: int, nx: float, ny: float, wa: float, wb: float, target:
 
 
 @kernel
-def _push(i: int, j: int, nx: float, ny: float, wa: float, wb: float, depth0: float, start: float, resid: float,
+def _push(i: int, j: int, nx: float, ny: float, fa: float, fb: float, depth0: float, start: float, resid: float,
           pos: np.ndarray) -> float:
-    """One constraint's projection: the overlap left pushed down to ``resid``; returns the overlap before (or -1)."""
-    w = wa + wb
-    if w == 0.0:
+    """One constraint's projection: the overlap left pushed down to ``resid``; returns the overlap before (or -1).
+
+    ``fa``, ``fb``: each side's share of the push (``wa / (wa + wb)``; both 0: neither can move).
+    """
+    if fa == 0.0 and fb == 0.0:
         return -1.0
     now = (pos[j, 0] - pos[i, 0]) * nx + (pos[j, 1] - pos[i, 1]) * ny if j >= 0 else -(pos[i, 0] * nx + pos[i, 1] * ny)
     over: float = depth0 - (now - start)
     push = over - resid
     if push <= 0.0:
         return -1.0
-    pos[i, 0] -= push * (wa / w) * nx
-    pos[i, 1] -= push * (wa / w) * ny
+    pos[i, 0] -= push * fa * nx
+    pos[i, 1] -= push * fa * ny
     if j >= 0:
-        pos[j, 0] += push * (wb / w) * nx
-        pos[j, 1] += push * (wb / w) * ny
+        pos[j, 0] += push * fb * nx
+        pos[j, 1] += push * fb * ny
     return over
 
 
 @kernel
 def _velocity_passes(order: np.ndarray, first: np.ndarray, iterations: int, alternate: bool, a: np.ndarray,
-                     b: np.ndarray, nx: np.ndarray, ny: np.ndarray, wa: np.ndarray, wb: np.ndarray,
+                     b: np.ndarray, nx: np.ndarray, ny: np.ndarray, wa: np.ndarray, wb: np.ndarray, iw: np.ndarray,
                      target: np.ndarray, lam: np.ndarray, vel: np.ndarray, tol: float) -> None:
     """Gauss-Seidel passes over the velocity constraints, group by group (``order[first[s]:first[s + 1]]``).
 
@@ -634,7 +662,7 @@ def _velocity_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
             biggest = 0.0
             for step in range(hi - lo):
                 k = order[hi - 1 - step] if backward else order[lo + step]
-                new = _impulse(a[k], b[k], nx[k], ny[k], wa[k], wb[k], target[k], lam[k], vel)
+                new = _impulse(a[k], b[k], nx[k], ny[k], wa[k], wb[k], iw[k], target[k], lam[k], vel)
                 biggest = max(biggest, abs(new - lam[k]) * (wa[k] + wb[k]))
                 lam[k] = new
             if biggest <= tol:
@@ -643,7 +671,7 @@ def _velocity_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
 
 @kernel
 def _position_passes(order: np.ndarray, first: np.ndarray, iterations: int, alternate: bool, a: np.ndarray,
-                     b: np.ndarray, nx: np.ndarray, ny: np.ndarray, wa: np.ndarray, wb: np.ndarray,
+                     b: np.ndarray, nx: np.ndarray, ny: np.ndarray, fa: np.ndarray, fb: np.ndarray,
                      depth0: np.ndarray, start: np.ndarray, resid: np.ndarray, pos: np.ndarray, wall_of: np.ndarray,
                      plane_held: np.ndarray, tol: float) -> None:
     """Projection passes over the overlaps, group by group, as :func:`_velocity_passes` does for velocities.
@@ -660,7 +688,7 @@ def _position_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
             biggest = 0.0
             for step in range(hi - lo):
                 k = order[hi - 1 - step] if backward else order[lo + step]
-                over = _push(a[k], b[k], nx[k], ny[k], wa[k], wb[k], depth0[k], start[k], resid[k], pos)
+                over = _push(a[k], b[k], nx[k], ny[k], fa[k], fb[k], depth0[k], start[k], resid[k], pos)
                 if over < 0.0:
                     continue
                 if wall_of[k] >= 0:

@@ -34,7 +34,7 @@ pushes that do not cancel, and a stack passes its weight down to the floor
 within one step. An isolated pair meets its one constraint in the first
 pass, so the two-body laws above hold as before (to rounding). Bodies
 linked by contacts form islands, each iterated on its own until a pass
-changes less than 0.1% of the step's largest approach speed (or overlap),
+changes less than 1% of the step's largest approach speed (or overlap),
 and resting contacts under acceleration get a last bottom-up *shock
 propagation* sweep (see the kernels' module), so a pile's weight reaches the
 floor in one sweep.

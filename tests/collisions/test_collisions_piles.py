@@ -267,7 +267,7 @@ def reference_solve(pos, vel, mass, bounce, fixed, absorber, solid, acc, contact
             u = (v[a][0] - v[b][0]) * c["nx"] + (v[a][1] - v[b][1]) * c["ny"]
         else:
             u = v[a][0] * c["nx"] + v[a][1] * c["ny"]
-        new = max(c["lam"] + (u - c["target"]) / wsum, 0.0)
+        new = max(c["lam"] + (u - c["target"]) * (1.0 / wsum), 0.0)  # the kernel multiplies by 1 / w
         d = new - c["lam"]
         if d != 0:
             v[a][0] -= d * wa * c["nx"]
