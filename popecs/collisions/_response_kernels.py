@@ -162,7 +162,7 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
     n_body = n_rest
 
     # -- the local table: every body of those contacts and planes, gathered once, in row order --------------
-    rows, li, lj, lp = _local_rows(ci, cj, prow, len(pos))
+    rows, li, lj, lp = _local_rows(ci, cj, prow, degree)  # degree is not needed any more: its table is reused
     n_loc = len(rows)
     lpos = np.empty((n_loc, 2))
     lvel = np.empty((n_loc, 2))
@@ -394,13 +394,15 @@ def _near_edge(row: int, pos: np.ndarray, radius: np.ndarray, edge_x: np.ndarray
 
 @kernel
 def _local_rows(ci: np.ndarray, cj: np.ndarray, prow: np.ndarray,
-                n_rows: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                table: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(rows, li, lj, lp): the distinct rows of ``ci``, ``cj`` and ``prow`` in row order, and each one's index there.
 
-    Few rows against many: a sort of the rows named; otherwise a mark in a
-    table of every row and one scan in row order (no sort). Both give the
-    same answer; the gathers that follow then read memory in order.
+    Few rows against many: a sort of the rows named; otherwise a mark in
+    ``table`` (one int32 entry per row, every entry >= 0; overwritten) and
+    one scan in row order (no sort). Both give the same answer; the gathers
+    that follow then read memory in order.
     """
+    n_rows = len(table)
     n = 2 * len(ci) + len(prow)
     named = np.empty(n, dtype=np.intp)
     named[0:len(ci)] = ci
@@ -416,23 +418,21 @@ def _local_rows(ci: np.ndarray, cj: np.ndarray, prow: np.ndarray,
         rows = ordered[:count].copy()
         at = np.searchsorted(rows, named)
     else:
-        local = np.full(n_rows, -1, dtype=np.intp)
-        for k in range(n):
-            local[named[k]] = 0
         count = 0
-        for row in range(n_rows):
-            if local[row] == 0:
+        for k in range(n):
+            if table[named[k]] >= 0:
+                table[named[k]] = -1  # named (every other entry stays >= 0)
                 count += 1
         rows = np.empty(count, dtype=np.intp)
         q = 0
         for row in range(n_rows):
-            if local[row] == 0:
-                local[row] = q
+            if table[row] < 0:
+                table[row] = q
                 rows[q] = row
                 q += 1
         at = np.empty(n, dtype=np.intp)
         for k in range(n):
-            at[k] = local[named[k]]
+            at[k] = table[named[k]]
     return rows, at[0:len(ci)], at[len(ci):2 * len(ci)], at[2 * len(ci):]
 
 
