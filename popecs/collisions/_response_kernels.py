@@ -91,7 +91,7 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
     # -- which contacts take part (both solid, one movable, overlapping or within the margin), and how many
     # constraints each movable row is in: a contact alone in its island is solved at once, on the columns
     degree = np.zeros(len(pos), dtype=np.int32)
-    taking = np.zeros(n_body, dtype=np.bool_)
+    taking = np.zeros(n_body, dtype=np.uint8)  # 0: not taking part; else 4 + 1 (row i movable) + 2 (row j movable)
     physical = 0
     for k in range(n_body):
         i = ci[k]
@@ -103,7 +103,7 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
         free_i = not (fixed[i] or absorber[i])
         free_j = not (fixed[j] or absorber[j])
         if cdepth[k] > -margin and (free_i or free_j):
-            taking[k] = True
+            taking[k] = 4 + (1 if free_i else 0) + (2 if free_j else 0)
             if free_i:
                 degree[i] += 1
             if free_j:
@@ -114,20 +114,23 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
     pscale = 0.0
     n_rest = 0
     for k in range(n_body):
-        if not taking[k]:
+        code = taking[k]
+        if code == 0:
             continue
         i = ci[k]
         j = cj[k]
-        wi = 0.0 if (fixed[i] or absorber[i]) else 1.0 / mass[i]
-        wj = 0.0 if (fixed[j] or absorber[j]) else 1.0 / mass[j]
-        if ((wi > 0.0 and (degree[i] != 1 or (has_edges and _near_edge(i, pos, radius, edge_x, edge_y, edge_bounce,
-                                                                          bounds))))
-                or (wj > 0.0 and (degree[j] != 1 or (has_edges and _near_edge(j, pos, radius, edge_x, edge_y,
-                                                                                 edge_bounce, bounds))))):
+        free_i = (code & 1) != 0
+        free_j = (code & 2) != 0
+        if ((free_i and (degree[i] != 1 or (has_edges and _near_edge(i, pos, radius, edge_x, edge_y, edge_bounce,
+                                                                        bounds))))
+                or (free_j and (degree[j] != 1 or (has_edges and _near_edge(j, pos, radius, edge_x, edge_y,
+                                                                               edge_bounce, bounds))))):
             n_rest += 1
             continue
         # alone in its island: its one pass now (the same arithmetic the passes below would do)
-        taking[k] = False
+        taking[k] = 0
+        wi = 1.0 / mass[i] if free_i else 0.0
+        wj = 1.0 / mass[j] if free_j else 0.0
         nxk = cn[k, 0]
         nyk = cn[k, 1]
         u0 = (vel[i, 0] - vel[j, 0]) * nxk + (vel[i, 1] - vel[j, 1]) * nyk
@@ -152,7 +155,7 @@ def solve_contacts(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: n
     keep = np.empty(n_rest, dtype=np.intp)
     c = 0
     for k in range(n_body):
-        if taking[k]:
+        if taking[k] != 0:
             keep[c] = k
             c += 1
     ci = ci[keep]
