@@ -654,14 +654,15 @@ def _velocity_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
     """Gauss-Seidel passes over the velocity constraints, group by group (``order[first[s]:first[s + 1]]``).
 
     Each group gets up to ``iterations`` passes (every other one backward
-    when ``alternate``), stopping after one whose largest velocity change is
+    when ``alternate`` and the group has more than two: with two, a backward
+    pass would begin by repeating the visit just made), stopping after one whose largest velocity change is
     at most ``tol``; a group of one constraint gets one pass (it is met).
     """
     for s in range(len(first) - 1):
         lo = first[s]
         hi = first[s + 1]
         for it in range(iterations if hi - lo > 1 else hi - lo):  # one constraint: met in one pass
-            backward = alternate and it % 2 == 1
+            backward = alternate and it % 2 == 1 and hi - lo > 2  # two: forward only (no visit repeated)
             biggest = 0.0
             for step in range(hi - lo):
                 k = order[hi - 1 - step] if backward else order[lo + step]
@@ -687,7 +688,7 @@ def _position_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
         lo = first[s]
         hi = first[s + 1]
         for it in range(iterations if hi - lo > 1 else hi - lo):  # one constraint: met in one pass
-            backward = alternate and it % 2 == 1
+            backward = alternate and it % 2 == 1 and hi - lo > 2  # two: forward only (no visit repeated)
             biggest = 0.0
             for step in range(hi - lo):
                 k = order[hi - 1 - step] if backward else order[lo + step]

@@ -21,7 +21,7 @@ their depth (times ``separation``), shared by inverse mass.
 *sequential impulses* (Gauss-Seidel): the contacts are visited in their
 given order (the broadphase's, which depends only on the positions), each
 one correcting the velocities the previous ones left, for up to
-``velocity_iterations`` passes, alternating direction. Each contact keeps
+``velocity_iterations`` passes, alternating direction (past two contacts). Each contact keeps
 its accumulated normal impulse, clamped at >= 0 (a contact can push, never
 pull), and aims for the approach speed ``-e u0``, where ``u0`` is its
 approach speed at the start of the step (so restitution comes from the
