@@ -655,7 +655,9 @@ def _velocity_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
 
     Each group gets up to ``iterations`` passes (every other one backward
     when ``alternate`` and the group has more than two: with two, a backward
-    pass would begin by repeating the visit just made), stopping after one whose largest velocity change is
+    pass would begin by repeating the visit just made; with more, each pass
+    after the first leaves out its first visit, the one the last pass ended
+    on, which would change nothing), stopping after one whose largest velocity change is
     at most ``tol``; a group of one constraint gets one pass (it is met).
     """
     for s in range(len(first) - 1):
@@ -663,8 +665,9 @@ def _velocity_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
         hi = first[s + 1]
         for it in range(iterations if hi - lo > 1 else hi - lo):  # one constraint: met in one pass
             backward = alternate and it % 2 == 1 and hi - lo > 2  # two: forward only (no visit repeated)
+            turned = alternate and it > 0 and hi - lo > 2  # this pass begins where the last one ended: skip it
             biggest = 0.0
-            for step in range(hi - lo):
+            for step in range(1 if turned else 0, hi - lo):
                 k = order[hi - 1 - step] if backward else order[lo + step]
                 new = _impulse(a[k], b[k], nx[k], ny[k], wa[k], wb[k], iw[k], target[k], lam[k], vel)
                 biggest = max(biggest, abs(new - lam[k]) * (wa[k] + wb[k]))
@@ -689,8 +692,9 @@ def _position_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
         hi = first[s + 1]
         for it in range(iterations if hi - lo > 1 else hi - lo):  # one constraint: met in one pass
             backward = alternate and it % 2 == 1 and hi - lo > 2  # two: forward only (no visit repeated)
+            turned = alternate and it > 0 and hi - lo > 2  # this pass begins where the last one ended: skip it
             biggest = 0.0
-            for step in range(hi - lo):
+            for step in range(1 if turned else 0, hi - lo):
                 k = order[hi - 1 - step] if backward else order[lo + step]
                 over = _push(a[k], b[k], nx[k], ny[k], fa[k], fb[k], depth0[k], start[k], resid[k], pos)
                 if over < 0.0:

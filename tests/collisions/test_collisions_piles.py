@@ -303,6 +303,7 @@ def reference_solve(pos, vel, mass, bounce, fixed, absorber, solid, acc, contact
     def passes(group, iterations, alternate, step, tol, masses):
         for it in range(iterations if len(group) > 1 else len(group)):
             seq = group[::-1] if alternate and it % 2 == 1 and len(group) > 2 else group
+            seq = seq[1:] if alternate and it > 0 and len(group) > 2 else seq  # the turn: not revisited
             if max((step(c, *masses(c)) for c in seq), default=0.0) <= tol:
                 break
 
