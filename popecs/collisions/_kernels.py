@@ -193,6 +193,27 @@ def _accept(a: int, b: int, split: int, use_layers: bool, rows: np.ndarray, laye
 
 
 @kernel
+def _scan(p: int, q: int, end: int, reach: float, ss: np.ndarray, st: np.ndarray, sr: np.ndarray, sk: np.ndarray,
+          split: int, use_layers: bool, rows: np.ndarray, layer: np.ndarray, mask: np.ndarray, out_i: np.ndarray,
+          out_j: np.ndarray, count: int, candidates: int) -> tuple[int, int]:
+    """Sorted position ``p`` against positions ``q..end-1`` while within ``reach`` along s: pairs written, counted."""
+    sa, ta, ra = ss[p], st[p], sr[p]
+    cap = len(out_i)
+    while q < end and ss[q] - sa < reach:
+        candidates += 1
+        rr = ra + sr[q]
+        if abs(sa - ss[q]) < rr and abs(ta - st[q]) < rr and _accept(sk[p], sk[q], split, use_layers, rows,
+                                                                    layer, mask):
+            if count < cap:
+                a, b = rows[sk[p]], rows[sk[q]]
+                out_i[count] = min(a, b)
+                out_j[count] = max(a, b)
+            count += 1
+        q += 1
+    return count, candidates
+
+
+@kernel
 def _sweep_core(sorted_bodies: np.ndarray, sk: np.ndarray, start: int, rmax: float, split: int, use_layers: bool,
                 rows: np.ndarray, layer: np.ndarray, mask: np.ndarray, out_i: np.ndarray,
                 out_j: np.ndarray) -> tuple[int, int]:
@@ -208,7 +229,6 @@ def _sweep_core(sorted_bodies: np.ndarray, sk: np.ndarray, start: int, rmax: flo
     st = sorted_bodies[1]
     sr = sorted_bodies[2]
     sb = sorted_bodies[3]
-    cap = len(out_i)
     count = 0
     candidates = 0
     two_rmax = 2.0 * rmax
@@ -224,34 +244,15 @@ def _sweep_core(sorted_bodies: np.ndarray, sk: np.ndarray, start: int, rmax: flo
             above_end = run_end
             while above_end < m and sb[above_end] == sb[p] + 1:
                 above_end += 1
-        sa, ta, ra = ss[p], st[p], sr[p]
-        reach = ra + rmax
-        q = p + 1
-        while q < run_end and ss[q] - sa < reach:  # later bodies in the same band
-            candidates += 1
-            rr = ra + sr[q]
-            if abs(sa - ss[q]) < rr and abs(ta - st[q]) < rr and _accept(sk[p], sk[q], split, use_layers, rows,
-                                                                        layer, mask):
-                if count < cap:
-                    a, b = rows[sk[p]], rows[sk[q]]
-                    out_i[count] = min(a, b)
-                    out_j[count] = max(a, b)
-                count += 1
-            q += 1
-        while up < above_end and sa - ss[up] >= two_rmax:  # the band above, from just within reach
+        sa = ss[p]
+        reach = sr[p] + rmax
+        # later bodies in the same band, then the band above (from just within reach)
+        count, candidates = _scan(p, p + 1, run_end, reach, ss, st, sr, sk, split, use_layers, rows, layer, mask,
+                                  out_i, out_j, count, candidates)
+        while up < above_end and sa - ss[up] >= two_rmax:
             up += 1
-        q = up
-        while q < above_end and ss[q] - sa < reach:
-            candidates += 1
-            rr = ra + sr[q]
-            if abs(sa - ss[q]) < rr and abs(ta - st[q]) < rr and _accept(sk[p], sk[q], split, use_layers, rows,
-                                                                        layer, mask):
-                if count < cap:
-                    a, b = rows[sk[p]], rows[sk[q]]
-                    out_i[count] = min(a, b)
-                    out_j[count] = max(a, b)
-                count += 1
-            q += 1
+        count, candidates = _scan(p, up, above_end, reach, ss, st, sr, sk, split, use_layers, rows, layer, mask,
+                                  out_i, out_j, count, candidates)
     return count, candidates
 
 
