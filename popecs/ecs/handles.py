@@ -171,6 +171,20 @@ class _RowHandle:
         """False once the entity was deleted."""
         return self._ref.row >= 0
 
+    def __eq__(self, other: object) -> bool:
+        """Handles are equal when they are the same kind of handle onto the same entity of the same world.
+
+        A packed body's handles are made on demand (see :mod:`popecs.ecs.packed`),
+        so two look-ups may give two objects: they compare (and hash) alike.
+        """
+        if type(other) is not type(self):
+            return NotImplemented
+        mine, theirs = self._ref, other._ref
+        return bool(mine.entity == theirs.entity and mine.rows is theirs.rows)
+
+    def __hash__(self) -> int:
+        return hash((type(self), self._ref.entity))
+
     def __repr__(self) -> str:
         state = f"row {self._ref.row}" if self._ref.row >= 0 else "deleted"
         return f"{type(self).__name__}(entity={self._ref.entity}, {state})"

@@ -140,7 +140,8 @@ class PackedBodies:
         """Keep these new body entities' components packed at their rows (``rows`` ascending, one per entity).
 
         Entities whose combination of component types fewer than
-        ``min_group`` of them share (a lone player, a few hoops) are made
+        ``min_group`` bodies share, counting the ones already packed (a lone
+        player, a few hoops), are made
         ordinary esper entities instead, with their row handles in their
         tables: packing buys nothing for a handful, and a rare kind kept in
         esper's own index set is found without looking at every row.
@@ -150,7 +151,8 @@ class PackedBodies:
         sig = self._signatures_of(tuples)
         if n:
             used = np.bincount(sig, minlength=len(self.counts))
-            packed = used[sig] >= min_group
+            # a kind already packed stays packed, however few come at once (a spawner's ball a step)
+            packed = (self.counts[sig] + used[sig]) >= min_group
             if not packed.all():
                 loose = np.flatnonzero(~packed)
                 self._add_unpacked(entities[loose].tolist(), tuples[loose].tolist())

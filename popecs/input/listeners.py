@@ -254,6 +254,7 @@ class Scooter:
         if not len(rows):
             return
         turn, push = _direction(state, "right", "left", "down", "up")  # left = +1 (counter-clockwise)
+        # one row of settings per scooter (bounded by the scooters: the players)
         settings = np.array([(c.turn_rate, c.thrust, c.brake, c.align_velocity) for c in scooters], dtype=float)
         _kernels.scooter_step(settings, turn, push, rows, cols.vel, cols.acc, cols.heading, float(dt))
 

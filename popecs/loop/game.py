@@ -105,7 +105,7 @@ class Game:
         finally:
             world.time += dt
             world.step_count += 1
-        for callback in self.on_step:
+        for callback in self.on_step:  # bounded by the callbacks registered (a game's few hooks)
             callback(self)
 
     def run_steps(self, count: int) -> None:

@@ -46,6 +46,39 @@ def _reference(n: int = 30) -> dict:
     return ref
 
 
+def test_a_packed_kind_spawned_a_few_at_a_time_stays_packed(world):
+    """A spawner's few balls a step join their packed kind: no esper table per ball however small the batch."""
+    _bulk(world, 100)
+    world.activate()
+    assert dict.__len__(esper._entities) == 0
+    for step in range(5):
+        world.spawn_many_later(3, lambda: (Name("b"), Ball(), Health(value=2)), body=BodySpec())
+        world.spawn_later(Name("b"), Ball(), Health(value=2), body=BodySpec())
+        world.delete_rows_later(np.array([step]))
+        world.flush()
+    assert dict.__len__(esper._entities) == 0  # every one packed
+    assert world.entity_count() == 100 + 5 * 4 - 5
+    assert len(world.ids_with(Ball)) == 115 and len(list(world.query(Health))) == 115
+    lone = world.spawn(Mark(), body=BodySpec())  # a kind nobody packed: an ordinary esper entity
+    world.activate()
+    assert dict.__len__(esper._entities) == 1 and esper.has_component(lone, Mark)
+
+
+def test_a_packed_bodys_handles_compare_equal_however_they_are_looked_up(world):
+    """Handles are made on demand for packed bodies: two look-ups compare and hash alike, other entities' do not."""
+    ids = _bulk(world, 20)
+    world.activate()
+    e = int(ids[3])
+    a, b = esper.component_for_entity(e, Transform), esper.component_for_entity(e, Transform)
+    assert a == b and hash(a) == hash(b) and len({a, b}) == 1
+    from_query = dict(world.query(Ball, Transform))[e][1]
+    assert from_query == a
+    assert a != esper.component_for_entity(int(ids[4]), Transform)
+    assert a != esper.component_for_entity(e, Velocity)  # another kind of handle onto the same entity
+    esper.add_component(e, Mark())  # unpacks the body: its handle still compares equal to the earlier ones
+    assert esper.component_for_entity(e, Transform) == a
+
+
 def test_spawned_bodies_hold_no_per_entity_esper_objects(world):
     ids = _bulk(world, 1000)
     world.activate()
