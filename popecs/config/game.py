@@ -75,7 +75,7 @@ class ConfiguredGame(Game):
             world.add_force(name, FORCE_TYPES[table["type"]](**params))
         super().__init__(world, step=g["step"], max_frame=g["max_frame"])
         self.prefabs = Prefabs(config, world)
-        self.collisions = self.add_system(collision_plugin(world))
+        self.collisions = self.add_system(collision_plugin(world, **config.collision))  # [collision] options
         self.input = input_plugin(self, input_source)
         self.spawners = self.add_system(SpawnerSystem(world, config.spawners, self.prefabs))
         self.add_system(GameStateSystem(world, self))

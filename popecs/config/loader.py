@@ -41,6 +41,7 @@ class GameConfig:
     hud: dict[str, Any]
     rules: dict[str, Any]
     backdrop: dict[str, Any] = field(default_factory=dict)
+    collision: dict[str, Any] = field(default_factory=dict)  # [collision] less its layers: the solver's options
     extra_actions: list[str] = field(default_factory=list)  # the game's own action names ([input].actions)
     rules_module: ModuleType | None = None
     key_bindings: Any = None  # the checked popecs.input.Bindings made from ``bindings``
@@ -385,6 +386,8 @@ def load_config(path: str | Path) -> GameConfig:
         world=check_table(top["world"], m.WORLD, file, "world"),
         camera=check_table(top["camera"], m.CAMERA, file, "camera"),
         layers=check_table(top["collision"], m.COLLISION, file, "collision")["layers"],
+        collision={k: v for k, v in check_table(top["collision"], m.COLLISION, file, "collision").items()
+                   if k != "layers"},
         forces={}, prefabs={}, spawn=[], spawners={},
         bindings=input_table["bindings"], extra_actions=list(input_table["actions"]),
         hud=check_table(top["hud"], m.HUD, file, "hud"), rules={},

@@ -53,6 +53,17 @@ CAMERA = {
 
 COLLISION = {
     "layers": Field("list[str]", [], doc="names of collision layers, in bit order"),
+    "solver": Field("str", "iterated", choices=("iterated", "jacobi"),
+                    doc="iterated: sequential impulses plus position passes, so stacks and piles rest; jacobi: "
+                        "the old one-pass response (every contact from the same start, summed)"),
+    "velocity_iterations": Field("int", 10, doc="the iterated solver's most velocity passes per step (1 to 1000)",
+                                 low=1, high=1000),
+    "position_iterations": Field("int", 10, doc="the iterated solver's most position passes per step (1 to 1000)",
+                                 low=1, high=1000),
+    "rest_steps": Field("nonneg", 2.0, doc="contacts approaching slower than this many steps of the bodies' own "
+                                           "acceleration do not bounce (so resting piles do not jitter)"),
+    "contact_margin": Field("nonneg", 0.05, doc="pairs this close (world units) reach the iterated solver before "
+                                                "they touch, so an impact within the step is met in time"),
 }
 
 FORCE_COMMON = {"type": Field("str", choices=("gravity", "drag", "point_gravity"),
