@@ -381,13 +381,12 @@ def load_config(path: str | Path) -> GameConfig:
         raise ConfigError(file, "", f"cannot read configuration: {exc}") from None
     top = check_table(raw, m.TOP, file, "")
     input_table = check_table(top["input"], m.INPUT, file, "input")
+    collision = check_table(top["collision"], m.COLLISION, file, "collision")  # layers, then the solver's options
     cfg = GameConfig(
         path=path.resolve(), game=check_table(top["game"], m.GAME, file, "game"),
         world=check_table(top["world"], m.WORLD, file, "world"),
         camera=check_table(top["camera"], m.CAMERA, file, "camera"),
-        layers=check_table(top["collision"], m.COLLISION, file, "collision")["layers"],
-        collision={k: v for k, v in check_table(top["collision"], m.COLLISION, file, "collision").items()
-                   if k != "layers"},
+        layers=collision.pop("layers"), collision=collision,
         forces={}, prefabs={}, spawn=[], spawners={},
         bindings=input_table["bindings"], extra_actions=list(input_table["actions"]),
         hud=check_table(top["hud"], m.HUD, file, "hud"), rules={},
