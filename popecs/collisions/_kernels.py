@@ -82,6 +82,16 @@ def _cold_order(bodies: np.ndarray, rows: np.ndarray) -> np.ndarray:
 
 
 @kernel
+def _put_body(bodies: np.ndarray, k: int, p: int, s: np.ndarray, t: np.ndarray, r: np.ndarray,
+              band: np.ndarray) -> None:
+    """Sorted position ``p`` of the four sorted rows (s, t, r, band) gets body ``k``'s values."""
+    s[p] = bodies[k, 0]
+    t[p] = bodies[k, 1]
+    r[p] = bodies[k, 2]
+    band[p] = bodies[k, 3]
+
+
+@kernel
 def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.ndarray, prev_band: np.ndarray,
                  tmp: np.ndarray, split_rows: np.ndarray) -> bool:
     """Sort: ``order[:m]`` becomes the local indices by (band, s, index), ``out[:, :m]`` the columns of ``bodies`` so.
@@ -132,20 +142,12 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
         # the movers (a few): sorted apart, by insertion while that is cheap, else cold
         m_s, m_t, m_r, m_b = tmp[0], tmp[1], tmp[2], tmp[3]
         for p in range(n_move):
-            k = move[p]
-            m_s[p] = bodies[k, 0]
-            m_t[p] = bodies[k, 1]
-            m_r[p] = bodies[k, 2]
-            m_b[p] = bodies[k, 3]
+            _put_body(bodies, move[p], p, m_s, m_t, m_r, m_b)
         if not _insertion_sort(m_s, m_b, move, n_move, WARM_MOVES_PER_BODY * n_move + 64, m_t, m_r):
             moved = _cold_order(bodies, np.sort(move[:n_move]))
             for p in range(n_move):
-                k = moved[p]
-                move[p] = k
-                m_s[p] = bodies[k, 0]
-                m_t[p] = bodies[k, 1]
-                m_r[p] = bodies[k, 2]
-                m_b[p] = bodies[k, 3]
+                move[p] = moved[p]
+                _put_body(bodies, moved[p], p, m_s, m_t, m_r, m_b)
         # merge the movers into the sorted stayers, from the back (the stayers fill the front of out)
         a = n_stay - 1
         b = n_move - 1
@@ -170,12 +172,8 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
         every = np.arange(m)
         sorted_rows = _cold_order(bodies, every)
         for p in range(m):
-            k = sorted_rows[p]
-            order[p] = k
-            out0[p] = bodies[k, 0]
-            out1[p] = bodies[k, 1]
-            out2[p] = bodies[k, 2]
-            out3[p] = bodies[k, 3]
+            order[p] = sorted_rows[p]
+            _put_body(bodies, sorted_rows[p], p, out0, out1, out2, out3)
             prev_band[p] = bodies[p, 3]
     return cold
 
