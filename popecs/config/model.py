@@ -221,6 +221,37 @@ LISTENER_SETTINGS_DOC: dict[str, dict[str, str]] = {
         "brake": "deceleration while down is held; it stops, never reverses (>= 0)",
         "align_velocity": "the velocity turns with the heading, like a scooter",
     },
+    "car": {
+        "acceleration": "acceleration along the heading while up is held (>= 0)",
+        "brake": "deceleration while down is held rolling forward (or up rolling backward); stops exactly (>= 0)",
+        "reverse_acceleration": "backward acceleration while down is held once stopped (>= 0)",
+        "turn_rate": "radians per second left / right steer once held ramp_time (Pop: 2 pi; >= 0)",
+        "turn_rate_start": "radians per second left / right steer while held under ramp_time (Pop: 0.2 pi; >= 0)",
+        "ramp_time": "seconds a turn key is held before the turn rate rises to turn_rate (>= 0)",
+        "left_action": "the action that steers left (counter-clockwise)",
+        "right_action": "the action that steers right",
+        "up_action": "the action that accelerates",
+        "down_action": "the action that brakes, then reverses",
+        "stick": "the gamepad's left stick steers and throttles too (its lean, in place of the keys)",
+    },
+    "spaceship": {
+        "thrust": "acceleration along the heading while up is held (>= 0)",
+        "reverse_thrust": "acceleration backward while down is held (>= 0; 0: none)",
+        "turn_rate": "radians per second left / right turn once held ramp_time (Pop: 2 pi; >= 0)",
+        "turn_rate_start": "radians per second left / right turn while held under ramp_time (Pop: 0.2 pi; >= 0)",
+        "ramp_time": "seconds a turn key is held before the turn rate rises to turn_rate (>= 0)",
+        "left_action": "the action that turns left (counter-clockwise); turning keeps the momentum",
+        "right_action": "the action that turns right",
+        "up_action": "the action that thrusts forward",
+        "down_action": "the action that thrusts backward",
+        "stick": "the gamepad's left stick turns and thrusts too (its lean, in place of the keys)",
+    },
+    "cursor": {
+        "max_speed": "fastest it follows the mouse, world units / s; the body's speed limit is raised to it (>= 0)",
+        "min_move": "a cursor nearer than this leaves the body still (>= 0)",
+        "clamp": "keep the target inside the world border (less the body's radius)",
+        "face": "turn the heading toward the motion",
+    },
 }
 
 #: allowed values of listener settings limited to a few (type, setting) -> values
@@ -228,10 +259,10 @@ LISTENER_CHOICES: dict[tuple[str, str], tuple[str, ...]] = {("arrow", "mode"): (
 
 #: what each of popecs' actions does ([input.bindings] keys); a game's own actions come from [input].actions
 ACTION_DOC: dict[str, str] = {
-    "left": "move left (hopper: walk; scooter: turn counter-clockwise)",
-    "right": "move right (hopper: walk; scooter: turn clockwise)",
-    "up": "move up (hopper: hop; scooter: thrust)",
-    "down": "move down (scooter: brake)",
+    "left": "move left (hopper: walk; scooter, car, spaceship: turn counter-clockwise)",
+    "right": "move right (hopper: walk; scooter, car, spaceship: turn clockwise)",
+    "up": "move up (hopper: hop; scooter, spaceship: thrust; car: accelerate)",
+    "down": "move down (scooter: brake; car: brake, then reverse; spaceship: thrust backward)",
     "hop": "hop (hopper)",
     "fire": "fire (read by the game's own rules)",
     "pause": "pause and resume",
@@ -241,4 +272,7 @@ ACTION_DOC: dict[str, str] = {
     "zoom_in": "zoom in",
     "zoom_out": "zoom out",
     "quit": "quit",
+    "mouse_left": "the left mouse button (always reported while held; bind keys to it: Z for a click)",
+    "mouse_right": "the right mouse button (always reported while held)",
+    "mouse_middle": "the middle mouse button (always reported while held)",
 }

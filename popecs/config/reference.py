@@ -200,7 +200,8 @@ def _bindings_table(gamepad: bool) -> TableDoc:
         return TableDoc("input.bindings.gamepad", intro, keys)
     intro = ("Keys per action: `left = [\"LEFT\", \"A\"]`. Each action listed replaces its default keys; `[]` "
              "unbinds it. Key names are GLFW's without `KEY_` (`SPACE`, `ENTER`, `F12`, `KP_ADD`), "
-             "case-insensitive, with a few aliases (`ESC`, `RETURN`, `+`, `-`). The game's own actions "
+             "case-insensitive, with a few aliases (`ESC`, `RETURN`, `+`, `-`), and the mouse buttons `mouse_left`, "
+             "`mouse_right`, `mouse_middle` (`fire = [\"SPACE\", \"mouse_left\"]`). The game's own actions "
              "(`[input].actions`) may be bound here too. The [keys page](keys.md) lists what each game binds.")
     return TableDoc("input.bindings", intro, keys)
 

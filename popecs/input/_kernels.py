@@ -102,3 +102,86 @@ def scooter_step(settings: np.ndarray, turn: float, push: float, rows: np.ndarra
             else:
                 ax, ay = -brake * vx / speed, -brake * vy / speed
         acc[row, 0], acc[row, 1] = ax, ay
+
+
+#: columns of the steering inputs array (car and spaceship; see popecs.input._listen._steering)
+TURN, HOLD, THROTTLE, ANALOG = range(4)
+#: columns of the spaceship settings array
+SHIP_THRUST, SHIP_REVERSE, SHIP_RATE0, SHIP_RATE, SHIP_RAMP = range(5)
+#: columns of the car settings array
+CAR_ACCEL, CAR_BRAKE, CAR_REVERSE, CAR_RATE0, CAR_RATE, CAR_RAMP = range(6)
+
+
+@kernel
+def turn_angle(turn: float, hold: float, analog: float, rate0: float, rate: float, ramp: float,
+               dt: float) -> float:
+    """How far one step turns: Pop's rate ``rate0`` while the key has been held under ``ramp`` s, then ``rate``.
+
+    The step covers hold times ``[hold, hold + dt]``; the part before
+    ``ramp`` turns at ``rate0`` and the rest at ``rate``, so the angle does
+    not depend on where the step boundaries fall. An analog stick
+    (``analog`` != 0) turns at ``rate`` times its lean, without the ramp.
+    """
+    if turn == 0.0:
+        return 0.0
+    if analog != 0.0:
+        return turn * rate * dt
+    slow = min(dt, max(0.0, ramp - hold))
+    return turn * (rate0 * slow + rate * (dt - slow))
+
+
+@kernel
+def spaceship_step(settings: np.ndarray, inputs: np.ndarray, rows: np.ndarray, acc: np.ndarray,
+                   heading: np.ndarray, dt: float) -> None:
+    """One step of every spaceship: turn the heading only (momentum is kept), thrust along it fore or aft."""
+    for k in range(len(rows)):
+        row = rows[k]
+        s, u = settings[k], inputs[k]
+        h = heading[row] + turn_angle(u[TURN], u[HOLD], u[ANALOG], s[SHIP_RATE0], s[SHIP_RATE], s[SHIP_RAMP], dt)
+        heading[row] = h
+        throttle = u[THROTTLE]
+        a = s[SHIP_THRUST] * throttle if throttle > 0 else s[SHIP_REVERSE] * throttle
+        acc[row, 0] = a * math.cos(h)
+        acc[row, 1] = a * math.sin(h)
+
+
+@kernel
+def car_step(settings: np.ndarray, inputs: np.ndarray, rows: np.ndarray, vel: np.ndarray, acc: np.ndarray,
+             heading: np.ndarray, dt: float) -> None:
+    """One step of every car: the heading follows the motion, steer, the velocity turns with the heading,
+    then accelerate, brake to a stop, or reverse (see ``Car``)."""
+    for k in range(len(rows)):
+        row = rows[k]
+        s, u = settings[k], inputs[k]
+        vx, vy = vel[row, 0], vel[row, 1]
+        speed = math.hypot(vx, vy)
+        h = heading[row]
+        forward = 0.0  # signed speed along the heading (< 0: reversing)
+        if speed > _EPS:
+            if vx * math.cos(h) + vy * math.sin(h) >= 0.0:
+                h, forward = math.atan2(vy, vx), speed
+            else:
+                h, forward = math.atan2(-vy, -vx), -speed
+        h += turn_angle(u[TURN], u[HOLD], u[ANALOG], s[CAR_RATE0], s[CAR_RATE], s[CAR_RAMP], dt)
+        hx, hy = math.cos(h), math.sin(h)
+        heading[row] = h
+        throttle = u[THROTTLE]
+        a = 0.0
+        if throttle > 0.0:
+            if forward < -_EPS:  # moving backward: up brakes first
+                a = s[CAR_BRAKE] * throttle
+                if -forward <= a * dt:
+                    forward, a = 0.0, 0.0
+            else:
+                a = s[CAR_ACCEL] * throttle
+        elif throttle < 0.0:
+            if forward > _EPS:  # moving forward: down brakes to a stop ...
+                a = s[CAR_BRAKE] * throttle
+                if forward <= -a * dt:
+                    forward, a = 0.0, 0.0
+            else:  # ... and, held on once stopped, reverses
+                a = s[CAR_REVERSE] * throttle
+        vel[row, 0] = forward * hx
+        vel[row, 1] = forward * hy
+        acc[row, 0] = a * hx
+        acc[row, 1] = a * hy

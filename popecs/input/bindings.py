@@ -1,6 +1,7 @@
 """Actions and their bindings: which keys and gamepad buttons mean "left", "hop", "pause" ...
 
 Games and listeners speak in *actions*; only the sources know about keys.
+A key list may name mouse buttons too (``fire = ["SPACE", "mouse_left"]``).
 :data:`DEFAULT_KEYS` and :data:`DEFAULT_BUTTONS` are Pop's controls (arrows
 and WASD, space/up to hop, P pause, Enter restart, F11 fullscreen, F12
 screenshot, +/- and Insert/Delete zoom, Esc quit). A game's configuration
@@ -18,15 +19,17 @@ from dataclasses import dataclass, field
 from typing import Any
 from collections.abc import Iterable, Mapping
 
-from popecs.input.keys import (GAMEPAD_BUTTONS, KEY_CODES, STICK_DIRECTIONS, canonical_button,
-                               canonical_key)
+from popecs.input.keys import (GAMEPAD_BUTTONS, KEY_CODES, MOUSE_BUTTONS, STICK_DIRECTIONS, canonical_button,
+                               canonical_key, canonical_mouse)
 
 #: movement actions the listeners read
 MOVE_ACTIONS = ("left", "right", "up", "down", "hop", "fire")
 #: actions the game loop handles itself (once per rendered frame; see popecs.input.commands)
 COMMAND_ACTIONS = ("pause", "restart", "fullscreen", "screenshot", "zoom_in", "zoom_out", "quit")
+#: the mouse buttons, always reported as these actions while held (and bindable to keys: ``mouse_left = ["Z"]``)
+MOUSE_ACTIONS = ("mouse_left", "mouse_right", "mouse_middle")
 #: every action popecs knows by default; games may add their own (``extra_actions``)
-ACTIONS = MOVE_ACTIONS + COMMAND_ACTIONS
+ACTIONS = MOVE_ACTIONS + COMMAND_ACTIONS + MOUSE_ACTIONS
 
 DEFAULT_KEYS: dict[str, tuple[str, ...]] = {
     "left": ("LEFT", "A"),
@@ -126,11 +129,11 @@ class Bindings:
             names = [names]
         if not isinstance(names, (list, tuple)):
             raise BindingError(f"{source_name}: action {action!r} must list key names, got {names!r}")
-        known = (*GAMEPAD_BUTTONS, *STICK_DIRECTIONS) if gamepad else tuple(KEY_CODES)
+        known = (*GAMEPAD_BUTTONS, *STICK_DIRECTIONS) if gamepad else (*KEY_CODES, *MOUSE_BUTTONS)
         what = "gamepad button" if gamepad else "key"
         out = []
         for name in names:
-            canon = canonical_button(name) if gamepad else canonical_key(name)
+            canon = canonical_button(name) if gamepad else (canonical_key(name) or canonical_mouse(name))
             if canon is None:
                 raise BindingError(f"{source_name}: action {action!r} binds unknown {what} {name!r}"
                                    f"{_suggest(name, known)}; known {what}s: {', '.join(known)}")
@@ -138,11 +141,19 @@ class Bindings:
         return tuple(dict.fromkeys(out))
 
     def key_codes(self) -> dict[int, tuple[str, ...]]:
-        """GLFW key code -> the actions it triggers."""
+        """GLFW key code -> the actions it triggers (mouse buttons are in :meth:`mouse_codes`)."""
+        return self._codes(KEY_CODES)
+
+    def mouse_codes(self) -> dict[int, tuple[str, ...]]:
+        """GLFW mouse button code -> the bound actions it triggers (besides its own ``mouse_*`` action)."""
+        return self._codes(MOUSE_BUTTONS)
+
+    def _codes(self, table: Mapping[str, int]) -> dict[int, tuple[str, ...]]:
         out: dict[int, list[str]] = {}
         for action, names in self.keys.items():
             for name in names:
-                out.setdefault(KEY_CODES[name], []).append(action)
+                if name in table:
+                    out.setdefault(table[name], []).append(action)
         return {code: tuple(acts) for code, acts in out.items()}
 
     def actions_for_keys(self, key_names: Iterable[str]) -> frozenset[str]:

@@ -36,7 +36,9 @@ class CommandWatcher:
         slow frame zooms five times; for the others (a gamepad) an action that
         went down since the last poll counts once.
         """
-        down = frozenset(self.source.sample(world).actions) & self.actions
+        peek = getattr(self.source, "peek", None)  # a peek leaves latched taps and clicks to the fixed step
+        sample = peek(world) if peek is not None else self.source.sample(world)
+        down = frozenset(sample.actions) & self.actions
         counts = Counter(a for a in getattr(self.source, "take_presses", list)() if a in self.actions)
         for action in down - self._down:
             counts[action] = max(counts[action], 1)

@@ -1,4 +1,4 @@
-"""Key and gamepad control names, with their GLFW codes, so bindings never need the glfw library.
+"""Key, mouse button and gamepad control names, with their GLFW codes, so bindings never need the glfw library.
 
 The codes are GLFW's (``glfw3.h``): a binding names ``"LEFT"`` or ``"A"``
 and :data:`KEY_CODES` turns the name into ``glfw.KEY_LEFT`` / ``glfw.KEY_A``
@@ -51,6 +51,11 @@ GAMEPAD_AXES: dict[str, int] = {
     "LEFT_X": 0, "LEFT_Y": 1, "RIGHT_X": 2, "RIGHT_Y": 3, "LEFT_TRIGGER": 4, "RIGHT_TRIGGER": 5,
 }
 
+#: mouse button name -> GLFW mouse button code (``glfw.MOUSE_BUTTON_LEFT`` ...). A key binding may name them
+#: (``fire = ["SPACE", "mouse_left"]``); the mouse also reports each held button as the action of its
+#: lower-case name (``mouse_left``), whatever the bindings say
+MOUSE_BUTTONS: dict[str, int] = {"MOUSE_LEFT": 0, "MOUSE_RIGHT": 1, "MOUSE_MIDDLE": 2}
+
 #: pseudo-buttons a gamepad binding may name: the left stick pushed past the dead zone
 STICK_DIRECTIONS = ("LEFT_STICK_LEFT", "LEFT_STICK_RIGHT", "LEFT_STICK_UP", "LEFT_STICK_DOWN")
 
@@ -70,3 +75,11 @@ def canonical_button(name: str) -> str | None:
         return None
     key = name.strip().upper().replace(" ", "_").replace("-", "_")
     return key if key in GAMEPAD_BUTTONS or key in STICK_DIRECTIONS else None
+
+
+def canonical_mouse(name: str) -> str | None:
+    """The canonical mouse button name (``MOUSE_LEFT`` ...) for ``name`` (any case), or None if unknown."""
+    if not isinstance(name, str):
+        return None
+    key = name.strip().upper().replace(" ", "_").replace("-", "_")
+    return key if key in MOUSE_BUTTONS else None

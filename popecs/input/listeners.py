@@ -1,4 +1,8 @@
-"""Listeners: Pop's controls as components (hopper, arrow, scooter), run by one ListenerSystem.
+"""Listeners: Pop's controls as components, run by one ListenerSystem.
+
+Hopper, Arrow and Scooter are here; Car and Spaceship in
+:mod:`popecs.input.vehicles`, Cursor (follow the mouse) in
+:mod:`popecs.input.cursor`.
 
 A listener component on a body turns the world's
 :class:`~popecs.input.state.InputState` into motion once per step, right
@@ -13,7 +17,6 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
-from operator import attrgetter
 from typing import Any
 
 import numpy as np
@@ -23,42 +26,12 @@ from popecs.ecs import validate as v
 from popecs.ecs.components import component
 from popecs.ecs.system import System
 from popecs.input import _kernels
+from popecs.input._listen import _direction, _field, _per_listener, _rows
+from popecs.input.cursor import Cursor
 from popecs.input.state import InputState
+from popecs.input.vehicles import Car, Spaceship
 
 _EPS = 1e-9
-
-
-def _direction(state: InputState, left: str, right: str, down: str = "", up: str = "") -> tuple[float, float]:
-    x = (1.0 if state.is_down(right) else 0.0) - (1.0 if state.is_down(left) else 0.0)
-    y = (1.0 if up and state.is_down(up) else 0.0) - (1.0 if down and state.is_down(down) else 0.0)
-    return x, y
-
-
-def _field(listeners: Sequence[Any], name: str, dtype: Any) -> np.ndarray:
-    """One field of every listener, as an array (a C-level map over the listeners: bounded by them)."""
-    return np.fromiter(map(attrgetter(name), listeners), dtype=dtype, count=len(listeners))
-
-
-def _per_listener(listeners: Sequence[Any], names: tuple[str, ...], value: Any, dtype: Any) -> np.ndarray:
-    """``value(*settings)`` for every listener, where settings are its ``names`` fields (action names).
-
-    Worked out once per distinct setting, so the input is asked a handful
-    of times however many listeners share it.
-    """
-    memo: dict[tuple[Any, ...], Any] = {}
-
-    def of(settings: tuple[Any, ...]) -> Any:
-        found = memo.get(settings, memo)
-        if found is memo:
-            found = memo[settings] = value(*settings)
-        return found
-
-    settings = zip(*(map(attrgetter(name), listeners) for name in names), strict=True)
-    return np.fromiter(map(of, settings), dtype=dtype, count=len(listeners))
-
-
-def _rows(rows: Any) -> np.ndarray:
-    return np.asarray(rows, dtype=np.intp).reshape(-1)
 
 
 @component
@@ -260,7 +233,8 @@ class Scooter:
 
 
 #: configuration name -> listener component type
-LISTENER_TYPES: dict[str, type] = {"hopper": Hopper, "arrow": Arrow, "scooter": Scooter}
+LISTENER_TYPES: dict[str, type] = {"hopper": Hopper, "arrow": Arrow, "scooter": Scooter, "car": Car,
+                                   "spaceship": Spaceship, "cursor": Cursor}
 
 _RUNNING_STATE = {"hop_held", "last_hop", "thrust_left", "hops", "forced_left", "chain"}
 
@@ -348,7 +322,9 @@ class ListenerSystem(System):
                     if hopper.ground is None:
                         hopper.ground = float(world.border.ymin)  # a hopper stands on the border's bottom
             bulk = getattr(listener_type, "listen_many", None)
-            if bulk is not None:
+            if listener_type is Cursor:  # the cursor is clamped into the world's border
+                Cursor.listen_many(comps, state, cols, rows, dt, now, border=world.border)
+            elif bulk is not None:
                 bulk(comps, state, cols, rows, dt, now)
             else:
                 for listener, row in zip(comps, rows.tolist(), strict=True):  # a game's own per-row listener

@@ -1,4 +1,4 @@
-"""Input sources: where a step's actions come from (glfw keyboard, glfw gamepad, a script, several at once).
+"""Input sources: where a step's actions come from (glfw keyboard, mouse and gamepad, a script, several at once).
 
 A source is asked once per fixed step, by the InputSystem, for an
 :class:`~popecs.input.state.InputSample` (``source.sample(world)``). The
@@ -14,8 +14,9 @@ from typing import Any
 from collections.abc import Callable, Iterable, Sequence
 
 from popecs.input.bindings import Bindings
-from popecs.input.keys import GAMEPAD_AXES, GAMEPAD_BUTTONS
-from popecs.input.state import InputSample
+from popecs.input.bindings import MOUSE_ACTIONS
+from popecs.input.keys import GAMEPAD_AXES, GAMEPAD_BUTTONS, MOUSE_BUTTONS
+from popecs.input.state import InputSample, mouse_axes
 
 _GLFW_PRESS = 1  # glfw.PRESS
 
@@ -30,6 +31,14 @@ class InputSource:
     def actions(self, world: Any) -> Iterable[str]:  # pragma: no cover - interface
         """The action names down this step."""
         raise NotImplementedError
+
+    def peek(self, world: Any) -> InputSample:
+        """What :meth:`sample` would report now, without using up latched taps or wheel clicks.
+
+        The frame loop's command watcher peeks, so only the fixed step's own
+        sample takes a short click or tap (the default is :meth:`sample`).
+        """
+        return self.sample(world)
 
 
 class GlfwKeyboard(InputSource):
@@ -90,11 +99,127 @@ class GlfwKeyboard(InputSource):
 
     def actions(self, world: Any) -> frozenset[str]:
         """The actions whose keys are down now or were tapped since the last sample."""
+        found = self._down()
+        self._taps.clear()
+        return found
+
+    def peek(self, world: Any) -> InputSample:
+        """The actions down now or tapped since the last sample, keeping the taps for the next sample."""
+        return InputSample.of(self._down())
+
+    def _down(self) -> frozenset[str]:
         get_key, handle = self._get_key, self.handle
         down = {code for code in self._codes if get_key(handle, code) == _GLFW_PRESS}
         down |= self._taps
-        self._taps.clear()
         return frozenset(a for code in down for a in self._codes[code])
+
+
+class GlfwMouse(InputSource):
+    """The mouse of a glfw window: the cursor's world position, its buttons and its wheel.
+
+    Each sample reports, while a button is held (or was clicked since the
+    last sample: clicks are latched like key taps), the action of its name
+    (``mouse_left``, ``mouse_right``, ``mouse_middle``) plus the actions the
+    bindings give it (``fire = ["SPACE", "mouse_left"]``). The axes are
+    ``mouse_x`` / ``mouse_y``, the cursor's world position, converted from
+    window pixels with ``camera`` (a :class:`popecs.camera.Camera`; the
+    window loop attaches its camera, see :func:`attach_camera`) at sampling
+    time, so a recording replays the same at any window size; ``mouse_in``
+    (1.0 while the cursor is over the window; no position without a
+    camera); and ``mouse_wheel``, the wheel clicks since the last sample
+    (+ is up).
+
+    ``window`` is a :class:`popecs.render.context.GlfwWindow` (its
+    ``mouse_button_callback`` and ``scroll_callback`` are chained) or a raw
+    glfw handle. Tests replace glfw with ``get_cursor_pos(handle) -> (x, y)``,
+    ``get_button(handle, code) -> int`` and ``window_size(handle) -> (w, h)``
+    and feed events through :meth:`on_button` / :meth:`on_scroll`. With
+    ``callbacks=False`` no event is listened to: the buttons are polled (a
+    click between two samples may be missed) and the wheel reads 0.
+    """
+
+    def __init__(self, window: Any, bindings: Bindings | None = None, *, camera: Any = None,
+                 get_cursor_pos: Callable[[Any], tuple[float, float]] | None = None,
+                 get_button: Callable[[Any, int], int] | None = None,
+                 window_size: Callable[[Any], tuple[int, int]] | None = None, callbacks: bool = True) -> None:
+        self.surface = window
+        self.handle = getattr(window, "window", window)
+        self.bindings = bindings or Bindings.default()
+        self.camera = camera
+        self._codes = {code: (MOUSE_ACTIONS[code], *self.bindings.mouse_codes().get(code, ()))
+                       for code in MOUSE_BUTTONS.values()}
+        fakes = (get_cursor_pos, get_button, window_size)
+        if None in fakes:
+            import glfw
+            get_cursor_pos = get_cursor_pos or glfw.get_cursor_pos
+            get_button = get_button or glfw.get_mouse_button
+            window_size = window_size or glfw.get_window_size
+        self._get_cursor_pos: Callable[[Any], tuple[float, float]] = get_cursor_pos  # type: ignore[assignment]
+        self._get_button: Callable[[Any, int], int] = get_button  # type: ignore[assignment]
+        self._window_size: Callable[[Any], tuple[int, int]] = window_size  # type: ignore[assignment]
+        self._clicks: set[int] = set()
+        self._wheel = 0.0
+        if callbacks:
+            self._install_callbacks(real_glfw=all(f is None for f in fakes))
+
+    def _install_callbacks(self, *, real_glfw: bool) -> None:
+        surface = self.surface
+        if hasattr(surface, "mouse_button_callback") and hasattr(surface, "scroll_callback"):
+            button_before, scroll_before = surface.mouse_button_callback, surface.scroll_callback
+
+            def on_button(button: int, action: int, mods: int) -> None:
+                self.on_button(button, action)
+                if button_before is not None:
+                    button_before(button, action, mods)
+
+            def on_scroll(dx: float, dy: float) -> None:
+                self.on_scroll(dx, dy)
+                if scroll_before is not None:
+                    scroll_before(dx, dy)
+            surface.mouse_button_callback, surface.scroll_callback = on_button, on_scroll
+        elif real_glfw:
+            import glfw
+            glfw.set_mouse_button_callback(self.handle, lambda w, button, action, mods: self.on_button(button, action))
+            glfw.set_scroll_callback(self.handle, lambda w, dx, dy: self.on_scroll(dx, dy))
+
+    def on_button(self, button: int, action: int) -> None:
+        """A mouse button event (glfw codes): a press is latched until the next sample."""
+        if action == _GLFW_PRESS and button in self._codes:
+            self._clicks.add(button)
+
+    def on_scroll(self, dx: float, dy: float) -> None:
+        """A scroll event: ``dy`` wheel clicks (+ up) are added up until the next sample."""
+        if math.isfinite(dy):
+            self._wheel += float(dy)
+
+    def position(self) -> tuple[float, float] | None:
+        """The cursor's world position now, or None when it is off the window (or no camera is attached)."""
+        x, y = (float(c) for c in self._get_cursor_pos(self.handle))
+        w, h = (int(c) for c in self._window_size(self.handle))
+        if self.camera is None or not (0.0 <= x < w and 0.0 <= y < h):
+            return None
+        vw, vh = self.camera.viewport  # framebuffer pixels (HiDPI: more than the window's)
+        world = self.camera.screen_to_world((x * vw / w, y * vh / h))
+        return float(world[0]), float(world[1])
+
+    def _read(self, consume: bool) -> InputSample:
+        get_button, handle = self._get_button, self.handle
+        down = {code for code in self._codes if get_button(handle, code) == _GLFW_PRESS} | self._clicks
+        wheel = self._wheel
+        if consume:
+            self._clicks.clear()
+            self._wheel = 0.0
+        where = self.position()
+        axes = mouse_axes(where[0], where[1], wheel) if where is not None else mouse_axes(wheel=wheel)
+        return InputSample.of((a for code in down for a in self._codes[code]), axes)
+
+    def sample(self, world: Any) -> InputSample:
+        """The buttons held or clicked, the cursor's world position and the wheel clicks since the last sample."""
+        return self._read(consume=True)
+
+    def peek(self, world: Any) -> InputSample:
+        """As :meth:`sample`, but the clicks and wheel clicks stay for the next sample."""
+        return self._read(consume=False)
 
 
 class GlfwGamepad(InputSource):
@@ -229,10 +354,17 @@ class CombinedSource(InputSource):
 
     def sample(self, world: Any) -> InputSample:
         """Every source's actions together, and for each axis the value of largest magnitude."""
+        return self._merge([source.sample(world) for source in self.sources])
+
+    def peek(self, world: Any) -> InputSample:
+        """As :meth:`sample`, from every source's :meth:`~InputSource.peek` (nothing latched is used up)."""
+        return self._merge([getattr(source, "peek", source.sample)(world) for source in self.sources])
+
+    @staticmethod
+    def _merge(samples: Iterable[InputSample]) -> InputSample:
         actions: set[str] = set()
         axes: dict[str, float] = {}
-        for source in self.sources:
-            s = source.sample(world)
+        for s in samples:
             actions |= s.actions
             for name, value in s.axes:
                 if abs(value) > abs(axes.get(name, 0.0)):
@@ -245,8 +377,37 @@ class CombinedSource(InputSource):
 
 
 def glfw_controls(window: Any, bindings: Bindings | None = None, *, joystick_id: int = 0,
-                  dead_zone: float = 0.25, latch_taps: bool = True) -> CombinedSource:
-    """The usual live controls: the window's keyboard plus gamepad ``joystick_id``, one set of bindings."""
+                  dead_zone: float = 0.25, latch_taps: bool = True, mouse: bool = True,
+                  camera: Any = None) -> CombinedSource:
+    """The usual live controls: the window's keyboard, its mouse and gamepad ``joystick_id``, one set of bindings.
+
+    The mouse reports world positions once a camera is attached (``camera``
+    here, or :func:`attach_camera` later, as the window loop does);
+    ``latch_taps`` also latches its clicks and counts its wheel.
+    """
     bindings = bindings or Bindings.default()
-    return CombinedSource(GlfwKeyboard(window, bindings, latch_taps=latch_taps),
-                          GlfwGamepad(joystick_id, bindings, dead_zone=dead_zone))
+    sources: list[InputSource] = [GlfwKeyboard(window, bindings, latch_taps=latch_taps),
+                                  GlfwGamepad(joystick_id, bindings, dead_zone=dead_zone)]
+    if mouse:
+        sources.append(GlfwMouse(window, bindings, camera=camera, callbacks=latch_taps))
+    return CombinedSource(*sources)
+
+
+def attach_camera(source: Any, camera: Any) -> int:
+    """Give every :class:`GlfwMouse` inside ``source`` the camera that converts its pixels; returns how many.
+
+    Looks through combined sources (``.sources``) and wrappers such as a
+    :class:`~popecs.input.recording.Recorder` (``.source``).
+    """
+    found, todo, seen = 0, [source], set()
+    while todo:  # bounded by the sources (a handful of wrappers)
+        s = todo.pop()
+        if s is None or id(s) in seen:
+            continue
+        seen.add(id(s))
+        if isinstance(s, GlfwMouse):
+            s.camera = camera
+            found += 1
+        todo.extend(getattr(s, "sources", ()))
+        todo.append(getattr(s, "source", None))
+    return found

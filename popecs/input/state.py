@@ -18,6 +18,23 @@ from collections.abc import Iterable, Mapping
 #: the key of the input state in ``world.resources``
 RESOURCE = "input"
 
+#: the axes the mouse reports: the cursor's world position, 1.0 while it is over the window, wheel clicks this
+#: step (+ is up). The position is in world units (converted with the camera when sampled), so a recording
+#: replays the same whatever the window's size.
+MOUSE_X, MOUSE_Y, MOUSE_IN, MOUSE_WHEEL = "mouse_x", "mouse_y", "mouse_in", "mouse_wheel"
+
+
+def mouse_axes(x: float | None = None, y: float | None = None, wheel: float = 0.0) -> dict[str, float]:
+    """The axes of a mouse at world ``(x, y)`` (None: not over the window) with ``wheel`` clicks this step.
+
+    For scripts and tests: ``InputSample.of({"mouse_left"}, mouse_axes(3.0, 2.0))``
+    is the left button held with the cursor at (3, 2).
+    """
+    axes = {MOUSE_WHEEL: float(wheel)}
+    if x is not None and y is not None:
+        axes.update({MOUSE_X: float(x), MOUSE_Y: float(y), MOUSE_IN: 1.0})
+    return axes
+
 
 @dataclass(frozen=True)
 class InputSample:
@@ -46,7 +63,9 @@ class InputState:
     ``from popecs.input import InputState``; in a rule or a System,
     ``InputState.of(world)`` is this step's input: ``is_down("left")``,
     ``pressed("dash")`` (went down this step), ``released(...)``,
-    ``held_for(...)``. Action names are popecs' (``left``, ``right``, ``up``,
+    ``held_for(...)``; ``mouse`` is the cursor's world position (or None)
+    and its buttons are the actions ``mouse_left``, ``mouse_right``,
+    ``mouse_middle``. Action names are popecs' (``left``, ``right``, ``up``,
     ``down``, ``hop``, ``fire``, ``pause``, ``restart``, ...) plus a game's own
     (``[input] actions = ["dash"]``).
 
@@ -132,6 +151,22 @@ class InputState:
     def axis(self, name: str) -> float:
         """An analog axis value (0 when the source reports none)."""
         return float(self.data["axes"].get(name, 0.0))
+
+    @property
+    def mouse(self) -> tuple[float, float] | None:
+        """The cursor's world position (axes ``mouse_x``, ``mouse_y``), or None when it is not over the window.
+
+        Mouse buttons are actions (``is_down("mouse_left")``,
+        ``pressed("mouse_right")``); the wheel is :attr:`wheel`.
+        """
+        if not self.axis(MOUSE_IN):
+            return None
+        return self.axis(MOUSE_X), self.axis(MOUSE_Y)
+
+    @property
+    def wheel(self) -> float:
+        """Mouse wheel clicks at the latest sample (+ is up, away from the user; axis ``mouse_wheel``)."""
+        return self.axis(MOUSE_WHEEL)
 
     def __repr__(self) -> str:
         return f"InputState(t={self.time:g}, down={sorted(self.data['down'])}, pressed={self.data['pressed']})"

@@ -252,9 +252,12 @@ def run_window(game: ConfiguredGame, surface: GlfwWindow, options: RunOptions, k
     frames last the real time they were shown.
     """
     from popecs.input.commands import CommandWatcher
+    from popecs.input.sources import attach_camera
     from popecs.render.capture import screenshot
 
     renderer = make_renderer(game, surface)
+    attach_camera(keyboard, renderer.camera)  # the mouse turns window pixels into world positions with it
+    attach_camera(getattr(getattr(game, "input", None), "source", None), renderer.camera)
     recorder = _recorder(options) if options.record else None
     shots = Path.cwd()
     handlers = {

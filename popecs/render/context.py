@@ -172,7 +172,9 @@ KeyCallback = Callable[[int, int, int, int], None]
 class GlfwWindow(Surface):
     """A glfw window with an OpenGL 3.3 core context, drawn into like any Surface.
 
-    ``key_callback(key, scancode, action, mods)`` receives glfw key events;
+    ``key_callback(key, scancode, action, mods)`` receives glfw key events,
+    ``mouse_button_callback(button, action, mods)`` mouse buttons and
+    ``scroll_callback(dx, dy)`` the wheel (see :class:`popecs.input.GlfwMouse`);
     :meth:`toggle_fullscreen` switches between windowed and the primary
     monitor's video mode. Call :meth:`poll` and :meth:`swap` once a frame.
     """
@@ -216,8 +218,12 @@ class GlfwWindow(Surface):
             raise
         self.fbo = self.ctx.detect_framebuffer()
         self.key_callback: KeyCallback | None = None
+        self.mouse_button_callback: Callable[[int, int, int], None] | None = None
+        self.scroll_callback: Callable[[float, float], None] | None = None
         self._windowed_geometry = (0, 0, int(width), int(height))
         glfw.set_key_callback(self.window, self._on_key)
+        glfw.set_mouse_button_callback(self.window, self._on_mouse_button)
+        glfw.set_scroll_callback(self.window, self._on_scroll)
 
     # -- per frame -----------------------------------------------------------
     @property
@@ -251,6 +257,14 @@ class GlfwWindow(Surface):
     def _on_key(self, window: Any, key: int, scancode: int, action: int, mods: int) -> None:
         if self.key_callback is not None:
             self.key_callback(key, scancode, action, mods)
+
+    def _on_mouse_button(self, window: Any, button: int, action: int, mods: int) -> None:
+        if self.mouse_button_callback is not None:
+            self.mouse_button_callback(button, action, mods)
+
+    def _on_scroll(self, window: Any, dx: float, dy: float) -> None:
+        if self.scroll_callback is not None:
+            self.scroll_callback(float(dx), float(dy))
 
     @property
     def fullscreen(self) -> bool:

@@ -264,7 +264,7 @@ def test_listener_lookups_are_cached_between_index_changes(monkeypatch):
         assert calls == []
         game.world.spawn(Hopper(), body=dict(position=(5.0, 0.5)))
         game.run_steps(1)
-        assert len(calls) == 3  # one build per listener kind after the change
+        assert len(calls) == len(kinds)  # one build per listener kind after the change
         assert len(game.get_system(ListenerSystem).listeners(Hopper)[0]) == 31
     finally:
         game.world.close()

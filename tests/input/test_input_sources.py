@@ -218,10 +218,10 @@ def test_command_watcher_sees_presses_once():
     assert hits == ["pause", "pause"]
 
 
-def test_glfw_controls_combines_keyboard_and_gamepad():
+def test_glfw_controls_combines_keyboard_gamepad_and_mouse():
     from popecs.input import glfw_controls
     src = glfw_controls(WINDOW, latch_taps=False)
-    assert [type(s).__name__ for s in src.sources] == ["GlfwKeyboard", "GlfwGamepad"]
+    assert [type(s).__name__ for s in src.sources] == ["GlfwKeyboard", "GlfwGamepad", "GlfwMouse"]
 
 
 def test_every_command_press_counts_even_several_in_one_slow_frame():
