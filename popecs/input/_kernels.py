@@ -170,14 +170,14 @@ def car_step(settings: np.ndarray, inputs: np.ndarray, rows: np.ndarray, vel: np
         if throttle > 0.0:
             if forward < -_EPS:  # moving backward: up brakes first
                 a = s[CAR_BRAKE] * throttle
-                if -forward <= a * dt:
+                if -forward <= a * dt + _EPS:  # within a step (and rounding) of a stop
                     forward, a = 0.0, 0.0
             else:
                 a = s[CAR_ACCEL] * throttle
         elif throttle < 0.0:
             if forward > _EPS:  # moving forward: down brakes to a stop ...
                 a = s[CAR_BRAKE] * throttle
-                if forward <= -a * dt:
+                if forward <= -a * dt + _EPS:
                     forward, a = 0.0, 0.0
             else:  # ... and, held on once stopped, reverses
                 a = s[CAR_REVERSE] * throttle
