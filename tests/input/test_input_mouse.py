@@ -37,8 +37,8 @@ class FakeMouse:
                          window_size=lambda w: self.size)
 
 
-def camera(size=(400, 200)):
-    return Camera((0.0, 0.0, 40.0, 20.0), viewport=size, zoom=1.0)
+def camera(size=(400, 200), world=(0.0, 0.0, 40.0, 20.0)):
+    return Camera(world, viewport=size, zoom=1.0)
 
 
 # -- InputState.mouse -----------------------------------------------------------------------------------
@@ -228,10 +228,11 @@ def test_a_mouse_recording_replays_to_the_same_digest(tmp_path):
 
 def test_a_live_mouse_recording_replays_the_same_whatever_the_window_size(tmp_path):
     """The recording holds world positions: the camera converted them when they were sampled."""
-    mouse, cam = FakeMouse(), camera()
+    mouse, cam = FakeMouse(), camera(world=(-10.0, -10.0, 10.0, 10.0))  # over the cursor game's world
     src = mouse.source(Bindings.from_config({"fire": ["mouse_left"]}), camera=cam)
     record = Recorder(src, game="mousey", dt=DT, seed=2)
     game, body = cursor_game(record)
+    trace = set()
     try:
         for step in range(120):
             mouse.pos = (200.0 + 100.0 * math.sin(step * 0.1), 100.0 + 50.0 * math.cos(step * 0.07))
@@ -240,11 +241,13 @@ def test_a_live_mouse_recording_replays_the_same_whatever_the_window_size(tmp_pa
                 mouse.size, cam.viewport = (800, 400), (800, 400)
             game.step()
             assert InputState.of(game.world).is_down("fire") == (step % 30 < 10)
+            trace.add(tuple(body.position))
+        assert len(trace) > 60  # the critter followed the moving mouse
         digest = state_digest(game.world)
         text = record.dumps()
     finally:
         game.world.close()
-    game, body = cursor_game(ReplaySource.loads(text, game="mousey", dt=DT, seed=2))
+    game, _ = cursor_game(ReplaySource.loads(text, game="mousey", dt=DT, seed=2))
     try:
         game.run_steps(120)
         assert state_digest(game.world) == digest

@@ -86,7 +86,8 @@ class MouseScript:
             # the state the listeners read this step is the previous sample's: compare with the state itself
             state = InputState.of(world).mouse
             # (a critter nearer than min_move = 0.1 to the cursor stays still: Pop ignores such small moves)
-            if where == pytest.approx(expected, abs=1e-9) and state is not None and body == pytest.approx(state, abs=0.1):
+            there = state is not None and body == pytest.approx(state, abs=0.1)
+            if where == pytest.approx(expected, abs=1e-9) and there:
                 self.seen["position"], self.seen["expected"], self.seen["pointer"] = where, expected, body
                 xdotool("click", "1")
                 self.stage = "clicked"
@@ -106,8 +107,9 @@ class MouseScript:
             self.seen["left"] = True
             self._finish()
         if not self.done and self.steps >= MAX_STEPS:
+            pointer = tuple(world.body(self.pointer).position)
             self.stalled = (f"the mouse script stalled at stage {self.stage!r} after {self.steps} steps ({self.seen}; "
-                            f"last sample {s}, pixel {self.pixel}, pointer at {tuple(world.body(self.pointer).position)})")
+                            f"last sample {s}, pixel {self.pixel}, pointer at {pointer})")
             self._finish()
         return s
 

@@ -213,11 +213,11 @@ def test_the_gamepad_stick_turns_and_thrusts_a_spaceship_by_its_lean():
 def test_the_gamepad_stick_drives_a_car_through_the_gamepad_source():
     from popecs.input import GlfwGamepad
 
-    class Pad:
-        buttons = [0] * 15
-        axes = [0.625, -1.0, 0.0, 0.0, -1.0, -1.0]   # right a little, pushed fully up (+y is down on a pad)
+    from types import SimpleNamespace
 
-    pad = GlfwGamepad(0, get_state=lambda jid: Pad())
+    # right a little, pushed fully up (+y is down on a pad)
+    state = SimpleNamespace(buttons=[0] * 15, axes=[0.625, -1.0, 0.0, 0.0, -1.0, -1.0])
+    pad = GlfwGamepad(0, get_state=lambda jid: state)
     game, car = make(Car(acceleration=10.0), pad)
     try:
         game.run_steps(24)
