@@ -131,12 +131,14 @@ def turn_angle(turn: float, hold: float, analog: float, rate0: float, rate: floa
 
 
 @kernel
-def spaceship_step(settings: np.ndarray, inputs: np.ndarray, rows: np.ndarray, acc: np.ndarray,
+def spaceship_step(settings: np.ndarray, inputs: np.ndarray, group: np.ndarray, rows: np.ndarray, acc: np.ndarray,
                    heading: np.ndarray, dt: float) -> None:
-    """One step of every spaceship: turn the heading only (momentum is kept), thrust along it fore or aft."""
+    """One step of every spaceship: turn the heading only (momentum is kept), thrust along it fore or aft.
+
+    Ship ``k`` reads the steering inputs ``inputs[group[k]]`` (one row per distinct set of actions)."""
     for k in range(len(rows)):
         row = rows[k]
-        s, u = settings[k], inputs[k]
+        s, u = settings[k], inputs[group[k]]
         h = heading[row] + turn_angle(u[TURN], u[HOLD], u[ANALOG], s[SHIP_RATE0], s[SHIP_RATE], s[SHIP_RAMP], dt)
         heading[row] = h
         throttle = u[THROTTLE]
@@ -146,13 +148,13 @@ def spaceship_step(settings: np.ndarray, inputs: np.ndarray, rows: np.ndarray, a
 
 
 @kernel
-def car_step(settings: np.ndarray, inputs: np.ndarray, rows: np.ndarray, vel: np.ndarray, acc: np.ndarray,
-             heading: np.ndarray, dt: float) -> None:
+def car_step(settings: np.ndarray, inputs: np.ndarray, group: np.ndarray, rows: np.ndarray, vel: np.ndarray,
+             acc: np.ndarray, heading: np.ndarray, dt: float) -> None:
     """One step of every car: the heading follows the motion, steer, the velocity turns with the heading,
-    then accelerate, brake to a stop, or reverse (see ``Car``)."""
+    then accelerate, brake to a stop, or reverse (see ``Car``; car ``k`` reads ``inputs[group[k]]``)."""
     for k in range(len(rows)):
         row = rows[k]
-        s, u = settings[k], inputs[k]
+        s, u = settings[k], inputs[group[k]]
         vx, vy = vel[row, 0], vel[row, 1]
         speed = math.hypot(vx, vy)
         h = heading[row]
@@ -185,3 +187,39 @@ def car_step(settings: np.ndarray, inputs: np.ndarray, rows: np.ndarray, vel: np
         vel[row, 1] = forward * hy
         acc[row, 0] = a * hx
         acc[row, 1] = a * hy
+
+
+#: columns of the cursor settings array
+CUR_CLAMP, CUR_MAX_SPEED, CUR_MIN_MOVE, CUR_FACE = range(4)
+
+
+@kernel
+def cursor_step(settings: np.ndarray, mx: float, my: float, bounds: np.ndarray, rows: np.ndarray,
+                pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, radius: np.ndarray, max_speed: np.ndarray,
+                heading: np.ndarray, dt: float) -> None:
+    """One step of every cursor listener toward the mouse at (mx, my) (see ``Cursor``; ``bounds`` is the
+    border's xmin, xmax, ymin, ymax, NaN for none)."""
+    for k in range(len(rows)):
+        row = rows[k]
+        s = settings[k]
+        acc[row, 0] = 0.0
+        acc[row, 1] = 0.0
+        tx, ty = mx, my
+        if s[CUR_CLAMP] != 0 and not math.isnan(bounds[0]):
+            r = radius[row]
+            lo_x, lo_y = bounds[0] + r, bounds[2] + r
+            tx = min(max(tx, lo_x), max(lo_x, bounds[1] - r))  # a body wider than the world sits at its low edge
+            ty = min(max(ty, lo_y), max(lo_y, bounds[3] - r))
+        dx, dy = tx - pos[row, 0], ty - pos[row, 1]
+        dist = math.hypot(dx, dy)
+        cap = s[CUR_MAX_SPEED]
+        if dist > 0 and dist >= s[CUR_MIN_MOVE]:
+            speed = dist / dt
+            scale = (cap / speed if speed > cap else 1.0) / dt
+            vel[row, 0], vel[row, 1] = dx * scale, dy * scale
+            if s[CUR_FACE] != 0:
+                heading[row] = math.atan2(dy, dx)
+        else:
+            vel[row, 0], vel[row, 1] = 0.0, 0.0
+        if max_speed[row] < cap:
+            max_speed[row] = cap

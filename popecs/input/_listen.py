@@ -43,28 +43,6 @@ def _rows(rows: Any) -> np.ndarray:
     return np.asarray(rows, dtype=np.intp).reshape(-1)
 
 
-def _per_listener_rows(listeners: Sequence[Any], names: tuple[str, ...],
-                       value: Callable[..., Sequence[float]], width: int) -> np.ndarray:
-    """An (n, width) float array whose row k is ``value(*settings)`` of listener k (see :func:`_per_listener`).
-
-    ``value`` runs once per distinct setting (the input is read a handful of
-    times however many listeners share those actions).
-    """
-    table: list[tuple[float, ...]] = []
-    memo: dict[tuple[Any, ...], int] = {}
-
-    def of(settings: tuple[Any, ...]) -> int:
-        index = memo.get(settings)
-        if index is None:
-            index = memo[settings] = len(table)
-            table.append(tuple(float(x) for x in value(*settings)))
-        return index
-
-    settings = zip(*(map(attrgetter(name), listeners) for name in names), strict=True)
-    index = np.fromiter(map(of, settings), dtype=np.intp, count=len(listeners))
-    return np.asarray(table, dtype=np.float64).reshape(-1, width)[index]
-
-
 def _steering(state: InputState, left: str, right: str, up: str, down: str,
               stick: bool) -> tuple[float, float, float, float]:
     """(turn, hold, throttle, analog) from the keys (and the gamepad stick when ``stick``).
@@ -88,3 +66,62 @@ def _steering(state: InputState, left: str, right: str, up: str, down: str,
         if sy:
             throttle = max(-1.0, min(1.0, sy))
     return turn, hold, throttle, analog
+
+
+#: bumped whenever a field of a :class:`Tunable` listener is assigned (construction included)
+_VERSION = [0]
+#: below this many listeners the settings are gathered afresh (cheap), which keeps the cache for the bulk call
+_CACHE_MIN = 8
+_CACHE: dict[type, tuple[Sequence[Any], int, int, Any]] = {}
+
+
+class Tunable:
+    """Base of listener components whose settings ``listen_many`` keeps as arrays between steps.
+
+    Assigning any field (``ship.thrust = 20``) marks every such cache stale,
+    so the next step gathers the settings again; steps in between gather
+    nothing per entity.
+    """
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        object.__setattr__(self, name, value)
+        _VERSION[0] += 1
+
+
+def cached_settings(kind: type, listeners: Sequence[Any], build: Callable[[Sequence[Any]], Any]) -> Any:
+    """``build(listeners)``, kept until another list of listeners comes (the ListenerSystem makes a new one
+    when entities or components come or go), its length changes, or a setting is assigned.
+
+    One entry per listener kind. A caller of ``listen_many`` that replaces a
+    listener inside its own list passes a new list (the ListenerSystem does).
+    """
+    if len(listeners) < _CACHE_MIN:
+        return build(listeners)
+    entry = _CACHE.get(kind)
+    if entry is not None and entry[0] is listeners and entry[1] == len(listeners) and entry[2] == _VERSION[0]:
+        return entry[3]
+    value = build(listeners)
+    _CACHE[kind] = (listeners, len(listeners), _VERSION[0], value)
+    return value
+
+
+def _groups(listeners: Sequence[Any], names: tuple[str, ...]) -> tuple[list[tuple[Any, ...]], np.ndarray]:
+    """The distinct ``names`` settings of the listeners and, per listener, the index of its own."""
+    keys: list[tuple[Any, ...]] = []
+    memo: dict[tuple[Any, ...], int] = {}
+
+    def of(settings: tuple[Any, ...]) -> int:
+        index = memo.get(settings)
+        if index is None:
+            index = memo[settings] = len(keys)
+            keys.append(settings)
+        return index
+
+    settings = zip(*(map(attrgetter(name), listeners) for name in names), strict=True)
+    return keys, np.fromiter(map(of, settings), dtype=np.intp, count=len(listeners))
+
+
+def _group_table(keys: Sequence[tuple[Any, ...]], value: Callable[..., Sequence[float]], width: int) -> np.ndarray:
+    """A (groups, width) array: ``value(*key)`` of each distinct setting (``value`` runs once per group)."""
+    table = np.array([tuple(float(x) for x in value(*key)) for key in keys], dtype=np.float64)  # per group
+    return table.reshape(-1, width)

@@ -13,13 +13,21 @@ import numpy as np
 
 from popecs.ecs import validate as v
 from popecs.ecs.components import component
-from popecs.input._listen import _field, _rows
+from popecs.input import _kernels
+from popecs.input._listen import Tunable, _rows, cached_settings
 from popecs.input.state import InputState
+
+
+def _settings(cursors: Sequence[Cursor]) -> np.ndarray:
+    """clamp, max_speed, min_move and face of every cursor listener, one row each (gathered once, see
+    cached_settings)."""
+    return np.array([(c.clamp, c.max_speed, c.min_move, c.face) for c in cursors],
+                    dtype=np.float64)  # one pass over the cursors when they change
 
 
 @component
 @dataclass
-class Cursor:
+class Cursor(Tunable):
     """Pop's cListenerCursor: each step the velocity is (cursor - position) / dt, so the body is there next step.
 
     As in Pop the own acceleration is cleared, the target is the cursor
@@ -50,7 +58,7 @@ class Cursor:
     @staticmethod
     def listen_many(cursors: Sequence[Cursor], state: InputState, cols: Any, rows: Any, dt: float, now: float,
                     border: Any = None) -> None:
-        """Move the bodies at ``rows`` toward the cursor, ``cursors[k]`` driving ``rows[k]`` (whole columns at once).
+        """Move the bodies at ``rows`` toward the cursor, ``cursors[k]`` driving ``rows[k]``, in one compiled loop.
 
         ``border`` (the world's; the ListenerSystem passes it) is what
         ``clamp`` keeps the target inside.
@@ -58,30 +66,13 @@ class Cursor:
         rows = _rows(rows)
         if not len(rows):
             return
-        cols.acc[rows] = 0.0
         where = state.mouse
         if where is None or dt <= 0:
+            cols.acc[rows] = 0.0
             cols.vel[rows] = 0.0
             return
-        n = len(rows)
-        target = np.empty((n, 2))
-        target[:, 0], target[:, 1] = where
-        clamp = _field(cursors, "clamp", bool)
-        if border is not None and clamp.any():
-            r = cols.radius[rows]
-            for axis, lo, hi in ((0, border.xmin, border.xmax), (1, border.ymin, border.ymax)):
-                low = lo + r
-                high = np.maximum(low, hi - r)  # a body wider than the world sits at its low edge
-                target[:, axis] = np.where(clamp, np.clip(target[:, axis], low, high), target[:, axis])
-        delta = target - cols.pos[rows]
-        dist = np.hypot(delta[:, 0], delta[:, 1])
-        cap = _field(cursors, "max_speed", float)
-        moving = dist >= _field(cursors, "min_move", float)
-        moving &= dist > 0
-        speed = np.where(moving, dist / dt, 0.0)
-        scale = np.where(speed > cap, cap / np.where(speed > 0, speed, 1.0), 1.0) / dt
-        cols.vel[rows] = delta * np.where(moving, scale, 0.0)[:, None]
-        cols.max_speed[rows] = np.maximum(cols.max_speed[rows], cap)
-        faces = moving & _field(cursors, "face", bool)
-        if faces.any():
-            cols.heading[rows[faces]] = np.arctan2(delta[faces, 1], delta[faces, 0])
+        bounds = (np.array([border.xmin, border.xmax, border.ymin, border.ymax], dtype=np.float64)
+                  if border is not None else np.full(4, np.nan))
+        settings = cached_settings(Cursor, cursors, _settings)
+        _kernels.cursor_step(settings, float(where[0]), float(where[1]), bounds, rows, cols.pos, cols.vel, cols.acc,
+                             cols.radius, cols.max_speed, cols.heading, float(dt))

@@ -6,7 +6,9 @@ Both turn with Pop's key-hold schedule (listener.cpp): ``turn_rate_start``
 swings round. With ``stick`` the gamepad's left stick (axes ``move_x``,
 ``move_y``) drives them too: its lean turns at up to ``turn_rate`` and
 throttles, in place of the keys while it is pushed. Each kind runs over
-all of its bodies in one compiled loop (:mod:`popecs.input._kernels`).
+all of its bodies in one compiled loop (:mod:`popecs.input._kernels`); the
+settings are gathered into arrays only when listeners come or go or a
+setting is assigned, so a step costs no per-entity Python work.
 """
 from __future__ import annotations
 
@@ -20,7 +22,7 @@ import numpy as np
 from popecs.ecs import validate as v
 from popecs.ecs.components import component
 from popecs.input import _kernels
-from popecs.input._listen import _per_listener_rows, _rows, _steering
+from popecs.input._listen import Tunable, _group_table, _groups, _rows, _steering, cached_settings
 from popecs.input.state import InputState
 
 #: Pop's turn rates (rad/s): slow while a turn key has been held under the ramp time, then fast
@@ -40,15 +42,28 @@ def _check_actions(kind: str, listener: Any) -> None:
         raise v.ComponentValueError(f"{kind}.stick must be true or false, got {listener.stick!r}")
 
 
-def _inputs(listeners: Sequence[Any], state: InputState) -> np.ndarray:
-    """The (n, 4) steering inputs of the listeners (turn, hold, throttle, analog), once per distinct action set."""
-    return _per_listener_rows(listeners, _ACTION_FIELDS,
-                              lambda *names: _steering(state, *names), 4)
+def _inputs(groups: Any, state: InputState) -> np.ndarray:
+    """The steering inputs (turn, hold, throttle, analog) of each distinct set of actions, one row each."""
+    return _group_table(groups[0], lambda *names: _steering(state, *names), 4)
+
+
+def _ship_settings(ships: Sequence[Spaceship]) -> tuple[np.ndarray, Any]:
+    """The ships' settings, one row each, and their action groups (gathered once, see cached_settings)."""
+    settings = np.array([(s.thrust, s.reverse_thrust, s.turn_rate_start, s.turn_rate, s.ramp_time)
+                         for s in ships], dtype=np.float64)  # one pass over the ships when they change
+    return settings, _groups(ships, _ACTION_FIELDS)
+
+
+def _car_settings(cars: Sequence[Car]) -> tuple[np.ndarray, Any]:
+    """The cars' settings, one row each, and their action groups (gathered once, see cached_settings)."""
+    settings = np.array([(c.acceleration, c.brake, c.reverse_acceleration, c.turn_rate_start, c.turn_rate,
+                          c.ramp_time) for c in cars], dtype=np.float64)  # one pass over the cars when they change
+    return settings, _groups(cars, _ACTION_FIELDS)
 
 
 @component
 @dataclass
-class Spaceship:
+class Spaceship(Tunable):
     """Pop's cListenerSpaceship: up thrusts along the heading, down thrusts back, left/right turn.
 
     Turning changes the heading only, so the ship keeps its momentum (drift
@@ -85,14 +100,13 @@ class Spaceship:
         rows = _rows(rows)
         if not len(rows):
             return
-        settings = np.array([(s.thrust, s.reverse_thrust, s.turn_rate_start, s.turn_rate, s.ramp_time)
-                             for s in ships], dtype=np.float64)  # one row per ship (bounded by the ships)
-        _kernels.spaceship_step(settings, _inputs(ships, state), rows, cols.acc, cols.heading, float(dt))
+        settings, groups = cached_settings(Spaceship, ships, _ship_settings)
+        _kernels.spaceship_step(settings, _inputs(groups, state), groups[1], rows, cols.acc, cols.heading, float(dt))
 
 
 @component
 @dataclass
-class Car:
+class Car(Tunable):
     """Pop's cListenerCar: left/right steer, up accelerates, down brakes to a stop and then reverses.
 
     The heading follows the motion: each step it first turns to the
@@ -131,6 +145,6 @@ class Car:
         rows = _rows(rows)
         if not len(rows):
             return
-        settings = np.array([(c.acceleration, c.brake, c.reverse_acceleration, c.turn_rate_start, c.turn_rate,
-                              c.ramp_time) for c in cars], dtype=np.float64)  # bounded by the cars
-        _kernels.car_step(settings, _inputs(cars, state), rows, cols.vel, cols.acc, cols.heading, float(dt))
+        settings, groups = cached_settings(Car, cars, _car_settings)
+        _kernels.car_step(settings, _inputs(groups, state), groups[1], rows, cols.vel, cols.acc, cols.heading,
+                          float(dt))

@@ -329,3 +329,30 @@ def test_bulk_listen_many_equals_one_entity_listen_bit_for_bit():
     finally:
         bulk_world.close()
         one_world.close()
+
+
+def test_settings_are_gathered_once_until_listeners_change_or_a_setting_is_assigned(monkeypatch):
+    import popecs.input.vehicles as vehicles
+
+    world = World(seed=0, border=Border(-100.0, -100.0, 100.0, 100.0))
+    ships = [Spaceship(thrust=10.0) for _ in range(20)]
+    ids = [world.spawn(s, body=dict(position=(i, 0.0), max_speed=1000.0)) for i, s in enumerate(ships)]
+    game = Game(world, step=DT)
+    input_plugin(game, ScriptedInput.steps([(0, "up", 1000)]))
+    gathered = []
+    real = vehicles._ship_settings
+    monkeypatch.setattr(vehicles, "_ship_settings", lambda s: gathered.append(len(s)) or real(s))
+    try:
+        game.run_steps(10)
+        assert gathered == [20]                       # once, not once a step
+        ships[3].thrust = 0.0                         # a power-down at run time takes effect at once
+        v_before = world.body(ids[3]).velocity.x
+        game.run_steps(5)
+        assert gathered == [20, 20]
+        assert world.body(ids[3]).velocity.x == v_before
+        assert world.body(ids[4]).velocity.x == pytest.approx(10.0 * 15 * DT)
+        world.spawn(Spaceship(), body=dict(position=(50.0, 0.0)))  # a new ship: gathered again
+        game.run_steps(1)
+        assert gathered == [20, 20, 21]
+    finally:
+        world.close()
