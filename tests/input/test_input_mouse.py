@@ -336,3 +336,17 @@ def test_a_misspelt_mouse_button_in_the_bindings_is_a_config_error(tmp_path):
     with pytest.raises(ConfigError, match=r"input\.bindings\.fire.*unknown key 'mouse_rihgt' "
                                           r"\(did you mean 'MOUSE_RIGHT'\?\)"):
         load_config(path)
+
+
+def test_the_readme_text_s_toml_loads(tmp_path):
+    import re
+
+    from popecs.config.loader import load_config
+
+    text = (SNIPPET.parent / "controls.md").read_text()
+    body = re.search(r"```toml\n(.*?)```", text, re.S).group(1)
+    path = tmp_path / "world.toml"
+    path.write_text(BASE + body)
+    cfg = load_config(path)
+    assert cfg.key_bindings.keys["fire"] == ("SPACE", "MOUSE_LEFT")
+    assert {p["listener"]["type"] for p in cfg.prefabs.values()} == {"spaceship", "car", "cursor"}
