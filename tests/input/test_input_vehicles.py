@@ -10,7 +10,7 @@ import pytest
 from popecs.ecs import World
 from popecs.ecs.system import System
 from popecs.ecs.validate import ComponentValueError
-from popecs.input import Car, InputSample, ScriptedInput, Spaceship, input_plugin
+from popecs.input import Car, Cursor, InputSample, ScriptedInput, Spaceship, input_plugin
 from popecs.input.listeners import ListenerSystem, listener_from_config
 from popecs.input.state import InputState
 from popecs.loop.game import Game
@@ -274,8 +274,6 @@ class OneAtATime(System):
 
 
 def crowd_world(n=300):
-    from popecs.input import Cursor
-
     rng = np.random.default_rng(3)
     world = World(seed=1, border=Border(-30.0, -30.0, 30.0, 30.0))
     for i in range(n):
@@ -309,8 +307,6 @@ def scripted_inputs(world, step):
 
 def test_bulk_listen_many_equals_one_entity_listen_bit_for_bit():
     from popecs.ecs.persist import state_digest
-    from popecs.input import Cursor
-
     kinds = (Car, Spaceship, Cursor)
     bulk_world, one_world = crowd_world(), crowd_world()
     bulk = Game(bulk_world, step=DT)
@@ -354,5 +350,34 @@ def test_settings_are_gathered_once_until_listeners_change_or_a_setting_is_assig
         world.spawn(Spaceship(), body=dict(position=(50.0, 0.0)))  # a new ship: gathered again
         game.run_steps(1)
         assert gathered == [20, 20, 21]
+    finally:
+        world.close()
+
+
+def test_a_saved_game_with_cars_ships_and_cursors_resumes_to_the_same_digest():
+    from popecs.ecs import persist
+    from popecs.ecs.persist import state_digest
+
+    def game_of(world):
+        game = Game(world, step=DT)
+        input_plugin(game, ScriptedInput.autopilot(scripted_inputs), listener_types=(Car, Spaceship, Cursor))
+        return game
+
+    world = crowd_world(30)
+    game = game_of(world)
+    try:
+        game.run_steps(100)
+        saved = persist.dumps(world)
+        game.run_steps(100)
+        expected = state_digest(world)
+    finally:
+        world.close()
+    world = World(seed=1, border=Border(-30.0, -30.0, 30.0, 30.0))
+    try:
+        persist.loads(world, saved)
+        game = game_of(world)
+        assert [type(c) for c in (world.component(int(e), Car) for e in world.ids_with(Car))] == [Car] * 10
+        game.run_steps(100)
+        assert state_digest(world) == expected
     finally:
         world.close()
