@@ -199,8 +199,11 @@ class GlfwMouse(InputSource):
         if self.camera is None or not (0.0 <= x < w and 0.0 <= y < h):
             return None
         vw, vh = self.camera.viewport  # framebuffer pixels (HiDPI: more than the window's)
+        if vw <= 0 or vh <= 0:  # a minimised window draws nothing: nothing is under the cursor
+            return None
         world = self.camera.screen_to_world((x * vw / w, y * vh / h))
-        return float(world[0]), float(world[1])
+        wx, wy = float(world[0]), float(world[1])
+        return (wx, wy) if math.isfinite(wx) and math.isfinite(wy) else None
 
     def _read(self, consume: bool) -> InputSample:
         get_button, handle = self._get_button, self.handle
