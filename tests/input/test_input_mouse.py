@@ -74,6 +74,11 @@ def test_the_cursor_pixel_becomes_the_world_position_under_it():
     mouse.pos = (50.0, 50.0)
     assert "mouse_in" not in dict(mouse.source().sample(None).axes)
     assert attach_camera(CombinedSource(GlfwKeyboard(WINDOW, get_key=lambda w, c: 0), src), cam) == 1
+    # a minimised window: no pixels, so nothing is under the cursor (and no NaN reaches the input state)
+    mouse.pos, mouse.size = (0.0, 0.0), (0, 0)
+    assert src.position() is None
+    mouse.size, cam.viewport = (400, 200), (0, 0)
+    assert src.position() is None and "mouse_in" not in dict(src.sample(None).axes)
 
 
 def test_buttons_are_actions_of_their_names_and_fire_what_they_are_bound_to():
