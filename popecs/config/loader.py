@@ -203,6 +203,12 @@ def _check_mass(density: float, radius: float, file: str, where: str) -> float:
     return mass
 
 
+def _base_bindings() -> Any:
+    """Pop's bindings plus the cursor tools' actions (keys 1 to 5), so a game may rebind those too."""
+    from popecs.tools.actions import with_tool_actions
+    return with_tool_actions()
+
+
 def _binding_key(mapping: dict[str, Any], extra: tuple[str, ...] = ()) -> str:
     """The dotted key of the first ``[input.bindings]`` entry that Bindings.from_config refuses."""
     from popecs.input import BindingError, Bindings
@@ -210,12 +216,13 @@ def _binding_key(mapping: dict[str, Any], extra: tuple[str, ...] = ()) -> str:
         if action == "gamepad" and isinstance(names, dict):
             for pad_action, pad_names in names.items():
                 try:
-                    Bindings.from_config({"gamepad": {pad_action: pad_names}}, extra_actions=extra)
+                    Bindings.from_config({"gamepad": {pad_action: pad_names}}, base=_base_bindings(),
+                                         extra_actions=extra)
                 except BindingError:
                     return f"input.bindings.gamepad.{pad_action}"
             continue
         try:
-            Bindings.from_config({action: names}, extra_actions=extra)
+            Bindings.from_config({action: names}, base=_base_bindings(), extra_actions=extra)
         except BindingError:
             return f"input.bindings.{action}"
     return "input.bindings"
@@ -229,7 +236,7 @@ def _check_bindings(cfg: GameConfig) -> Any:
         if not name.isidentifier():
             raise ConfigError(cfg.file, "input.actions", f"action names must be identifiers, got {name!r}")
     try:
-        return Bindings.from_config(cfg.bindings, cfg.file, extra_actions=extra)
+        return Bindings.from_config(cfg.bindings, cfg.file, base=_base_bindings(), extra_actions=extra)
     except BindingError as exc:
         message = str(exc).removeprefix(f"{cfg.file}: ")
         raise ConfigError(cfg.file, _binding_key(cfg.bindings, extra), message) from None

@@ -241,4 +241,9 @@ ACTION_DOC: dict[str, str] = {
     "zoom_in": "zoom in",
     "zoom_out": "zoom out",
     "quit": "quit",
+    "tool_pick": "with --tools: the pick tool (a click selects a critter and shows its components)",
+    "tool_drag": "with --tools: the drag tool (hold the button to carry a critter; letting go throws it)",
+    "tool_pin": "with --tools: the pin tool (a click fixes a critter in place, another click frees it)",
+    "tool_zap": "with --tools: the zap tool (a click deletes a critter, never the player)",
+    "tool_replicate": "with --tools: the replicate tool (a click adds a copy beside a critter, never the player)",
 }

@@ -190,10 +190,11 @@ def _settings_table(path: str, variant: str, cls: type, docs: dict[str, str], sk
 
 def _bindings_table(gamepad: bool) -> TableDoc:
     from popecs.input import ACTIONS, DEFAULT_BUTTONS, DEFAULT_KEYS
-    defaults = DEFAULT_BUTTONS if gamepad else DEFAULT_KEYS
+    from popecs.tools.actions import TOOL_KEYS
+    defaults = DEFAULT_BUTTONS if gamepad else {**DEFAULT_KEYS, **TOOL_KEYS}
     what = "gamepad button" if gamepad else "key"
     keys = tuple(KeyDoc(action, f"a {what} name or a list of them", toml_value(list(defaults.get(action, ()))), (),
-                        m.ACTION_DOC.get(action, "")) for action in ACTIONS)
+                        m.ACTION_DOC.get(action, "")) for action in (*ACTIONS, *TOOL_KEYS))
     if gamepad:
         intro = ("Gamepad buttons per action (`A`, `B`, `X`, `Y`, `START`, `BACK`, `DPAD_LEFT`, "
                  "`LEFT_STICK_LEFT`, ...). Each action listed replaces its default buttons; `[]` unbinds it.")

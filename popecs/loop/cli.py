@@ -46,6 +46,8 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
                    help=f"add N extra balls, at most {MAX_BALLS:,} (a stress knob; games whose rules have extra_balls)")
     p.add_argument("--size", default="1280x720", help="window or image size, WxH")
     p.add_argument("--profile", action="store_true", help="show per-system timings on the HUD")
+    p.add_argument("--tools", action="store_true", help="Pop's cursor tools, a developer's aid: keys 1-5 choose pick, "
+                   "drag, pin, zap, replicate; click a critter (recorded and replayed like other input)")
     p.add_argument("--quiet", action="store_true", help="no progress bars on stderr (they show only on a terminal, "
                    "for work that takes more than about two seconds)")
     p.add_argument("--config", default=str(config), help=f"world configuration (default: {config.name} of {prog})")
@@ -192,6 +194,7 @@ def _build(args: argparse.Namespace) -> tuple[Any, Any, Any]:
     from popecs.ecs.validate import ComponentValueError
     from popecs.input import ReplayError, ReplaySource
     from popecs.md2.errors import MD2Error
+    from popecs.tools import recorded_with_tools, tools_plugin
 
     for flag, path in (("--save", args.save), ("--record", args.record), ("--screenshot", args.screenshot),
                        ("--record-input", args.record_input)):
@@ -222,6 +225,8 @@ def _build(args: argparse.Namespace) -> tuple[Any, Any, Any]:
                 loaded = f"the loaded save is at step {game.world.step_count}" if args.load else "no save was loaded"
                 raise _Stop(f"{args.replay}: recorded from step {replay.start_step}, but {loaded}; "
                             "load the same save first (--load)")
+        if args.tools or (replay is not None and recorded_with_tools(replay)):  # a tools recording needs them
+            tools_plugin(game)
     except (ConfigError, SaveFileError, ReplayError) as exc:
         raise _Stop(str(exc)) from None
     except MD2Error as exc:
@@ -270,7 +275,10 @@ def _play(args: argparse.Namespace, prog: str, cfg: Any, game: Any, replay: Any,
     def recorded(source: Any) -> Any:
         if not args.record_input:
             return source
-        return Recorder(source, game=cfg.game["name"], dt=game.dt, seed=game.world.seed)
+        from popecs.tools import ToolSystem, ToolsRecorder  # a tools session's recording says so
+
+        kind = ToolsRecorder if game.get_system(ToolSystem) is not None else Recorder
+        return kind(source, game=cfg.game["name"], dt=game.dt, seed=game.world.seed)
 
     if not headless and surface is not None:
         from popecs.input.sources import glfw_controls

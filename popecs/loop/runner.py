@@ -153,7 +153,10 @@ def draw_frame(game: ConfiguredGame, renderer: WorldRenderer, alpha: float, fps:
     The HUD shows the draw calls of the frame before; the very first frame
     is drawn once unseen first, so its HUD counts real draws too (not 0).
     """
+    from popecs.tools.panel import tools_view
+
     record = game.profiler.record
+    tools = tools_view(game, renderer)  # None unless the game runs with --tools
     t0 = time.perf_counter()
     follow(game, renderer, alpha)
     if renderer.stats.frames == 0:
@@ -161,8 +164,12 @@ def draw_frame(game: ConfiguredGame, renderer: WorldRenderer, alpha: float, fps:
         renderer.draw(alpha)
     t1 = time.perf_counter()
     hud_update(game, renderer, fps, profile)
+    if tools is not None:
+        tools.update_hud()
     t2 = time.perf_counter()
     renderer.draw(alpha)
+    if tools is not None:
+        tools.draw(alpha)
     t3 = time.perf_counter()
     record("camera", (t1 - t0) * 1000.0)
     record("hud", (t2 - t1) * 1000.0)

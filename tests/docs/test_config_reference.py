@@ -51,6 +51,7 @@ def variant(path: str, key: str, value: str) -> str:
 def schema_keys() -> dict[str, set[str]]:
     """What the loader knows, walked from the schema and the types it passes settings to: heading -> keys."""
     from popecs.input import ACTIONS, LISTENER_TYPES
+    from popecs.tools.actions import TOOL_KEYS
     from popecs.input.listeners import _RUNNING_STATE
     from popecs.physics.forces import FORCE_TYPES
     import importlib
@@ -59,7 +60,8 @@ def schema_keys() -> dict[str, set[str]]:
         "[collision]": set(m.COLLISION), "[forces.NAME]": set(m.FORCE_COMMON), "[prefabs.NAME]": set(m.PREFAB),
         "[prefabs.NAME.health]": set(m.HEALTH), "[prefabs.NAME.sprite]": set(m.SPRITE), "[[spawn]]": set(m.SPAWN),
         "[spawners.NAME]": set(m.SPAWNER), "[input]": set(m.INPUT), "[hud]": set(m.HUD),
-        "[backdrop]": set(m.BACKDROP), "[input.bindings]": set(ACTIONS), "[input.bindings.gamepad]": set(ACTIONS),
+        "[backdrop]": set(m.BACKDROP), "[input.bindings]": set(ACTIONS) | set(TOOL_KEYS),
+        "[input.bindings.gamepad]": set(ACTIONS) | set(TOOL_KEYS),
     }
     for kind, cls in FORCE_TYPES.items():
         known[variant("forces.NAME", "type", kind)] = {"type"} | {
