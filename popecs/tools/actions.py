@@ -25,6 +25,15 @@ TOOL_DOC: dict[str, str] = {
     "replicate": "add a copy of it beside it (never of the player)",
 }
 
+#: the one-line hint the HUD shows for the active tool
+TOOL_HINT: dict[str, str] = {
+    "pick": "click a critter to see its components",
+    "drag": "hold the button to carry it, let go to throw",
+    "pin": "click to pin it in place, again to free it",
+    "zap": "click to delete it",
+    "replicate": "click to add a copy beside it",
+}
+
 #: the action that chooses each tool
 TOOL_ACTIONS: dict[str, str] = {tool: f"tool_{tool}" for tool in TOOLS}
 

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from popecs.tools.actions import TOOL_ACTIONS, TOOL_DOC, TOOL_KEYS, TOOLS
+from popecs.tools.actions import TOOL_ACTIONS, TOOL_HINT, TOOL_KEYS, TOOLS
 from popecs.tools.system import ToolSystem, tools_state
 
 if TYPE_CHECKING:
@@ -30,6 +30,8 @@ TOOL_LINE, PANEL = "tools_tool", "tools_panel"
 #: colours of the rings (RGBA 0-1): the selected body, a pinned one
 SELECTED_COLOR = (1.0, 0.85, 0.1, 1.0)
 PINNED_COLOR = (0.2, 0.9, 1.0, 1.0)
+#: the tools' text size on the HUD, pixels
+TEXT_SIZE = 15
 #: the longest line of the panel, in characters (a component with much data is cut short)
 MAX_LINE = 72
 
@@ -77,14 +79,14 @@ def components_of(world: Any, entity: int) -> list[Any]:
 
 
 def tool_line(tool: str, keys: Mapping[str, Sequence[str]] | None = None) -> str:
-    """``Tool: drag - ...`` plus each tool with its key, the active one in brackets."""
+    """``Tools: 1 pick [2 drag] 3 pin ...`` (each tool with its key, the active one in brackets), then its hint."""
     keys = keys if keys is not None else TOOL_KEYS
     names = []
     for name in TOOLS:  # bounded by the five tools
         bound = keys.get(TOOL_ACTIONS[name], ())
         label = f"{bound[0]} {name}" if bound else name
         names.append(f"[{label}]" if name == tool else label)
-    return f"Tool: {tool} - {TOOL_DOC.get(tool, '')}\n" + "  ".join(names)
+    return "Tools: " + "  ".join(names) + f"\n{tool}: {TOOL_HINT.get(tool, '')}"
 
 
 def panel_text(world: Any, entity: int, *, prefab_names: Sequence[str] | None = None,
@@ -193,22 +195,23 @@ class ToolsView:
         self.keys: Mapping[str, Sequence[str]] = bindings.keys if bindings is not None else TOOL_KEYS
 
     def update_hud(self) -> None:
-        """The active tool (bottom right) and the selected body's panel (bottom left)."""
+        """The tools and the active one (bottom left), and the selected body's panel above them."""
         state = tools_state(self.game.world)
         hud = self.renderer.hud
         if state is None:
             hud.remove(TOOL_LINE)
             hud.remove(PANEL)
             return
-        w, h = self.renderer.surface.size
+        _, h = self.renderer.surface.size
         line = tool_line(state["tool"], self.keys)
         if state.get("note"):
-            line += f"\n{state['note']}"
-        hud.set_text(TOOL_LINE, line, (w - 14, h - 14), size=15, anchor="rb", color=(255, 236, 160, 255))
+            line += f"   ({state['note']})"
+        hud.set_text(TOOL_LINE, line, (14, h - 12), size=TEXT_SIZE, anchor="lb", color=(255, 236, 160, 255))
         pinned = {e for e, _ in state["pinned"]}
         selected = int(state["selected"])
         text = panel_text(self.game.world, selected, prefab_names=self.prefab_names, pinned=selected in pinned)
-        hud.set_text(PANEL, text, (14, h - 14), size=15, anchor="lb", color=(235, 245, 255, 255))
+        above = h - 12 - hud.text_size(line, TEXT_SIZE)[1] - 8  # stacked on the tool line
+        hud.set_text(PANEL, text, (14, above), size=TEXT_SIZE, anchor="lb", color=(235, 245, 255, 255))
 
     def marked(self) -> tuple[np.ndarray, np.ndarray]:
         """(rows of the selected body, rows of the pinned bodies) alive now."""
