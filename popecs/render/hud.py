@@ -33,6 +33,8 @@ FONT_CANDIDATES = (
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
 )
 CORNERS = np.array([[0, 0], [1, 0], [0, 1], [1, 1]], dtype=np.float32)
+#: pixels a text's background box reaches beyond the text on every side
+BACKGROUND_PAD = 4
 
 
 def load_font(size: int, path: str | None = None) -> Font:
@@ -48,17 +50,23 @@ def load_font(size: int, path: str | None = None) -> Font:
 
 
 def rasterise(text: str, font: Font, color: Sequence[int] = (255, 255, 255, 255),
-              shadow: tuple[int, int, int, int] = (0, 0, 0, 200)) -> np.ndarray:
-    """``text`` (may have several lines) as an (h, w, 4) uint8 RGBA image with a 1 px drop shadow."""
+              shadow: tuple[int, int, int, int] = (0, 0, 0, 200),
+              background: tuple[int, int, int, int] | None = None) -> np.ndarray:
+    """``text`` (may have several lines) as an (h, w, 4) uint8 RGBA image with a 1 px drop shadow.
+
+    ``background`` fills a box behind the text, :data:`BACKGROUND_PAD` pixels wider on every side
+    (readable text over a busy scene); None leaves the image clear round the text.
+    """
     from PIL import Image, ImageDraw
 
     probe = ImageDraw.Draw(Image.new("RGBA", (1, 1)))
     left, top, right, bottom = probe.multiline_textbbox((0, 0), text or " ", font=font)
-    w, h = max(1, math.ceil(right - left + 3)), max(1, math.ceil(bottom - top + 3))
-    img = Image.new("RGBA", (w, h), (0, 0, 0, 0))
+    pad = BACKGROUND_PAD if background is not None else 0
+    w, h = max(1, math.ceil(right - left + 3)) + 2 * pad, max(1, math.ceil(bottom - top + 3)) + 2 * pad
+    img = Image.new("RGBA", (w, h), tuple(background) if background is not None else (0, 0, 0, 0))
     draw = ImageDraw.Draw(img)
-    draw.multiline_text((1 - left + 1, 1 - top + 1), text, font=font, fill=shadow)
-    draw.multiline_text((1 - left, 1 - top), text, font=font, fill=tuple(color))
+    draw.multiline_text((1 - left + 1 + pad, 1 - top + 1 + pad), text, font=font, fill=shadow)
+    draw.multiline_text((1 - left + pad, 1 - top + pad), text, font=font, fill=tuple(color))
     return np.asarray(img, dtype=np.uint8)
 
 
@@ -81,6 +89,7 @@ class _Item:
     anchor: str
     texture: moderngl.Texture | None = None
     key: tuple[Any, ...] | None = None
+    background: tuple[int, int, int, int] | None = None
 
 
 class Hud:
@@ -110,14 +119,15 @@ class Hud:
 
     def set_text(self, key: str, text: str, pos: tuple[float, float] = (10, 10), *,
                  color: tuple[int, int, int, int] = (255, 255, 255, 255), size: int | None = None,
-                 anchor: str = "lt") -> None:
-        """Show ``text`` under ``key`` at pixel ``pos`` (replacing what ``key`` showed)."""
+                 anchor: str = "lt", background: tuple[int, int, int, int] | None = None) -> None:
+        """Show ``text`` under ``key`` at pixel ``pos`` (replacing what ``key`` showed), over ``background``."""
         item = self._items.get(key)
         size = int(size or self.font_size)
         if item is None:
             item = self._items[key] = _Item(text, _pair(pos), _rgba(color), size, anchor)
         else:
             item.text, item.pos, item.color, item.size, item.anchor = text, _pair(pos), _rgba(color), size, anchor
+        item.background = _rgba(background) if background is not None else None
 
     def text_size(self, text: str, size: int | None = None) -> tuple[int, int]:
         """(width, height) in pixels that ``text`` takes at font ``size`` (default: the HUD's), shadow included."""
@@ -144,9 +154,9 @@ class Hud:
         self.set_text("_timings", text, pos, color=(255, 240, 120, 255), size=max(10, self.font_size * 3 // 4))
 
     def _texture(self, item: _Item) -> moderngl.Texture:
-        key = (item.text, item.color, item.size)
+        key = (item.text, item.color, item.size, item.background)
         if item.key != key:
-            rgba = rasterise(item.text, self._font(item.size), item.color)
+            rgba = rasterise(item.text, self._font(item.size), item.color, background=item.background)
             if item.texture is not None:
                 item.texture.release()
             item.texture = self.ctx.texture((rgba.shape[1], rgba.shape[0]), 4, rgba.tobytes())

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from popecs.render.hud import BACKGROUND_PAD
 from popecs.tools.actions import TOOL_ACTIONS, TOOL_HINT, TOOL_KEYS, TOOLS
 from popecs.tools.system import ToolSystem, tools_state
 
@@ -30,8 +31,11 @@ TOOL_LINE, PANEL = "tools_tool", "tools_panel"
 #: colours of the rings (RGBA 0-1): the selected body, a pinned one
 SELECTED_COLOR = (1.0, 0.85, 0.1, 1.0)
 PINNED_COLOR = (0.2, 0.9, 1.0, 1.0)
-#: the tools' text size on the HUD, pixels
+#: the tools' text size on the HUD, pixels, and the dark box behind their texts (RGBA 0-255)
 TEXT_SIZE = 15
+BACKING = (10, 14, 24, 170)
+#: the top of the tools' texts, pixels from the top (under the HUD's status and FPS lines)
+TOP = 44
 #: the longest line of the panel, in characters (a component with much data is cut short)
 MAX_LINE = 72
 
@@ -195,23 +199,25 @@ class ToolsView:
         self.keys: Mapping[str, Sequence[str]] = bindings.keys if bindings is not None else TOOL_KEYS
 
     def update_hud(self) -> None:
-        """The tools and the active one (bottom left), and the selected body's panel above them."""
+        """The tools and the active one (top right, under the FPS), and the selected body's panel below them."""
         state = tools_state(self.game.world)
         hud = self.renderer.hud
         if state is None:
             hud.remove(TOOL_LINE)
             hud.remove(PANEL)
             return
-        _, h = self.renderer.surface.size
+        w, _ = self.renderer.surface.size
         line = tool_line(state["tool"], self.keys)
         if state.get("note"):
             line += f"   ({state['note']})"
-        hud.set_text(TOOL_LINE, line, (14, h - 12), size=TEXT_SIZE, anchor="lb", color=(255, 236, 160, 255))
+        hud.set_text(TOOL_LINE, line, (w - 14, TOP), size=TEXT_SIZE, anchor="rt", color=(255, 236, 160, 255),
+                     background=BACKING)
         pinned = {e for e, _ in state["pinned"]}
         selected = int(state["selected"])
         text = panel_text(self.game.world, selected, prefab_names=self.prefab_names, pinned=selected in pinned)
-        above = h - 12 - hud.text_size(line, TEXT_SIZE)[1] - 8  # stacked on the tool line
-        hud.set_text(PANEL, text, (14, above), size=TEXT_SIZE, anchor="lb", color=(235, 245, 255, 255))
+        below = TOP + hud.text_size(line, TEXT_SIZE)[1] + 2 * BACKGROUND_PAD + 6  # under the tool lines
+        hud.set_text(PANEL, text, (w - 14, below), size=TEXT_SIZE, anchor="rt", color=(235, 245, 255, 255),
+                     background=BACKING if text else None)
 
     def marked(self) -> tuple[np.ndarray, np.ndarray]:
         """(rows of the selected body, rows of the pinned bodies) alive now."""

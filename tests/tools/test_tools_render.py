@@ -69,11 +69,11 @@ def test_the_selection_and_the_pins_get_rings_and_the_panel_shows(gl_ok, tmp_pat
     assert ring_share(yellow, at(left), r + 6.5) > 0.8  # 5 px outside the body, 3 px wide
     assert ring_share(yellow, at(right), r + 6.5) < 0.1  # the neighbour has none
     assert ring_share(cyan, at(crate), 0.4 / px + 2.5) > 0.8  # the pin's ring hugs the crate
-    # the tool lines (bottom left, light yellow) and the panel above them (near white)
+    # the tool lines (top right, light yellow) and the panel below them (near white)
     white = (pixels[..., :3].astype(int).min(axis=-1) > 225)
     light_yellow = near(pixels, (1.0, 0.925, 0.63), tol=20)
-    assert light_yellow[SIZE[1] - 50:, :400].sum() > 200
-    assert white[SIZE[1] - 200: SIZE[1] - 50, :400].sum() > 500
+    assert light_yellow[40:90, SIZE[0] - 400:].sum() > 200
+    assert white[90:300, SIZE[0] - 400:].sum() > 500
     renderer.surface.release()
 
     rig.click((5.0, 8.0))  # nothing there: the selection is cleared, the panel goes, the pin's ring stays
@@ -81,7 +81,7 @@ def test_the_selection_and_the_pins_get_rings_and_the_panel_shows(gl_ok, tmp_pat
     assert not near(pixels, SELECTED_COLOR).any()
     assert ring_share(near(pixels, PINNED_COLOR), at(crate), 0.4 / px + 2.5) > 0.8
     white = (pixels[..., :3].astype(int).min(axis=-1) > 225)
-    assert white[SIZE[1] - 200: SIZE[1] - 50, :400].sum() < 20
+    assert white[90:300, SIZE[0] - 400:].sum() < 20
     renderer.surface.release()
 
 
@@ -94,3 +94,18 @@ def test_a_game_without_tools_draws_no_tool_overlay(gl_ok):
     assert tools_view(rig.game, renderer) is None
     assert "tools" not in renderer.stats.by_kind and not near(pixels, SELECTED_COLOR, tol=20).any()
     renderer.surface.release()
+
+
+def test_hud_text_over_a_background_box_is_padded_and_filled():
+    from popecs.render.hud import BACKGROUND_PAD, load_font, rasterise
+
+    font = load_font(15)
+    plain = rasterise("Tools: [1 pick]", font)
+    boxed = rasterise("Tools: [1 pick]", font, background=(10, 20, 30, 170))
+    assert boxed.shape[0] == plain.shape[0] + 2 * BACKGROUND_PAD
+    assert boxed.shape[1] == plain.shape[1] + 2 * BACKGROUND_PAD
+    assert (boxed[0, :] == (10, 20, 30, 170)).all() and (boxed[:, -1] == (10, 20, 30, 170)).all()
+    assert plain[0, 0, 3] == 0  # no background: clear round the text, as before
+    inner = boxed[BACKGROUND_PAD:-BACKGROUND_PAD, BACKGROUND_PAD:-BACKGROUND_PAD]
+    bright = (plain[..., :3].min(axis=-1) > 225) & (plain[..., 3] > 250)
+    assert bright.sum() > 0 and (inner[..., :3].min(axis=-1) > 225)[bright].mean() > 0.9  # the same text on it
