@@ -21,12 +21,16 @@ import numpy as np
 from popecs.ecs import priorities
 from popecs.ecs.components import Player
 from popecs.ecs.system import System
+from popecs.ecs.validate import EDGE_NAMES
 from popecs.input.state import InputState
 from popecs.tools.actions import CLICK, MOUSE_IN, MOUSE_X, MOUSE_Y, TOOL_ACTIONS, TOOLS
 from popecs.tools.picking import pick_row
 
 #: the key of the tools' state in ``world.resources``
 RESOURCE = "tools"
+
+#: the edge code of the "wrap" strategy (the edge_x / edge_y columns)
+WRAP = EDGE_NAMES.index("wrap")
 
 #: how far beside the original (in its radii, centre to centre) a replica is put
 REPLICA_SPACING = 2.1
@@ -107,7 +111,9 @@ class ToolSystem(System):
     def pick(self, point: tuple[float, float]) -> int:
         """The entity under ``point`` (nearest centre among the bodies there), or -1."""
         cols = self.world.columns
-        row = pick_row(cols.pos, cols.radius, point, slop=self.slop)
+        b = self.world.border
+        wrap = (cols.edge_x == WRAP, cols.edge_y == WRAP)  # wrapping bodies are drawn across the edge too
+        row = pick_row(cols.pos, cols.radius, point, slop=self.slop, wrap=wrap, size=(b.width, b.height))
         return -1 if row < 0 else int(cols.entity[row])
 
     # -- clicks ---------------------------------------------------------------------

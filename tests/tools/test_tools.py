@@ -31,6 +31,18 @@ def test_pick_row_is_the_nearest_centre_among_the_discs_holding_the_point():
     assert pick_row(np.array([[0.0, 0.0]]), np.array([0.5]), (0.6, 0.0), slop=0.2) == 0
 
 
+def test_pick_row_measures_wrapping_bodies_the_short_way_round():
+    pos = np.array([[0.2, 5.0], [19.9, 5.0], [10.0, 0.1]])
+    radius = np.array([0.5, 0.5, 0.5])
+    wrap_x, wrap_y = np.array([True, False, True]), np.array([False, False, True])
+    size = (20.0, 10.0)
+    # a click just past the right edge is on body 0's copy there (body 1, which does not wrap, is nearer it)
+    assert pick_row(pos, radius, (20.3, 5.0), wrap=(wrap_x, wrap_y), size=size) == 0
+    assert pick_row(pos, radius, (20.3, 5.0)) == 1
+    assert pick_row(pos, radius, (10.0, 9.9), wrap=(wrap_x, wrap_y), size=size) == 2
+    assert pick_row(pos, radius, (-0.2, 5.0), wrap=(wrap_x, wrap_y), size=size) == 0
+
+
 def test_a_click_selects_the_body_under_it_and_not_its_neighbour(rig):
     left, right = rig.entity("ball", 0), rig.entity("ball", 1)
     assert rig.pos(left)[0] == 8.0 and rig.pos(right)[0] == 9.0  # touching: 0.5 + 0.5 apart
