@@ -51,6 +51,8 @@ def with_tool_actions(bindings: Bindings | None = None) -> Bindings:
     Used as the base of a game's ``[input.bindings]``, so a configuration
     may rebind or unbind a tool key like any other.
     """
+    import dataclasses
+
     from popecs.input.bindings import Bindings
 
     base = bindings if bindings is not None else Bindings.default()
@@ -58,4 +60,4 @@ def with_tool_actions(bindings: Bindings | None = None) -> Bindings:
     for action, default in TOOL_KEYS.items():
         keys.setdefault(action, default)
     actions = tuple(dict.fromkeys((*base.actions, *TOOL_ACTIONS.values())))
-    return Bindings(keys=keys, buttons=dict(base.buttons), actions=actions)
+    return dataclasses.replace(base, keys=keys, buttons=dict(base.buttons), actions=actions)  # other fields kept
