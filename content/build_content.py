@@ -264,8 +264,23 @@ def save_pcx(img: Image.Image, path: Path) -> None:
 FILES = ("hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx")
 
 
+# --------------------------------------------------------------------------- sound effects
+SOUNDS_OUT = Path(__file__).resolve().parent / "sounds"
+
+
+def build_sounds(out: Path = SOUNDS_OUT) -> list[Path]:
+    """Write the sound effects (popecs.audio.synth.EFFECTS: hop, score, bump, ...) as ``out/NAME.wav``.
+
+    16-bit mono WAV at 44100 Hz, synthesised from basic arithmetic only, so
+    the bytes are the same on every machine.
+    """
+    from popecs.audio.synth import write_effects
+
+    return write_effects(out)
+
+
 def main(out: Path = OUT, progress: bool | None = None) -> None:
-    """Write every content file into ``out`` (default: content/models).
+    """Write every content file into ``out`` (default: content/models), and the sound effects beside it.
 
     A progress bar shows on stderr while building, when it is a terminal
     (``progress`` True/False forces it on/off; ``--quiet`` turns it off).
@@ -285,6 +300,8 @@ def main(out: Path = OUT, progress: bool | None = None) -> None:
             building.update(1)
     for name in FILES:
         print(f"wrote {out / name} ({(out / name).stat().st_size:,} bytes)")
+    for path in build_sounds(out.parent / "sounds"):  # the sound effects go beside the models folder
+        print(f"wrote {path} ({path.stat().st_size:,} bytes)")
 
 
 def cli(argv: list[str] | None = None) -> int:
@@ -292,7 +309,8 @@ def cli(argv: list[str] | None = None) -> int:
     import argparse
 
     p = argparse.ArgumentParser(prog="python -m content.build_content",
-                                description="Rebuild Ballworld's MD2 models and PCX skins, byte for byte the same.")
+                                description="Rebuild Ballworld's MD2 models and PCX skins (and the sound effects, "
+                                            "in the folder beside them), byte for byte the same.")
     p.add_argument("--out", type=Path, default=OUT, help=f"folder to write into (default: {OUT})")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     args = p.parse_args(argv)

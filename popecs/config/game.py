@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from popecs.audio.player import game_sound
 from popecs.collisions.system import collision_plugin
 from popecs.config.loader import GameConfig, check_collision_rules, load_config
 from popecs.config.prefabs import Prefabs
@@ -79,6 +80,7 @@ class ConfiguredGame(Game):
         self.input = input_plugin(self, input_source)
         self.spawners = self.add_system(SpawnerSystem(world, config.spawners, self.prefabs))
         self.add_system(GameStateSystem(world, self))
+        self.events, self.sound = game_sound(self)  # [events] and [sounds]; both None without them
         self.models = self._load_models()
         self.animation = self.add_system(MD2AnimationSystem(world, [AnimationSet.for_model(m) for m in self.models]))
         self.rules = config.rules_module

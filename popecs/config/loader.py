@@ -43,6 +43,8 @@ class GameConfig:
     backdrop: dict[str, Any] = field(default_factory=dict)
     collision: dict[str, Any] = field(default_factory=dict)  # [collision] less its layers: the solver's options
     extra_actions: list[str] = field(default_factory=list)  # the game's own action names ([input].actions)
+    events: dict[str, Any] = field(default_factory=dict)  # checked [events]: custom names, contact pairs
+    sounds: dict[str, Any] = field(default_factory=dict)  # checked [sounds]: the mixer's settings and "play"
     rules_module: ModuleType | None = None
     key_bindings: Any = None  # the checked popecs.input.Bindings made from ``bindings``
 
@@ -446,5 +448,8 @@ def load_config(path: str | Path) -> GameConfig:
         for k, c in enumerate(colors):
             check_table({"color": c}, {"color": Field("color")}, file, f"spawners.{name}.colors[{k}]")
         cfg.spawners[name] = s
+    from popecs.audio.config import check_events, check_sounds
+    cfg.events = check_events(top["events"], cfg)
+    cfg.sounds = check_sounds(top["sounds"], cfg) if top["sounds"] else {}
     _load_rules(cfg, top["rules"])
     return cfg

@@ -172,6 +172,36 @@ TOP = {
     "hud": Field("table", {}, doc="the heads-up display"),
     "backdrop": Field("table", {}, doc="scenery drawn behind everything"),
     "rules": Field("table", {}, doc="parameters for the rules module, checked by its RULES_SCHEMA"),
+    "events": Field("table", {}, doc="the game's own events and the contacts that raise events: see [events]"),
+    "sounds": Field("table", {}, doc="the mixer and which sound each event plays: see [sounds] and [sounds.EVENT]"),
+}
+
+EVENTS = {
+    "custom": Field("list[str]", [], doc="the game's own event names, raised by its rules with "
+                                         "popecs.events.emit(world, name) (so [sounds] may map them)"),
+    "contacts": Field("table", {}, doc="event name = a pair of kinds (prefab tags) such as [\"Player\", \"Gem\"], or "
+                                       "a list of pairs: the event is raised when two such bodies start touching "
+                                       "(e.g. bump, pickup, or a new name)"),
+}
+
+SOUNDS = {
+    "volume": Field("unit", 1.0, doc="master volume of every sound (0 to 1)"),
+    "seed": Field("int", 0, low=0, high=2**63 - 1,
+                  doc="seed of the pitch variation (its own numbers: sound never changes the simulation)"),
+    "voices": Field("int", 16, low=1, high=256, doc="most sounds playing at once (a new one stops the oldest)"),
+}
+
+#: one [sounds] entry: ``EVENT = "file"`` is short for ``[sounds.EVENT] sound = "file"``
+SOUND = {
+    "sound": Field("str", doc="a .wav, .ogg, .flac or .mp3 file relative to the configuration, or one of the "
+                              "effects popecs makes: content:sounds/NAME.wav (hop, jump, score, bump, hit, pickup, "
+                              "fire, explode, game_over, restart, fanfare)"),
+    "gain": Field("nonneg", 1.0, high=4.0, doc="loudness of this sound (samples are multiplied by it; 0 to 4)"),
+    "pitch": Field("positive", 1.0, low=0.25, high=4.0,
+                   doc="playback rate: 2 plays an octave higher and half as long (0.25 to 4)"),
+    "variation": Field("unit", 0.0, high=0.5,
+                       doc="each play's rate is pitch * (1 + variation * u), u uniform in [-1, 1) (0 to 0.5)"),
+    "cooldown": Field("nonneg", 0.0, doc="seconds after a play during which this event plays nothing more"),
 }
 
 #: what each force type's settings mean ([forces.NAME] with ``type = ...``); the settings themselves, their
@@ -241,4 +271,5 @@ ACTION_DOC: dict[str, str] = {
     "zoom_in": "zoom in",
     "zoom_out": "zoom out",
     "quit": "quit",
+    "mute": "sound off / on",
 }

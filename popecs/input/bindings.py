@@ -24,7 +24,7 @@ from popecs.input.keys import (GAMEPAD_BUTTONS, KEY_CODES, STICK_DIRECTIONS, can
 #: movement actions the listeners read
 MOVE_ACTIONS = ("left", "right", "up", "down", "hop", "fire")
 #: actions the game loop handles itself (once per rendered frame; see popecs.input.commands)
-COMMAND_ACTIONS = ("pause", "restart", "fullscreen", "screenshot", "zoom_in", "zoom_out", "quit")
+COMMAND_ACTIONS = ("pause", "restart", "fullscreen", "screenshot", "zoom_in", "zoom_out", "quit", "mute")
 #: every action popecs knows by default; games may add their own (``extra_actions``)
 ACTIONS = MOVE_ACTIONS + COMMAND_ACTIONS
 
@@ -42,6 +42,7 @@ DEFAULT_KEYS: dict[str, tuple[str, ...]] = {
     "zoom_in": ("EQUAL", "KP_ADD", "INSERT"),
     "zoom_out": ("MINUS", "KP_SUBTRACT", "DELETE"),
     "quit": ("ESCAPE",),
+    "mute": ("M",),
 }
 
 DEFAULT_BUTTONS: dict[str, tuple[str, ...]] = {

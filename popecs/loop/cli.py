@@ -44,6 +44,9 @@ def parse_args(argv: list[str] | None, prog: str, config: Path, description: str
     p.add_argument("--replay", metavar="FILE", help="replay recorded inputs headless (to the end of the recording)")
     p.add_argument("--balls", type=int, default=0, metavar="N",
                    help=f"add N extra balls, at most {MAX_BALLS:,} (a stress knob; games whose rules have extra_balls)")
+    p.add_argument("--mute", action="store_true", help="start with the sound off (M turns it on)")
+    p.add_argument("--record-audio", metavar="OUT.wav", help="write the run's mixed sound to OUT.wav, lined up "
+                   "with its steps (headless too; with --record, the same game time)")
     p.add_argument("--size", default="1280x720", help="window or image size, WxH")
     p.add_argument("--profile", action="store_true", help="show per-system timings on the HUD")
     p.add_argument("--quiet", action="store_true", help="no progress bars on stderr (they show only on a terminal, "
@@ -95,9 +98,11 @@ def output_problem(flag: str, path: str | None) -> str | None:
     """
     if not path:
         return None
+    from popecs.audio.run import record_problem as audio_problem
     from popecs.render.capture import record_problem, screenshot_problem
 
-    format_problem = {"--record": record_problem, "--screenshot": screenshot_problem}.get(flag)
+    format_problem = {"--record": record_problem, "--screenshot": screenshot_problem,
+                      "--record-audio": audio_problem}.get(flag)
     if format_problem is not None and format_problem(path):
         return f"{flag} {path}: {format_problem(path)}"
     folder = Path(path).resolve().parent
@@ -194,7 +199,7 @@ def _build(args: argparse.Namespace) -> tuple[Any, Any, Any]:
     from popecs.md2.errors import MD2Error
 
     for flag, path in (("--save", args.save), ("--record", args.record), ("--screenshot", args.screenshot),
-                       ("--record-input", args.record_input)):
+                       ("--record-input", args.record_input), ("--record-audio", args.record_audio)):
         problem = output_problem(flag, path)
         if problem:
             raise _Stop(problem)
@@ -246,7 +251,7 @@ def _play(args: argparse.Namespace, prog: str, cfg: Any, game: Any, replay: Any,
                                          args.json, args.autopilot, args.save, args.replay, args.record_input])
     options = RunOptions(headless=headless, frames=args.frames, seconds=args.seconds, size=args.size,
                          record=args.record, screenshot=args.screenshot, profile=args.profile,
-                         progress=False if args.quiet else None)
+                         progress=False if args.quiet else None, mute=args.mute, record_audio=args.record_audio)
     use_bot = args.autopilot
     if auto_default:
         # nobody can play without a display: let the bot play and keep a recording

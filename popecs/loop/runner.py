@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 from collections.abc import Callable
 
 from popecs.accel import compile_notice
+from popecs.audio.run import finish_sound, start_sound
 
 if TYPE_CHECKING:
     from popecs.config.game import ConfiguredGame
@@ -45,6 +46,8 @@ class RunOptions:
     vsync: bool = True
     progress: bool | None = None      # headless progress bar on stderr (None: when a terminal, not --quiet)
     clock: Callable[[], float] = time.perf_counter  # real time, for the measured FPS
+    mute: bool = False                # start with the sound off (the mute action turns it on)
+    record_audio: str | None = None   # write the mixed sound, step-aligned, to this .wav file
 
 
 #: frames over which the HUD's FPS is measured
@@ -210,6 +213,7 @@ def run_headless(game: ConfiguredGame, options: RunOptions,
     steps_per_frame = max(1, round(frame_dt / game.dt))
     frame_dt = steps_per_frame * game.dt  # the game time one frame really advances
     rate = FrameRate(options.clock)
+    sound = start_sound(game, record=options.record_audio, mute=options.mute)
     bar = progress(total=frames, desc="running", unit="frame", enabled=options.progress)
     try:
         for frame in range(frames):
@@ -233,6 +237,7 @@ def run_headless(game: ConfiguredGame, options: RunOptions,
     finally:
         bar.close()
     result: dict[str, Any] = {"frames": frames}  # the same every run: no measured rates in it
+    finish_sound(sound, result)
     if recorder is not None:
         _save_recording(recorder, result, end=frames * frame_dt, progress=options.progress)
     if renderer is not None and options.screenshot:
@@ -265,6 +270,9 @@ def run_window(game: ConfiguredGame, surface: GlfwWindow, options: RunOptions, k
         "screenshot": lambda: log.warning("screenshot saved to %s", screenshot(surface, folder=shots)),
         "quit": surface.close,
     }
+    sound = start_sound(game, record=options.record_audio, mute=options.mute, live=True)
+    if sound is not None:
+        handlers["mute"] = sound.toggle_mute_quietly
     handlers.update(commands or {})
     watcher = CommandWatcher(keyboard, handlers)
     clock = options.clock
@@ -293,6 +301,7 @@ def run_window(game: ConfiguredGame, surface: GlfwWindow, options: RunOptions, k
         if stop_at is not None and clock() >= stop_at:
             break
     result: dict[str, Any] = {"frames": frames}
+    finish_sound(sound, result)
     if options.screenshot:
         result["screenshot"] = str(renderer.screenshot(options.screenshot))
     if recorder is not None:
