@@ -31,7 +31,6 @@ from typing import Any
 
 import numpy as np
 
-from popecs.ecs import priorities
 from popecs.ecs.system import System
 
 #: the events popecs itself raises, or reserves for its plugins: name -> what raises it
@@ -153,7 +152,7 @@ def emit(world: Any, name: str, count: int = 1, positions: Any = None) -> None:
 class EventSystem(System):
     """Ends each step's events: runs after every other system and hands the batches to the subscribers."""
 
-    priority = priorities.CAMERA - 100
+    priority = -(10**9)  # after every other system, the game's own (default priority 0) included
     keeps_time = True
 
     def __init__(self, world: Any, queue: EventQueue) -> None:
