@@ -252,6 +252,14 @@ def reference_tables() -> list[TableDoc]:
         _bindings_table(gamepad=True),
         _fields_table("hud", m.HUD, "The heads-up display."),
         _fields_table("backdrop", m.BACKDROP, "Scenery (view only: it never changes the simulation)."),
+        _fields_table("events", m.EVENTS, "Events: named happenings of a step that sounds, a HUD or statistics "
+                      "listen to. popecs raises its own (hop, jump, score, hit, bump, pickup, fire, explode, "
+                      "game_over, restart); here a game declares its own and the contacts that raise events."),
+        _fields_table("sounds", m.SOUNDS, "The mixer. Every other key is an event: `EVENT = \"file\"` or a "
+                      "[sounds.EVENT] table; M (the `mute` action) and `--mute` turn sound off; without an audio "
+                      "device sound is off with one notice; `--record-audio OUT.wav` writes the mix."),
+        _fields_table("sounds.EVENT", m.SOUND, "What one event plays (an event popecs raises, a custom one or "
+                      "a contact event). Many events of one name in one step play it once."),
     ]
     tables += _rules_tables()
     return tables

@@ -60,6 +60,7 @@ def schema_keys() -> dict[str, set[str]]:
         "[prefabs.NAME.health]": set(m.HEALTH), "[prefabs.NAME.sprite]": set(m.SPRITE), "[[spawn]]": set(m.SPAWN),
         "[spawners.NAME]": set(m.SPAWNER), "[input]": set(m.INPUT), "[hud]": set(m.HUD),
         "[backdrop]": set(m.BACKDROP), "[input.bindings]": set(ACTIONS), "[input.bindings.gamepad]": set(ACTIONS),
+        "[events]": set(m.EVENTS), "[sounds]": set(m.SOUNDS), "[sounds.EVENT]": set(m.SOUND),
     }
     for kind, cls in FORCE_TYPES.items():
         known[variant("forces.NAME", "type", kind)] = {"type"} | {
@@ -135,6 +136,7 @@ EXAMPLES: dict[tuple[str, str], Any] = {
     ("[[spawn]]", "velocity"): [1.0, 0.0],
     ("[spawners.NAME]", "prefab"): "p",
     ('[prefabs.NAME.listener] type = "hopper"', "ground"): 0.0,
+    ("[sounds.EVENT]", "sound"): "content:sounds/hop.wav",
 }
 #: what else a value needs to be valid: (heading, key, value) -> other keys of the same table
 COMPANIONS: dict[tuple[str, str, Any], dict[str, Any]] = {
@@ -173,6 +175,8 @@ def place(heading: str, key: str, value: Any, companions: dict[str, Any] | None 
         cfg["spawners"] = {"s": {"prefab": "p", **table}}
     elif path == "forces.NAME":
         cfg["forces"] = {"f": {"type": "gravity", **table}}
+    elif path == "sounds.EVENT":
+        cfg["sounds"] = {"hop": {"sound": "content:sounds/hop.wav", **table}}
     elif path.startswith("input.bindings"):
         cfg["input"] = {"bindings": {"gamepad": table} if path.endswith("gamepad") else table}
     elif path in ("game", "world"):
