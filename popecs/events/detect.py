@@ -37,7 +37,7 @@ class _Watch:
 
     def __init__(self, kind: type, field: str) -> None:
         self.kind, self.field = kind, field
-        self.ids = np.empty(0, dtype=np.int64)
+        self.ids: np.ndarray = np.empty(0, dtype=np.int64)
         self.values = np.empty(0, dtype=np.float64)
 
     def changes(self, world: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -46,12 +46,15 @@ class _Watch:
         comps = world.cached(("events.watch", self.kind), lambda: [world.component(e, self.kind)
                                                                    for e in ids.tolist()])
         values = _values(comps, self.field, np.float64)
-        at = np.searchsorted(self.ids, ids)
-        at[at == len(self.ids)] = 0
-        known = (self.ids[at] == ids) if len(self.ids) else np.zeros(len(ids), dtype=bool)
-        delta = np.zeros(len(ids), dtype=np.float64)
-        delta[known] = values[known] - self.values[at[known]]
-        self.ids, self.values = np.array(ids, dtype=np.int64), values
+        if ids is self.ids:  # the same cached index as last step: the same entities, in the same order
+            delta = values - self.values
+        else:
+            at = np.searchsorted(self.ids, ids)
+            at[at == len(self.ids)] = 0
+            known = (self.ids[at] == ids) if len(self.ids) else np.zeros(len(ids), dtype=bool)
+            delta = np.zeros(len(ids), dtype=np.float64)
+            delta[known] = values[known] - self.values[at[known]]
+        self.ids, self.values = ids, values
         return ids, delta
 
 
@@ -135,6 +138,8 @@ class EventDetector(System):
         """``name`` once for each entity whose watched value went up (``up``) or down since the last step."""
         world = self.world
         ids, delta = watch.changes(world)
+        if not len(delta):
+            return
         changed = delta > 0 if up else delta < 0
         if changed.any():
             rows = world.rows_of(ids[changed], missing=-1)
@@ -148,19 +153,22 @@ class EventDetector(System):
         contacts = getattr(self.collisions, "last_contacts", None)
         if contacts is None:
             return
+        if not len(contacts.i):  # nothing touches: every pair stopped touching (the common step, made cheap)
+            self._touching.clear()
+            return
         ci = np.asarray(contacts.i, dtype=np.intp)
         cj = np.asarray(contacts.j, dtype=np.intp)
         depth = np.asarray(contacts.depth, dtype=np.float64)
         skin = float(getattr(self.collisions, "skin", 0.0))
         n = len(world.columns)
         entity = world.columns.entity
-        masks: dict[type, np.ndarray] = {}
 
         def mask(kind: type) -> np.ndarray:
-            found = masks.get(kind)
-            if found is None:
-                found = masks[kind] = np.zeros(n, dtype=bool)
+            def build() -> np.ndarray:
+                found = np.zeros(n, dtype=bool)
                 found[world.rows_with(kind)] = True
+                return found
+            found: np.ndarray = world.cached(("events.rows", kind, n), build)  # until entities come or go
             return found
 
         for name, pairs in self.contacts.items():  # bounded by the configured triggers
@@ -169,9 +177,12 @@ class EventDetector(System):
                 a, b = mask(kind_a), mask(kind_b)
                 match = (a[ci] & b[cj]) | (a[cj] & b[ci])
                 i, j, d = ci[match], cj[match], depth[match]
+                if not len(i):
+                    self._touching.pop((name, k), None)
+                    continue
                 keys = pair_keys(entity[i], entity[j])
-                before = self._touching.get((name, k), np.empty(0, dtype=np.int64))
-                was = np.isin(keys, before)
+                before = self._touching.get((name, k))
+                was = np.isin(keys, before) if before is not None else np.zeros(len(keys), dtype=bool)
                 touching = (d > 0) | (was & (d > -skin))
                 self._touching[(name, k)] = np.unique(keys[touching])
                 new = touching & ~was

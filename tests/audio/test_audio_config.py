@@ -113,3 +113,33 @@ def test_a_file_that_does_not_decode_is_refused_when_the_game_is_built(tmp_path)
     with pytest.raises(ConfigError) as info:
         ConfiguredGame(load_config(path))
     assert info.value.key == "sounds.hop.sound" and "cannot decode it as mp3 audio" in str(info.value)
+
+
+def test_the_readme_snippet_for_the_demo_game_loads(tmp_path):
+    snippet = (Path(__file__).resolve().parents[2] / "docs" / "_readme_snippets" / "sound.toml").read_text()
+    path = tmp_path / "world.toml"
+    path.write_text("""
+[game]
+name = "demo"
+[world]
+width = 20.0
+height = 10.0
+[collision]
+layers = ["ship", "gem", "rock"]
+[prefabs.ship]
+tags = ["Player"]
+layer = ["ship"]
+collides_with = ["gem", "rock"]
+[prefabs.gem]
+tags = ["Gem"]
+layer = ["gem"]
+collides_with = ["ship"]
+[prefabs.rock]
+tags = ["Rock"]
+layer = ["rock"]
+collides_with = ["ship", "rock"]
+""" + snippet)
+    cfg = load_config(path)
+    assert set(cfg.sounds["play"]) == {"hop", "jump", "score", "pickup", "bump", "hit", "fire", "explode", "wave",
+                                       "game_over", "restart"}
+    assert len(ConfiguredGame(cfg).sound.sounds) == 11
