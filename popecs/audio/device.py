@@ -110,8 +110,10 @@ class LiveOutput:
         self._lock = threading.Lock()
         self.device: Any = None
         self.reason = ""
+        self._backend = ""
         try:
             self.device = (device_factory or (lambda: open_device(backends)))()
+            self._backend = str(getattr(self.device, "backend", ""))
             stream = self._stream()
             next(stream)
             self.device.start(stream)
@@ -127,8 +129,8 @@ class LiveOutput:
 
     @property
     def backend(self) -> str:
-        """The device's backend name ("" without one)."""
-        return str(getattr(self.device, "backend", "")) if self.device is not None else ""
+        """The backend of the device it opened ("" when none opened), kept after :meth:`close`."""
+        return self._backend
 
     def _stream(self) -> Generator[bytes, int, None]:
         count = yield b""

@@ -121,6 +121,11 @@ class SoundTrack:
             self._advance(self.offset(step))
             self.mixer.start(samples)
 
+    def flush(self, step: int) -> None:
+        """Write the track up to the beginning of step ``step`` now (as loud, or as muted, as it is now)."""
+        with self._lock:
+            self._advance(self.offset(step))
+
     def _advance(self, sample: int) -> None:
         count = sample - self.mixer.position
         if count > 0 and self._out is not None:

@@ -140,7 +140,11 @@ class SoundPlayer:
         return voice(sound.samples, sound.gain, rate), rate
 
     def on_events(self, batches: list[EventBatch]) -> None:
-        """Play this step's events (the event queue's subscriber)."""
+        """Play this step's events (the event queue's subscriber, called at the end of every step).
+
+        The recorded track is written up to the end of the step, so muting
+        between steps silences the track from the next step on, exactly.
+        """
         self.played = []
         done: set[str] = set()
         for batch in batches:  # bounded by the step's batches (one per event name and emitter)
@@ -160,6 +164,8 @@ class SoundPlayer:
             self.plays += 1
             for out in self.outputs:  # bounded by the outputs (a device and a track)
                 out.play(samples, batch.step)
+        if self.track is not None:
+            self.track.flush(int(self.world.step_count) + 1)
 
 
 def sound_plugin(game: Any, sounds: Mapping[str, Sound], *, volume: float = 1.0, seed: int = 0, voices: int = 16,

@@ -20,7 +20,7 @@ from popecs.collisions.handlers import pair_keys
 from popecs.ecs import priorities
 from popecs.ecs.components import Health, Score
 from popecs.ecs.system import System
-from popecs.events import emit
+from popecs.events.queue import emit
 from popecs.input.listeners import Hopper
 
 #: a contact trigger: raise ``event`` when a body of the first kind starts touching one of the second

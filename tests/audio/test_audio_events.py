@@ -39,9 +39,9 @@ def test_a_step_s_events_reach_the_subscribers_once_then_the_queue_is_empty():
 
     game.add_system(Bumps(game.world))
     game.run_steps(6)
-    assert [[(b.name, b.count, b.step) for b in batches] for batches in seen] == [
+    assert len(seen) == 6 and [[(b.name, b.count, b.step) for b in batches] for batches in seen if batches] == [
         [("bump", 1000, 3), ("whoosh", 1, 3)], [("bump", 1000, 4), ("whoosh", 1, 4)]]
-    assert seen[1][0].positions.shape == (1000, 2) and seen[1][0].positions[0, 0] == 4.0
+    assert seen[4][0].positions.shape == (1000, 2) and seen[4][0].positions[0, 0] == 4.0
     assert queue.totals == {"bump": 2000, "whoosh": 2} and queue.pending() == () and queue.last_step == []
 
 
