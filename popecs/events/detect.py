@@ -1,9 +1,10 @@
-"""Raising popecs' own events (hop, jump, score, hit, game_over, restart, contacts) by watching the step.
+"""Raising popecs' own events (hop, jump, score, hit, game_over, restart, fire, explode, contacts) by watching.
 
 :class:`EventDetector` reads what the step did, in bulk and without
 changing anything: the hoppers' running state, the Score and Health
 values against the step before, the game's flow in ``world.resources``,
-and the collision system's contacts of the configured kind pairs
+the shooting plugin's running totals there (``resources["combat"]``:
+shots fired, kills), and the collision system's contacts of the configured kind pairs
 (``[events.contacts]``). It runs after the rules and the game-state
 system and before the deferred flush, so the contacts' rows are still
 those the collision system measured. Nothing it keeps is world state.
@@ -12,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from operator import attrgetter
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -59,7 +60,7 @@ class _Watch:
 
 
 class EventDetector(System):
-    """Raises hop, jump, score, hit, game_over, restart and the contact events of each step (read only).
+    """Raises hop, jump, score, hit, game_over, restart, fire, explode and the contact events of a step (read only).
 
     ``names`` limits which of the built-in events it looks for (each costs
     a little per step); ``contacts`` maps an event name to the kind pairs
@@ -70,7 +71,10 @@ class EventDetector(System):
     priority = priorities.LIFECYCLE + 10
     keeps_time = True
 
-    BUILT_IN = ("hop", "jump", "score", "hit", "game_over", "restart")
+    BUILT_IN = ("hop", "jump", "score", "hit", "game_over", "restart", "fire", "explode")
+
+    #: events read from the shooting plugin's running totals (``world.resources["combat"]``): event -> total
+    COMBAT: ClassVar[dict[str, str]] = {"fire": "shots", "explode": "kills"}
 
     def __init__(self, world: Any, *, names: Sequence[str] = BUILT_IN,
                  contacts: Mapping[str, Sequence[ContactPair]] | None = None, collisions: Any = None) -> None:
@@ -88,6 +92,7 @@ class EventDetector(System):
         self._health = _Watch(Health, "value")
         self._time: float | None = None
         self._flow: tuple[bool, int] | None = None
+        self._combat: dict[str, int] = {}
 
     # -- the step -----------------------------------------------------------------
     def process(self, dt: float) -> None:
@@ -106,9 +111,24 @@ class EventDetector(System):
                 if flow[0] and not self._flow[0] and "game_over" in self.names:
                     emit(world, "game_over")
             self._flow = flow
+        if self.names & self.COMBAT.keys():
+            self._combat_events()
         if self.contacts:
             self._contact_events()
         self._time = world.time
+
+    def _combat_events(self) -> None:
+        """fire / explode: how far the shooting plugin's totals of shots / kills rose this step."""
+        totals = self.world.resources.get("combat")
+        if not isinstance(totals, dict):
+            self._combat = {}
+            return
+        for name, key in self.COMBAT.items():  # two totals
+            now = int(totals.get(key, 0))
+            rise = now - self._combat.get(key, 0)
+            self._combat[key] = now
+            if rise > 0 and name in self.names:
+                emit(self.world, name, rise)
 
     def _hops(self) -> None:
         """A hop started this step where a hopper's ``last_hop`` is now (and time moved: not while frozen)."""

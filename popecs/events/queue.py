@@ -19,8 +19,8 @@ GAME_EVENTS: dict[str, str] = {
     "hit": "an entity with Health lost some (once per entity and step)",
     "bump": "two kinds of body touched: raised by [events.contacts] pairs",
     "pickup": "something was picked up: raised by [events.contacts] pairs or by the rules",
-    "fire": "a shot was fired (the shooting plugin)",
-    "explode": "something was destroyed (the shooting plugin)",
+    "fire": "shots were fired (the shooting plugin's total of shots rose; once per step, with the count)",
+    "explode": "shots killed something (the shooting plugin's total of kills rose)",
     "game_over": "the player's health reached zero: the game is over",
     "restart": "the game started over (restart after game over)",
 }

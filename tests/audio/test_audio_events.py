@@ -111,3 +111,25 @@ def test_arena_contacts_raise_pickup_and_bump_once_per_touch():
     assert totals["pickup"] >= 1 and totals["bump"] >= 1
     assert totals["pickup"] == game.status()["gems"]  # each gem taken is one pickup
     assert totals["score"] >= 1 and set(totals) <= set(GAME_EVENTS)
+
+
+def test_fire_and_explode_follow_the_shooting_plugins_running_totals():
+    """The armed system keeps totals of shots and kills in world.resources["combat"]; their rises are events."""
+    from popecs.events.detect import EventDetector
+
+    game = Game(World(seed=1))
+    queue = events_plugin(game)
+    game.add_system(EventDetector(game.world))
+    script = {2: {"shots": 3, "kills": 0}, 3: {"shots": 3, "kills": 1}, 5: {"shots": 10, "kills": 3}}
+
+    class Shooting(System):
+        def process(self, dt):
+            if self.world.step_count in script:
+                self.world.resources["combat"] = dict(script[self.world.step_count])
+
+    game.add_system(Shooting(game.world), priority=600)
+    got = []
+    queue.subscribe(lambda batches: got.extend((b.step, b.name, b.count) for b in batches))
+    game.run_steps(7)
+    assert got == [(2, "fire", 3), (3, "explode", 1), (5, "fire", 7), (5, "explode", 2)]
+    assert game.world.resources["combat"] == {"shots": 10, "kills": 3}  # read, not changed
