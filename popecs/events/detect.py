@@ -1,7 +1,7 @@
 """Raising popecs' own events (hop, jump, score, hit, game_over, restart, fire, explode, contacts) by watching.
 
 :class:`EventDetector` reads what the step did, in bulk and without
-changing anything: the hoppers' running state, the Score and Health
+changing anything: the hoppers' running state, the players' Score and Health
 values against the step before, the game's flow in ``world.resources``,
 the shooting plugin's running totals there (``resources["combat"]``:
 shots fired, kills), and the collision system's contacts of the configured kind pairs
@@ -19,7 +19,7 @@ import numpy as np
 
 from popecs.collisions.handlers import pair_keys
 from popecs.ecs import priorities
-from popecs.ecs.components import Health, Score
+from popecs.ecs.components import Health, Player, Score
 from popecs.ecs.system import System
 from popecs.events.queue import emit
 from popecs.input.listeners import Hopper
@@ -29,23 +29,24 @@ ContactPair = tuple[type, type]
 
 
 def _values(comps: Sequence[Any], name: str, dtype: Any) -> np.ndarray:
-    """One field of every component, as an array (a C-level map over them: bounded by the components)."""
+    """One field of every component, as an array (a C-level map over them: bounded by the components: the
+    players, or the hoppers, which the listener system reads the same way each step)."""
     return np.fromiter(map(attrgetter(name), comps), dtype=dtype, count=len(comps))
 
 
 class _Watch:
     """The previous step's values of one component field per entity, to tell which went up or down."""
 
-    def __init__(self, kind: type, field: str) -> None:
-        self.kind, self.field = kind, field
+    def __init__(self, kind: type, field: str, among: type) -> None:
+        self.kind, self.field, self.among = kind, field, among
         self.ids: np.ndarray = np.empty(0, dtype=np.int64)
         self.values = np.empty(0, dtype=np.float64)
 
     def changes(self, world: Any) -> tuple[np.ndarray, np.ndarray]:
         """(entity ids, value change) of the entities that had the component last step and still do."""
-        ids = world.ids_with(self.kind)
-        comps = world.cached(("events.watch", self.kind), lambda: [world.component(e, self.kind)
-                                                                   for e in ids.tolist()])
+        ids = world.ids_with(self.kind, self.among)
+        comps = world.cached(("events.watch", self.kind, self.among),
+                             lambda: [world.component(e, self.kind) for e in ids.tolist()])  # bounded by the players
         values = _values(comps, self.field, np.float64)
         if ids is self.ids:  # the same cached index as last step: the same entities, in the same order
             delta = values - self.values
@@ -88,8 +89,8 @@ class EventDetector(System):
             raise ValueError("contact events need the game's collision system (collisions=game.collisions)")
         self.collisions = collisions
         self._touching: dict[tuple[str, int], np.ndarray] = {}  # (event, pair index) -> sorted pair keys
-        self._scores = _Watch(Score, "value")
-        self._health = _Watch(Health, "value")
+        self._scores = _Watch(Score, "value", Player)
+        self._health = _Watch(Health, "value", Player)
         self._time: float | None = None
         self._flow: tuple[bool, int] | None = None
         self._combat: dict[str, int] = {}

@@ -15,8 +15,8 @@ from popecs.ecs.system import System
 GAME_EVENTS: dict[str, str] = {
     "hop": "a hopper started a hop (every hop, in mid-air too)",
     "jump": "a hopper left the ground (the first hop of a flight; each is a hop too)",
-    "score": "a score went up (an entity with a Score component; once per scorer and step)",
-    "hit": "an entity with Health lost some (once per entity and step)",
+    "score": "a player's score went up (once per player and step)",
+    "hit": "a player lost health (once per player and step)",
     "bump": "two kinds of body touched: raised by [events.contacts] pairs",
     "pickup": "something was picked up: raised by [events.contacts] pairs or by the rules",
     "fire": "shots were fired (the shooting plugin's total of shots rose; once per step, with the count)",
