@@ -9,6 +9,7 @@ are kept off the terminal.
 """
 from __future__ import annotations
 
+import atexit
 import contextlib
 import logging
 import os
@@ -117,6 +118,7 @@ class LiveOutput:
             stream = self._stream()
             next(stream)
             self.device.start(stream)
+            atexit.register(self.close)  # a run that ends by an error still stops the device's thread
         except OSError as exc:
             self.device = None
             self.reason = str(exc)
@@ -146,8 +148,9 @@ class LiveOutput:
                 self.mixer.start(samples)
 
     def close(self) -> None:
-        """Stop and release the device."""
+        """Stop and release the device (again: nothing)."""
         if self.device is not None:
             with contextlib.suppress(Exception):
                 self.device.close()
             self.device = None
+            atexit.unregister(self.close)
