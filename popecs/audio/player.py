@@ -35,6 +35,18 @@ class Sound:
     variation: float = 0.0  # each play's rate is pitch * (1 + variation * u), u uniform in [-1, 1)
     cooldown: float = 0.0   # seconds after a play during which this event plays nothing more
 
+    def __post_init__(self) -> None:
+        samples = np.asarray(self.samples, dtype=np.float32)
+        if samples.ndim != 1 or not len(samples):
+            raise ValueError(f"Sound.samples must be a non-empty 1-D array of mono samples, got shape {samples.shape}")
+        object.__setattr__(self, "samples", samples)
+        for name, ok, expected in (("gain", 0 <= self.gain < math.inf, "a finite number >= 0"),
+                                   ("pitch", 0 < self.pitch < math.inf, "a finite number > 0"),
+                                   ("variation", 0 <= self.variation < 1, "a number in [0, 1)"),
+                                   ("cooldown", 0 <= self.cooldown < math.inf, "a finite number >= 0")):
+            if not ok:
+                raise ValueError(f"Sound.{name} must be {expected}, got {getattr(self, name)!r}")
+
 
 class Output(Protocol):
     """Where voices go: the live device or a recorded track."""

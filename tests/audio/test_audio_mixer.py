@@ -74,3 +74,16 @@ def test_the_mix_clips_and_the_oldest_voice_stops_when_too_many_sound():
     assert np.allclose(mixer.render(10), 1.0)  # 0.6 + 0.5 clipped; the 0.7 voice was stopped
     with pytest.raises(ValueError):
         Mixer(voices=0)
+
+
+def test_a_sound_made_in_python_is_checked_like_the_configurations():
+    from popecs.audio import Sound
+
+    tone_ = np.zeros(10, np.float32)
+    assert Sound(tone_, gain=0.0, variation=0.5).gain == 0.0
+    for bad, words in (({"gain": -1.0}, "gain must be a finite number >= 0"), ({"pitch": 0.0}, "pitch must be"),
+                       ({"variation": 1.0}, "variation must be a number in"), ({"cooldown": -0.1}, "cooldown")):
+        with pytest.raises(ValueError, match=words):
+            Sound(tone_, **bad)
+    with pytest.raises(ValueError, match="1-D"):
+        Sound(np.zeros((4, 2), np.float32))
