@@ -25,7 +25,7 @@ from popecs.input.keys import (GAMEPAD_BUTTONS, KEY_CODES, MOUSE_BUTTONS, STICK_
 #: movement actions the listeners read
 MOVE_ACTIONS = ("left", "right", "up", "down", "hop", "fire")
 #: actions the game loop handles itself (once per rendered frame; see popecs.input.commands)
-COMMAND_ACTIONS = ("pause", "restart", "fullscreen", "screenshot", "zoom_in", "zoom_out", "quit")
+COMMAND_ACTIONS = ("pause", "restart", "fullscreen", "screenshot", "zoom_in", "zoom_out", "quit", "mute")
 #: the mouse buttons, always reported as these actions while held (and bindable to keys: ``mouse_left = ["Z"]``)
 MOUSE_ACTIONS = ("mouse_left", "mouse_right", "mouse_middle")
 #: every action popecs knows by default; games may add their own (``extra_actions``)
@@ -45,6 +45,7 @@ DEFAULT_KEYS: dict[str, tuple[str, ...]] = {
     "zoom_in": ("EQUAL", "KP_ADD", "INSERT"),
     "zoom_out": ("MINUS", "KP_SUBTRACT", "DELETE"),
     "quit": ("ESCAPE",),
+    "mute": ("M",),
 }
 
 DEFAULT_BUTTONS: dict[str, tuple[str, ...]] = {
