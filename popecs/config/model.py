@@ -7,6 +7,7 @@ bindings, HUD, and a rules module for what the configuration can't say.
 from __future__ import annotations
 
 from popecs.config.schema import Field
+from popecs.physics.targets import TARGET_KINDS
 
 EDGES = ("bounce", "wrap", "clamp", "die")
 
@@ -66,7 +67,8 @@ COLLISION = {
                                                 "they touch, so an impact within the step is met in time"),
 }
 
-FORCE_COMMON = {"type": Field("str", choices=("gravity", "drag", "point_gravity"),
+FORCE_COMMON = {"type": Field("str", choices=("gravity", "drag", "point_gravity", "vortex", "seek", "evade", "spring",
+                                              "object_gravity"),
                               doc="which force; its settings are listed per type")}
 
 SPRITE = {
@@ -174,6 +176,17 @@ TOP = {
     "rules": Field("table", {}, doc="parameters for the rules module, checked by its RULES_SCHEMA"),
 }
 
+#: what the target settings of seek, spring and object_gravity mean (popecs.physics.targets)
+TARGET_SETTINGS_DOC: dict[str, str] = {
+    "target": "what it aims at: player (the Player), nearest (the nearest body with `tag`), entity (the one "
+              "called `name`), point (`point`), chain (each body's own target: [[spawn]] chain = true links "
+              "each entity to the one before it)",
+    "tag": "target = \"nearest\": the tag to look for (a prefab's tags, e.g. \"Asteroid\")",
+    "name": "target = \"entity\": its name (a prefab's entities are named after the prefab, e.g. \"sun\")",
+    "point": "target = \"point\": the point [x, y]",
+    "max_distance": "a target farther than this is ignored (> 0; inf: any distance)",
+}
+
 #: what each force type's settings mean ([forces.NAME] with ``type = ...``); the settings themselves, their
 #: types and defaults are the fields of popecs.physics.FORCE_TYPES, which the loader passes them to
 FORCE_SETTINGS_DOC: dict[str, dict[str, str]] = {
@@ -183,14 +196,55 @@ FORCE_SETTINGS_DOC: dict[str, dict[str, str]] = {
     },
     "drag": {
         "coefficient": "force per unit of relative velocity, coefficient * (wind - velocity) (>= 0)",
-        "wind": "the velocity drag pulls toward",
+        "wind": "the velocity drag pulls toward ([vx, vy]: a steady wind blows bodies along at that velocity)",
     },
     "point_gravity": {
         "intensity": "strength: force = intensity * mass / distance**2 toward the centre",
         "center": "the point it pulls toward",
         "min_distance": "distances below this count as this (no infinite pull at the centre; > 0)",
     },
+    "vortex": {
+        "strength": "how hard bodies are dragged into the swirl: force = strength * (swirl velocity - velocity) "
+                    "(>= 0; Pop's friction)",
+        "spiral_angle": "radians between the swirl and the line out from the centre: pi/2 circles, less spirals "
+                        "outward, more (Pop's 0.6 pi) inward; negative turns clockwise",
+        "center": "the eye of the vortex",
+        "spin": "swirl speed per unit of distance from the centre, 1/s (at spiral_angle = pi/2, rad/s)",
+    },
+    "seek": {
+        **TARGET_SETTINGS_DOC,
+        "intensity": "acceleration toward the target, world units / s**2 (>= 0; mass does not matter)",
+        "speed": "the speed it steers toward the target at (inf: the body's max_speed; both inf: straight "
+                 "acceleration at it)",
+    },
+    "evade": {
+        "tag": "the tag of the bodies it flees, the nearest one at a time (Pop's evade-bullet: \"Bullet\")",
+        "radius": "it flees only bodies within this distance (> 0; inf: any)",
+        "intensity": "acceleration away, world units / s**2 (>= 0; Pop's evade-bullet is 64: 8 applied twice)",
+        "dart": "while fleeing, its max speed is this times its standard one (> 0)",
+        "ignore_cos": "an enemy whose motion makes a cosine below this with the line to the body is moving away "
+                      "and ignored ([-1, 1]; -1: never ignore)",
+        "dodge_cos": "an enemy coming on with a cosine above this is dodged sideways, not fled in line ([-1, 1])",
+    },
+    "spring": {
+        **TARGET_SETTINGS_DOC,
+        "stiffness": "force per unit of stretch beyond the rest length (>= 0): on a fixed target a body "
+                     "oscillates at sqrt(stiffness / mass) rad/s",
+        "rest_length": "the length at which the spring pulls nothing (>= 0)",
+        "damping": "force per unit of velocity relative to the target (>= 0): makes chains follow smoothly",
+        "rod": "Pop's spring rod: a body closer than rest_length is put back at it",
+    },
+    "object_gravity": {
+        **TARGET_SETTINGS_DOC,
+        "intensity": "G: acceleration = intensity * target mass / distance**2 toward the target (a fixed point "
+                     "has mass 1)",
+        "min_distance": "distances below this count as this (> 0)",
+    },
 }
+
+#: allowed values of force settings limited to a few: (type, setting) -> values
+FORCE_CHOICES: dict[tuple[str, str], tuple[str, ...]] = {
+    (kind, "target"): TARGET_KINDS for kind in ("seek", "spring", "object_gravity")}
 
 #: what each listener type's settings mean ([prefabs.NAME].listener with ``type = ...``); the settings, their
 #: types and defaults are the fields of popecs.input.LISTENER_TYPES (less their running state)

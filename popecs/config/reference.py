@@ -231,7 +231,8 @@ def reference_tables() -> list[TableDoc]:
                       "The other keys depend on the type (below)."),
     ]
     for kind, cls in FORCE_TYPES.items():
-        tables.append(_settings_table("forces.NAME", kind, cls, m.FORCE_SETTINGS_DOC.get(kind, {}), set(), {},
+        choices = {k: v for (t, k), v in m.FORCE_CHOICES.items() if t == kind}
+        tables.append(_settings_table("forces.NAME", kind, cls, m.FORCE_SETTINGS_DOC.get(kind, {}), set(), choices,
                                       f"The settings of a `{kind}` force ({cls.__name__})."))
     tables += [
         _fields_table("prefabs.NAME", m.PREFAB, "A kind of entity: its body, tags, components, listener and sprite."),

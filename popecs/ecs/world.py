@@ -266,6 +266,7 @@ class World:
             raise ValueError(f"force {name!r} is already registered")
         if len(self.forces) >= 32:
             raise ValueError("a world holds at most 32 forces")
+        force.attach(self)  # the columns it keeps per body, if any
         self.forces[name] = force
         return len(self.forces) - 1
 

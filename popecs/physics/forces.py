@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -18,13 +19,52 @@ from popecs.ecs.columns import Columns
 from popecs.ecs.components import component
 from popecs.physics import _kernels
 
+if TYPE_CHECKING:
+    from popecs.ecs.world import World
+
 
 class Force:
     """Base of all forces: ``acceleration(columns, rows, dt)`` returns (k, 2) or a broadcastable (2,).
 
     ``dt`` is the step the acceleration will be applied over, so stiff forces
     (strong drag on a light body) can stay stable instead of overshooting.
+    Forces that need more than the columns (another body as their target)
+    override :meth:`add_to_world`, which the force system calls each step.
     """
+
+    def attach(self, world: World) -> None:
+        """Called once by :meth:`World.add_force <popecs.ecs.world.World.add_force>`: add columns this force needs.
+
+        The default needs none. A force keeping per-body state (the evade
+        force's dart speed, the chain target) adds its column here, so the
+        world has it before any body is saved or loaded.
+        """
+
+    def add_to_world(self, world: World, force_acc: np.ndarray, masks: np.ndarray, flag: np.uint32,
+                     dt: float) -> None:
+        """Add this force's acceleration to ``force_acc`` on the rows whose ``masks`` have ``flag``.
+
+        What the force system calls each step (``force_acc`` and ``masks``
+        are the live rows' columns). The default is :meth:`add_to` on the
+        world's columns; forces with targets override this.
+        """
+        self.add_to(force_acc, world.columns, masks, flag, dt)
+
+    def acceleration_of(self, world: World, entity: int, dt: float = 0.0) -> tuple[float, float]:
+        """The acceleration this force gives the one body ``entity`` now (a thin view of the bulk form).
+
+        It runs :meth:`add_to_world` with only that body selected, so a
+        force's side effects on that body happen as in a step (the evade
+        force's dart speed, a spring rod's snap).
+        """
+        cols = world.columns
+        row = world.row_of(entity)
+        n = len(cols)
+        masks = np.zeros(n, dtype=np.uint32)
+        masks[row] = 1
+        acc = np.zeros((n, 2))
+        self.add_to_world(world, acc, masks, np.uint32(1), dt)
+        return float(acc[row, 0]), float(acc[row, 1])
 
     def acceleration(self, columns: Columns, rows: np.ndarray | slice, dt: float) -> np.ndarray:
         """Acceleration this force gives the bodies in ``rows`` over the next ``dt`` seconds (force / mass)."""

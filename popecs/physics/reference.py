@@ -13,7 +13,8 @@ from popecs.ecs.border import Border
 from popecs.ecs.columns import Columns
 from popecs.physics.border import BOUNCE, WRAP, DIE
 
-__all__ = ["age_reference", "apply_edges_reference", "integrate_reference"]
+__all__ = ["age_reference", "apply_edges_reference", "integrate_reference", "object_gravity_reference",
+           "seek_reference", "spring_reference"]
 
 
 def _edge_axis(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, bounciness: np.ndarray,
@@ -112,3 +113,57 @@ def age_reference(cols: Columns, dt: float) -> np.ndarray:
     age = cols.age
     age += dt
     return np.flatnonzero(age >= cols.lifetime)
+
+
+# -- the steering forces (popecs.physics.steering), one numpy expression per law ------------------------------------
+# Each takes the bodies' columns and, per body, its target's position (and velocity / mass) with ``has`` saying
+# whether it has one, and returns the acceleration; the compiled kernels must give exactly these numbers.
+
+def _toward(pos: np.ndarray, tpos: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    dx = tpos[:, 0] - pos[:, 0]
+    dy = tpos[:, 1] - pos[:, 1]
+    return dx, dy, np.sqrt(dx * dx + dy * dy)
+
+
+def seek_reference(pos: np.ndarray, vel: np.ndarray, max_speed: np.ndarray, tpos: np.ndarray, has: np.ndarray,
+                   intensity: float, speed: float, dt: float) -> np.ndarray:
+    """Seek: ``a * unit(min(speed, max_speed) * dir - v)`` (``intensity * dir`` at infinite speed).
+
+    ``a = min(intensity, |f| / dt)`` where ``f`` is that wanted velocity change (no overshoot in one step).
+    """
+    dx, dy, d = _toward(pos, tpos)
+    live = has & (d > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ux, uy = dx / d, dy / d
+        s = np.minimum(speed, max_speed)
+        fx, fy = s * ux - vel[:, 0], s * uy - vel[:, 1]
+        f = np.sqrt(fx * fx + fy * fy)
+        a = np.where(f < intensity * dt, f / dt, intensity) if dt > 0 else np.full(len(f), intensity)
+        ax = np.where(np.isinf(s), intensity * ux, a * (fx / f))
+        ay = np.where(np.isinf(s), intensity * uy, a * (fy / f))
+    live &= np.isinf(s) | (f > 0)
+    return np.where(live[:, None], np.stack([ax, ay], axis=1), 0.0)
+
+
+def spring_reference(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, tpos: np.ndarray, tvel: np.ndarray,
+                     has: np.ndarray, stiffness: float, rest_length: float, damping: float) -> np.ndarray:
+    """Spring (no rod): ``(stiffness * (d - rest_length) * u + damping * (v_t - v)) / mass``."""
+    dx, dy, d = _toward(pos, tpos)
+    fx = damping * (tvel[:, 0] - vel[:, 0])
+    fy = damping * (tvel[:, 1] - vel[:, 1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pull = np.where(d > 0, stiffness * (d - rest_length) / d, 0.0)
+    fx = np.where(d > 0, fx + pull * dx, fx)
+    fy = np.where(d > 0, fy + pull * dy, fy)
+    return np.where(has[:, None], np.stack([fx / mass, fy / mass], axis=1), 0.0)
+
+
+def object_gravity_reference(pos: np.ndarray, tpos: np.ndarray, tmass: np.ndarray, has: np.ndarray,
+                             intensity: float, min_distance: float) -> np.ndarray:
+    """Object gravity: ``intensity * m_t / max(d, min_distance)**2`` along the unit vector to the target."""
+    dx, dy, d = _toward(pos, tpos)
+    r = np.maximum(d, min_distance)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = intensity * tmass / (r * r) / d
+    live = has & (d > 0)
+    return np.where(live[:, None], np.stack([a * dx, a * dy], axis=1), 0.0)

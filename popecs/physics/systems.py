@@ -17,8 +17,8 @@ if TYPE_CHECKING:
 class ForceSystem(System):
     """Sums each body's forces into ``force_acc`` (acceleration = sum F / m).
 
-    Each world force adds its part with :meth:`popecs.physics.forces.Force.add_to`
-    (one compiled call for gravity and drag), in the order the forces were added.
+    Each world force adds its part with :meth:`popecs.physics.forces.Force.add_to_world`
+    (one compiled call for gravity, drag and each steering force), in the order the forces were added.
     """
 
     priority = priorities.FORCES
@@ -40,9 +40,9 @@ class ForceSystem(System):
             _kernels.set_uniform(n, force_acc, masks, np.uint32(1), acc[0], acc[1])
         else:
             force_acc[:n] = 0.0
-            first.add_to(force_acc[:n], cols, masks[:n], np.uint32(1), dt)
+            first.add_to_world(self.world, force_acc[:n], masks[:n], np.uint32(1), dt)
         for bit, force in todo:
-            force.add_to(force_acc[:n], cols, masks[:n], np.uint32(1 << bit), dt)
+            force.add_to_world(self.world, force_acc[:n], masks[:n], np.uint32(1 << bit), dt)
 
 
 class IntegrateSystem(System):

@@ -141,6 +141,10 @@ COMPANIONS: dict[tuple[str, str, Any], dict[str, Any]] = {
     ("[prefabs.NAME.sprite]", "kind", "md2"): {"model": "content:models/hopper.md2"},
     ("[prefabs.NAME.sprite]", "kind", "polygon"): {"sides": 5},
     ("[prefabs.NAME.sprite]", "kind", "texture"): {"image": "content:models/hopper.pcx"},
+    **{(f'[forces.NAME] type = "{kind}"', "target", "nearest"): {"tag": "Rock"}
+       for kind in ("seek", "spring", "object_gravity")},
+    **{(f'[forces.NAME] type = "{kind}"', "target", "entity"): {"name": "sun"}
+       for kind in ("seek", "spring", "object_gravity")},
 }
 
 
