@@ -29,6 +29,7 @@ from popecs.input.state import InputState
 from popecs.loop.game import Game
 from popecs.physics.border import Border, WorldShape
 from popecs.physics.forces import FORCE_TYPES
+from popecs.physics.targets import link_chain
 from popecs.render.animation import AnimationSet
 from popecs.render.animation_system import MD2AnimationSystem
 from popecs.render.components import add_sprite_columns
@@ -123,10 +124,16 @@ class ConfiguredGame(Game):
     # -- the game's life ------------------------------------------------------
     def populate(self) -> None:
         """Spawn the configuration's ``[[spawn]]`` entries and spawners' start counts, then the rules' own."""
+        before: list[int] = []  # the entity the previous entry made last: a chain's first link targets it
         for entry in self.config.spawn:
-            for _ in range(entry["count"]):
+            (x, y), (dx, dy) = entry["position"], entry.get("spacing", (0.0, 0.0))
+            made: list[Any] = []
+            for i in range(entry["count"]):
                 vel = tuple(entry["velocity"]) if entry["velocity"] is not None else None
-                self.prefabs.spawn(entry["prefab"], tuple(entry["position"]), vel)
+                made.append(self.prefabs.spawn(entry["prefab"], (x + i * dx, y + i * dy), vel))
+            if entry.get("chain"):
+                link_chain(self.world, before + made)  # each one targets the one before it (target = "chain")
+            before = made[-1:] or before
         self.spawners.populate()
         if self.rules is not None and hasattr(self.rules, "populate"):
             self.rules.populate(self)

@@ -78,9 +78,9 @@ def _dataclass_fields(cls: type, table: dict[str, Any], file: str, where: str, s
     return kwargs
 
 
-def _force_key(where: str, cls: type, kwargs: dict[str, Any], message: str) -> str:
+def _force_key(where: str, cls: type, message: str) -> str:
     """The key path a force's error names: ``forces.NAME.KEY`` when the message is about ``Class.KEY``."""
-    for key in kwargs:
+    for key in (f.name for f in dataclasses.fields(cls)):
         if message.startswith(f"{cls.__name__}.{key} ") or message.startswith(f"{cls.__name__}.{key}."):
             return f"{where}.{key}"
     return where
@@ -415,7 +415,7 @@ def load_config(path: str | Path) -> GameConfig:
         try:
             FORCE_TYPES[kind](**{k: tuple(v) if isinstance(v, list) else v for k, v in kwargs.items()})
         except (ValueError, TypeError) as exc:
-            raise ConfigError(file, _force_key(where, FORCE_TYPES[kind], kwargs, str(exc)), str(exc)) from None
+            raise ConfigError(file, _force_key(where, FORCE_TYPES[kind], str(exc)), str(exc)) from None
         cfg.forces[name] = {"type": kind, **kwargs}
     for name, table in top["prefabs"].items():
         cfg.prefabs[name] = _check_prefab(name, table, cfg)

@@ -124,6 +124,11 @@ SPAWN = {
     "position": Field("vec2", [0.0, 0.0], doc="where (each of count at the same place)"),
     "velocity": Field("any", None, doc="an [vx, vy] pair; absent: the prefab's velocity"),
     "count": Field("int", 1, doc="how many (0 to 1e6)", low=0, high=MAX_COUNT),
+    "spacing": Field("vec2", [0.0, 0.0], doc="each entity after the first is this much further from position "
+                                             "(a row, a worm's segments)"),
+    "chain": Field("bool", False, doc="link them: each entity targets the one made just before it, the first "
+                                      "one the last of the entry above (a worm's head), for forces with "
+                                      "target = \"chain\" (a worm's springs)"),
 }
 
 SPAWNER = {
