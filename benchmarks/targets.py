@@ -87,6 +87,7 @@ TARGETS: tuple[Target, ...] = (
            "pairs/iterated", 2, 1e-12, key="momentum_error"),
     Target(12, "piles: isolated pairs still exact (energy at bounciness 1, relative error <= 1e-12)", "max_extra",
            "piles", "pairs/iterated", 2, 1e-12, key="energy_error"),
+    Target(13, "forces: 10k seekers toward a player <= 0.5 ms/step", "max_ms", "forces", "seek/player", 10_000, 0.5),
 )
 
 

@@ -1,8 +1,11 @@
 """Compiled kernels for :mod:`popecs.physics.targets` and the target-seeking forces.
 
-- :func:`nearest_sorted`: for each query point, the nearest of a set of
-  points sorted along one axis (a sweep outward from the query's place in
-  that order, stopping once the axis gap alone exceeds the best distance).
+- :func:`nearest_grid`: for each query point, the nearest of a set of
+  points binned in a uniform grid (rings of cells searched outward until the
+  next ring cannot hold anything nearer).
+- ``add_seek``, ``add_evade``, ``add_spring``, ``add_object_gravity``,
+  ``add_vortex``: the steering forces of :mod:`popecs.physics.steering`,
+  each one pass over the bodies it acts on.
 """
 from __future__ import annotations
 
@@ -14,46 +17,106 @@ from popecs.accel import kernel
 
 
 @kernel
-def nearest_sorted(qs: np.ndarray, qt: np.ndarray, ss: np.ndarray, st: np.ndarray, order: np.ndarray,
-                   start: np.ndarray, max_d2: float, exclude: np.ndarray, out_index: np.ndarray,
-                   out_dist: np.ndarray) -> None:
+def _scan(start: np.ndarray, members: np.ndarray, c: int, tx: np.ndarray, ty: np.ndarray, x: float, y: float,
+          skip: int, best: float, best_j: int) -> tuple[float, int]:
+    """The targets of cell ``c`` against the best so far: (best squared distance, its target), ties to the lowest."""
+    for p in range(start[c], start[c + 1]):
+        j = members[p]
+        if j == skip:
+            continue
+        dx = tx[j] - x
+        dy = ty[j] - y
+        d2 = dx * dx + dy * dy
+        if best_j < 0:
+            if d2 <= best:
+                best = d2
+                best_j = j
+        elif d2 < best or (d2 == best and j < best_j):
+            best = d2
+            best_j = j
+    return best, best_j
+
+
+@kernel
+def nearest_grid(qx: np.ndarray, qy: np.ndarray, tx: np.ndarray, ty: np.ndarray, max_d2: float,
+                 exclude: np.ndarray, out_index: np.ndarray, out_dist: np.ndarray) -> None:
     """Nearest target of each query, written to ``out_index`` (-1: none within reach) and ``out_dist``.
 
-    Targets are given sorted by their sweep coordinate ``ss`` (``st`` the
-    other coordinate, ``order`` their original indices); queries by
-    ``qs, qt`` in the same axes, ``start[i]`` the query's insertion point in
-    ``ss``. A target counts when its squared distance is ``<= max_d2``;
-    equal distances go to the lowest original index. ``exclude[i]`` is an
-    original target index query ``i`` must not get (-1: none), e.g. itself.
-    Squared distances are ``ds * ds + dt * dt``, so the axis gap squared is
-    a lower bound that ends the sweep on each side.
+    The targets ``(tx, ty)`` are binned into a uniform grid over their
+    bounding box, about one per cell; each query searches rings of cells
+    around its own (its cell clamped into the grid) outward, and stops once
+    the unsearched cells, all beyond the searched square's open sides, are
+    farther than the best found (or than ``max_distance``). A target counts
+    when its squared distance ``dx * dx + dy * dy`` is ``<= max_d2``; equal
+    distances go to the lowest target index; ``exclude[i]`` is a target
+    query ``i`` must not get (-1: none). Coordinates must be finite.
     """
-    m = len(ss)
-    for i in range(len(qs)):
-        s, t, skip = qs[i], qt[i], exclude[i]
+    m = len(tx)
+    x0 = tx.min()
+    x1 = tx.max()
+    y0 = ty.min()
+    y1 = ty.max()
+    w = x1 - x0
+    hh = y1 - y0
+    h = max(math.sqrt(w * hh / m), w / m, hh / m)  # about one target per cell
+    if not h > 0.0:
+        h = 1.0  # every target at one point: one cell
+    gx = int(w / h) + 1  # h >= w / m: at most m + 1 columns (and rows), about m cells in all
+    gy = int(hh / h) + 1
+    # bin the targets (counting sort by cell, each cell's targets in index order)
+    cell = np.empty(m, dtype=np.intp)
+    start = np.zeros(gx * gy + 1, dtype=np.intp)
+    for j in range(m):
+        cx = min(int((tx[j] - x0) / h), gx - 1)
+        cy = min(int((ty[j] - y0) / h), gy - 1)
+        c = cy * gx + cx
+        cell[j] = c
+        start[c + 1] += 1
+    for c in range(gx * gy):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    members = np.empty(m, dtype=np.intp)
+    for j in range(m):
+        c = cell[j]
+        members[fill[c]] = j
+        fill[c] += 1
+    max_ring = max(gx, gy)
+    for i in range(len(qx)):
+        x = qx[i]
+        y = qy[i]
+        skip = exclude[i]
+        fx = (x - x0) / h
+        fy = (y - y0) / h
+        cx = 0 if fx < 0.0 else (gx - 1 if fx >= gx - 1 else int(fx))
+        cy = 0 if fy < 0.0 else (gy - 1 if fy >= gy - 1 else int(fy))
         best = max_d2
         best_j = -1
-        p = start[i]
-        for side in range(2):
-            j = p if side == 0 else p - 1
-            step = 1 if side == 0 else -1
-            while 0 <= j < m:
-                ds = ss[j] - s
-                gap = ds * ds
-                if gap > best:
-                    break
-                oj = order[j]
-                if oj != skip:
-                    dt = st[j] - t
-                    d2 = gap + dt * dt
-                    if best_j < 0:
-                        if d2 <= best:
-                            best = d2
-                            best_j = oj
-                    elif d2 < best or (d2 == best and oj < best_j):
-                        best = d2
-                        best_j = oj
-                j += step
+        for r in range(max_ring + 1):  # (the last ring always reaches every edge of the grid)
+            for iy in range(max(cy - r, 0), min(cy + r, gy - 1) + 1):
+                if iy == cy - r or iy == cy + r:  # the ring's top or bottom row: every cell along it
+                    for ix in range(max(cx - r, 0), min(cx + r, gx - 1) + 1):
+                        best, best_j = _scan(start, members, iy * gx + ix, tx, ty, x, y, skip, best, best_j)
+                else:  # a row between: the ring's left and right cells
+                    if cx - r >= 0:
+                        best, best_j = _scan(start, members, iy * gx + cx - r, tx, ty, x, y, skip, best, best_j)
+                    if cx + r < gx:
+                        best, best_j = _scan(start, members, iy * gx + cx + r, tx, ty, x, y, skip, best, best_j)
+            # how far the unsearched cells are: the distance from the query to the searched square's open sides
+            # (less a hair, in cell units, for the rounding of the binning); a side at the grid's edge is closed
+            b = math.inf
+            if cx - r > 0:
+                b = min(b, fx - (cx - r))
+            if cx + r < gx - 1:
+                b = min(b, (cx + r + 1) - fx)
+            if cy - r > 0:
+                b = min(b, fy - (cy - r))
+            if cy + r < gy - 1:
+                b = min(b, (cy + r + 1) - fy)
+            if math.isinf(b):
+                break  # every cell searched
+            reach = max(b - 1e-6, 0.0) * h
+            if reach * reach > best:
+                break  # nothing unsearched can be nearer (or within max_distance)
         out_index[i] = best_j
         out_dist[i] = math.sqrt(best) if best_j >= 0 else math.inf
 

@@ -2,13 +2,13 @@
 
 :func:`nearest` is the one query: for ``n`` query points and ``m`` target
 points it returns, per query, the index of the nearest target (``-1`` when
-none lies within ``max_distance``) and the distance to it. It is a compiled
-sorted sweep (:func:`popecs.physics._target_kernels.nearest_sorted`): the
-targets are sorted once along the axis they spread most on, and each query
-walks outward from its own place in that order until the gap along that axis
-alone is larger than the best distance found. For points spread over a plane
-that visits about ``sqrt(m)`` targets per query, never a Python loop per
-entity.
+none lies within ``max_distance``) and the distance to it. It is compiled
+(:func:`popecs.physics._target_kernels.nearest_grid`): the targets are
+binned once into a uniform grid over their bounding box, about one per cell,
+and each query searches rings of cells around its own, outward, until the
+next ring cannot hold anything nearer. For targets spread over a plane that
+is a few cells and a few targets per query, whatever ``m``: the work grows
+with ``n + m``, never ``n * m``, and there is no Python loop per entity.
 
 Ties (two targets at exactly the same distance) go to the lowest target
 index, so a result depends only on the positions, never on sort history.
@@ -93,18 +93,11 @@ def nearest(query_pos: np.ndarray, target_pos: np.ndarray, max_distance: float =
         skip = np.ascontiguousarray(exclude, dtype=np.intp)
         if skip.shape != (n,):
             raise ValueError(f"nearest: exclude must have one index per query ({n}), got shape {skip.shape}")
-    # sweep along the axis the targets spread most on (a vertical line of targets is swept along y)
-    spread = np.ptp(t, axis=0) if m > 1 else np.zeros(2)
-    axis = 1 if spread[1] > spread[0] else 0
-    other = 1 - axis
-    order = np.argsort(t[:, axis], kind="stable").astype(np.intp, copy=False)
-    ss = np.ascontiguousarray(t[order, axis])
-    st = np.ascontiguousarray(t[order, other])
-    qs = np.ascontiguousarray(q[:, axis])
-    qt = np.ascontiguousarray(q[:, other])
-    start = np.searchsorted(ss, qs).astype(np.intp, copy=False)
-    max_d2 = max_distance * max_distance
-    _target_kernels.nearest_sorted(qs, qt, ss, st, order, start, max_d2, skip, index, dist)
+    if not (np.isfinite(q).all() and np.isfinite(t).all()):
+        raise ValueError("nearest: positions must be finite")
+    _target_kernels.nearest_grid(np.ascontiguousarray(q[:, 0]), np.ascontiguousarray(q[:, 1]),
+                                 np.ascontiguousarray(t[:, 0]), np.ascontiguousarray(t[:, 1]),
+                                 max_distance * max_distance, skip, index, dist)
     return index, dist
 
 

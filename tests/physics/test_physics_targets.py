@@ -62,6 +62,17 @@ def test_points_on_a_line_along_either_axis():
     assert_same(query, vertical[:, ::-1].copy())
 
 
+def test_clusters_outliers_and_queries_far_outside_the_targets():
+    rng = np.random.default_rng(11)
+    cluster = rng.normal(0, 1e-3, (200, 2))  # most targets in one tiny cell's worth of space ...
+    outliers = rng.uniform(-100, 100, (5, 2))  # ... and a few far away
+    target = np.concatenate([cluster, outliers, cluster[:3]])  # with exact duplicates
+    query = np.concatenate([rng.uniform(-300, 300, (300, 2)), rng.normal(0, 2e-3, (100, 2))])
+    assert_same(query, target)
+    assert_same(query, target, max_distance=50.0)
+    assert_same(query, target, max_distance=1e-3)
+
+
 def test_exclude_skips_the_named_target():
     rng = np.random.default_rng(4)
     pts = rng.uniform(0, 20, (300, 2))
