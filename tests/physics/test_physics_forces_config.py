@@ -203,3 +203,25 @@ def test_critters_in_the_demo_flee_the_bullets(tmp_path):
     assert fled >= 1
     rows = game.prefab_rows("critter")
     assert (w.columns.max_speed[rows] == 2.0).sum() + (w.columns.max_speed[rows] == 4.0).sum() == len(rows)
+
+
+def test_a_saved_demo_continues_exactly_and_two_runs_agree(tmp_path):
+    from popecs.ecs.persist import state_digest
+
+    text = HEADER + SNIPPET.read_text()
+    game = game_of(tmp_path, text)
+    for _ in range(150):
+        game.step()
+    saved = game.save_bytes()
+    for _ in range(150):
+        game.step()
+    after = state_digest(game.world)
+    again = game_of(tmp_path, text)
+    again.load_bytes(saved)
+    for _ in range(150):
+        again.step()
+    assert state_digest(again.world) == after  # darting speeds, chain targets and forces came back exactly
+    fresh = game_of(tmp_path, text)
+    for _ in range(300):
+        fresh.step()
+    assert state_digest(fresh.world) == after  # and a run from the start gives the same
