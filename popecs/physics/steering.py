@@ -247,7 +247,8 @@ class Evade(Force):
 
     def add_to(self, force_acc: np.ndarray, columns: Columns, masks: np.ndarray, flag: np.uint32, dt: float) -> None:
         """Not available from the columns alone (see :meth:`acceleration`)."""
-        self.acceleration(columns, slice(None), dt)
+        raise TypeError("Evade finds its enemies in the world: the force system calls add_to_world "
+                        "(or use acceleration_of(world, entity))")
 
     def enemies(self, world: World, rows: np.ndarray) -> np.ndarray:
         """The row of each body's nearest enemy within ``radius`` (-1: none), found for all at once."""

@@ -9,6 +9,8 @@ and each query searches rings of cells around its own, outward, until the
 next ring cannot hold anything nearer. For targets spread over a plane that
 is a few cells and a few targets per query, whatever ``m``: the work grows
 with ``n + m``, never ``n * m``, and there is no Python loop per entity.
+(Targets bunched in a few tight clumps far apart share few cells, and a
+query near a clump then compares it with the whole clump.)
 
 Ties (two targets at exactly the same distance) go to the lowest target
 index, so a result depends only on the positions, never on sort history.

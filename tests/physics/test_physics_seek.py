@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from popecs.ecs.components import Name, Player, tag
-from popecs.physics import ForceSystem, Seek
+from popecs.physics import Evade, ForceSystem, Seek
 from popecs.physics.reference import seek_reference
 
 
@@ -106,3 +106,13 @@ def test_bulk_equals_one_entity_and_the_numpy_reference(make_sim):
     want = seek_reference(cols.pos[rows], cols.vel[rows], cols.max_speed[rows],
                           np.broadcast_to(cols.pos[0], (n, 2)), np.ones(n, bool), 7.0, 2.5, 1 / 120)
     np.testing.assert_array_equal(bulk, want)
+
+
+def test_without_the_world_a_targeted_force_says_so(make_sim):
+    w = make_sim().world
+    w.spawn(body=dict(position=(0.0, 0.0)))
+    for force in (Seek(), Evade()):
+        with pytest.raises(TypeError, match="in the world"):
+            force.acceleration(w.columns, slice(None), 0.01)
+        with pytest.raises(TypeError, match="in the world"):
+            force.add_to(np.zeros((1, 2)), w.columns, np.ones(1, np.uint32), np.uint32(1), 0.01)
