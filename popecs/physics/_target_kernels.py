@@ -17,15 +17,18 @@ from popecs.accel import kernel
 
 
 @kernel
-def _scan(start: np.ndarray, members: np.ndarray, c: int, tx: np.ndarray, ty: np.ndarray, x: float, y: float,
+def _scan(start: np.ndarray, members: np.ndarray, c: int, sx: np.ndarray, sy: np.ndarray, x: float, y: float,
           skip: int, best: float, best_j: int) -> tuple[float, int]:
-    """The targets of cell ``c`` against the best so far: (best squared distance, its target), ties to the lowest."""
+    """The targets of cell ``c`` against the best so far: (best squared distance, its target), ties to the lowest.
+
+    ``sx, sy`` are the targets' coordinates in cell order (``members[p]`` is the target at place ``p``).
+    """
     for p in range(start[c], start[c + 1]):
         j = members[p]
         if j == skip:
             continue
-        dx = tx[j] - x
-        dy = ty[j] - y
+        dx = sx[p] - x
+        dy = sy[p] - y
         d2 = dx * dx + dy * dy
         if best_j < 0:
             if d2 <= best:
@@ -76,9 +79,14 @@ def nearest_grid(qx: np.ndarray, qy: np.ndarray, tx: np.ndarray, ty: np.ndarray,
         start[c + 1] += start[c]
     fill = start[:-1].copy()
     members = np.empty(m, dtype=np.intp)
+    sx = np.empty(m)
+    sy = np.empty(m)
     for j in range(m):
         c = cell[j]
-        members[fill[c]] = j
+        p = fill[c]
+        members[p] = j
+        sx[p] = tx[j]
+        sy[p] = ty[j]
         fill[c] += 1
     max_ring = max(gx, gy)
     for i in range(len(qx)):
@@ -95,12 +103,12 @@ def nearest_grid(qx: np.ndarray, qy: np.ndarray, tx: np.ndarray, ty: np.ndarray,
             for iy in range(max(cy - r, 0), min(cy + r, gy - 1) + 1):
                 if iy == cy - r or iy == cy + r:  # the ring's top or bottom row: every cell along it
                     for ix in range(max(cx - r, 0), min(cx + r, gx - 1) + 1):
-                        best, best_j = _scan(start, members, iy * gx + ix, tx, ty, x, y, skip, best, best_j)
+                        best, best_j = _scan(start, members, iy * gx + ix, sx, sy, x, y, skip, best, best_j)
                 else:  # a row between: the ring's left and right cells
                     if cx - r >= 0:
-                        best, best_j = _scan(start, members, iy * gx + cx - r, tx, ty, x, y, skip, best, best_j)
+                        best, best_j = _scan(start, members, iy * gx + cx - r, sx, sy, x, y, skip, best, best_j)
                     if cx + r < gx:
-                        best, best_j = _scan(start, members, iy * gx + cx + r, tx, ty, x, y, skip, best, best_j)
+                        best, best_j = _scan(start, members, iy * gx + cx + r, sx, sy, x, y, skip, best, best_j)
             # how far the unsearched cells are: the distance from the query to the searched square's open sides
             # (less a hair, in cell units, for the rounding of the binning); a side at the grid's edge is closed
             b = math.inf
