@@ -89,6 +89,7 @@ TARGETS: tuple[Target, ...] = (
            "piles", "pairs/iterated", 2, 1e-12, key="energy_error"),
     Target(13, "listeners: 10k car / spaceship / cursor bodies <= 1 ms/step", "max_ms", "listeners", "bulk",
            10_000, 1.0),
+    Target(13, "forces: 10k seekers toward a player <= 0.5 ms/step", "max_ms", "forces", "seek/player", 10_000, 0.5),
 )
 
 
