@@ -1,4 +1,4 @@
-"""Build Ballworld's content from scratch: the player and hoop MD2 models and their PCX skins.
+"""Build Ballworld's content from scratch: the player and hoop MD2 models, their PCX skins, sprite sheets.
 
 Run ``python content/build_content.py`` (or ``python -m content.build_content``);
 it rewrites content/models/ byte for byte the same every time. Nothing here
@@ -8,6 +8,9 @@ frame, and the skins are painted with Pillow.
 The player, "hopper", is a low-poly figure (head, torso, arms, legs) facing
 +x in MD2's z-up space, with named frames stand01.., run1.., jump1..,
 pain1.., death1.. so engines derive the animation ranges from the names.
+
+The sprite sheets are flipbooks for ``kind = "image"`` sprites: a spinning
+coin (8 cells of 32x32) and a walking beetle (4 cells).
 """
 from __future__ import annotations
 
@@ -261,7 +264,64 @@ def save_pcx(img: Image.Image, path: Path) -> None:
     img.convert("P", palette=Image.Palette.ADAPTIVE, colors=255, dither=Image.Dither.NONE).save(path, format="PCX")
 
 
-FILES = ("hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx")
+# --------------------------------------------------------------------------- sprite sheets
+SHEET_CELL = 32  # pixels per flipbook cell
+
+
+def coin_sheet() -> Image.Image:
+    """A spinning gold coin, 8 frames of 32x32 in a 4x2 grid: its face narrows to an edge and widens back.
+
+    Frame k shows the coin turned by k/8 of a turn about its vertical axis: the face is |cos| wide
+    (at least a 3-pixel edge), front frames gold with a star, back frames a darker gold.
+    """
+    cell = SHEET_CELL
+    img = Image.new("RGBA", (4 * cell, 2 * cell), (0, 0, 0, 0))
+    d = ImageDraw.Draw(img)
+    for k in range(8):
+        x0, y0 = (k % 4) * cell, (k // 4) * cell
+        c = math.cos(2 * math.pi * k / 8)
+        half = max(1.5, 13.0 * abs(c))
+        cx, cy = x0 + cell / 2, y0 + cell / 2
+        face = (250, 200, 40, 255) if c >= 0 else (200, 150, 30, 255)
+        d.ellipse((cx - half, cy - 13, cx + half - 1, cy + 12), fill=face, outline=(150, 100, 10, 255))
+        if c > 0.5:  # the star on the front face, squeezed with it
+            pts = [(cx + 0.6 * half * math.sin(2 * math.pi * i / 10) * (1 if i % 2 == 0 else 0.45),
+                    cy - 8 * math.cos(2 * math.pi * i / 10) * (1 if i % 2 == 0 else 0.45)) for i in range(10)]
+            d.polygon(pts, fill=(255, 240, 150, 255))
+    return img
+
+
+def critter_sheet() -> Image.Image:
+    """A beetle walking toward +x, 4 frames of 32x32 in a row: its legs swing in two alternating triples."""
+    cell = SHEET_CELL
+    img = Image.new("RGBA", (4 * cell, cell), (0, 0, 0, 0))
+    d = ImageDraw.Draw(img)
+    for k in range(4):
+        x0 = k * cell
+        swing = 4.0 * math.sin(2 * math.pi * k / 4)
+        for i, lx in enumerate((9, 15, 21)):  # legs: the middle pair swings against the outer ones
+            s = swing if i % 2 == 0 else -swing
+            for side in (-1, 1):
+                d.line((x0 + lx, 16, x0 + lx + s, 16 + side * 12), fill=(40, 30, 20, 255), width=2)
+        d.ellipse((x0 + 6, 9, x0 + 24, 23), fill=(60, 160, 70, 255), outline=(20, 70, 30, 255))  # body
+        d.line((x0 + 15, 9, x0 + 15, 23), fill=(20, 70, 30, 255))  # wing cases
+        d.ellipse((x0 + 22, 12, x0 + 30, 20), fill=(30, 40, 35, 255))  # head, toward +x
+        d.point([(x0 + 27, 14), (x0 + 27, 18)], fill=(255, 255, 255, 255))  # eyes
+    return img
+
+
+def build_sprite_sheets(out: Path) -> list[tuple[str, Image.Image]]:
+    """The flipbook sprite sheets (name, picture) the sprite tests and the demo use; PNG, reproducible."""
+    return [("coin_sheet.png", coin_sheet()), ("critter_sheet.png", critter_sheet())]
+
+
+def save_png(img: Image.Image, path: Path) -> None:
+    """A PNG with no timestamp or other metadata, so the same picture gives the same bytes."""
+    img.save(path, format="PNG", optimize=False, compress_level=9)
+
+
+SHEETS = ("coin_sheet.png", "critter_sheet.png")
+FILES = ("hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx", *SHEETS)
 
 
 def main(out: Path = OUT, progress: bool | None = None) -> None:
@@ -277,7 +337,8 @@ def main(out: Path = OUT, progress: bool | None = None) -> None:
     steps = (("hopper.md2", lambda: save(hopper_model(), out / "hopper.md2")),
              ("hopper.pcx", lambda: save_pcx(hopper_skin(), out / "hopper.pcx")),
              ("hoop.md2", lambda: save(hoop_model(), out / "hoop.md2")),
-             ("hoop.pcx", lambda: save_pcx(hoop_skin(), out / "hoop.pcx")))
+             ("hoop.pcx", lambda: save_pcx(hoop_skin(), out / "hoop.pcx")),
+             ("sprite sheets", lambda: [save_png(img, out / name) for name, img in build_sprite_sheets(out)]))
     with bar(total=len(steps), desc="building content", unit="file", enabled=progress) as building:
         for name, build in steps:
             building.set_postfix_str(name, refresh=False)
@@ -292,7 +353,7 @@ def cli(argv: list[str] | None = None) -> int:
     import argparse
 
     p = argparse.ArgumentParser(prog="python -m content.build_content",
-                                description="Rebuild Ballworld's MD2 models and PCX skins, byte for byte the same.")
+                                description="Rebuild Ballworld's MD2 models, PCX skins and sprite sheets, byte for byte the same.")
     p.add_argument("--out", type=Path, default=OUT, help=f"folder to write into (default: {OUT})")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     args = p.parse_args(argv)

@@ -17,7 +17,7 @@ from popecs.ecs.components import component
 if TYPE_CHECKING:
     from popecs.ecs.world import World
 
-SPRITE_KINDS = ("none", "circle", "polygon", "texture", "md2")
+SPRITE_KINDS = ("none", "circle", "polygon", "texture", "md2", "composite", "image", "bubble")
 KIND_CODES = {name: code for code, name in enumerate(SPRITE_KINDS)}
 
 SPRITE_COLUMNS: dict[str, ColumnSpec] = {
@@ -28,13 +28,21 @@ SPRITE_COLUMNS: dict[str, ColumnSpec] = {
     "sprite_layer": ColumnSpec(np.int16, (), 0),      # texture layer or MD2 model index
     "anim_state": ColumnSpec(np.int16, (), 0),        # index into the model's AnimationSet
     "anim_time": ColumnSpec(np.float64, (), 0.0),     # seconds in the current state
+    "sprite_rotate": ColumnSpec(np.int8, (), -1),     # 1: faces its heading, 0: never turns, -1: its kind's way
 }
 
 
 @component
 @dataclass
 class Sprite:
-    """How a critter looks: a shaded circle, a polygon, a textured quad or an animated MD2 model."""
+    """How a critter looks: a shaded circle, a polygon, a textured quad, an animated MD2 model, a composite
+    of parts (``parts``: :class:`popecs.render.sprite_book.Part` s), a flipbook image from a sprite sheet
+    (``image``, ``frame`` size in pixels, ``frames``, ``fps``, ``first_frame``) or a bubble (a ring of
+    ``width`` times the radius).
+
+    ``rotate`` True turns it with the body's heading, False never; None is its kind's way (polygons
+    and composites turn, the rest do not).
+    """
 
     kind: str = "circle"
     color: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0)
@@ -46,6 +54,13 @@ class Sprite:
     offset: tuple[float, float] = (0.0, 0.0)
     animation: str = "stand"
     extra: dict[str, Any] = field(default_factory=dict)
+    parts: tuple[Any, ...] = ()
+    frame: tuple[int, int] = (0, 0)
+    frames: int = 0
+    fps: float = 8.0
+    first_frame: int = 0
+    width: float = 0.15
+    rotate: bool | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in KIND_CODES:
@@ -65,7 +80,7 @@ def add_sprite_columns(world: World) -> None:
 
 
 def sprite_row_values(sprite: Sprite, layer: int = 0) -> dict[str, Any]:
-    """The column values a body with ``sprite`` starts with (``layer``: texture layer or model index)."""
+    """The column values a body with ``sprite`` starts with (``layer``: texture layer, model index or book entry)."""
     return {
         "sprite_kind": KIND_CODES[sprite.kind],
         "color": sprite.color,
@@ -74,4 +89,5 @@ def sprite_row_values(sprite: Sprite, layer: int = 0) -> dict[str, Any]:
         "sprite_layer": layer,
         "anim_state": 0,
         "anim_time": 0.0,
+        "sprite_rotate": -1 if sprite.rotate is None else int(bool(sprite.rotate)),
     }

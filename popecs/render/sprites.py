@@ -2,7 +2,12 @@
 
 Kinds: shaded circles (a unit quad; the ball is shaded in the fragment
 shader), regular n-gons and custom polygons (their own small mesh, drawn
-instanced), and textured quads (a texture array, one layer per instance).
+instanced), textured quads (a texture array, one layer per instance),
+sprite parts (circles, rings, polygons and lines cut out of a quad by a
+signed distance in the fragment shader: every part of every composite
+sprite of a frame, or every bubble, in one draw; rows of 12 floats, see
+:data:`PART_ATTRS`) and flipbook cells of a sprite sheet (:class:`SheetTexture`,
+the cell per instance).
 
 Circles small enough for the driver's point-size limit (255 px on llvmpipe)
 are drawn as point sprites, one vertex per circle; larger ones as instanced
@@ -38,6 +43,10 @@ from popecs.render.stats import RenderStats
 
 ROW_FLOATS = 9
 INSTANCE_ATTRS = [("2f", "i_pos"), ("1f", "i_size"), ("1f", "i_rot"), ("4f", "i_color"), ("1f", "i_layer")]
+#: one row per sprite part (composites, bubbles): centre, half extents, angle, colour, shape, width, sides
+PART_FLOATS = 12
+PART_ATTRS = [("2f", "i_pos"), ("2f", "i_half"), ("1f", "i_rot"), ("4f", "i_color"), ("1f", "i_shape"),
+              ("1f", "i_width"), ("1f", "i_sides")]
 QUAD_CORNERS = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1]], dtype=np.float32)
 
 
@@ -115,6 +124,33 @@ class TextureArray:
         self.texture.release()
 
 
+class SheetTexture:
+    """A sprite sheet on the GPU: one texture and its grid of equal cells (columns, rows, cell size)."""
+
+    def __init__(self, ctx: moderngl.Context, image: Any, grid: tuple[int, int, int, int]) -> None:
+        from PIL import Image
+
+        if isinstance(image, np.ndarray):
+            image = Image.fromarray(np.ascontiguousarray(image, dtype=np.uint8))
+        rgba = np.asarray(image.convert("RGBA"), dtype=np.uint8)
+        self.size = (rgba.shape[1], rgba.shape[0])
+        self.columns, self.rows, self.cell_width, self.cell_height = grid
+        if self.columns * self.cell_width != self.size[0] or self.rows * self.cell_height != self.size[1]:
+            raise ValueError(f"grid {grid} does not cover the {self.size[0]}x{self.size[1]} sheet")
+        self.texture = ctx.texture(self.size, 4, rgba.tobytes())
+        self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.texture.repeat_x = self.texture.repeat_y = False
+
+    @property
+    def cells(self) -> int:
+        """How many cells the sheet holds."""
+        return self.columns * self.rows
+
+    def release(self) -> None:
+        """Free the texture."""
+        self.texture.release()
+
+
 class SpriteRenderer:
     """Draws sprite batches into the currently bound framebuffer.
 
@@ -138,6 +174,12 @@ class SpriteRenderer:
         self.max_point_size = float(size_range[1]) if point_circles else 0.0
         self._textured_vao = self._instanced_vao("textured", self._textured, self._quad, [("2f", "in_corner")])
         self._meshes: dict[object, tuple[moderngl.VertexArray, InstanceBuffer, int]] = {}
+        self._parts = load_program(ctx, "sprite_parts")
+        self.part_stream = InstanceBuffer(ctx, PART_FLOATS)
+        self._parts_vao = vertex_array(ctx, self._parts, [(self._quad, [("2f", "in_corner")], False),
+                                                          (self.part_stream.buffer, PART_ATTRS, True)])
+        self._atlas = load_program(ctx, "sprite_atlas")
+        self._atlas_vao = self._instanced_vao("atlas", self._atlas, self._quad, [("2f", "in_corner")])
         self._single: tuple[moderngl.Program, moderngl.VertexArray] | None = None
 
     # -- setup -----------------------------------------------------------------
@@ -260,6 +302,53 @@ class SpriteRenderer:
             self.stats.record("textured", n)
         return n
 
+    def draw_parts(self, camera: Camera, n: int, kind: str = "parts") -> int:
+        """The first ``n`` rows staged in :attr:`part_stream` (``part_stream.rows(n)``, filled by the caller
+        with :data:`PART_ATTRS` rows, e.g. by :func:`popecs.render.sprite_book.expand_parts`); one draw call,
+        counted as ``kind`` ("composite", "bubbles")."""
+        self.part_stream.upload(n)
+        if n:
+            self._begin(self._parts, camera)
+            self._parts_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=n)
+            self.stats.record(kind, n)
+        return n
+
+    def draw_rings(self, camera: Camera, positions: np.ndarray, radii: npt.ArrayLike, colors: npt.ArrayLike,
+                   width: npt.ArrayLike = 0.15) -> int:
+        """Hollow circles (bubbles): outer radius ``radii``, ring ``width`` times the radius; one draw call."""
+        positions = np.asarray(positions, dtype=np.float64)
+        n = len(positions)
+        rows = self.part_stream.rows(n)
+        radii = np.broadcast_to(np.asarray(radii, dtype=np.float64), (n,))
+        rows[:, 0:2] = positions
+        rows[:, 2] = radii
+        rows[:, 3] = radii
+        rows[:, 4] = 0.0
+        colors = np.asarray(colors)
+        rows[:, 5:9] = colors / 255.0 if colors.dtype == np.uint8 else colors
+        rows[:, 9] = 1.0  # the ring shape
+        rows[:, 10] = radii * np.asarray(width, dtype=np.float64)
+        rows[:, 11] = 0.0
+        return self.draw_parts(camera, n, "bubbles")
+
+    def draw_flipbook(self, camera: Camera, sheet: SheetTexture, positions: np.ndarray, sizes: npt.ArrayLike,
+                      cells: npt.ArrayLike, colors: npt.ArrayLike = (1.0, 1.0, 1.0, 1.0),
+                      rotations: npt.ArrayLike | None = None) -> int:
+        """One cell of ``sheet`` per instance (``cells``), the quad's longer half side ``sizes``; one draw call."""
+        n = self._fill("atlas", positions, sizes, colors, rotations, cells)
+        if n:
+            prog = self._atlas
+            self._begin(prog, camera)
+            sheet.texture.use(location=0)
+            uniform(prog, "u_sheet").value = 0
+            uniform(prog, "u_grid").value = (float(sheet.columns), float(sheet.rows))
+            longer = float(max(sheet.cell_width, sheet.cell_height))
+            uniform(prog, "u_shape").value = (sheet.cell_width / longer, sheet.cell_height / longer)
+            uniform(prog, "u_inset").value = (0.5 / sheet.cell_width, 0.5 / sheet.cell_height)
+            self._atlas_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=n)
+            self.stats.record("image", n)
+        return n
+
     # -- the per-entity baseline ---------------------------------------------
     def draw_circles_per_entity(self, camera: Camera, positions: np.ndarray, radii: npt.ArrayLike,
                                 colors: npt.ArrayLike) -> int:
@@ -290,4 +379,5 @@ class SpriteRenderer:
         """Free every GL object this renderer made."""
         for stream in self._streams.values():
             stream.release()
+        self.part_stream.release()
         self._quad.release()

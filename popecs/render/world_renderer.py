@@ -1,10 +1,17 @@
-"""WorldRenderer: draws a world's columns (circles, polygons, MD2 critters) and a HUD through one camera.
+"""WorldRenderer: draws a world's columns (circles, polygons, composites, bubbles, images, MD2) and a HUD.
 
 This is the ECS glue of the renderers: it selects rows by sprite kind with
 numpy, interpolates positions between the last two simulated states, and
 hands whole columns to :class:`SpriteRenderer` and :class:`MD2Renderer`,
-one draw call per batch kind and per MD2 model. The draw-call count stays
-the same however many critters there are.
+one draw call per batch kind: circles, each polygon shape, every composite
+sprite's parts together, bubbles, each sprite sheet and each MD2 model. The
+draw-call count stays the same however many critters there are.
+
+Composite, image and bubble sprites show an entry of a
+:class:`~popecs.render.sprite_book.SpriteBook` (their ``sprite_layer``).
+Rows that turn with their heading (``sprite_rotate``, or their kind's way)
+are drawn at the heading interpolated between the last two steps, the
+short way round; flipbooks show the cell of their age at the drawn moment.
 
 Only what can show is packed (:func:`visible_instances`): a few bulk
 comparisons over all rows pick the bodies whose drawn extent (radius times
@@ -30,10 +37,12 @@ from popecs.render.backdrop import Backdrop
 from popecs.render.components import KIND_CODES
 from popecs.render.hud import Hud
 from popecs.render.md2_renderer import MD2Renderer, scale_for_radius
-from popecs.render.sprites import PolygonMesh, SpriteRenderer
+from popecs.render.sprite_book import SpriteBook, drawn_headings, expand_parts, image_size, kind_turns
+from popecs.render.sprites import PolygonMesh, SheetTexture, SpriteRenderer
 from popecs.render.stats import RenderStats
 
 CIRCLE, POLYGON, MD2 = KIND_CODES["circle"], KIND_CODES["polygon"], KIND_CODES["md2"]
+COMPOSITE, IMAGE, BUBBLE = KIND_CODES["composite"], KIND_CODES["image"], KIND_CODES["bubble"]
 
 
 @dataclass
@@ -166,7 +175,9 @@ class Batch:
     """One draw call, packed: the renderer (``kind``), its key (polygon sides or model index) and instance arrays.
 
     ``sizes`` are radii (circles, polygons) or MD2 scales; ``headings`` rotations or MD2 yaws; ``frames``
-    the MD2 (frame_a, frame_b, blend); ``largest`` the radius a circle batch is planned for.
+    the MD2 (frame_a, frame_b, blend); ``largest`` the radius a circle batch is planned for; ``layers``
+    each composite's book entry, ``cells`` each image's sheet cell, ``widths`` each bubble's ring width
+    (a fraction of its radius).
     """
 
     kind: str
@@ -177,15 +188,23 @@ class Batch:
     headings: np.ndarray
     frames: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     largest: float | None = None
+    layers: np.ndarray | None = None
+    cells: np.ndarray | None = None
+    widths: np.ndarray | None = None
 
 
 class WorldRenderer:
-    """Draws one world into a surface (window or headless) each frame."""
+    """Draws one world into a surface (window or headless) each frame.
+
+    ``book`` holds the composite, image and bubble entries the world's sprites show; ``step`` is the
+    simulation step in seconds (flipbooks then play at the interpolated moment, not the last step's).
+    """
 
     def __init__(self, surface: Any, world: World, camera: Camera, models: list[ModelEntry] | None = None, *,
                  background: tuple[float, ...] = (0.08, 0.09, 0.14), font_size: int = 22,
                  ground: tuple[float, ...] | None = None, view_turn: float = 0.6,
-                 backdrop: Backdrop | None = None, cull: bool = True, cull_margin: float = 0.5) -> None:
+                 backdrop: Backdrop | None = None, cull: bool = True, cull_margin: float = 0.5,
+                 book: SpriteBook | None = None, step: float = 0.0) -> None:
         self.surface = surface
         self.world = world
         self.camera = camera
@@ -209,6 +228,16 @@ class WorldRenderer:
         self.model_scales = np.array(scales or [1.0])
         self.model_reach = np.array([model_reach(m.model, mesh.offset, k) for m, mesh, k in
                                      zip(self.models, self.meshes, scales, strict=True)] or [1.0])
+        self.book = book if book is not None else SpriteBook()
+        self.step = float(step)
+        self.sheets = [self._sheet(f.path, f) for f in self.book.flipbooks]  # once: the pictures on the GPU
+
+    def _sheet(self, path: str, flipbook: Any) -> SheetTexture:
+        from PIL import Image
+
+        grid = flipbook.grid(image_size(path))
+        with Image.open(path) as img:
+            return SheetTexture(self.surface.ctx, img, grid)
 
     def draw(self, alpha: float = 1.0) -> RenderStats:
         """Draw the world as it stands between its last two steps (``alpha``), then the HUD."""
@@ -221,7 +250,7 @@ class WorldRenderer:
             self.backdrop.draw(self.sprites, self.camera, floor=self.world.border.ymin)
         if self.ground is not None:
             self._draw_ground()
-        for batch in self.pack(alpha):  # bounded by the batches: circles + polygon shapes + MD2 models
+        for batch in self.pack(alpha):  # bounded by the batch kinds: shapes, sheets, MD2 models
             self._draw_batch(batch)
         self.hud.draw(surface.size)
         return self.stats
@@ -232,7 +261,14 @@ class WorldRenderer:
 
     def _extents(self, size: np.ndarray) -> np.ndarray:
         cols = self.world.columns
-        extent = size.astype(np.float64)  # a copy: MD2 rows grow below
+        extent = size.astype(np.float64)  # a copy: MD2 rows and composites grow below
+        if self.book.composites:
+            comp = np.flatnonzero(cols.sprite_kind == COMPOSITE)
+            if len(comp):
+                reach = self.book.composite_reach()
+                extent[comp] *= reach[np.clip(cols.sprite_layer[comp], 0, len(reach) - 1)]
+        if self.sheets:
+            extent[cols.sprite_kind == IMAGE] *= np.sqrt(2.0)  # a turned picture's corner
         if self.models:
             md2 = np.flatnonzero(cols.sprite_kind == MD2)
             if len(md2):
@@ -272,6 +308,12 @@ class WorldRenderer:
         shown = self.instances(alpha, self._extents(size))
         pos, src = shown.pos, shown.src
         kind = np.take(cols.sprite_kind, src)
+        turns = kind_turns(kind, np.take(cols.sprite_rotate, src))
+        rot = np.zeros(len(src))
+        turning = np.flatnonzero(turns)
+        if len(turning):  # the drawn heading of what turns with it, between the last two steps
+            rows = src[turning]
+            rot[turning] = drawn_headings(cols.heading[rows], cols.prev_heading[rows], alpha)
         batches: list[Batch] = []
         circles = np.flatnonzero(kind == CIRCLE)
         if len(circles):
@@ -281,7 +323,8 @@ class WorldRenderer:
             batches.append(Batch("circle", 0, np.take(pos, circles, axis=0), np.take(size, rows),
                                  np.take(cols.color, rows, axis=0), np.take(cols.heading, rows), largest=largest))
         for sides, sel, rows in self._batches(cols.sprite_sides, src, kind == POLYGON):  # one draw per shape
-            batches.append(Batch("polygon", sides, pos[sel], size[rows], cols.color[rows], cols.heading[rows]))
+            batches.append(Batch("polygon", sides, pos[sel], size[rows], cols.color[rows], rot[sel]))
+        batches += self._book_batches(alpha, kind, src, pos, size, rot)
         if self.meshes:
             for index, sel, rows in self._batches(cols.sprite_layer, src, kind == MD2):  # one draw per model
                 anims = self.models[index].animations
@@ -290,6 +333,31 @@ class WorldRenderer:
                 batches.append(Batch("md2", index, pos[sel], size[rows] * self.model_scales[index], None, yaw,
                                      frames=anims.frames(cols.anim_state[rows], cols.anim_time[rows])))
         return batches
+
+    def _book_batches(self, alpha: float, kind: np.ndarray, src: np.ndarray, pos: np.ndarray, size: np.ndarray,
+                      rot: np.ndarray) -> list[Batch]:
+        """The composite batch (every composite's parts: one draw), the bubbles, then one batch per sheet."""
+        cols, book, out = self.world.columns, self.book, []
+        if book.composites:
+            sel = np.flatnonzero(kind == COMPOSITE)
+            if len(sel):
+                rows = src[sel]
+                layers = np.clip(cols.sprite_layer[rows], 0, len(book.composites) - 1).astype(np.intp)
+                out.append(Batch("composite", 0, pos[sel], size[rows], cols.color[rows], rot[sel], layers=layers))
+        sel = np.flatnonzero(kind == BUBBLE)
+        if len(sel):
+            rows = src[sel]
+            widths = np.array(book.bubbles or [0.15])
+            layer = np.clip(cols.sprite_layer[rows], 0, len(widths) - 1)
+            out.append(Batch("bubble", 0, pos[sel], size[rows], cols.color[rows], rot[sel], widths=widths[layer]))
+        if self.sheets:
+            lag = (1.0 - min(max(alpha, 0.0), 1.0)) * self.step  # the drawn moment is this long before the last step
+            for index, sel, rows in self._batches(cols.sprite_layer, src, kind == IMAGE):  # one draw per sheet
+                if index >= len(self.sheets):
+                    continue
+                cells = book.flipbooks[index].frame_at(cols.age[rows] - lag, self.sheets[index].cells)
+                out.append(Batch("image", index, pos[sel], size[rows], cols.color[rows], rot[sel], cells=cells))
+        return out
 
     def _draw_batch(self, batch: Batch) -> None:
         if batch.kind == "md2":
@@ -302,6 +370,20 @@ class WorldRenderer:
         if batch.kind == "circle":
             self.sprites.draw_circles(self.camera, batch.pos, batch.sizes, colors, batch.headings,
                                       largest=batch.largest)
+        elif batch.kind == "composite":
+            assert batch.layers is not None, "a composite batch carries its book entries"
+            table = self.book.part_table()
+            stream = self.sprites.part_stream
+            rows = stream.rows(int(table.count[batch.layers].sum()))
+            n = expand_parts(table, batch.layers, batch.pos, batch.sizes, batch.headings, colors, rows)
+            self.sprites.draw_parts(self.camera, n, "composite")
+        elif batch.kind == "bubble":
+            self.sprites.draw_rings(self.camera, batch.pos, batch.sizes, colors,
+                                    batch.widths if batch.widths is not None else 0.15)
+        elif batch.kind == "image":
+            assert batch.cells is not None, "an image batch carries its cells"
+            self.sprites.draw_flipbook(self.camera, self.sheets[batch.key], batch.pos, batch.sizes, batch.cells,
+                                       colors, batch.headings)
         else:
             self.sprites.draw_polygons(self.camera, batch.key, batch.pos, batch.sizes, colors, batch.headings)
 
@@ -336,4 +418,6 @@ class WorldRenderer:
         """Free GPU resources."""
         for mesh in self.meshes:  # release only, not per frame
             mesh.release()
+        for sheet in self.sheets:
+            sheet.release()
         self.sprites.release()
