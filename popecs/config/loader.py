@@ -124,7 +124,8 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
             raise ConfigError(file, f"{where}.sprite.model", "is required for kind = \"md2\"")
         if s["kind"] == "polygon" and s["sides"] < 3:
             raise ConfigError(file, f"{where}.sprite.sides", f"must be >= 3 for a polygon, got {s['sides']}")
-        p["sprite"] = s
+        from popecs.config.sprites import check_sprite
+        p["sprite"] = check_sprite(s, file, f"{where}.sprite")  # composite parts, flipbook grid, rotate
     if p["listener"]:
         from popecs.ecs.validate import ComponentValueError
         from popecs.input.listeners import listener_from_config

@@ -70,8 +70,10 @@ FORCE_COMMON = {"type": Field("str", choices=("gravity", "drag", "point_gravity"
                               doc="which force; its settings are listed per type")}
 
 SPRITE = {
-    "kind": Field("str", "circle", choices=("circle", "polygon", "texture", "md2", "none"),
-                  doc="how it is drawn (none: invisible)"),
+    "kind": Field("str", "circle", choices=("circle", "polygon", "texture", "md2", "composite", "image", "bubble",
+                                            "none"),
+                  doc="how it is drawn (none: invisible; composite: its parts; image: a flipbook from a sprite sheet; "
+                      "bubble: a hollow ring)"),
     "color": Field("color", [1.0, 1.0, 1.0, 1.0], doc="fill colour (tints a texture or MD2 skin)"),
     "sides": Field("int", 0, doc="polygon sides (at least 3 for kind = \"polygon\")"),
     "image": Field("str", "",
@@ -82,6 +84,33 @@ SPRITE = {
     "scale": Field("positive", 1.0, doc="drawn size relative to the radius"),
     "offset": Field("vec2", [0.0, 0.0], doc="drawing offset in world units"),
     "animation": Field("str", "stand", doc="MD2 animation to start with (stand, run, jump, pain, death ...)"),
+    # composite, image and bubble sprites (popecs.config.sprites checks them, popecs.render.sprite_book draws them)
+    "parts": Field("any", [], doc="composite: its parts, drawn in order, turning with the heading: see "
+                                  "[[prefabs.NAME.sprite.parts]]"),
+    "frame": Field("vec2", [0, 0], doc="image: the size of one flipbook cell in pixels, [width, height], dividing the "
+                                       "picture (cells count left to right, then top to bottom); [0, 0]: the whole "
+                                       "picture is one cell", low=0),
+    "frames": Field("int", 0, doc="image: how many cells the flipbook loops through (0: every cell from first_frame)",
+                    low=0),
+    "first_frame": Field("int", 0, doc="image: the cell the flipbook starts at", low=0),
+    "fps": Field("positive", 8.0, doc="image: flipbook cells per second, counted from the body's age"),
+    "width": Field("positive", 0.15, doc="bubble: the ring's width as a fraction of the radius (at most 1)", high=1.0),
+    "rotate": Field("any", None, doc="true: turns with the body's heading; false: never turns; absent: polygons and "
+                                     "composites turn, the other kinds do not"),
+}
+
+#: one part of a composite sprite ([[prefabs.NAME.sprite.parts]]); sizes are in units of the drawn radius
+SPRITE_PART = {
+    "shape": Field("str", choices=("circle", "ring", "polygon", "line"),
+                   doc="circle: a filled disc; ring: a hollow circle; polygon: a regular polygon; line: a bar"),
+    "offset": Field("vec2", [0.0, 0.0], doc="the part's centre at heading 0 (+x is forward), in radii"),
+    "scale": Field("positive", 1.0, doc="circle, ring, polygon: its radius (a polygon's circumradius), in radii"),
+    "angle": Field("number", 0.0, doc="its own turn, radians (a polygon's first vertex points along it)"),
+    "sides": Field("int", 3, doc="polygon: how many sides (3 to 64)", low=3, high=64),
+    "width": Field("positive", 0.2, doc="ring and line: the thickness, in radii"),
+    "start": Field("vec2", [0.0, 0.0], doc="line: where it starts, in radii (offset is not used)"),
+    "end": Field("vec2", [1.0, 0.0], doc="line: where it ends, in radii"),
+    "color": Field("any", None, doc="its colour, [r, g, b] or [r, g, b, a]; absent: the body's colour"),
 }
 
 HEALTH = {

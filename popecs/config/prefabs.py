@@ -9,13 +9,15 @@ from popecs.ecs.body import BodySpec
 from popecs.ecs.components import Counters, Health, Name, Player, Score, tag
 from popecs.ecs.world import World
 from popecs.render.components import Sprite, sprite_row_values
+from popecs.render.sprite_book import SpriteBook
 
 
 class Prefabs:
     """Makes entities from a configuration's ``[prefabs]``: ``prefabs.spawn("ball", position=(x, y))``.
 
     ``model_index`` maps an MD2 model path to the index the renderer knows
-    it by (kept in the ``sprite_layer`` column).
+    it by (kept in the ``sprite_layer`` column); ``sprite_book`` holds the
+    composite, image and bubble looks, in prefab order (their ``sprite_layer``).
     """
 
     def __init__(self, config: GameConfig, world: World) -> None:
@@ -28,6 +30,9 @@ class Prefabs:
             model = p["sprite"].get("model") if p["sprite"] else ""
             if model and model not in self.model_index:
                 self.model_index[model] = len(self.model_index)
+        self.sprite_book = SpriteBook()
+        self.book_layer = {name: self.sprite_book.add_sprite(self._sprite(p))
+                           for name, p in config.prefabs.items() if p["sprite"]}  # fixed at start: saves agree
 
     @property
     def names(self) -> list[str]:
@@ -109,16 +114,17 @@ class Prefabs:
 
     @staticmethod
     def _sprite(p: dict[str, Any]) -> Sprite:
-        s = p["sprite"]
-        return Sprite(kind=s["kind"], color=tuple(s["color"]), sides=s["sides"], image=s["image"],
-                      model=s["model"], skin=s["skin"], scale=s["scale"], offset=tuple(s["offset"]),
-                      animation=s["animation"])
+        from popecs.config.sprites import sprite_component
+        return sprite_component(p["sprite"])
 
     def _body_spec(self, name: str, p: dict[str, Any], position: tuple[float, float],
                    velocity: tuple[float, float] | None, overrides: dict[str, Any]) -> BodySpec:
         extra: dict[str, Any] = {}
         if p["sprite"]:
-            extra = sprite_row_values(self._sprite(p), self.model_index.get(p["sprite"]["model"], 0))
+            sprite = self._sprite(p)
+            layer = self.book_layer[name] if sprite.kind in ("composite", "image", "bubble") else \
+                self.model_index.get(p["sprite"]["model"], 0)
+            extra = sprite_row_values(sprite, layer)
         spec = BodySpec(position=position, velocity=velocity if velocity is not None else tuple(p["velocity"]),
                         heading=p["heading"], radius=p["radius"], mass=p["mass"] or None, density=p["density"],
                         bounciness=p["bounciness"], max_speed=p["max_speed"], fixed=p["fixed"],

@@ -28,7 +28,13 @@ ANY_TYPES: dict[tuple[str, str], str] = {
     ("prefabs.NAME", "edge"): "an edge name, or an [x, y] pair of them",
     ("spawn", "velocity"): "a pair of numbers like [1.0, 2.0], or absent",
     ("spawners.NAME", "colors"): "a list of colours",
+    ("prefabs.NAME.sprite", "parts"): "an array of part tables",
+    ("prefabs.NAME.sprite", "rotate"): "true or false, or absent",
+    ("prefabs.NAME.sprite.parts", "color"): "a colour [r, g, b] or [r, g, b, a], or absent",
 }
+
+#: tables written as arrays of tables (``[[spawn]]``, a composite sprite's parts)
+ARRAY_TABLES: tuple[str, ...] = ("spawn", "prefabs.NAME.sprite.parts")
 
 #: allowed values of ``"any"`` keys whose values come from a fixed set
 ANY_CHOICES: dict[tuple[str, str], tuple[str, ...]] = {("prefabs.NAME", "edge"): m.EDGES}
@@ -70,8 +76,8 @@ class TableDoc:
     @property
     def heading(self) -> str:
         """The table as a TOML header, with its variant: ``[forces.NAME] type = "drag"``."""
-        if self.path == "spawn":
-            head = "[[spawn]]"
+        if self.path in ARRAY_TABLES:
+            head = f"[[{self.path}]]"
         elif self.path == "":
             head = "top level"
         else:
@@ -237,6 +243,9 @@ def reference_tables() -> list[TableDoc]:
         _fields_table("prefabs.NAME", m.PREFAB, "A kind of entity: its body, tags, components, listener and sprite."),
         _fields_table("prefabs.NAME.health", m.HEALTH, "A Health component (Pop's health with its safe-wait)."),
         _fields_table("prefabs.NAME.sprite", m.SPRITE, "How the prefab is drawn."),
+        _fields_table("prefabs.NAME.sprite.parts", m.SPRITE_PART, "One part of a `kind = \"composite\"` sprite, "
+                      "in units of the drawn radius (radius times scale), at heading 0 (+x forward); the parts "
+                      "turn with the heading, and every composite of a frame is one draw call."),
     ]
     for kind, cls in LISTENER_TYPES.items():
         choices = {k: v for (t, k), v in m.LISTENER_CHOICES.items() if t == kind}

@@ -118,7 +118,8 @@ def make_renderer(game: ConfiguredGame, surface: Surface) -> WorldRenderer:
                         hill_color=bd["hill_color"], cloud_color=bd["cloud_color"]) \
         if bd["hills"] or bd["clouds"] else None
     renderer = WorldRenderer(surface, game.world, camera, models, background=tuple(game.config.game["background"]),
-                             ground=tuple(ground) if ground is not None else None, backdrop=backdrop)
+                             ground=tuple(ground) if ground is not None else None, backdrop=backdrop,
+                             book=game.prefabs.sprite_book, step=game.clock.step)
     follow(game, renderer, jump=True)
     return renderer
 

@@ -61,4 +61,4 @@ def test_help_and_bad_arguments_build_nothing(tmp_path):
                           cwd=repo, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0 and proc.stderr == "", proc.stderr
     assert sorted(p.name for p in (tmp_path / "m").iterdir()) == sorted(
-        ["hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx"])
+        ["hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx", *build_module().SHEETS])

@@ -58,6 +58,7 @@ def schema_keys() -> dict[str, set[str]]:
         "top level": set(m.TOP), "[game]": set(m.GAME), "[world]": set(m.WORLD), "[camera]": set(m.CAMERA),
         "[collision]": set(m.COLLISION), "[forces.NAME]": set(m.FORCE_COMMON), "[prefabs.NAME]": set(m.PREFAB),
         "[prefabs.NAME.health]": set(m.HEALTH), "[prefabs.NAME.sprite]": set(m.SPRITE), "[[spawn]]": set(m.SPAWN),
+        "[[prefabs.NAME.sprite.parts]]": set(m.SPRITE_PART),
         "[spawners.NAME]": set(m.SPAWNER), "[input]": set(m.INPUT), "[hud]": set(m.HUD),
         "[backdrop]": set(m.BACKDROP), "[input.bindings]": set(ACTIONS), "[input.bindings.gamepad]": set(ACTIONS),
     }
@@ -135,12 +136,18 @@ EXAMPLES: dict[tuple[str, str], Any] = {
     ("[[spawn]]", "velocity"): [1.0, 0.0],
     ("[spawners.NAME]", "prefab"): "p",
     ('[prefabs.NAME.listener] type = "hopper"', "ground"): 0.0,
+    ("[prefabs.NAME.sprite]", "rotate"): True,
+    ("[prefabs.NAME.sprite]", "parts"): [],
+    ("[[prefabs.NAME.sprite.parts]]", "shape"): "circle",
+    ("[[prefabs.NAME.sprite.parts]]", "color"): [1.0, 0.5, 0.0],
 }
 #: what else a value needs to be valid: (heading, key, value) -> other keys of the same table
 COMPANIONS: dict[tuple[str, str, Any], dict[str, Any]] = {
     ("[prefabs.NAME.sprite]", "kind", "md2"): {"model": "content:models/hopper.md2"},
     ("[prefabs.NAME.sprite]", "kind", "polygon"): {"sides": 5},
     ("[prefabs.NAME.sprite]", "kind", "texture"): {"image": "content:models/hopper.pcx"},
+    ("[prefabs.NAME.sprite]", "kind", "composite"): {"parts": [{"shape": "circle"}]},
+    ("[prefabs.NAME.sprite]", "kind", "image"): {"image": "content:models/coin_sheet.png", "frame": [32, 32]},
 }
 
 
@@ -162,7 +169,9 @@ def place(heading: str, key: str, value: Any, companions: dict[str, Any] | None 
     else:
         path = heading.strip("[]")
     table = {**extra, key: value}
-    if path == "spawn":
+    if path == "prefabs.NAME.sprite.parts":  # one part of a composite sprite (a shape unless the row is the shape)
+        cfg["prefabs"] = {"p": {"sprite": {"kind": "composite", "parts": [{"shape": "ring", **table}]}}}
+    elif path == "spawn":
         cfg["prefabs"] = {"p": {}}
         cfg["spawn"] = [{"prefab": "p", **table}]
     elif path.startswith("prefabs.NAME"):
