@@ -178,6 +178,8 @@ class SpriteRenderer:
         self.part_stream = InstanceBuffer(ctx, PART_FLOATS)
         self._parts_vao = vertex_array(ctx, self._parts, [(self._quad, [("2f", "in_corner")], False),
                                                           (self.part_stream.buffer, PART_ATTRS, True)])
+        self._parts_point = load_program(ctx, "sprite_parts_point")
+        self._parts_point_vao = vertex_array(ctx, self._parts_point, [(self.part_stream.buffer, PART_ATTRS, False)])
         self._atlas = load_program(ctx, "sprite_atlas")
         self._atlas_vao = self._instanced_vao("atlas", self._atlas, self._quad, [("2f", "in_corner")])
         self._single: tuple[moderngl.Program, moderngl.VertexArray] | None = None
@@ -212,6 +214,24 @@ class SpriteRenderer:
         if "u_pixel" in program:
             uniform(program, "u_pixel").value = camera.pixel_size()
 
+    def _draw_points(self, program: moderngl.Program, vao: moderngl.VertexArray, camera: Camera, size_px: float,
+                     n: int) -> None:
+        """``n`` point sprites of at most ``size_px`` pixels through a guard band; one draw call."""
+        self._begin(program, camera)
+        self.ctx.enable(moderngl.PROGRAM_POINT_SIZE)
+        # Points are clipped by their centre: a sprite whose centre is just off screen would vanish while
+        # part of it should show. Draw through a viewport grown by half a point on every side (a guard
+        # band), with the projection shrunk to match; the framebuffer keeps only what is on screen.
+        x, y, w, h = self.ctx.viewport
+        m = int(np.ceil(size_px / 2)) + 1
+        grow = np.diag([w / (w + 2.0 * m), h / (h + 2.0 * m), 1.0, 1.0])
+        uniform(program, "u_mvp").write(gl_bytes(grow @ camera.view_projection()))
+        self.ctx.viewport = (x - m, y - m, w + 2 * m, h + 2 * m)
+        try:
+            vao.render(moderngl.POINTS, vertices=n)
+        finally:
+            self.ctx.viewport = (x, y, w, h)
+
     def _fill(self, key: str, positions: npt.ArrayLike, sizes: npt.ArrayLike, colors: npt.ArrayLike,
               rotations: npt.ArrayLike | None = None, layers: npt.ArrayLike | None = None) -> int:
         positions = np.asarray(positions)
@@ -242,20 +262,7 @@ class SpriteRenderer:
         biggest = float(np.max(radii)) if largest is None else max(float(largest), float(np.max(radii)))
         size_px = 2.0 * (biggest + 1.5 * pixel) / pixel
         if size_px <= self.max_point_size:
-            self._begin(self._point, camera)
-            self.ctx.enable(moderngl.PROGRAM_POINT_SIZE)
-            # Points are clipped by their centre: a ball whose centre is just off screen would vanish while
-            # part of it should show. Draw through a viewport grown by half a point on every side (a guard
-            # band), with the projection shrunk to match; the framebuffer keeps only what is on screen.
-            x, y, w, h = self.ctx.viewport
-            m = int(np.ceil(size_px / 2)) + 1
-            grow = np.diag([w / (w + 2.0 * m), h / (h + 2.0 * m), 1.0, 1.0])
-            uniform(self._point, "u_mvp").write(gl_bytes(grow @ camera.view_projection()))
-            self.ctx.viewport = (x - m, y - m, w + 2 * m, h + 2 * m)
-            try:
-                self._point_vao.render(moderngl.POINTS, vertices=n)
-            finally:
-                self.ctx.viewport = (x, y, w, h)
+            self._draw_points(self._point, self._point_vao, camera, size_px, n)
         else:
             self._begin(self._circle, camera)
             self._circle_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=n)
@@ -302,15 +309,30 @@ class SpriteRenderer:
             self.stats.record("textured", n)
         return n
 
-    def draw_parts(self, camera: Camera, n: int, kind: str = "parts") -> int:
+    def draw_parts(self, camera: Camera, n: int, kind: str = "parts", largest: float | None = None) -> int:
         """The first ``n`` rows staged in :attr:`part_stream` (``part_stream.rows(n)``, filled by the caller
         with :data:`PART_ATTRS` rows, e.g. by :func:`popecs.render.sprite_book.expand_parts`); one draw call,
-        counted as ``kind`` ("composite", "bubbles")."""
+        counted as ``kind`` ("composite", "bubbles").
+
+        Like circles, parts whose bounding circle (``largest``: the batch's largest, in world units;
+        default: measured from the rows) fits the point-size limit are point sprites (one vertex each),
+        larger ones quads.
+        """
         self.part_stream.upload(n)
-        if n:
+        if not n:
+            return 0
+        pixel = camera.pixel_size()
+        if largest is None:
+            rows = self.part_stream.staging[:n]
+            bound = np.where(rows[:, 9] > 2.5, np.hypot(rows[:, 2], rows[:, 3]), rows[:, 2])
+            largest = float(bound.max())
+        size_px = 2.0 * (largest + 1.5 * pixel) / pixel
+        if size_px <= self.max_point_size:
+            self._draw_points(self._parts_point, self._parts_point_vao, camera, size_px, n)
+        else:
             self._begin(self._parts, camera)
             self._parts_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=n)
-            self.stats.record(kind, n)
+        self.stats.record(kind, n)
         return n
 
     def draw_rings(self, camera: Camera, positions: np.ndarray, radii: npt.ArrayLike, colors: npt.ArrayLike,

@@ -280,3 +280,31 @@ def test_parts_and_flipbooks_refuse_bad_values():
     assert Flipbook("x.png", (32, 32)).grid((128, 64)) == (4, 2, 32, 32)
     with pytest.raises(ValueError, match="ring width"):
         SpriteBook().add(0.0)
+
+
+def test_point_and_quad_parts_draw_the_same_pixels(make_target, gl_context):
+    """Parts small enough are point sprites (one vertex each), else quads: the same picture either way,
+    parts straddling the view's edges included (the points' guard band)."""
+    from popecs.render.sprite_book import expand_parts
+    from popecs.render.sprites import SpriteRenderer
+
+    target = make_target(*SIZE)
+    cam = camera(target)
+    book = SpriteBook()
+    book.add(Composite((*SHIP.parts, Part("line", start=(0, 0.5), end=(1.4, 0.5), width=0.15),
+                        Part("ring", scale=1.1, width=0.1, color=(0, 1, 0, 1)))))
+    pos = np.array([[3.0, 4.5], [8, 4.5], [13, 4.5], [-0.5, 2], [16.3, 7], [8, -0.6]])
+    rot = np.array([0, np.pi / 2, np.pi, 0.3, 2.0, -1.0])
+    pictures = []
+    for points in (True, False):
+        sprites = SpriteRenderer(gl_context, point_circles=points)
+        rows = sprites.part_stream.rows(4 * len(pos))
+        n = expand_parts(book.part_table(), np.zeros(len(pos), np.intp), pos, np.full(len(pos), 1.5), rot,
+                         np.tile(BLUE_BODY, (len(pos), 1)).astype(np.float32), rows)
+        target.clear((0, 0, 0, 1))
+        sprites.draw_parts(cam, n, "composite")
+        assert sprites.stats.by_kind == {"composite": 1}
+        pictures.append(target.read_pixels().astype(int))
+        sprites.release()
+    assert lit_mask(pictures[0].astype(np.uint8))[:, :5].any(), "the part straddling the left edge shows"
+    assert np.abs(pictures[0] - pictures[1]).max() <= 2
