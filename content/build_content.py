@@ -1,4 +1,4 @@
-"""Build Ballworld's content from scratch: the player and hoop MD2 models, their PCX skins, sprite sheets.
+"""Build Ballworld's content from scratch: the player and hoop MD2 models and their PCX skins.
 
 Run ``python content/build_content.py`` (or ``python -m content.build_content``);
 it rewrites content/models/ byte for byte the same every time. Nothing here
@@ -310,7 +310,7 @@ def critter_sheet() -> Image.Image:
     return img
 
 
-def build_sprite_sheets(out: Path) -> list[tuple[str, Image.Image]]:
+def build_sprite_sheets() -> list[tuple[str, Image.Image]]:
     """The flipbook sprite sheets (name, picture) the sprite tests and the demo use; PNG, reproducible."""
     return [("coin_sheet.png", coin_sheet()), ("critter_sheet.png", critter_sheet())]
 
@@ -338,7 +338,7 @@ def main(out: Path = OUT, progress: bool | None = None) -> None:
              ("hopper.pcx", lambda: save_pcx(hopper_skin(), out / "hopper.pcx")),
              ("hoop.md2", lambda: save(hoop_model(), out / "hoop.md2")),
              ("hoop.pcx", lambda: save_pcx(hoop_skin(), out / "hoop.pcx")),
-             ("sprite sheets", lambda: [save_png(img, out / name) for name, img in build_sprite_sheets(out)]))
+             ("sprite sheets", lambda: [save_png(img, out / name) for name, img in build_sprite_sheets()]))
     with bar(total=len(steps), desc="building content", unit="file", enabled=progress) as building:
         for name, build in steps:
             building.set_postfix_str(name, refresh=False)
@@ -353,7 +353,7 @@ def cli(argv: list[str] | None = None) -> int:
     import argparse
 
     p = argparse.ArgumentParser(prog="python -m content.build_content",
-                                description="Rebuild Ballworld's MD2 models, PCX skins and sprite sheets, byte for byte the same.")
+                                description="Rebuild Ballworld's MD2 models and PCX skins, byte for byte the same.")
     p.add_argument("--out", type=Path, default=OUT, help=f"folder to write into (default: {OUT})")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     args = p.parse_args(argv)

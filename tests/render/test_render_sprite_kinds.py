@@ -38,8 +38,9 @@ def world_with(sprite: Sprite, book: SpriteBook, positions, *, heading: float = 
     world = World(border=Border(0, 0, 16, 9))
     add_sprite_columns(world)
     positions = np.asarray(positions, dtype=np.float64).reshape(-1, 2)
+    extra = sprite_row_values(sprite, book.add_sprite(sprite))
     world.spawn_many(len(positions), lambda: (sprite,), positions=positions,
-                     body=dict(radius=radius, heading=heading, extra=sprite_row_values(sprite, book.add_sprite(sprite))))
+                     body=dict(radius=radius, heading=heading, extra=extra))
     return world
 
 
