@@ -122,7 +122,7 @@ def test_the_readme_fragment_loads_runs_and_draws_one_call_per_kind(tmp_path, gl
         cam = renderer.camera
         ship = game.world.columns.pos[game.world.row_of(game.player)]
         centre = cam.world_to_screen(ship)
-        # the red nose (0.75 radii = 0.375 forward) is straight above the centre (heading pi/2): same x, y smaller
+        # the red nose (0.55 radii = 0.44 forward) is straight above the centre (heading pi/2): same x, y smaller
         ys, xs = np.nonzero(red_mask(pixels))
         near = np.hypot(xs - centre[0], ys - centre[1]) < 1.2 / cam.pixel_size()
         nose = np.array([xs[near].mean(), ys[near].mean()])
@@ -136,3 +136,16 @@ def test_the_readme_fragment_loads_runs_and_draws_one_call_per_kind(tmp_path, gl
     finally:
         renderer.release()
         target.release()
+
+
+def test_the_readme_texts_toml_loads(tmp_path):
+    """The TOML block of docs/_readme_snippets/sprites.md is a fragment a game takes as written."""
+    import re
+
+    text = (REPO / "docs" / "_readme_snippets" / "sprites.md").read_text()
+    (block,) = re.findall(r"```toml\n(.*?)```", text, re.S)
+    path = tmp_path / "world.toml"
+    path.write_text('[game]\nname = "readme"\n[world]\nwidth = 16.0\nheight = 9.0\n' + block)
+    cfg = load_config(path)
+    assert [p["shape"] for p in cfg.prefabs["ship"]["sprite"]["parts"]] == ["line", "polygon", "polygon", "ring"]
+    assert cfg.prefabs["coin"]["sprite"]["kind"] == "image" and cfg.prefabs["bubble"]["sprite"]["width"] == 0.12
