@@ -73,7 +73,7 @@ SPRITE = {
     "kind": Field("str", "circle", choices=("circle", "polygon", "texture", "md2", "composite", "image", "bubble",
                                             "none"),
                   doc="how it is drawn (none: invisible; composite: its parts; image: a flipbook from a sprite sheet; "
-                      "bubble: a hollow ring)"),
+                      "bubble: a hollow ring; texture: a picture, an image of one cell)"),
     "color": Field("color", [1.0, 1.0, 1.0, 1.0], doc="fill colour (tints a texture or MD2 skin)"),
     "sides": Field("int", 0, doc="polygon sides (at least 3 for kind = \"polygon\")"),
     "image": Field("str", "",

@@ -122,7 +122,7 @@ class Prefabs:
         extra: dict[str, Any] = {}
         if p["sprite"]:
             sprite = self._sprite(p)
-            layer = self.book_layer[name] if sprite.kind in ("composite", "image", "bubble") else \
+            layer = self.book_layer[name] if sprite.kind in ("composite", "image", "texture", "bubble") else \
                 self.model_index.get(p["sprite"]["model"], 0)
             extra = sprite_row_values(sprite, layer)
         spec = BodySpec(position=position, velocity=velocity if velocity is not None else tuple(p["velocity"]),

@@ -38,10 +38,10 @@ def check_sprite(s: dict[str, Any], file: str, where: str) -> dict[str, Any]:
     if (frame[0] == 0) != (frame[1] == 0):
         raise ConfigError(file, f"{where}.frame", f"must be two sizes > 0, or [0, 0] for the whole picture, "
                           f"got {frame!r}")
-    if kind == "image":
+    if kind in ("image", "texture"):
         if not s["image"]:
-            raise ConfigError(file, f"{where}.image", "is required for kind = \"image\" (a picture or sprite sheet: "
-                              "a path relative to the configuration, or content:models/coin_sheet.png)")
+            raise ConfigError(file, f"{where}.image", f"is required for kind = \"{kind}\" (a picture or sprite "
+                              "sheet: a path relative to the configuration, or content:models/coin_sheet.png)")
         _check_grid(s, file, where)
     return s
 

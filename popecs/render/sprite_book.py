@@ -206,10 +206,11 @@ class SpriteBook:
         return items.index(entry)
 
     def add_sprite(self, sprite: Any) -> int:
-        """The layer a :class:`~popecs.render.components.Sprite` of kind composite, image or bubble shows (else 0)."""
+        """The layer a :class:`~popecs.render.components.Sprite` of kind composite, image, texture or bubble shows
+        (0 for the other kinds)."""
         if sprite.kind == "composite":
             return self.add(Composite(tuple(sprite.parts)))
-        if sprite.kind == "image":
+        if sprite.kind in ("image", "texture"):  # a texture is a picture of one cell
             return self.add(Flipbook(sprite.image, tuple(sprite.frame), sprite.frames, sprite.fps, sprite.first_frame))
         if sprite.kind == "bubble":
             return self.add(sprite.width)

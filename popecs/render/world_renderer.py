@@ -43,6 +43,7 @@ from popecs.render.stats import RenderStats
 
 CIRCLE, POLYGON, MD2 = KIND_CODES["circle"], KIND_CODES["polygon"], KIND_CODES["md2"]
 COMPOSITE, IMAGE, BUBBLE = KIND_CODES["composite"], KIND_CODES["image"], KIND_CODES["bubble"]
+PICTURES = (IMAGE, KIND_CODES["texture"])  # drawn from a sprite sheet (a texture is a sheet of one cell)
 
 
 @dataclass
@@ -268,7 +269,7 @@ class WorldRenderer:
                 reach = self.book.composite_reach()
                 extent[comp] *= reach[np.clip(cols.sprite_layer[comp], 0, len(reach) - 1)]
         if self.sheets:
-            extent[cols.sprite_kind == IMAGE] *= np.sqrt(2.0)  # a turned picture's corner
+            extent[np.isin(cols.sprite_kind, PICTURES)] *= np.sqrt(2.0)  # a turned picture's corner
         if self.models:
             md2 = np.flatnonzero(cols.sprite_kind == MD2)
             if len(md2):
@@ -352,7 +353,8 @@ class WorldRenderer:
             out.append(Batch("bubble", 0, pos[sel], size[rows], cols.color[rows], rot[sel], widths=widths[layer]))
         if self.sheets:
             lag = (1.0 - min(max(alpha, 0.0), 1.0)) * self.step  # the drawn moment is this long before the last step
-            for index, sel, rows in self._batches(cols.sprite_layer, src, kind == IMAGE):  # one draw per sheet
+            pictures = np.isin(kind, PICTURES)
+            for index, sel, rows in self._batches(cols.sprite_layer, src, pictures):  # one draw per sheet
                 if index >= len(self.sheets):
                     continue
                 cells = book.flipbooks[index].frame_at(cols.age[rows] - lag, self.sheets[index].cells)

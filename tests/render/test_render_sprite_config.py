@@ -48,6 +48,7 @@ BAD = [
     ({"kind": "composite", "parts": [{"shape": "circle", "glow": 1}]}, "prefabs.thing.sprite.parts[0].glow",
      "unknown key"),
     ({"kind": "image"}, "prefabs.thing.sprite.image", "is required for kind = \"image\""),
+    ({"kind": "texture"}, "prefabs.thing.sprite.image", "is required for kind = \"texture\""),
     ({"kind": "image", "image": COIN, "frame": [24, 32]}, "prefabs.thing.sprite.frame",
      "the frame size 24x32 does not divide the 128x64 picture"),
     ({"kind": "image", "image": COIN, "frame": [32.5, 32]}, "prefabs.thing.sprite.frame", "two whole numbers"),

@@ -309,3 +309,17 @@ def test_point_and_quad_parts_draw_the_same_pixels(make_target, gl_context):
         sprites.release()
     assert lit_mask(pictures[0].astype(np.uint8))[:, :5].any(), "the part straddling the left edge shows"
     assert np.abs(pictures[0] - pictures[1]).max() <= 2
+
+
+def test_a_texture_sprite_is_drawn_as_a_picture_of_one_cell(make_target, tmp_path):
+    target = make_target(*SIZE)
+    book = SpriteBook()
+    texture = Sprite(kind="texture", image=str(four_cell_sheet(tmp_path)))  # the whole sheet, 4 wide by 1 high
+    pixels, stats = draw(target, world_with(texture, book, [(8, 4.5)], radius=2.0), book)
+    assert stats.by_kind == {"image": 1}
+    cam = camera(target)
+    for k, x in enumerate((6.5, 7.5, 8.5, 9.5)):  # the 4-by-1 picture spans 8 +- 2 across, 0.5 high
+        sx, sy = cam.world_to_screen((x, 4.5)).astype(int)
+        assert tuple(pixels[sy, sx, :3]) == CELL_COLOURS[k]
+    sx, sy = cam.world_to_screen((8, 5.2)).astype(int)
+    assert tuple(pixels[sy, sx, :3]) == (0, 0, 0), "the quad keeps the picture's aspect"
