@@ -89,7 +89,7 @@ class Part:
     def reach(self) -> float:
         """The furthest the part reaches from the body's centre, in radius units (at any heading)."""
         x, y, hx, hy, _ = self.placement()
-        return math.hypot(x, y) + math.hypot(hx, hy)
+        return math.hypot(x, y) + (math.hypot(hx, hy) if self.shape == "line" else hx)  # a bar's corner, or r
 
 
 @dataclass(frozen=True)
@@ -237,10 +237,15 @@ class SpriteBook:
         return np.array([max(c.reach(), 1.0) for c in self.composites] or [1.0])
 
 
+#: by kind code: 1 where the kind turns with its heading by default
+_TURNS_BY_KIND = np.array([name in TURNING_KINDS for name in KIND_CODES], dtype=np.int8)
+
+
 def kind_turns(kind: np.ndarray, rotate: np.ndarray) -> np.ndarray:
-    """1.0 where a row turns with its heading, else 0.0: its ``rotate`` flag (0/1), or its kind's default (-1)."""
-    default = np.isin(kind, [KIND_CODES[k] for k in TURNING_KINDS])
-    return np.where(rotate < 0, default, rotate > 0).astype(np.float64)
+    """1 where a row turns with its heading, else 0: its ``rotate`` flag (0/1), or its kind's default (-1)."""
+    default = _TURNS_BY_KIND[kind]
+    out: np.ndarray = np.where(rotate < 0, default, rotate)
+    return out
 
 
 def drawn_headings(heading: np.ndarray, prev_heading: np.ndarray, alpha: float) -> np.ndarray:
@@ -258,8 +263,25 @@ def expand_parts(table: PartTable, layer: np.ndarray, pos: np.ndarray, size: np.
 
     Instance ``i`` shows composite ``layer[i]`` at ``pos[i]``, drawn radius ``size[i]``, turned by
     ``rot[i]``, in body colour ``colors[i]``; its parts follow one another (instance after instance,
-    parts in their order). ``out`` must hold ``sum(table.count[layer])`` rows.
+    parts in their order). ``out`` must hold ``sum(table.count[layer])`` rows. One compiled pass
+    (:mod:`popecs.render._sprite_kernels`); :func:`expand_parts_reference` is the numpy form.
     """
+    from popecs.render import _sprite_kernels
+
+    layer = np.ascontiguousarray(layer, dtype=np.intp)
+    need = int(table.count[layer].sum()) if len(layer) else 0
+    if len(out) < need:
+        raise ValueError(f"the output holds {len(out)} rows, the parts need {need}")
+    f64 = np.float64
+    return int(_sprite_kernels.expand_parts(
+        table.start, table.count, table.center, table.half, table.angle, table.shape, table.width, table.sides,
+        table.color, table.tint, layer, np.ascontiguousarray(pos, dtype=f64), np.ascontiguousarray(size, dtype=f64),
+        np.ascontiguousarray(rot, dtype=f64), np.ascontiguousarray(colors, dtype=np.float32), out))
+
+
+def expand_parts_reference(table: PartTable, layer: np.ndarray, pos: np.ndarray, size: np.ndarray, rot: np.ndarray,
+                           colors: np.ndarray, out: np.ndarray) -> int:
+    """:func:`expand_parts` in whole-array numpy (a dozen gathers): the reference the kernel is tested against."""
     layer = np.asarray(layer, dtype=np.intp)
     counts = table.count[layer]
     total = int(counts.sum())

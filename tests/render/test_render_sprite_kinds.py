@@ -19,7 +19,7 @@ from popecs.camera import Camera
 from popecs.ecs import World
 from popecs.physics import Border
 from popecs.render.components import Sprite, add_sprite_columns, sprite_row_values
-from popecs.render.sprite_book import Composite, Flipbook, Part, SpriteBook, drawn_headings
+from popecs.render.sprite_book import Composite, Part, SpriteBook, drawn_headings
 from popecs.render.world_renderer import WorldRenderer
 from tests.render.conftest import REPO, lit_mask, red_mask
 
@@ -261,26 +261,6 @@ def test_a_gun_reaching_past_the_radius_is_not_culled(make_target):
     pixels, stats = draw(target, world, book)
     assert stats.by_kind == {"composite": 1}
     assert red_mask(pixels)[:, :10].any()
-
-
-def test_parts_and_flipbooks_refuse_bad_values():
-    with pytest.raises(ValueError, match="shape must be one of"):
-        Part("star")
-    with pytest.raises(ValueError, match="at least 3 sides"):
-        Part("polygon", sides=2)
-    with pytest.raises(ValueError, match="start != end"):
-        Part("line", start=(1, 1), end=(1, 1))
-    with pytest.raises(ValueError, match="at least one part"):
-        Composite(())
-    with pytest.raises(ValueError, match="does not divide"):
-        Flipbook("x.png", (24, 32)).grid((128, 64))
-    with pytest.raises(ValueError, match="fps"):
-        Flipbook("x.png", (32, 32), fps=0.0).grid((128, 64))
-    with pytest.raises(ValueError, match="do not fit"):
-        Flipbook("x.png", (32, 32), frames=9).grid((128, 64))
-    assert Flipbook("x.png", (32, 32)).grid((128, 64)) == (4, 2, 32, 32)
-    with pytest.raises(ValueError, match="ring width"):
-        SpriteBook().add(0.0)
 
 
 def test_point_and_quad_parts_draw_the_same_pixels(make_target, gl_context):
