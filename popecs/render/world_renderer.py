@@ -37,7 +37,7 @@ from popecs.render.backdrop import Backdrop
 from popecs.render.components import KIND_CODES
 from popecs.render.hud import Hud
 from popecs.render.md2_renderer import MD2Renderer, scale_for_radius
-from popecs.render.sprite_book import SpriteBook, drawn_headings, expand_parts, image_size, kind_turns
+from popecs.render.sprite_book import Flipbook, SpriteBook, drawn_headings, expand_parts, image_size, kind_turns
 from popecs.render.sprites import PolygonMesh, SheetTexture, SpriteRenderer
 from popecs.render.stats import RenderStats
 
@@ -231,13 +231,13 @@ class WorldRenderer:
                                      zip(self.models, self.meshes, scales, strict=True)] or [1.0])
         self.book = book if book is not None else SpriteBook()
         self.step = float(step)
-        self.sheets = [self._sheet(f.path, f) for f in self.book.flipbooks]  # once: the pictures on the GPU
+        self.sheets = [self._sheet(f) for f in self.book.flipbooks]  # once: the pictures on the GPU
 
-    def _sheet(self, path: str, flipbook: Any) -> SheetTexture:
+    def _sheet(self, flipbook: Flipbook) -> SheetTexture:
         from PIL import Image
 
-        grid = flipbook.grid(image_size(path))
-        with Image.open(path) as img:
+        grid = flipbook.grid(image_size(flipbook.path))
+        with Image.open(flipbook.path) as img:
             return SheetTexture(self.surface.ctx, img, grid)
 
     def draw(self, alpha: float = 1.0) -> RenderStats:
@@ -268,7 +268,7 @@ class WorldRenderer:
             if len(comp):
                 reach = self.book.composite_reach()
                 extent[comp] *= reach[np.clip(cols.sprite_layer[comp], 0, len(reach) - 1)]
-        if self.sheets:
+        if self.book.flipbooks:
             extent[np.isin(cols.sprite_kind, PICTURES)] *= np.sqrt(2.0)  # a turned picture's corner
         if self.models:
             md2 = np.flatnonzero(cols.sprite_kind == MD2)
@@ -351,6 +351,8 @@ class WorldRenderer:
             widths = np.array(book.bubbles or [0.15])
             layer = np.clip(cols.sprite_layer[rows], 0, len(widths) - 1)
             out.append(Batch("bubble", 0, pos[sel], size[rows], cols.color[rows], rot[sel], widths=widths[layer]))
+        while len(self.sheets) < len(book.flipbooks):  # a look added since (by a rules module): its picture, once
+            self.sheets.append(self._sheet(book.flipbooks[len(self.sheets)]))
         if self.sheets:
             lag = (1.0 - min(max(alpha, 0.0), 1.0)) * self.step  # the drawn moment is this long before the last step
             pictures = np.isin(kind, PICTURES)

@@ -303,3 +303,18 @@ def test_a_texture_sprite_is_drawn_as_a_picture_of_one_cell(make_target, tmp_pat
         assert tuple(pixels[sy, sx, :3]) == CELL_COLOURS[k]
     sx, sy = cam.world_to_screen((8, 5.2)).astype(int)
     assert tuple(pixels[sy, sx, :3]) == (0, 0, 0), "the quad keeps the picture's aspect"
+
+
+def test_a_sheet_added_after_the_renderer_was_made_is_drawn(make_target, tmp_path):
+    """A rules module may add a flipbook look while playing: its picture is loaded once, on the next frame."""
+    target = make_target(*SIZE)
+    book = SpriteBook()
+    world = world_with(Sprite(kind="bubble"), book, [(4, 4.5)])
+    renderer = WorldRenderer(target, world, camera(target), background=(0, 0, 0), book=book)
+    image = Sprite(kind="image", image=str(four_cell_sheet(tmp_path)), frame=(8, 8))
+    world.spawn(image, body=dict(position=(8, 4.5), radius=1.0, extra=sprite_row_values(image, book.add_sprite(image))))
+    stats = renderer.draw()
+    assert stats.by_kind == {"bubbles": 1, "image": 1} and len(renderer.sheets) == 1
+    cx, cy = camera(target).world_to_screen((8, 4.5)).astype(int)
+    assert tuple(target.read_pixels()[cy, cx, :3]) == CELL_COLOURS[0]
+    renderer.release()
