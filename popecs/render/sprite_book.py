@@ -174,6 +174,7 @@ class PartTable:
     sides: np.ndarray
     color: np.ndarray    # (P, 4)
     tint: np.ndarray     # (P,) bool
+    bound: np.ndarray    # (P,) the radius of the circle around the part's own centre that holds it
 
 
 @dataclass
@@ -229,7 +230,9 @@ class SpriteBook:
                 width=np.array([p.width for p in parts], dtype=np.float64),
                 sides=np.array([p.sides for p in parts], dtype=np.float32),
                 color=np.array([p.color or (1.0, 1.0, 1.0, 1.0) for p in parts], dtype=np.float32).reshape(-1, 4),
-                tint=np.array([p.color is None for p in parts], dtype=bool))
+                tint=np.array([p.color is None for p in parts], dtype=bool),
+                bound=np.where(np.array([p.shape == "line" for p in parts], dtype=bool),
+                               np.hypot(place[:, 2], place[:, 3]), place[:, 2]))
         return self._table
 
     def composite_reach(self) -> np.ndarray:

@@ -351,7 +351,7 @@ class SpriteRenderer:
         rows[:, 9] = 1.0  # the ring shape
         rows[:, 10] = radii * np.asarray(width, dtype=np.float64)
         rows[:, 11] = 0.0
-        return self.draw_parts(camera, n, "bubbles")
+        return self.draw_parts(camera, n, "bubbles", largest=float(radii.max()) if n else 0.0)
 
     def draw_flipbook(self, camera: Camera, sheet: SheetTexture, positions: np.ndarray, sizes: npt.ArrayLike,
                       cells: npt.ArrayLike, colors: npt.ArrayLike = (1.0, 1.0, 1.0, 1.0),

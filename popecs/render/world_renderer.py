@@ -380,7 +380,8 @@ class WorldRenderer:
             stream = self.sprites.part_stream
             rows = stream.rows(int(table.count[batch.layers].sum()))
             n = expand_parts(table, batch.layers, batch.pos, batch.sizes, batch.headings, colors, rows)
-            self.sprites.draw_parts(self.camera, n, "composite")
+            largest = float(table.bound.max() * batch.sizes.max())  # points or quads: planned from the table
+            self.sprites.draw_parts(self.camera, n, "composite", largest=largest)
         elif batch.kind == "bubble":
             self.sprites.draw_rings(self.camera, batch.pos, batch.sizes, colors,
                                     batch.widths if batch.widths is not None else 0.15)
