@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -310,9 +311,14 @@ def critter_sheet() -> Image.Image:
     return img
 
 
-def build_sprite_sheets() -> list[tuple[str, Image.Image]]:
-    """The flipbook sprite sheets (name, picture) the sprite tests and the demo use; PNG, reproducible."""
-    return [("coin_sheet.png", coin_sheet()), ("critter_sheet.png", critter_sheet())]
+SHEET_MAKERS = {"coin_sheet.png": coin_sheet, "critter_sheet.png": critter_sheet}
+
+
+def sprite_sheet_steps(out: Path) -> list[tuple[str, Callable[[], None]]]:
+    """One build step per flipbook sprite sheet the sprite tests and the demo use (PNG, reproducible)."""
+    def step(name: str, make: Callable[[], Image.Image]) -> tuple[str, Callable[[], None]]:
+        return name, lambda: save_png(make(), out / name)
+    return [step(name, make) for name, make in SHEET_MAKERS.items()]
 
 
 def save_png(img: Image.Image, path: Path) -> None:
@@ -320,7 +326,7 @@ def save_png(img: Image.Image, path: Path) -> None:
     img.save(path, format="PNG", optimize=False, compress_level=9)
 
 
-SHEETS = ("coin_sheet.png", "critter_sheet.png")
+SHEETS = tuple(SHEET_MAKERS)
 FILES = ("hopper.md2", "hopper.pcx", "hoop.md2", "hoop.pcx", *SHEETS)
 
 
@@ -338,7 +344,7 @@ def main(out: Path = OUT, progress: bool | None = None) -> None:
              ("hopper.pcx", lambda: save_pcx(hopper_skin(), out / "hopper.pcx")),
              ("hoop.md2", lambda: save(hoop_model(), out / "hoop.md2")),
              ("hoop.pcx", lambda: save_pcx(hoop_skin(), out / "hoop.pcx")),
-             ("sprite sheets", lambda: [save_png(img, out / name) for name, img in build_sprite_sheets()]))
+             *sprite_sheet_steps(out))
     with bar(total=len(steps), desc="building content", unit="file", enabled=progress) as building:
         for name, build in steps:
             building.set_postfix_str(name, refresh=False)

@@ -226,7 +226,7 @@ def test_content_build_shows_progress(monkeypatch, capsys, tmp_path):
     monkeypatch.setenv("POPECS_PROGRESS_DELAY", "0")
     main(tmp_path, progress=True)
     captured = capsys.readouterr()
-    assert "building content" in captured.err and "4/4" in captured.err
+    assert "building content" in captured.err and f"{len(FILES)}/{len(FILES)}" in captured.err  # a step per file
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(FILES)
 
 
