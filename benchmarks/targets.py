@@ -90,6 +90,8 @@ TARGETS: tuple[Target, ...] = (
     Target(13, "listeners: 10k car / spaceship / cursor bodies <= 1 ms/step", "max_ms", "listeners", "bulk",
            10_000, 1.0),
     Target(13, "forces: 10k seekers toward a player <= 0.5 ms/step", "max_ms", "forces", "seek/player", 10_000, 0.5),
+    Target(13, "sprites: a frame of 10k composite sprites (3 prefabs) in 1 draw call", "max_extra", "composites",
+           "parts-table", 10_000, 1.0, key="draw_calls"),
 )
 
 
