@@ -16,6 +16,17 @@ import numpy as np
 from popecs.ecs._kernels import move_rows
 
 
+def sorted_unique(values: np.ndarray) -> np.ndarray:
+    """``np.unique(values)`` for a 1-D array: a sort and a mask (numpy 2's hashing unique is ~10x slower at 1,000)."""
+    ordered = np.sort(values, kind="stable")
+    if len(ordered) < 2:
+        return ordered
+    keep = np.empty(len(ordered), dtype=bool)
+    keep[0] = True
+    np.not_equal(ordered[1:], ordered[:-1], out=keep[1:])
+    return ordered[keep]
+
+
 @dataclass(frozen=True)
 class ColumnSpec:
     """How one column is laid out: element dtype, trailing shape and default value."""
@@ -206,7 +217,7 @@ class Columns:
         given in). With one row this is the classic swap-remove. ``on_move``
         is not called; the caller fixes up whatever tracks rows.
         """
-        rows = np.unique(np.asarray(rows, dtype=np.intp).reshape(-1))
+        rows = sorted_unique(np.asarray(rows, dtype=np.intp).reshape(-1))
         n = self._n
         if len(rows) and (rows[0] < 0 or rows[-1] >= n):
             bad = rows[0] if rows[0] < 0 else rows[-1]

@@ -112,8 +112,9 @@ def tag(name: str) -> type:
         existing = COMPONENT_TYPES.get(name)
         if existing is not None:
             return existing
+        # no fields and no per-instance dict: a tag costs the least to make, share and free (see popecs.ecs.shared)
         cls = dataclass(type(name, (), {"__doc__": f"Marker component: this entity is a {name}.",
-                                         "__module__": __name__}))
+                                         "__module__": __name__, "__slots__": ()}))
         component(cls)
         _TAGS[name] = cls
     return cls
@@ -126,9 +127,9 @@ class Player:
 
 
 @component
-@dataclass
+@dataclass(slots=True)
 class Name:
-    """A readable name (the prefab it came from, or a unique label)."""
+    """A readable name (the prefab it came from, or a unique label); slotted, so it is cheap to make in bulk."""
 
     value: str = ""
 

@@ -44,12 +44,14 @@ import numpy as np
 
 from popecs.ecs import esper_internals
 from popecs.ecs.handles import HANDLE_TYPES, RowRef
+from popecs.ecs.shared import SharedComponents
 
 if TYPE_CHECKING:
     from popecs.ecs.columns import Columns
     from popecs.ecs.kinds import RowTable
 
-#: the private column holding each packed row's component tuple (None: the entity is unpacked)
+#: the private column holding each packed row's component tuple, or the :class:`SharedComponents` template the
+#: row shares until it is read (None: the entity is unpacked)
 COMPONENTS = "packed_components"
 #: the private column holding each packed row's signature id (-1: unpacked)
 SIGNATURE = "packed_signature"
@@ -135,8 +137,8 @@ class PackedBodies:
         return found
 
     # -- pack, count, delete ------------------------------------------------------------
-    def pack(self, entities: np.ndarray, rows: np.ndarray, component_lists: Sequence[Sequence[Any]], *,
-             min_group: int = 1) -> None:
+    def pack(self, entities: np.ndarray, rows: np.ndarray,
+             component_lists: Sequence[Sequence[Any]] | SharedComponents, *, min_group: int = 1) -> None:
         """Keep these new body entities' components packed at their rows (``rows`` ascending, one per entity).
 
         Entities whose combination of component types fewer than
@@ -145,7 +147,12 @@ class PackedBodies:
         ordinary esper entities instead, with their row handles in their
         tables: packing buys nothing for a handful, and a rare kind kept in
         esper's own index set is found without looking at every row.
+        A :class:`SharedComponents` template stands for every entity's
+        components: each row refers to it until it is read.
         """
+        if isinstance(component_lists, SharedComponents):
+            self._pack_shared(entities, rows, component_lists, min_group)
+            return
         n = len(entities)
         tuples = np.fromiter(map(tuple, component_lists), dtype=object, count=n)
         sig = self._signatures_of(tuples)
@@ -168,6 +175,24 @@ class PackedBodies:
             self.counts += used
             for k in np.flatnonzero(used).tolist():
                 for component_type in (*self.signatures[k], *HANDLE_TYPES):
+                    self._index_set(component_type)
+        esper.clear_cache()
+
+    def _pack_shared(self, entities: np.ndarray, rows: np.ndarray, template: SharedComponents,
+                     min_group: int) -> None:
+        """:meth:`pack` for entities that all share one template: one signature, one fill per private column."""
+        n = len(entities)
+        if n:
+            sig = int(self.signature_ids([template.types])[0])
+            if self.counts[sig] + n < min_group:
+                self._add_unpacked(entities.tolist(), [template.own() for _ in range(n)])
+            else:
+                start, stop = int(rows[0]), int(rows[-1]) + 1
+                where: Any = slice(start, stop) if stop - start == n else rows
+                self.columns.raw_private(COMPONENTS)[where] = template
+                self.columns.raw_private(SIGNATURE)[where] = sig
+                self.counts[sig] += n
+                for component_type in (*self.signatures[sig], *HANDLE_TYPES):
                     self._index_set(component_type)
         esper.clear_cache()
 
@@ -231,9 +256,13 @@ class PackedBodies:
 
     # -- one entity -----------------------------------------------------------------------
     def components(self, row: int) -> tuple[Any, ...]:
-        """The component tuple packed at ``row``."""
-        found: tuple[Any, ...] = self.columns.private(COMPONENTS)[row]
-        return found
+        """The component tuple packed at ``row`` (a row sharing a template gets its own copies first)."""
+        found = self.columns.private(COMPONENTS)[row]
+        if type(found) is SharedComponents:
+            found = found.own()
+            self.columns.private(COMPONENTS)[row] = found
+        own: tuple[Any, ...] = found
+        return own
 
     def component(self, entity: int, row: int, component_type: type) -> Any | None:
         """The packed entity's ``component_type`` component (a fresh handle for a handle type), or None."""

@@ -40,9 +40,10 @@ from popecs.ecs import esper_internals
 from popecs.ecs import validate as v
 from popecs.ecs.body import BodySpec
 from popecs.ecs.border import Border, WorldShape
-from popecs.ecs.columns import Columns, ColumnSpec
+from popecs.ecs.columns import Columns, ColumnSpec, sorted_unique
 from popecs.ecs.kinds import KindIndex, RowTable
 from popecs.ecs.packed import COMPONENTS, SIGNATURE, PackedBodies, real_members
+from popecs.ecs.shared import SharedComponents, share_made
 from popecs.ecs.handles import (
     HANDLE_TYPES,
     Acceleration,
@@ -62,8 +63,12 @@ _world_ids = itertools.count(1)
 #: save) share their component types; fewer are made ordinary esper entities with their handles
 PACK_MIN = 8
 
-#: what :meth:`World.spawn_many` accepts as components: a per-entity factory, one sequence per entity, or None
-ComponentSource: TypeAlias = "Callable[[], Sequence[Any]] | Sequence[Sequence[Any]] | None"
+#: what :meth:`World.spawn_many` accepts as components: a per-entity factory, one sequence per entity,
+#: a :class:`~popecs.ecs.shared.SharedComponents` template, or None
+ComponentSource: TypeAlias = "Callable[[], Sequence[Any]] | Sequence[Sequence[Any]] | SharedComponents | None"
+
+#: what a spawn's components are held as until they are packed: one sequence per entity, or one shared template
+ComponentLists: TypeAlias = "list[Any] | SharedComponents"
 
 
 @dataclass
@@ -71,7 +76,7 @@ class SpawnRequest:
     """One queued :meth:`World.spawn_later` / :meth:`World.spawn_many_later` request."""
 
     count: int
-    components: list[Any]
+    components: ComponentLists
     values: dict[str, Any] | None   # column values, one or one per row (None: no body)
     then: Any = None
     single: bool = False             # spawn_later: ``then`` gets one id, not an array
@@ -107,7 +112,7 @@ def _merge_singles(queue: list[SpawnRequest]) -> Iterator[SpawnRequest]:
     def merged() -> SpawnRequest:
         keys = run[0].values or {}
         values = {k: np.array([r.values[k] for r in run]) for k in keys}  # type: ignore[index]
-        return SpawnRequest(len(run), [r.components[0] for r in run], values)
+        return SpawnRequest(len(run), [r.components[0] for r in run], values)  # type: ignore[index]
 
     for request in queue:
         mergeable = request.single and request.then is None and request.values is not None
@@ -126,6 +131,11 @@ def _first(item: tuple[int, Any]) -> int:
     return item[0]
 
 
+def _values_of(packed: tuple[Any, ...] | SharedComponents) -> tuple[Any, ...]:
+    """A packed row's components to read values from (a shared template as it is: for save files and digests)."""
+    return packed.components if isinstance(packed, SharedComponents) else packed
+
+
 def _distinct(comps: tuple[Any, ...]) -> tuple[Any, ...]:
     """A packed tuple's components as esper's table would hold them (the last of a repeated type wins)."""
     if len(comps) < 2 or len({type(c) for c in comps}) == len(comps):
@@ -139,12 +149,25 @@ def _count(count: Any) -> int:
     return int(count)
 
 
-def _component_lists(count: int, components: Any) -> list[Any]:
-    """One sequence of components per entity, from a factory, a sequence of sequences or None."""
+def _component_lists(count: int, components: Any, *, share: bool) -> ComponentLists:
+    """One sequence of components per entity, from a factory, a sequence of sequences or None; or one template.
+
+    With ``share`` (the entities get bodies, so they are packed) a
+    factory's results that are interchangeable with copies of the first
+    become one :class:`SharedComponents` (see :mod:`popecs.ecs.shared`);
+    the rest are dropped at once, while they are still in the cache.
+    """
     if components is None:
         return [()] * count
+    if isinstance(components, SharedComponents):
+        return components if share else [components.own() for _ in range(count)]
     if callable(components):
-        return [components() for _ in range(count)]
+        made = [components() for _ in range(count)]
+        if share and count >= PACK_MIN:
+            template = share_made(made)
+            if template is not None:
+                return template
+        return made
     lists = list(components)
     if len(lists) != count:
         raise ValueError(f"components has {len(lists)} entries for {count} entities")
@@ -289,7 +312,11 @@ class World:
 
         ``components`` gives each entity its own components: a callable called
         once per entity (``lambda: (Name("ball"), Ball())``), or a sequence of
-        ``count`` sequences, or None. ``body`` is one spec shared by all (checked
+        ``count`` sequences, or a :class:`~popecs.ecs.shared.SharedComponents`
+        template (each entity gets its own copies), or None. Bodies whose
+        factory results are all alike share one template until one of
+        them is read (see :mod:`popecs.ecs.shared`): reading gives each its
+        own objects, as if each had kept its own from the start. ``body`` is one spec shared by all (checked
         once); ``positions`` and ``velocities`` are ``(count, 2)`` arrays and
         ``columns`` maps column names to one value per entity (``radius``,
         ``color``, ...), each checked as a whole. When ``radius`` varies and
@@ -300,7 +327,7 @@ class World:
         count = _count(count)
         values = self._bulk_values(count, self._as_spec(body), positions, velocities, columns)
         with paused_gc(count):
-            return self._create(count, _component_lists(count, components), values)
+            return self._create(count, _component_lists(count, components, share=values is not None), values)
 
     def spawn_later(self, *components: Any, body: BodySpec | dict[str, Any] | None = None, then: Any = None) -> None:
         """Ask for an entity to be created at the next flush. ``then(entity)`` runs after it exists.
@@ -321,7 +348,8 @@ class World:
         count = _count(count)
         values = self._bulk_values(count, self._as_spec(body), positions, velocities, columns)
         with paused_gc(count):
-            self._spawn_queue.append(SpawnRequest(count, _component_lists(count, components), values, then))
+            lists = _component_lists(count, components, share=values is not None)
+            self._spawn_queue.append(SpawnRequest(count, lists, values, then))
 
     def delete(self, entity: int) -> None:
         """Delete an entity now (its handles go dead; the last row moves into its place)."""
@@ -378,7 +406,7 @@ class World:
         if self._delete_queue or self._delete_chunks:
             singles = self._delete_queue
             # each entity once; the order deletes were asked in does not matter here
-            queued = np.unique(np.concatenate([np.fromiter(singles, dtype=np.int64, count=len(singles)),
+            queued = sorted_unique(np.concatenate([np.fromiter(singles, dtype=np.int64, count=len(singles)),
                                                *self._delete_chunks]))
             self._delete_queue.clear()
             self._delete_chunks.clear()
@@ -629,24 +657,30 @@ class World:
         return packed
 
     def _components_of_all(self) -> list[tuple[int, tuple[Any, ...]]]:
-        """Every live entity's components (handles left out), by ascending id, without unpacking any body."""
+        """Every live entity's components (handles left out), by ascending id, without unpacking any body.
+
+        For reading values only (save files, digests): bodies that share a
+        template (see :mod:`popecs.ecs.shared`) give the template itself.
+        """
         self.activate()
         table = esper._entities
         handles = set(HANDLE_TYPES)
         found = [(e, tuple(c for t, c in dict.items(comps) if t not in handles)) for e, comps in dict.items(table)]
         sig = self.columns.private(SIGNATURE)
         rows = np.flatnonzero(sig >= 0)
-        comps = self.columns.private(COMPONENTS)[rows].tolist()
+        comps = map(_values_of, self.columns.private(COMPONENTS)[rows].tolist())  # templates read, not copied
         found.extend(zip(self.columns.entity[rows].tolist(), map(_distinct, comps), strict=True))
         found.sort(key=_first)
         return found
 
-    def _create(self, count: int, component_lists: list[Any], values: dict[str, Any] | None) -> np.ndarray:
+    def _create(self, count: int, component_lists: ComponentLists, values: dict[str, Any] | None) -> np.ndarray:
         """Make ``count`` entities with these components and (unless ``values`` is None) rows."""
         self.activate()
         start = esper_internals.next_entity_id()
         entities = np.arange(start, start + count, dtype=np.int64)
         if values is None:
+            if isinstance(component_lists, SharedComponents):
+                component_lists = [component_lists.own() for _ in range(count)]
             esper_internals.create_entities(component_lists)
             return entities
         rows = self.columns.append_many(entities, values)

@@ -39,7 +39,7 @@ def _filled(name: str, n: int, bulk: bool) -> World:
 
 def _components(world: World) -> dict[int, list]:
     world.activate()
-    return {e: [(type(c).__name__, getattr(c, "__dict__", None)) for c in esper.components_for_entity(e)
+    return {e: [(type(c).__name__, dataclasses.asdict(c)) for c in esper.components_for_entity(e)
                 if not hasattr(c, "_ref")] for e in world.entities()}
 
 
@@ -65,13 +65,13 @@ def test_create_entities_fills_esper_like_create_entity():
     esper.clear_database()
     ids_one = [esper.create_entity(Name(str(i)), Ball()) if i % 2 else esper.create_entity(Name(str(i)))
                for i in range(7)]
-    tables_one = {e: {t: vars(c) for t, c in d.items()} for e, d in esper._entities.items()}
+    tables_one = {e: {t: dataclasses.asdict(c) for t, c in d.items()} for e, d in esper._entities.items()}
     index_one = {t: set(s) for t, s in esper._components.items()}
     esper.switch_world("bulk-esper-b")
     esper.clear_database()
     ids = esper_internals.create_entities([(Name(str(i)), Ball()) if i % 2 else (Name(str(i)),) for i in range(7)])
     assert list(ids) == ids_one
-    assert {e: {t: vars(c) for t, c in d.items()} for e, d in esper._entities.items()} == tables_one
+    assert {e: {t: dataclasses.asdict(c) for t, c in d.items()} for e, d in esper._entities.items()} == tables_one
     assert {t: set(s) for t, s in esper._components.items()} == index_one
     assert esper_internals.next_entity_id() == ids_one[-1] + 1
     esper_internals.delete_entities([1, 3, 5])  # ids 2, 4, 6 are the ones with a Ball
