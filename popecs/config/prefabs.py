@@ -7,6 +7,7 @@ from collections.abc import Callable
 from popecs.config.loader import GameConfig
 from popecs.ecs.body import BodySpec
 from popecs.ecs.components import Counters, Health, Name, Player, Score, tag
+from popecs.ecs.shared import SharedComponents, copyable
 from popecs.ecs.world import World
 from popecs.render.components import Sprite, sprite_row_values
 
@@ -58,8 +59,11 @@ class Prefabs:
 
         The components are made and checked once; each call copies them
         (one level deep: each entity gets its own lists and dicts), which is
-        what :meth:`build` would make, at a fraction of the cost. Prefabs
-        with a listener or components added by rules build afresh each time.
+        what :meth:`build` would make, at a fraction of the cost. The
+        function is a :class:`~popecs.ecs.shared.SharedComponents` template,
+        so ``World.spawn_many`` makes no objects per body at all: each body
+        gets its copies when its components are first read. Prefabs with a
+        listener or components added by rules build afresh each time.
         """
         made = self._factories.get(name)
         if made is None:
@@ -71,24 +75,9 @@ class Prefabs:
         if p["listener"] or self.extra_components.get(name):
             return lambda: self._make_components(name, p)
         templates = self._make_components(name, p)
-        if not all(hasattr(c, "__dict__") for c in templates):
+        if not all(map(copyable, templates)):
             return lambda: self._make_components(name, p)
-        plans = [(type(c), [(k, type(val)) for k, val in vars(c).items()
-                            if isinstance(val, (list, dict, set))], dict(vars(c))) for c in templates]
-        new = object.__new__
-
-        def make() -> list[Any]:
-            out = []
-            for cls, mutable, state in plans:
-                comp = new(cls)
-                fields = dict(state)
-                for key, kind in mutable:
-                    fields[key] = kind(state[key])
-                comp.__dict__.update(fields)
-                out.append(comp)
-            return out
-
-        return make
+        return SharedComponents(templates)
 
     def _make_components(self, name: str, p: dict[str, Any]) -> list[Any]:
         comps: list[Any] = [Name(name)]

@@ -40,6 +40,7 @@ as it is (values, not identities, are written).
 """
 from __future__ import annotations
 
+import copy
 import itertools
 import math
 import operator
@@ -66,10 +67,10 @@ class SharedComponents:
     only to look at values). Each copy is made like a prefab's factory
     makes its components: a new object of the template's class whose
     fields are the template's, with each ``list``, ``dict`` and ``set``
-    field copied (one level); a component in ``shared_slots`` is not
+    field (or subclass of one: ``copy.copy``) copied, one level; a component in ``shared_slots`` is not
     copied at all (every entity was given that same object). Calling the
-    template (``template()``) is :meth:`own`, so it serves as a component
-    factory too. TypeError if a component's class cannot be copied so
+    template (``template()``) gives :meth:`own` as a list, so it serves as
+    a component factory too. TypeError if a component's class cannot be copied so
     (see :func:`copyable`).
     """
 
@@ -89,7 +90,8 @@ class SharedComponents:
                 raise TypeError(f"{type(comp).__qualname__} cannot be copied from a template (it needs a plain "
                                 "__dict__ or __slots__ with every slot set, and no __del__, __copy__ or __deepcopy__)")
             state = _state(comp, layout)
-            mutable = tuple((key, type(value)) for key, value in state.items() if type(value) in _CONTAINERS)
+            mutable = tuple((key, type(value) if type(value) in _CONTAINERS else copy.copy)
+                            for key, value in state.items() if isinstance(value, _CONTAINERS))
             plans.append((type(comp), state, mutable, layout[0] == "dict"))
         self._plans = tuple(plans)
 
@@ -114,8 +116,8 @@ class SharedComponents:
             out.append(comp)
         return tuple(out)
 
-    def __call__(self) -> tuple[Any, ...]:
-        return self.own()
+    def __call__(self) -> list[Any]:
+        return list(self.own())
 
     def __repr__(self) -> str:
         return f"SharedComponents({', '.join(t.__name__ for t in self.types)})"
