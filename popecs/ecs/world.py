@@ -83,14 +83,15 @@ class SpawnRequest:
 
 
 @contextlib.contextmanager
-def paused_gc(count: int) -> Iterator[None]:
+def paused_gc(count: int, at_least: int = 10_000) -> Iterator[None]:
     """Pause Python's cyclic garbage collector while ``count`` entities' worth of objects are made at once.
 
     Making 100k entities allocates about a million objects that all stay
     alive; with the collector on, each of its generational passes walks them
-    again, which costs more than making them. Small batches leave it alone.
+    again, which costs more than making them. Batches of fewer than
+    ``at_least`` leave it alone.
     """
-    if count < 10_000 or not gc.isenabled():
+    if count < at_least or not gc.isenabled():
         yield
         return
     gc.disable()
@@ -162,10 +163,14 @@ def _component_lists(count: int, components: Any, *, share: bool) -> ComponentLi
     if isinstance(components, SharedComponents):
         return components if share else [components.own() for _ in range(count)]
     if callable(components):
-        made = [components() for _ in range(count)]
-        if share and count >= PACK_MIN:
+        if not share or count < PACK_MIN:
+            return [components() for _ in range(count)]
+        # the collector's passes over objects that are about to be dropped (or kept for good) are wasted work
+        with paused_gc(count, at_least=PACK_MIN):
+            made = [components() for _ in range(count)]
             template = share_made(made)
             if template is not None:
+                del made  # dropped while still in the cache (the template holds the first entity's)
                 return template
         return made
     lists = list(components)
