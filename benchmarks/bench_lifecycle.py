@@ -7,7 +7,10 @@ Rows (name ``lifecycle``):
   together (making the 1,000 bodies' components included). ``extra.flush_ms``
   is the median of the ``flush()`` call alone. ``flush/per-entity``: the
   same through ``delete_later`` and ``spawn_later`` one entity at a time (the
-  old path, kept for small rules).
+  old path, kept for small rules). ``flush/bulk-distinct``: ``flush/bulk``
+  with a factory whose Names differ per entity (``Name("ball7")``...), so
+  its bodies cannot share one template (see ``popecs.ecs.shared``) and each
+  keeps its own component tuple: the cost when sharing does not apply.
 - ``startup/game``: ``ConfiguredGame`` of Ballworld with ``rules.extra_balls = N``
   (what ``ballworld --balls N`` does before its first frame) plus its first
   fixed step. ``startup/per-entity``: the same world filled by calling the
@@ -18,6 +21,7 @@ Every body carries a Name and a tag like a prefab's, so the esper side is paid.
 """
 from __future__ import annotations
 
+import itertools
 import os
 import sys
 import time
@@ -44,13 +48,13 @@ def _spec() -> BodySpec:
     return BodySpec(radius=0.4, bounciness=0.9, max_speed=10.0)
 
 
-def flush_world(n: int, seed: int = 0) -> World:
+def flush_world(n: int, seed: int = 0, factory: Any = None) -> World:
     """A world of ``n`` bodies (Name + Ball tag each), filled in bulk where the world can."""
     world = World(seed=seed, border=Border.sized(max(100.0, n / 10), 12), capacity=n + 2 * BATCH)
     rng = np.random.default_rng(seed)
     pos = np.column_stack([rng.uniform(1, world.border.width - 1, n), rng.uniform(1, 11, n)])
     if hasattr(world, "spawn_many"):
-        world.spawn_many(n, lambda: (Name("ball"), Ball()), body=_spec(), positions=pos)
+        world.spawn_many(n, factory or (lambda: (Name("ball"), Ball())), body=_spec(), positions=pos)
     else:
         spec = _spec()
         for p in pos:
@@ -59,14 +63,20 @@ def flush_world(n: int, seed: int = 0) -> World:
     return world
 
 
-def _flush_cycle(world: World, bulk: bool, flush_times: list[float] | None = None) -> None:
+def _distinct_names() -> Any:
+    """A factory whose every entity gets its own Name ("ball0", "ball1", ...): nothing to share."""
+    numbers = itertools.count()
+    return lambda: (Name(f"ball{next(numbers)}"), Ball())
+
+
+def _flush_cycle(world: World, bulk: bool, flush_times: list[float] | None = None, factory: Any = None) -> None:
     rng = world.rng
     n = len(world.columns)
     rows = rng.choice(n, BATCH, replace=False)
     pos = np.column_stack([rng.uniform(1, 50, BATCH), rng.uniform(1, 11, BATCH)])
     if bulk:
         world.delete_rows_later(rows)
-        world.spawn_many_later(BATCH, lambda: (Name("ball"), Ball()), body=_spec(), positions=pos)
+        world.spawn_many_later(BATCH, factory or (lambda: (Name("ball"), Ball())), body=_spec(), positions=pos)
     else:
         spec = _spec()
         for e in world.columns.entity[rows].tolist():
@@ -102,15 +112,18 @@ def run(ctx: BenchContext) -> list[Row]:
     """Flush, start-up and status rows."""
     rows: list[Row] = []
     for n in ctx.sizes([10_000, 100_000], quick=[100_000], tiny=[3_000]):
-        variants = [("bulk", True, "per-entity"), ("per-entity", False, None)]
-        for variant, bulk, base in variants:
+        variants = [("bulk", True, "per-entity", False), ("bulk-distinct", True, "per-entity", True),
+                    ("per-entity", False, None, False)]
+        for variant, bulk, base, distinct in variants:
             if bulk and not hasattr(World, "spawn_many"):
                 continue
-            world = flush_world(n)
+            factory = _distinct_names() if distinct else None
+            world = flush_world(n, factory=factory)
             flush_times: list[float] = []
 
-            def cycle(world: World = world, bulk: bool = bulk, flush_times: list[float] = flush_times) -> None:
-                _flush_cycle(world, bulk, flush_times)
+            def cycle(world: World = world, bulk: bool = bulk, flush_times: list[float] = flush_times,
+                      factory: Any = factory) -> None:
+                _flush_cycle(world, bulk, flush_times, factory)
 
             row = timed_row(NAME, f"flush/{variant}", n, cycle, ctx, baseline=f"flush/{base}" if base else None)
             row.extra["flush_ms"] = round(float(np.median(flush_times[-row.runs:])), 3)

@@ -268,6 +268,9 @@ class PackedBodies:
         """The packed entity's ``component_type`` component (a fresh handle for a handle type), or None."""
         if component_type in _HANDLES:
             return component_type(RowRef(entity, self.rows, self.columns))
+        entry = self.columns.private(COMPONENTS)[row]
+        if type(entry) is SharedComponents and component_type not in entry.types:
+            return None  # asking for a type the body lacks gives it no copies
         found = None
         for comp in self.components(row):
             if type(comp) is component_type:

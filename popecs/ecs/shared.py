@@ -64,14 +64,15 @@ class SharedComponents:
     """One tuple of template components that many packed rows share; :meth:`own` gives a row its own copies.
 
     ``components`` is the template (never handed to game code: read it
-    only to look at values). Each copy is made like a prefab's factory
-    makes its components: a new object of the template's class whose
-    fields are the template's, with each ``list``, ``dict`` and ``set``
-    field (or subclass of one: ``copy.copy``) copied, one level; a component in ``shared_slots`` is not
-    copied at all (every entity was given that same object). Calling the
-    template (``template()``) gives :meth:`own` as a list, so it serves as
-    a component factory too. TypeError if a component's class cannot be copied so
-    (see :func:`copyable`).
+    only to look at values). Each copy is made as a prefab's factory
+    always made its components: a new object of the template's class
+    whose fields are the template's, with each ``list``, ``dict`` and
+    ``set`` field copied one level (a subclass of one with ``copy.copy``);
+    a component in ``shared_slots`` is not copied at all (every entity was
+    given that same object). Calling the template (``template()``) gives
+    :meth:`own` as a list, so it serves as a component factory too.
+    TypeError if a component's class cannot be copied so (see
+    :func:`copyable`).
     """
 
     __slots__ = ("components", "types", "_plans")
@@ -82,10 +83,10 @@ class SharedComponents:
         shared = set(shared_slots)
         plans: list[tuple[Any, ...]] = []
         for k, comp in enumerate(self.components):
-            layout = None if k in shared else layout_of(type(comp))
             if k in shared:
                 plans.append((comp,))
                 continue
+            layout = layout_of(type(comp))
             if layout is None or not _complete(comp, layout):
                 raise TypeError(f"{type(comp).__qualname__} cannot be copied from a template (it needs a plain "
                                 "__dict__ or __slots__ with every slot set, and no __del__, __copy__ or __deepcopy__)")

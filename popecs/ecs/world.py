@@ -411,8 +411,9 @@ class World:
         if self._delete_queue or self._delete_chunks:
             singles = self._delete_queue
             # each entity once; the order deletes were asked in does not matter here
-            queued = sorted_unique(np.concatenate([np.fromiter(singles, dtype=np.int64, count=len(singles)),
-                                               *self._delete_chunks]))
+            parts = [np.fromiter(singles, dtype=np.int64, count=len(singles))] if singles else []
+            parts.extend(self._delete_chunks)
+            queued = sorted_unique(parts[0] if len(parts) == 1 else np.concatenate(parts))
             self._delete_queue.clear()
             self._delete_chunks.clear()
             live = queued[self._existing(queued)]

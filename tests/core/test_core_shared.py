@@ -57,6 +57,7 @@ def test_alike_bodies_share_one_template_and_each_reader_gets_its_own_objects(wo
     entries = _packed_entries(world)
     assert type(entries[0]) is SharedComponents and all(x is entries[0] for x in entries)  # no tuple per body
     a, b = int(ids[3]), int(ids[4])
+    assert world.try_component(a, Mark) is None and type(_packed_entries(world)[3]) is SharedComponents
     health_a = world.component(a, Health)
     health_a.damage(1.5, now=1.0)
     world.component(a, Counters).bump("hops")
