@@ -9,7 +9,11 @@ calls. Now a body's components are *packed*: the tuple it was spawned with
 sits in a private object column beside its row, and a small int column
 says which combination of component types (a *signature*) it has. A flush
 moves those two columns like any other (numpy), so spawning and deleting
-bodies costs no per-entity Python beyond making the components themselves.
+bodies costs no per-entity Python beyond making the components themselves;
+and alike bodies of one spawn do not even keep those: their rows share one
+:class:`~popecs.ecs.shared.SharedComponents` template, and a row gets its
+own tuple of copies when its components are first read (see
+:mod:`popecs.ecs.shared`).
 
 What still works. esper's module state is the world's: its entity table
 (``esper._entities``) is an :class:`EntityTable` and the index set of every
