@@ -176,12 +176,19 @@ def _refcounts(objs: list[Any]) -> list[int]:
 
 def _held_by(containers: int) -> int:
     """The reference count :func:`sys.getrefcount` reports for an object only ``containers`` lists (etc.) hold."""
-    return _ONE_HOLDER + containers - 1
+    return (_ONE_HOLDER or 0) + containers - 1
 
 
-def _one_holder() -> int:
-    """What :func:`_refcounts` reports for an object held by its list alone (measured, not assumed)."""
-    return _refcounts([object()])[0]
+def _one_holder() -> int | None:
+    """What :func:`_refcounts` reports for an object held by its list alone (measured, not assumed).
+
+    None where the interpreter keeps no reference counts to read (then
+    nothing can be proved unheld, and :func:`share_made` never shares).
+    """
+    if not hasattr(sys, "getrefcount"):
+        return None
+    counts = {_refcounts([object()])[0] for _ in range(3)}
+    return counts.pop() if len(counts) == 1 else None
 
 
 _ONE_HOLDER = _one_holder()
@@ -203,7 +210,7 @@ def share_made(made: list[Any]) -> SharedComponents | None:
     component by its result and its slot's ``column``.
     """
     n = len(made)
-    if n < 2:
+    if n < 2 or _ONE_HOLDER is None:
         return None
     result_counts = _refcounts(made)
     first = made[0]
