@@ -261,10 +261,10 @@ class PackedBodies:
     # -- one entity -----------------------------------------------------------------------
     def components(self, row: int) -> tuple[Any, ...]:
         """The component tuple packed at ``row`` (a row sharing a template gets its own copies first)."""
-        found = self.columns.private(COMPONENTS)[row]
+        column = self.columns.raw_private(COMPONENTS)
+        found = column[row]
         if type(found) is SharedComponents:
-            found = found.own()
-            self.columns.private(COMPONENTS)[row] = found
+            found = column[row] = found.own()
         own: tuple[Any, ...] = found
         return own
 
@@ -272,11 +272,14 @@ class PackedBodies:
         """The packed entity's ``component_type`` component (a fresh handle for a handle type), or None."""
         if component_type in _HANDLES:
             return component_type(RowRef(entity, self.rows, self.columns))
-        entry = self.columns.private(COMPONENTS)[row]
-        if type(entry) is SharedComponents and component_type not in entry.types:
-            return None  # asking for a type the body lacks gives it no copies
+        column = self.columns.raw_private(COMPONENTS)
+        entry = column[row]
+        if type(entry) is SharedComponents:
+            if component_type not in entry.types:
+                return None  # asking for a type the body lacks gives it no copies
+            entry = column[row] = entry.own()
         found = None
-        for comp in self.components(row):
+        for comp in entry:
             if type(comp) is component_type:
                 found = comp  # the last one of a type wins, as in esper's tables
         return found

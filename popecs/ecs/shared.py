@@ -53,6 +53,7 @@ _ATOMS = (str, int, bool, bytes)
 _CONTAINERS = (list, dict, set)
 _CUSTOM_COPY = ("__del__", "__copy__", "__deepcopy__")
 _SET = object.__setattr__
+_SAME, _EMPTY, _DICT, _SLOTS = range(4)  # how a template component is copied: not at all, no fields, a dict, slots
 
 #: the layout of a component class: ("dict", ()) for instances with a plain ``__dict__``, ("slots", names)
 #: for instances with only ``__slots__``; None when a template copy could not be all of an instance
@@ -81,10 +82,10 @@ class SharedComponents:
         self.components = tuple(components)
         self.types = tuple(map(type, self.components))
         shared = set(shared_slots)
-        plans: list[tuple[Any, ...]] = []
+        plans: list[tuple[Any, ...]] = []  # (how, object or class, fields, containers to copy), one per component
         for k, comp in enumerate(self.components):
             if k in shared:
-                plans.append((comp,))
+                plans.append((_SAME, comp, (), ()))
                 continue
             layout = layout_of(type(comp))
             if layout is None or not _complete(comp, layout):
@@ -93,27 +94,29 @@ class SharedComponents:
             state = _state(comp, layout)
             mutable = tuple((key, type(value) if type(value) in _CONTAINERS else copy.copy)
                             for key, value in state.items() if isinstance(value, _CONTAINERS))
-            plans.append((type(comp), state, mutable, layout[0] == "dict"))
+            how = _EMPTY if not state else _DICT if layout[0] == "dict" else _SLOTS
+            plans.append((how, type(comp), state if how == _DICT else tuple(state.items()), mutable))
         self._plans = tuple(plans)
 
     def own(self) -> tuple[Any, ...]:
         """A fresh tuple of this template's components, for one entity."""
         out = []
         new = object.__new__
-        for plan in self._plans:
-            if len(plan) == 1:
-                out.append(plan[0])
+        for how, what, fields, mutable in self._plans:
+            if how == _SAME:
+                out.append(what)
                 continue
-            cls, state, mutable, has_dict = plan
-            comp = new(cls)
-            fields = dict(state)
-            for key, kind in mutable:
-                fields[key] = kind(state[key])
-            if has_dict:
-                comp.__dict__.update(fields)
-            else:
-                for key, value in fields.items():
+            comp = new(what)
+            if how == _DICT:
+                state = comp.__dict__
+                state.update(fields)
+                for key, kind in mutable:
+                    state[key] = kind(fields[key])
+            elif how == _SLOTS:
+                for key, value in fields:
                     _SET(comp, key, value)
+                for key, kind in mutable:
+                    _SET(comp, key, kind(getattr(comp, key)))
             out.append(comp)
         return tuple(out)
 
