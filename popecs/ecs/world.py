@@ -321,7 +321,9 @@ class World:
         template (each entity gets its own copies), or None. Bodies whose
         factory results are all alike share one template until one of
         them is read (see :mod:`popecs.ecs.shared`): reading gives each its
-        own objects, as if each had kept its own from the start. ``body`` is one spec shared by all (checked
+        own objects, as if each had kept its own from the start.
+
+        ``body`` is one spec shared by all (checked
         once); ``positions`` and ``velocities`` are ``(count, 2)`` arrays and
         ``columns`` maps column names to one value per entity (``radius``,
         ``color``, ...), each checked as a whole. When ``radius`` varies and
