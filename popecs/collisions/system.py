@@ -36,6 +36,7 @@ from popecs.collisions.handlers import (AnyHandler, CollisionHandlerError, Conta
 from popecs.collisions.narrowphase import Contacts
 from popecs.collisions.response import (CONTACT_MARGIN, POSITION_ITERATIONS, REST_STEPS, SOLVERS,
                                         VELOCITY_ITERATIONS, check_iterations, respond)
+from popecs.collisions.teams import TEAM, drop_teammates
 from popecs.collisions.walls import Wall, WallHits, Walls
 from popecs.collisions.wrap import real_pairs
 from popecs.ecs import priorities
@@ -216,6 +217,8 @@ class CollisionSystem(System):
         pos, radius = cols.pos, cols.radius
 
         contacts, n_overlapping = self._contacts(cols, pos, radius, skin)
+        if TEAM in cols.names:  # a shot never meets its own team (popecs.collisions.teams)
+            contacts, n_overlapping = drop_teammates(contacts, cols.column(TEAM), n_overlapping)
         overlapping = contacts.depth > 0
         stats.physical, stats.wall_hits, dead = respond(
             cols, world.border, self.walls, contacts, cols.column(SOLID), dt, solver=self.solver,

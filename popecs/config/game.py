@@ -79,6 +79,10 @@ class ConfiguredGame(Game):
         self.input = input_plugin(self, input_source)
         self.spawners = self.add_system(SpawnerSystem(world, config.spawners, self.prefabs))
         self.add_system(GameStateSystem(world, self))
+        self.combat = None  # the ArmedSystem, when some prefab is armed (popecs.combat)
+        if any(p["armed"] for p in config.prefabs.values()):
+            from popecs.combat.config import combat_plugin
+            self.combat = combat_plugin(self)
         self.models = self._load_models()
         self.animation = self.add_system(MD2AnimationSystem(world, [AnimationSet.for_model(m) for m in self.models]))
         self.rules = config.rules_module

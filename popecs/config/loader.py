@@ -411,6 +411,8 @@ def load_config(path: str | Path) -> GameConfig:
         cfg.forces[name] = {"type": kind, **kwargs}
     for name, table in top["prefabs"].items():
         cfg.prefabs[name] = _check_prefab(name, table, cfg)
+    from popecs.combat.config import check_armed
+    check_armed(cfg)  # weapons name bullet prefabs, so after every prefab
     spawn = top["spawn"]
     if not isinstance(spawn, list):
         raise ConfigError(file, "spawn", "must be an array of tables ([[spawn]] entries)")

@@ -91,6 +91,29 @@ HEALTH = {
                        doc="seconds after a hit during which further damage is ignored (Pop's safe-wait)"),
 }
 
+ARMED = {
+    "bullet": Field("str", doc="the prefab its shots are (an ordinary prefab: radius, sprite, max_speed ...)"),
+    "kind": Field("str", "plain", choices=("plain", "rubber", "missile"),
+                  doc="plain: dies on its first hit and at the world's edge; rubber: bounces off walls and edges "
+                      "and lives its lifetime; missile: homes on the nearest 'target', dies on its first hit"),
+    "fire": Field("str", "fire", doc="the action that fires it while held (ignored with auto)"),
+    "auto": Field("bool", False, doc="fires on its own every 'wait' seconds, from a random phase (enemies, UFOs)"),
+    "wait": Field("nonneg", 0.06, doc="seconds between shots (Pop: 0.06; at most one shot a step)", high=3600.0),
+    "muzzle_speed": Field("nonneg", 10.0, doc="speed a shot gets along the aim, added to the shooter's velocity",
+                          high=1e6),
+    "lifetime": Field("nonneg_inf", 3.0, doc="seconds a shot lives (> 0; inf: until it hits)"),
+    "damage": Field("nonneg", 1.0, doc="health a hit takes from a target with health (rubber: each new touch)"),
+    "aim": Field("str", "heading", choices=("heading", "cursor", "nearest"),
+                 doc="heading: along the shooter's heading; cursor: at the mouse's world position while it is over "
+                     "the window; nearest: at the nearest body tagged 'target' (else the heading)"),
+    "target": Field("str", "", doc="tag aimed at (aim = \"nearest\") and homed on (missiles)"),
+    "range": Field("nonneg_inf", float("inf"), doc="aim and home only at targets this close (> 0; inf: any)"),
+    "max_bullets": Field("int", 8, doc="most live shots of this weapon per shooter; a new one removes the oldest "
+                                       "(0: no limit)", low=0, high=1_000_000),
+    "homing": Field("nonneg", 20.0, doc="a missile's acceleration toward its target (Pop: 20)"),
+    "kill_score": Field("int", 1, doc="points the shooter's score gets for each kill"),
+}
+
 PREFAB = {
     "radius": Field("positive", 0.5, doc="body radius; with density, mass = density * radius**3 must be finite"),
     "mass": Field("positive", 0.0, doc="mass; absent (0): density * radius**3"),
@@ -115,6 +138,9 @@ PREFAB = {
     "listener": Field("table", {},
                       doc="a listener that moves it from input: see [prefabs.NAME.listener] (absent: none)"),
     "sprite": Field("table", {}, doc="how it is drawn: see [prefabs.NAME.sprite] (absent: not drawn)"),
+    "armed": Field("any", {}, doc="its weapon, or an array of up to 4: see [prefabs.NAME.armed] (absent: unarmed)"),
+    "team": Field("str", "", doc="team name: shots of a team never hit its members or each other (an armed "
+                                 "prefab without one is a team of its own)"),
 }
 
 SPAWN = {

@@ -4,6 +4,8 @@ from __future__ import annotations
 from typing import Any
 from collections.abc import Callable
 
+import numpy as np
+
 from popecs.config.loader import GameConfig
 from popecs.ecs.body import BodySpec
 from popecs.ecs.components import Counters, Health, Name, Player, Score, tag
@@ -23,6 +25,7 @@ class Prefabs:
         self.world = world
         self.model_index: dict[str, int] = {}
         self.extra_components: dict[str, list[Callable[[], Any]]] = {}
+        self.column_values: dict[str, dict[str, Any]] = {}  # prefab -> {column: value} plugins set (team ...)
         self._factories: dict[str, Callable[[], list[Any]]] = {}
         for p in config.prefabs.values():
             model = p["sprite"].get("model") if p["sprite"] else ""
@@ -39,6 +42,13 @@ class Prefabs:
         self._check(prefab)
         self.extra_components.setdefault(prefab, []).append(factory)
         self._factories.pop(prefab, None)
+
+    def set_column(self, prefab: str, column: str, value: Any) -> None:
+        """Give every future ``prefab`` body ``value`` in ``column`` (a column a plugin added: team, armed ...)."""
+        self._check(prefab)
+        if column not in self.world.columns.names:
+            raise KeyError(f"set_column: the world has no column {column!r}")
+        self.column_values.setdefault(prefab, {})[column] = value
 
     def _check(self, name: str) -> dict[str, Any]:
         try:
@@ -128,6 +138,7 @@ class Prefabs:
             spec.extra["solid"] = p["solid"]
         if "prefab" in self.world.columns.names:
             spec.extra["prefab"] = self.names.index(name)
+        spec.extra.update(self.column_values.get(name, {}))
         for key, value in overrides.items():
             if not hasattr(spec, key):
                 raise TypeError(f"prefab override {key!r} is not a body field")
@@ -150,3 +161,31 @@ class Prefabs:
         if then is not None:
             then(entity)
         return entity
+
+    def spawn_many(self, name: str, positions: Any, velocities: Any = None, *, later: bool = True,
+                   columns: dict[str, Any] | None = None, components: Callable[[], Any] | None = None,
+                   then: Callable[[Any], None] | None = None, **overrides: Any) -> Any:
+        """Create ``len(positions)`` ``name`` entities in one bulk call (at the next flush unless ``later=False``).
+
+        ``positions`` and ``velocities`` are ``(count, 2)`` arrays (no
+        velocities: the prefab's), ``columns`` per-row values of other columns
+        (``heading``, ``lifetime`` ...), ``components`` a factory of extra
+        components each entity gets besides the prefab's, ``overrides``
+        BodySpec fields shared by all. Returns the new ids when not ``later``.
+        """
+        positions = np.asarray(positions, dtype=np.float64).reshape(-1, 2)
+        count = len(positions)
+        spec = self.body_spec(name, **overrides)
+        base = self.component_factory(name)
+        make = base if components is None else (lambda: [*base(), *components()])
+        if velocities is None:
+            velocities = np.broadcast_to(np.asarray(spec.velocity, dtype=np.float64), (count, 2))
+        if later:
+            self.world.spawn_many_later(count, make, body=spec, positions=positions, velocities=velocities,
+                                        columns=columns, then=then)
+            return None
+        entities = self.world.spawn_many(count, make, body=spec, positions=positions, velocities=velocities,
+                                         columns=columns)
+        if then is not None:
+            then(entities)
+        return entities

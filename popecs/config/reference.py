@@ -237,6 +237,8 @@ def reference_tables() -> list[TableDoc]:
         _fields_table("prefabs.NAME", m.PREFAB, "A kind of entity: its body, tags, components, listener and sprite."),
         _fields_table("prefabs.NAME.health", m.HEALTH, "A Health component (Pop's health with its safe-wait)."),
         _fields_table("prefabs.NAME.sprite", m.SPRITE, "How the prefab is drawn."),
+        _fields_table("prefabs.NAME.armed", m.ARMED, "A weapon (Pop's cCritterArmed): `armed = { bullet = "
+                      "\"shot\" }`, or an array of up to 4 such tables."),
     ]
     for kind, cls in LISTENER_TYPES.items():
         choices = {k: v for (t, k), v in m.LISTENER_CHOICES.items() if t == kind}

@@ -1,0 +1,377 @@
+"""The armed system: shooters fire, shots hit, missiles home, all over whole columns.
+
+Columns (added by :func:`add_combat_columns`):
+
+- ``armed`` (int16): which :class:`~popecs.combat.weapons.Armed` loadout a
+  body carries, 1-based (0: unarmed); ``reload`` (float64 x MAX_WEAPONS):
+  seconds until each of its weapons may fire again (NaN: not yet seen);
+- ``team`` (int32, :mod:`popecs.collisions.teams`): +k a member of team k,
+  -k a shot of team k; the collision system never lets a shot meet its team;
+- ``shot`` (int8): the bullet kind of a shot (0: not a shot), ``shot_damage``,
+  ``shooter`` (the entity that fired it) and ``shot_weapon`` (the index of
+  its weapon in :attr:`ArmedSystem.weapons`).
+
+Each step (at ``priorities.RULES + 10``, after the collisions):
+
+1. plain shots and missiles that overlap a solid body or hit a wall this
+   step are deleted (their damage was dealt by the bulk rule handler on
+   ``Shot`` with ``Health``, which runs inside the collision step);
+2. every weapon of every shooter whose trigger is held (or ``auto``) and
+   whose wait is over fires one shot: all of a step's shots of one bullet
+   kind are made in one bulk spawn call, appearing at the step's flush;
+3. missiles steer toward the nearest body of their target tag.
+
+Per-step counts for sounds and HUDs are in :attr:`ArmedSystem.counts`
+(shots, hits, kills, stopped), running totals in ``world.resources["combat"]``.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, fields
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from popecs.collisions.handlers import ContactEvents
+from popecs.collisions.system import SOLID, CollisionSystem, collision_plugin
+from popecs.collisions.teams import TEAM, add_team_column
+from popecs.combat.weapons import MAX_WEAPONS, MISSILE, PLAIN, RUBBER, Armed, Weapon
+from popecs.ecs import priorities
+from popecs.ecs import validate as v
+from popecs.ecs.body import BodySpec
+from popecs.ecs.columns import ColumnSpec
+from popecs.ecs.components import Health, Player, Score, component, tag
+from popecs.ecs.system import System
+from popecs.input.state import InputState
+from popecs.physics.targets import nearest
+
+if TYPE_CHECKING:
+    from popecs.ecs.world import World
+
+ARMED, RELOAD, SHOT, SHOT_DAMAGE, SHOOTER, SHOT_WEAPON = \
+    "armed", "reload", "shot", "shot_damage", "shooter", "shot_weapon"
+COLUMNS: dict[str, ColumnSpec] = {
+    ARMED: ColumnSpec(np.int16, (), 0),
+    RELOAD: ColumnSpec(np.float64, (MAX_WEAPONS,), np.nan),
+    SHOT: ColumnSpec(np.int8, (), 0),
+    SHOT_DAMAGE: ColumnSpec(np.float64, (), 0.0),
+    SHOOTER: ColumnSpec(np.int64, (), -1),
+    SHOT_WEAPON: ColumnSpec(np.int16, (), -1),
+}
+#: the muzzle: a shot starts max(MUZZLE_FACTOR * r, r + MUZZLE_GAP * r_bullet) from the shooter's centre (Pop)
+MUZZLE_FACTOR, MUZZLE_GAP = 1.3, 1.5
+_EDGE_DIE, _EDGE_BOUNCE = v.EDGE_CODES["die"], v.EDGE_CODES["bounce"]
+
+
+@component
+@dataclass
+class Shot:
+    """Marks a bullet (its kind, damage and shooter are in the ``shot`` columns)."""
+
+
+@dataclass
+class ShotCounts:
+    """What shooting did in one step: shots fired, damaging hits, kills, and shots stopped by a hit."""
+
+    shots: int = 0
+    hits: int = 0
+    kills: int = 0
+    stopped: int = 0
+
+    def as_dict(self) -> dict[str, int]:
+        """The counts as a plain dict."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+#: ``spawn(bullet, positions, velocities, columns)``: make the shots of one bullet kind, at the next flush
+ShotSpawner = Callable[[str, np.ndarray, np.ndarray, dict[str, np.ndarray]], None]
+
+
+def add_combat_columns(world: World) -> None:
+    """Give ``world`` the armed system's columns (and the team column); harmless to call again."""
+    add_team_column(world)
+    for name, spec in COLUMNS.items():
+        world.add_column(name, spec)
+
+
+def body_spawner(world: World, bullets: Mapping[str, BodySpec]) -> tuple[ShotSpawner, Callable[[str], float]]:
+    """A :data:`ShotSpawner` making bullets from plain body specs (for games without prefabs), and their radii."""
+    def spawn(bullet: str, positions: np.ndarray, velocities: np.ndarray, columns: dict[str, np.ndarray]) -> None:
+        world.spawn_many_later(len(positions), lambda: (Shot(),), body=bullets[bullet], positions=positions,
+                               velocities=velocities, columns=columns)
+    return spawn, lambda bullet: float(bullets[bullet].radius)
+
+
+class ArmedSystem(System):
+    """Fires every shooter's weapons, ends the shots that hit, steers missiles (see the module docstring).
+
+    ``loadouts[k - 1]`` is the :class:`Armed` of bodies whose ``armed``
+    column holds ``k``. ``spawn`` makes a step's shots of one bullet in
+    bulk and ``bullet_radius`` gives a bullet's radius (for the muzzle);
+    :func:`body_spawner` makes both from body specs, a configured game
+    from its prefabs. ``collisions`` is the world's collision system (its
+    contacts say what the shots hit; a bulk handler on Shot with Health
+    deals the damage).
+    """
+
+    priority = priorities.RULES + 10
+
+    def __init__(self, world: World, loadouts: Sequence[Armed], spawn: ShotSpawner,
+                 bullet_radius: Callable[[str], float], collisions: CollisionSystem | None = None) -> None:
+        super().__init__(world)
+        add_combat_columns(world)
+        self.loadouts = tuple(loadouts)
+        self.weapons: tuple[Weapon, ...] = tuple(w for a in self.loadouts for w in a.weapons)
+        self.spawn = spawn
+        self.bullet_radius = bullet_radius
+        self.collisions = collisions if collisions is not None else collision_plugin(world)
+        self.collisions.on(Shot, Health, self._on_hit, phase="enter", bulk=True)
+        self.counts = ShotCounts()
+        self._pending = ShotCounts()  # hits and kills the handler counted this step
+        firsts, k = [], 0
+        for a in self.loadouts:
+            firsts.append(k)
+            k += len(a.weapons)
+        self._first_weapon = firsts
+        self._missile_weapons = [i for i, w in enumerate(self.weapons) if w.kind == "missile"]
+
+    # -- the step -------------------------------------------------------------------
+    def process(self, dt: float) -> None:
+        """Stop the shots that hit, fire, then steer the missiles."""
+        counts = self._pending
+        self._pending = ShotCounts()
+        cols = self.world.columns
+        if len(cols):
+            counts.stopped = self._stop_hits()
+            counts.shots = self._fire(float(dt))
+            self._steer()
+        self.counts = counts
+        totals = self.world.resources.setdefault("combat", {})
+        for key, value in counts.as_dict().items():
+            totals[key] = int(totals.get(key, 0)) + value
+
+    def _stop_hits(self) -> int:
+        """Delete the plain shots and missiles that overlap a solid body or hit a wall this step."""
+        cols = self.world.columns
+        shot = cols.column(SHOT)
+        contacts = self.collisions.last_contacts
+        rows = []
+        if len(contacts):
+            touching = contacts.depth > 0
+            i, j = contacts.i[touching], contacts.j[touching]
+            solid = cols.column(SOLID)
+            for me, other in ((i, j), (j, i)):
+                kind = shot[me]
+                stops = ((kind == PLAIN) | (kind == MISSILE)) & solid[other]
+                rows.append(me[stops])
+        hits = self.collisions.walls.last_hits if len(self.collisions.walls) else None
+        if hits is not None and len(hits):
+            kind = shot[hits.row]
+            rows.append(hits.row[(kind == PLAIN) | (kind == MISSILE)])
+        if not rows:
+            return 0
+        stopped = np.unique(np.concatenate(rows).astype(np.intp))
+        if len(stopped):
+            self.world.delete_rows_later(stopped)
+        return len(stopped)
+
+    def _fire(self, dt: float) -> int:
+        """Fire every ready weapon whose trigger is held; one bulk spawn per bullet kind. Returns the shots."""
+        world = self.world
+        cols = world.columns
+        armed = cols.column(ARMED)
+        shooters = np.flatnonzero(armed > 0)
+        if len(shooters) == 0:
+            return 0
+        state = InputState.of(world)
+        reload = cols.column(RELOAD)
+        batches: dict[str, list[dict[str, np.ndarray]]] = {}
+        for k, loadout in enumerate(self.loadouts, start=1):  # bounded by the configured loadouts
+            rows = shooters[armed[shooters] == k]
+            if len(rows) == 0:
+                continue
+            team = cols.column(TEAM)
+            unset = rows[team[rows] == 0]
+            team[unset] = loadout.team  # a shooter on no team joins its loadout's
+            for slot, weapon in enumerate(loadout.weapons):  # bounded by MAX_WEAPONS
+                index = self._first_weapon[k - 1] + slot
+                r = reload[rows, slot]
+                fresh = np.isnan(r)
+                if fresh.any():  # first sight: robots start at a random phase of their wait (Pop), players ready
+                    r[fresh] = world.rng.random(int(fresh.sum())) * weapon.wait if weapon.auto else 0.0
+                firing = weapon.auto or state.is_down(weapon.fire)
+                if firing:
+                    ready = r <= 1e-9
+                    r[ready] += weapon.wait
+                    if ready.any():
+                        batches.setdefault(weapon.bullet, []).append(self._shots(index, weapon, rows[ready]))
+                    r = np.maximum(r - dt, -dt)
+                else:
+                    r = np.maximum(r - dt, 0.0)
+                reload[rows, slot] = r
+        fired = 0
+        for bullet, parts in batches.items():  # bounded by the bullet kinds
+            columns = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+            pos, vel = columns.pop("_pos"), columns.pop("_vel")
+            self.spawn(bullet, pos, vel, columns)
+            fired += len(pos)
+        return fired
+
+    def _shots(self, index: int, weapon: Weapon, rows: np.ndarray) -> dict[str, np.ndarray]:
+        """The new shots of ``weapon`` from shooter ``rows``: positions, velocities and column values."""
+        world = self.world
+        cols = world.columns
+        pos, vel, radius = cols.pos[rows], cols.vel[rows], cols.radius[rows]
+        aim = self._aim(weapon, rows, pos)
+        reach = np.maximum(MUZZLE_FACTOR * radius, radius + MUZZLE_GAP * self.bullet_radius(weapon.bullet))
+        n = len(rows)
+        entity = cols.entity[rows]
+        if weapon.max_bullets:
+            self._cap(index, weapon.max_bullets, entity)
+        edge = {"plain": _EDGE_DIE, "rubber": _EDGE_BOUNCE}.get(weapon.kind)
+        out = {
+            "_pos": pos + aim * reach[:, None],
+            "_vel": vel + weapon.muzzle_speed * aim,
+            "heading": np.arctan2(aim[:, 1], aim[:, 0]),
+            "lifetime": np.full(n, float(weapon.lifetime)),
+            SHOT: np.full(n, weapon.code, dtype=np.int8),
+            SHOT_DAMAGE: np.full(n, float(weapon.damage)),
+            SHOOTER: entity.astype(np.int64),
+            SHOT_WEAPON: np.full(n, index, dtype=np.int16),
+            TEAM: -np.abs(cols.column(TEAM)[rows]).astype(np.int32),
+        }
+        if edge is not None:
+            out["edge_x"] = out["edge_y"] = np.full(n, edge, dtype=np.int8)
+        return out
+
+    def _aim(self, weapon: Weapon, rows: np.ndarray, pos: np.ndarray) -> np.ndarray:
+        """Unit aim vectors: along the heading, or toward the cursor / the nearest target where there is one."""
+        heading = self.world.columns.heading[rows]
+        aim = np.column_stack([np.cos(heading), np.sin(heading)])
+        if weapon.aim == "cursor":
+            state = InputState.of(self.world)
+            if state.axis("mouse_in") >= 0.5:
+                cursor = np.array([state.axis("mouse_x"), state.axis("mouse_y")])
+                _toward(aim, cursor[None, :] - pos, np.ones(len(rows), dtype=bool))
+        elif weapon.aim == "nearest":
+            found, target_pos = self._nearest(weapon, rows, pos)
+            _toward(aim, target_pos - pos, found)
+        return aim
+
+    def _nearest(self, weapon: Weapon, rows: np.ndarray, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """For each of ``rows`` whether a ``target`` body lies within range (never itself), and where."""
+        targets = self.world.rows_with(tag(weapon.target))
+        if len(targets) == 0:
+            return np.zeros(len(rows), dtype=bool), pos
+        at = np.searchsorted(targets, rows)
+        at_ok = np.minimum(at, len(targets) - 1)
+        exclude = np.where(targets[at_ok] == rows, at_ok, -1).astype(np.intp)
+        index, _ = nearest(pos, self.world.columns.pos[targets], weapon.range, exclude=exclude)
+        found = index >= 0
+        target_pos = pos.copy()
+        target_pos[found] = self.world.columns.pos[targets[index[found]]]
+        return found, target_pos
+
+    def _cap(self, index: int, cap: int, shooters: np.ndarray) -> None:
+        """Delete the oldest live shots of weapon ``index`` so each of ``shooters`` keeps at most ``cap - 1``."""
+        world = self.world
+        cols = world.columns
+        mine = np.flatnonzero(cols.column(SHOT_WEAPON) == index)
+        if len(mine) < cap:
+            return
+        mine = mine[np.isin(cols.column(SHOOTER)[mine], shooters)]
+        pending = world.pending_delete_ids()
+        if len(pending):
+            mine = mine[~np.isin(cols.entity[mine], pending)]
+        if len(mine) < cap:
+            return
+        owner, age = cols.column(SHOOTER)[mine], cols.age[mine]
+        order = np.lexsort((age, owner))  # by shooter, the youngest first
+        owner_sorted = owner[order]
+        starts = np.flatnonzero(np.r_[True, owner_sorted[1:] != owner_sorted[:-1]])
+        rank = np.arange(len(order)) - np.repeat(starts, np.diff(np.r_[starts, len(order)]))
+        old = mine[order[rank >= cap - 1]]
+        if len(old):
+            world.delete_rows_later(old)
+
+    def _steer(self) -> None:
+        """Missiles accelerate toward the nearest body of their target (Pop's seek: (vmax dir - v) at ``homing``)."""
+        if not self._missile_weapons:
+            return
+        cols = self.world.columns
+        missiles = np.flatnonzero(cols.column(SHOT) == MISSILE)
+        if len(missiles) == 0:
+            return
+        weapon_of = cols.column(SHOT_WEAPON)[missiles]
+        for index in self._missile_weapons:  # bounded by the configured missile weapons
+            weapon = self.weapons[index]
+            rows = missiles[weapon_of == index]
+            if len(rows) == 0:
+                continue
+            pos, vel = cols.pos[rows], cols.vel[rows]
+            found, target_pos = self._nearest(weapon, rows, pos)
+            speed = np.hypot(vel[:, 0], vel[:, 1])
+            top = cols.max_speed[rows]
+            top = np.where(np.isfinite(top), top, np.maximum(speed, weapon.muzzle_speed))
+            d = target_pos - pos
+            dist = np.hypot(d[:, 0], d[:, 1])
+            found &= dist > 0
+            want = np.zeros_like(vel)
+            want[found] = d[found] / dist[found, None] * top[found, None] - vel[found]
+            size = np.hypot(want[:, 0], want[:, 1])
+            push = np.zeros_like(vel)
+            ok = size > 0
+            push[ok] = want[ok] * (weapon.homing / size[ok])[:, None]
+            cols.acc[rows] = push
+            moving = speed > 0
+            cols.heading[rows[moving]] = np.arctan2(vel[moving, 1], vel[moving, 0])
+
+    # -- damage (a bulk collision handler) ---------------------------------------------
+    def _on_hit(self, world: World, events: ContactEvents) -> None:
+        """Shots entering contact with Health holders: damage, kills and the shooters' scores.
+
+        A plain shot or missile deals its damage once, to the first body of
+        the batch it touches (it dies this step); a rubber one to each body
+        it comes to touch. Health's safe-wait applies. A non-player whose
+        health a shot takes to 0 is deleted (a player's zero health ends
+        the game instead).
+        """
+        cols = world.columns
+        kind = cols.column(SHOT)[events.row_a]
+        _, first = np.unique(events.entity_a, return_index=True)
+        once = np.zeros(len(events), dtype=bool)
+        once[first] = True
+        damage = cols.column(SHOT_DAMAGE)[events.row_a]
+        keep = np.flatnonzero(((kind == RUBBER) | once) & (damage > 0))
+        if len(keep) == 0:
+            return
+        shooter = cols.column(SHOOTER)[events.row_a]
+        weapon_of = cols.column(SHOT_WEAPON)[events.row_a]
+        victims, amounts = events.entity_b[keep].tolist(), damage[keep].tolist()
+        by, weapons = shooter[keep].tolist(), weapon_of[keep].tolist()
+        counts = self._pending
+        dead: list[int] = []
+        players = world.has(Player, events.entity_b[keep])
+        for victim, amount, who, w, is_player in zip(victims, amounts, by, weapons, players.tolist(),
+                                                     strict=True):  # bounded by this step's damaging hits
+            health = world.try_component(victim, Health)
+            if health is None or health.dead or not health.damage(amount, world.time):
+                continue
+            counts.hits += 1
+            if not health.dead:
+                continue
+            counts.kills += 1
+            if not is_player:
+                dead.append(victim)
+            score = world.try_component(who, Score) if who >= 0 and world.exists(who) else None
+            if score is not None and 0 <= w < len(self.weapons):
+                score.add(self.weapons[w].kill_score, world.try_component(who, Health))
+        if dead:
+            world.delete_many_later(dead)
+
+
+def _toward(aim: np.ndarray, d: np.ndarray, use: np.ndarray) -> None:
+    """Set ``aim`` rows to the unit vectors along ``d`` where ``use`` and ``d`` is not zero."""
+    length = np.hypot(d[:, 0], d[:, 1])
+    ok = use & (length > 0) & np.isfinite(length)
+    aim[ok] = d[ok] / length[ok, None]
