@@ -151,7 +151,12 @@ class ArmedSystem(System):
             totals[key] = int(totals.get(key, 0)) + value
 
     def _stop_hits(self) -> int:
-        """Delete the plain shots and missiles that overlap a solid body or hit a wall this step."""
+        """Delete the plain shots and missiles that overlap a solid body or another shot, or reach a wall, this step.
+
+        They are sensors (they push nothing, as Pop's bullets), so walls do
+        not stop them in the response: their swept box (from the step's
+        start to now) is tested against the walls here.
+        """
         cols = self.world.columns
         shot = cols.column(SHOT)
         contacts = self.collisions.last_contacts
@@ -162,12 +167,14 @@ class ArmedSystem(System):
             solid = cols.column(SOLID)
             for me, other in ((i, j), (j, i)):
                 kind = shot[me]
-                stops = ((kind == PLAIN) | (kind == MISSILE)) & solid[other]
+                stops = ((kind == PLAIN) | (kind == MISSILE)) & (solid[other] | (shot[other] > 0))
                 rows.append(me[stops])
-        hits = self.collisions.walls.last_hits if len(self.collisions.walls) else None
-        if hits is not None and len(hits):
-            kind = shot[hits.row]
-            rows.append(hits.row[(kind == PLAIN) | (kind == MISSILE)])
+        walls = self.collisions.walls
+        if len(walls):
+            ending = np.flatnonzero((shot == PLAIN) | (shot == MISSILE))
+            if len(ending):
+                body, _ = walls._candidates(ending, cols.prev_pos, cols.pos, cols.radius, cols.layer, cols.mask)
+                rows.append(np.asarray(body, dtype=np.intp))
         if not rows:
             return 0
         stopped = np.unique(np.concatenate(rows).astype(np.intp))
@@ -242,6 +249,8 @@ class ArmedSystem(System):
         }
         if edge is not None:
             out["edge_x"] = out["edge_y"] = np.full(n, edge, dtype=np.int8)
+        if weapon.kind != "rubber":  # plain shots and missiles are sensors: they hit, they do not push
+            out[SOLID] = np.zeros(n, dtype=np.bool_)
         return out
 
     def _aim(self, weapon: Weapon, rows: np.ndarray, pos: np.ndarray) -> np.ndarray:
