@@ -35,6 +35,7 @@ import numpy as np
 from popecs.collisions.handlers import ContactEvents
 from popecs.collisions.system import SOLID, CollisionSystem, collision_plugin
 from popecs.collisions.teams import TEAM, add_team_column
+from popecs.combat import _kernels
 from popecs.combat.weapons import MAX_WEAPONS, MISSILE, PLAIN, RUBBER, Armed, Weapon
 from popecs.ecs import priorities
 from popecs.ecs import validate as v
@@ -285,16 +286,16 @@ class ArmedSystem(System):
         """Delete the oldest live shots of weapon ``index`` so each of ``shooters`` keeps at most ``cap - 1``."""
         world = self.world
         cols = world.columns
-        mine = np.flatnonzero(cols.column(SHOT_WEAPON) == index)
+        owner_col = cols.column(SHOOTER)
+        mine = _kernels.shots_of(owner_col, cols.column(SHOT_WEAPON), index, np.sort(shooters).astype(np.int64))
         if len(mine) < cap:
             return
-        mine = mine[np.isin(cols.column(SHOOTER)[mine], shooters)]
         pending = world.pending_delete_ids()
         if len(pending):
             mine = mine[~np.isin(cols.entity[mine], pending)]
         if len(mine) < cap:
             return
-        owner, age = cols.column(SHOOTER)[mine], cols.age[mine]
+        owner, age = owner_col[mine], cols.age[mine]
         order = np.lexsort((age, owner))  # by shooter, the youngest first
         owner_sorted = owner[order]
         starts = np.flatnonzero(np.r_[True, owner_sorted[1:] != owner_sorted[:-1]])
@@ -307,33 +308,23 @@ class ArmedSystem(System):
         """Missiles accelerate toward the nearest body of their target (Pop's seek: (vmax dir - v) at ``homing``)."""
         if not self._missile_weapons:
             return
-        cols = self.world.columns
+        world = self.world
+        cols = world.columns
         missiles = np.flatnonzero(cols.column(SHOT) == MISSILE)
         if len(missiles) == 0:
             return
         weapon_of = cols.column(SHOT_WEAPON)[missiles]
+        raw = cols.raw
         for index in self._missile_weapons:  # bounded by the configured missile weapons
             weapon = self.weapons[index]
-            rows = missiles[weapon_of == index]
+            rows = missiles[weapon_of == index] if len(self._missile_weapons) > 1 else missiles
             if len(rows) == 0:
                 continue
-            pos, vel = cols.pos[rows], cols.vel[rows]
-            found, target_pos = self._nearest(weapon, rows, pos)
-            speed = np.hypot(vel[:, 0], vel[:, 1])
-            top = cols.max_speed[rows]
-            top = np.where(np.isfinite(top), top, np.maximum(speed, weapon.muzzle_speed))
-            d = target_pos - pos
-            dist = np.hypot(d[:, 0], d[:, 1])
-            found &= dist > 0
-            want = np.zeros_like(vel)
-            want[found] = d[found] / dist[found, None] * top[found, None] - vel[found]
-            size = np.hypot(want[:, 0], want[:, 1])
-            push = np.zeros_like(vel)
-            ok = size > 0
-            push[ok] = want[ok] * (weapon.homing / size[ok])[:, None]
-            cols.acc[rows] = push
-            moving = speed > 0
-            cols.heading[rows[moving]] = np.arctan2(vel[moving, 1], vel[moving, 0])
+            targets = world.rows_with(tag(weapon.target))
+            target_pos = np.ascontiguousarray(cols.pos[targets])
+            found, _ = nearest(cols.pos[rows], target_pos, weapon.range)
+            _kernels.steer(rows, found, target_pos, raw("pos"), raw("vel"), raw("acc"), raw("heading"),
+                           raw("max_speed"), float(weapon.muzzle_speed), float(weapon.homing))
 
     # -- damage (a bulk collision handler) ---------------------------------------------
     def _on_hit(self, world: World, events: ContactEvents) -> None:
