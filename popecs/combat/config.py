@@ -41,7 +41,7 @@ def _tagged(cfg: GameConfig, name: str) -> list[str]:
 
 
 def check_armed(cfg: GameConfig) -> None:
-    """Check every prefab's ``armed`` weapons and ``team``; leaves ``armed`` as a list of checked tables.
+    """Check every prefab's ``armed`` weapons and ``team``; puts the checked tables in the prefab's ``weapons``.
 
     A ConfigError names the weapon's key: an unknown bullet prefab, an
     unknown fire action, a target tag no prefab has, a kind or aim that
@@ -75,14 +75,14 @@ def check_armed(cfg: GameConfig) -> None:
                 raise ConfigError(file, f"{w_where}.target", f"no prefab has tag {a['target']!r}; tags in use: "
                                   f"{', '.join(in_use) or '(none)'}")
             weapons.append(a)
-        p["armed"] = weapons
+        p["weapons"] = weapons  # ``armed`` stays as written (the reference's default is the loader's)
         if p["team"] and not p["team"].strip():
             raise ConfigError(file, f"{where}.team", f"must be a team name, got {p['team']!r}")
 
 
 def team_ids(cfg: GameConfig) -> dict[str, int]:
     """Team name -> team number (1, 2, ... in name order): named teams, and each armed prefab without one."""
-    names = {p["team"] or (name if p["armed"] else "") for name, p in cfg.prefabs.items()}
+    names = {p["team"] or (name if p["weapons"] else "") for name, p in cfg.prefabs.items()}
     names.discard("")
     return {team: k for k, team in enumerate(sorted(names), start=1)}
 
@@ -94,11 +94,11 @@ def combat_plugin(game: ConfiguredGame) -> ArmedSystem:
     teams = team_ids(cfg)
     loadouts: list[Armed] = []
     for name, p in cfg.prefabs.items():  # bounded by the configured prefabs (start-up only)
-        team = teams.get(p["team"] or (name if p["armed"] else ""), 0)
+        team = teams.get(p["team"] or (name if p["weapons"] else ""), 0)
         if team:
             prefabs.set_column(name, TEAM, team)
-        if p["armed"]:
-            loadouts.append(Armed(tuple(Weapon(**w) for w in p["armed"]), team))
+        if p["weapons"]:
+            loadouts.append(Armed(tuple(Weapon(**w) for w in p["weapons"]), team))
             prefabs.set_column(name, ARMED, len(loadouts))
 
     def spawn(bullet: str, positions: np.ndarray, velocities: np.ndarray, columns: dict[str, np.ndarray]) -> None:

@@ -80,7 +80,7 @@ class ConfiguredGame(Game):
         self.spawners = self.add_system(SpawnerSystem(world, config.spawners, self.prefabs))
         self.add_system(GameStateSystem(world, self))
         self.combat = None  # the ArmedSystem, when some prefab is armed (popecs.combat)
-        if any(p["armed"] for p in config.prefabs.values()):
+        if any(p.get("weapons") for p in config.prefabs.values()):
             from popecs.combat.config import combat_plugin
             self.combat = combat_plugin(self)
         self.models = self._load_models()

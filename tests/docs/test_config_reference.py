@@ -58,6 +58,7 @@ def schema_keys() -> dict[str, set[str]]:
         "top level": set(m.TOP), "[game]": set(m.GAME), "[world]": set(m.WORLD), "[camera]": set(m.CAMERA),
         "[collision]": set(m.COLLISION), "[forces.NAME]": set(m.FORCE_COMMON), "[prefabs.NAME]": set(m.PREFAB),
         "[prefabs.NAME.health]": set(m.HEALTH), "[prefabs.NAME.sprite]": set(m.SPRITE), "[[spawn]]": set(m.SPAWN),
+        "[prefabs.NAME.armed]": set(m.ARMED),
         "[spawners.NAME]": set(m.SPAWNER), "[input]": set(m.INPUT), "[hud]": set(m.HUD),
         "[backdrop]": set(m.BACKDROP), "[input.bindings]": set(ACTIONS), "[input.bindings.gamepad]": set(ACTIONS),
     }
@@ -135,12 +136,15 @@ EXAMPLES: dict[tuple[str, str], Any] = {
     ("[[spawn]]", "velocity"): [1.0, 0.0],
     ("[spawners.NAME]", "prefab"): "p",
     ('[prefabs.NAME.listener] type = "hopper"', "ground"): 0.0,
+    ("[prefabs.NAME.armed]", "bullet"): "shot",
 }
 #: what else a value needs to be valid: (heading, key, value) -> other keys of the same table
 COMPANIONS: dict[tuple[str, str, Any], dict[str, Any]] = {
     ("[prefabs.NAME.sprite]", "kind", "md2"): {"model": "content:models/hopper.md2"},
     ("[prefabs.NAME.sprite]", "kind", "polygon"): {"sides": 5},
     ("[prefabs.NAME.sprite]", "kind", "texture"): {"image": "content:models/hopper.pcx"},
+    ("[prefabs.NAME.armed]", "kind", "missile"): {"target": "Target"},
+    ("[prefabs.NAME.armed]", "aim", "nearest"): {"target": "Target"},
 }
 
 
@@ -168,6 +172,8 @@ def place(heading: str, key: str, value: Any, companions: dict[str, Any] | None 
     elif path.startswith("prefabs.NAME"):
         sub = path.removeprefix("prefabs.NAME").lstrip(".")
         cfg["prefabs"] = {"p": {sub: table} if sub else table}
+        if sub == "armed":  # a weapon names its bullet prefab (and maybe a target tag): give it both
+            cfg["prefabs"] = {"p": {"armed": {"bullet": "shot", **table}}, "shot": {"tags": ["Target"]}}
     elif path == "spawners.NAME":
         cfg["prefabs"] = {"p": {}}
         cfg["spawners"] = {"s": {"prefab": "p", **table}}
