@@ -48,6 +48,7 @@ RUNS = 31
 DT = 1.0 / 120.0
 
 Target = tag("Target")
+LAYER_BODIES, LAYER_SHOTS = 1, 2
 
 
 def bullets_game(n: int, combat: bool, seed: int = 0) -> tuple[Game, World]:
@@ -56,7 +57,9 @@ def bullets_game(n: int, combat: bool, seed: int = 0) -> tuple[Game, World]:
     world = World(seed=seed, border=Border.sized(SIZE, SIZE), capacity=n + 64)
     game = Game(world, step=DT)
     collisions = game.add_system(collision_plugin(world))
-    bullet = BodySpec(radius=0.125, max_speed=22.0, bounciness=1.0)
+    # shots on their own layer (bit 2) meeting ships and targets (bit 1), not each other: Pop's bullets ignore
+    # their siblings, and the broadphase then sweeps N shots against 16 bodies instead of sorting N
+    bullet = BodySpec(radius=0.125, max_speed=22.0, bounciness=1.0, layer=LAYER_SHOTS, mask=LAYER_BODIES)
     if combat:
         loadouts = [Armed((Weapon("shot", auto=True, wait=0.1, aim="nearest", target="Target", lifetime=3.0),), 1),
                      Armed((Weapon("shot", auto=True, wait=0.1, aim="nearest", target="Target", lifetime=3.0),), 2),
@@ -70,7 +73,7 @@ def bullets_game(n: int, combat: bool, seed: int = 0) -> tuple[Game, World]:
                     body=BodySpec(position=(x, y), radius=1.5, fixed=True, extra=extra))
     for k in range(8):
         extra = {"armed": 1 + k % 2, "team": 1 + k % 2} if combat else {}
-        world.spawn(body=BodySpec(position=((k + 0.5) * SIZE / 8, SIZE / 2), radius=0.5, fixed=True,
+        world.spawn(body=BodySpec(position=((k + 0.5) * SIZE / 8, SIZE / 2), radius=0.4, fixed=True,
                                   heading=float(rng.uniform(-math.pi, math.pi)), extra=extra))
     pos = rng.uniform(1.0, SIZE - 1.0, (n, 2))
     angle = rng.uniform(-math.pi, math.pi, n)

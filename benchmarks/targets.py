@@ -87,6 +87,8 @@ TARGETS: tuple[Target, ...] = (
            "pairs/iterated", 2, 1e-12, key="momentum_error"),
     Target(12, "piles: isolated pairs still exact (energy at bounciness 1, relative error <= 1e-12)", "max_extra",
            "piles", "pairs/iterated", 2, 1e-12, key="energy_error"),
+    Target(13, "bullets: 10k shots in flight (physics + collisions + armed system) <= 1 ms/step", "max_ms", "bullets",
+           "bulk", 10_000, 1.0),
 )
 
 
