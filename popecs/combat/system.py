@@ -129,6 +129,7 @@ class ArmedSystem(System):
         self.collisions.on(Shot, Health, self._on_hit, phase="enter", bulk=True)
         self.counts = ShotCounts()
         self._pending = ShotCounts()  # hits and kills the handler counted this step
+        self._targets: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # this step's target rows and positions
         firsts, k = [], 0
         for a in self.loadouts:
             firsts.append(k)
@@ -141,6 +142,7 @@ class ArmedSystem(System):
         """Stop the shots that hit, fire, then steer the missiles."""
         counts = self._pending
         self._pending = ShotCounts()
+        self._targets = {}
         cols = self.world.columns
         if len(cols):
             counts.stopped = self._stop_hits()
@@ -237,10 +239,12 @@ class ArmedSystem(System):
         if weapon.max_bullets:
             self._cap(index, weapon.max_bullets, entity)
         edge = {"plain": _EDGE_DIE, "rubber": _EDGE_BOUNCE}.get(weapon.kind)
+        heading = np.arctan2(aim[:, 1], aim[:, 0])
         out = {
             "_pos": pos + aim * reach[:, None],
             "_vel": vel + weapon.muzzle_speed * aim,
-            "heading": np.arctan2(aim[:, 1], aim[:, 0]),
+            "heading": heading,
+            "prev_heading": heading,
             "lifetime": np.full(n, float(weapon.lifetime)),
             SHOT: np.full(n, weapon.code, dtype=np.int8),
             SHOT_DAMAGE: np.full(n, float(weapon.damage)),
@@ -270,17 +274,24 @@ class ArmedSystem(System):
 
     def _nearest(self, weapon: Weapon, rows: np.ndarray, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """For each of ``rows`` whether a ``target`` body lies within range (never itself), and where."""
-        targets = self.world.rows_with(tag(weapon.target))
+        targets, where = self._targets_of(weapon.target)
         if len(targets) == 0:
             return np.zeros(len(rows), dtype=bool), pos
-        at = np.searchsorted(targets, rows)
-        at_ok = np.minimum(at, len(targets) - 1)
-        exclude = np.where(targets[at_ok] == rows, at_ok, -1).astype(np.intp)
-        index, _ = nearest(pos, self.world.columns.pos[targets], weapon.range, exclude=exclude)
+        at = np.minimum(np.searchsorted(targets, rows), len(targets) - 1)
+        exclude = np.where(targets[at] == rows, at, -1).astype(np.intp)
+        index, _ = nearest(pos, where, weapon.range, exclude=exclude)
         found = index >= 0
         target_pos = pos.copy()
-        target_pos[found] = self.world.columns.pos[targets[index[found]]]
+        target_pos[found] = where[index[found]]
         return found, target_pos
+
+    def _targets_of(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """The rows (ascending) and positions of the bodies tagged ``name``, looked up once a step."""
+        found = self._targets.get(name)
+        if found is None:
+            rows = self.world.rows_with(tag(name))
+            found = self._targets[name] = (rows, np.ascontiguousarray(self.world.columns.pos[rows]))
+        return found
 
     def _cap(self, index: int, cap: int, shooters: np.ndarray) -> None:
         """Delete the oldest live shots of weapon ``index`` so each of ``shooters`` keeps at most ``cap - 1``."""
@@ -320,8 +331,7 @@ class ArmedSystem(System):
             rows = missiles[weapon_of == index] if len(self._missile_weapons) > 1 else missiles
             if len(rows) == 0:
                 continue
-            targets = world.rows_with(tag(weapon.target))
-            target_pos = np.ascontiguousarray(cols.pos[targets])
+            _, target_pos = self._targets_of(weapon.target)
             found, _ = nearest(cols.pos[rows], target_pos, weapon.range)
             _kernels.steer(rows, found, target_pos, raw("pos"), raw("vel"), raw("acc"), raw("heading"),
                            raw("max_speed"), float(weapon.muzzle_speed), float(weapon.homing))

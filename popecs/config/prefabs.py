@@ -169,7 +169,7 @@ class Prefabs:
 
         ``positions`` and ``velocities`` are ``(count, 2)`` arrays (no
         velocities: the prefab's), ``columns`` per-row values of other columns
-        (``heading``, ``lifetime`` ...), ``components`` a factory of extra
+        (``heading``, also the ``prev_heading`` unless given; ``lifetime`` ...), ``components`` a factory of extra
         components each entity gets besides the prefab's, ``overrides``
         BodySpec fields shared by all. Returns the new ids when not ``later``.
         """
@@ -178,6 +178,8 @@ class Prefabs:
         spec = self.body_spec(name, **overrides)
         base = self.component_factory(name)
         make = base if components is None else (lambda: [*base(), *components()])
+        if columns and "heading" in columns and "prev_heading" not in columns:
+            columns = {**columns, "prev_heading": columns["heading"]}  # as a spawn at that heading would have
         if velocities is None:
             velocities = np.broadcast_to(np.asarray(spec.velocity, dtype=np.float64), (count, 2))
         if later:

@@ -142,3 +142,18 @@ def test_too_many_weapons(tmp_path):
     with pytest.raises(ConfigError) as info:
         load_config(demo(tmp_path, FRAGMENT + "\n[prefabs.ufo2]\n" + extra))
     assert info.value.key == "prefabs.ufo2.armed" and "at most 4" in str(info.value)
+
+
+def test_prefabs_spawn_many_makes_what_one_spawn_each_makes(tmp_path):
+    positions = np.array([[1.0, 2.0], [3.0, 4.0], [5.5, 6.5]])
+    velocities = np.array([[0.5, 0.0], [0.0, -1.0], [2.0, 2.0]])
+    bulk = ConfiguredGame(demo(tmp_path))
+    one = ConfiguredGame(demo(tmp_path))
+    ids = bulk.prefabs.spawn_many("ufo", positions, velocities, later=False, columns={"heading": np.array([0., 1., 2.])})
+    singles = [one.prefabs.spawn("ufo", tuple(p), tuple(v), heading=h)
+               for p, v, h in zip(positions, velocities, (0.0, 1.0, 2.0), strict=True)]
+    cb, co = bulk.world.columns, one.world.columns
+    rb, ro = bulk.world.rows_of(ids), one.world.rows_of(singles)
+    for name in cb.names:
+        np.testing.assert_array_equal(cb.column(name)[rb], co.column(name)[ro], err_msg=name)
+    assert cb.column("team")[rb].tolist() == [2, 2, 2] and cb.column("armed")[rb].tolist() == [2, 2, 2]
