@@ -149,7 +149,8 @@ def test_prefabs_spawn_many_makes_what_one_spawn_each_makes(tmp_path):
     velocities = np.array([[0.5, 0.0], [0.0, -1.0], [2.0, 2.0]])
     bulk = ConfiguredGame(demo(tmp_path))
     one = ConfiguredGame(demo(tmp_path))
-    ids = bulk.prefabs.spawn_many("ufo", positions, velocities, later=False, columns={"heading": np.array([0., 1., 2.])})
+    heading = {"heading": np.array([0.0, 1.0, 2.0])}
+    ids = bulk.prefabs.spawn_many("ufo", positions, velocities, later=False, columns=heading)
     singles = [one.prefabs.spawn("ufo", tuple(p), tuple(v), heading=h)
                for p, v, h in zip(positions, velocities, (0.0, 1.0, 2.0), strict=True)]
     cb, co = bulk.world.columns, one.world.columns
