@@ -1,6 +1,7 @@
 """Shooting from a world.toml: the README's fragment plays, and a broken armed table names its key."""
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -158,3 +159,10 @@ def test_prefabs_spawn_many_makes_what_one_spawn_each_makes(tmp_path):
     for name in cb.names:
         np.testing.assert_array_equal(cb.column(name)[rb], co.column(name)[ro], err_msg=name)
     assert cb.column("team")[rb].tolist() == [2, 2, 2] and cb.column("armed")[rb].tolist() == [2, 2, 2]
+
+
+def test_the_readme_snippets_toml_block_plays(tmp_path):
+    text = (REPO / "docs" / "_readme_snippets" / "shooting.md").read_text()
+    (body,) = re.findall(r"```toml\n(.*?)```", text, re.S)
+    game = play(demo(tmp_path, body), [(0, "fire", 30)], 120)
+    assert game.world.resources["combat"]["shots"] >= 5  # 0.25 s of fire at 0.06 s (and maybe a UFO missile)
