@@ -164,5 +164,6 @@ def test_prefabs_spawn_many_makes_what_one_spawn_each_makes(tmp_path):
 def test_the_readme_snippets_toml_block_plays(tmp_path):
     text = (REPO / "docs" / "_readme_snippets" / "shooting.md").read_text()
     (body,) = re.findall(r"```toml\n(.*?)```", text, re.S)
-    game = play(demo(tmp_path, body), [(0, "fire", 30)], 120)
+    spawn = '[[spawn]]\nprefab = "ship"\nposition = [3.0, 4.0]\n\n[[spawn]]\nprefab = "ufo"\nposition = [11.0, 7.0]\n'
+    game = play(demo(tmp_path, body + spawn), [(0, "fire", 30)], 120)
     assert game.world.resources["combat"]["shots"] >= 5  # 0.25 s of fire at 0.06 s (and maybe a UFO missile)
