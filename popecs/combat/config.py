@@ -78,6 +78,12 @@ def check_armed(cfg: GameConfig) -> None:
         p["weapons"] = weapons  # ``armed`` stays as written (the reference's default is the loader's)
         if p["team"] and not p["team"].strip():
             raise ConfigError(file, f"{where}.team", f"must be a team name, got {p['team']!r}")
+    for name, p in cfg.prefabs.items():  # a shot that fires shots would multiply without end
+        for k, a in enumerate(p["weapons"]):
+            if cfg.prefabs[a["bullet"]]["weapons"]:
+                key = f"prefabs.{name}.armed" + (f"[{k}]" if isinstance(p["armed"], list) else "")
+                raise ConfigError(file, f"{key}.bullet", f"bullet prefab {a['bullet']!r} is armed itself; a "
+                                  "bullet prefab cannot carry a gun")
 
 
 def team_ids(cfg: GameConfig) -> dict[str, int]:

@@ -101,7 +101,8 @@ ARMED = {
     "wait": Field("nonneg", 0.06, doc="seconds between shots (Pop: 0.06; at most one shot a step)", high=3600.0),
     "muzzle_speed": Field("nonneg", 10.0, doc="speed a shot gets along the aim, added to the shooter's velocity",
                           high=1e6),
-    "lifetime": Field("nonneg_inf", 3.0, doc="seconds a shot lives (> 0; inf: until it hits)"),
+    "lifetime": Field("nonneg_inf", 3.0, doc="seconds a shot lives (> 0; inf: until it hits); replaces the "
+                                             "bullet prefab's own lifetime"),
     "damage": Field("nonneg", 1.0, doc="health a hit takes from a target with health (rubber: each new touch)"),
     "aim": Field("str", "heading", choices=("heading", "cursor", "nearest"),
                  doc="heading: along the shooter's heading; cursor: at the mouse's world position while it is over "

@@ -167,3 +167,10 @@ def test_the_readme_snippets_toml_block_plays(tmp_path):
     spawn = '[[spawn]]\nprefab = "ship"\nposition = [3.0, 4.0]\n\n[[spawn]]\nprefab = "ufo"\nposition = [11.0, 7.0]\n'
     game = play(demo(tmp_path, body + spawn), [(0, "fire", 30)], 120)
     assert game.world.resources["combat"]["shots"] >= 5  # 0.25 s of fire at 0.06 s (and maybe a UFO missile)
+
+
+def test_a_bullet_prefab_cannot_carry_a_gun(tmp_path):
+    text = FRAGMENT.replace("[prefabs.shot]\n", '[prefabs.shot]\narmed = { bullet = "rubber" }\n', 1)
+    with pytest.raises(ConfigError) as info:
+        load_config(demo(tmp_path, text))
+    assert info.value.key == "prefabs.ship.armed[0].bullet" and "is armed itself" in str(info.value)
