@@ -338,3 +338,52 @@ def test_body_spawner_bullets_are_shots(make_range):
     r.game.run_steps(1)
     assert r.world.has(Shot, r.world.columns.entity[r.shots()]).all()
     assert isinstance(r.armed, ArmedSystem)
+
+
+def test_damage_in_one_batch_matches_each_hit_alone(make_range):
+    rng = np.random.default_rng(11)
+    n = 30
+    damage = rng.uniform(0.5, 3.0, n)
+    kinds = rng.choice([PLAIN, RUBBER, MISSILE], n)
+
+    def hit(r: Range, k: int) -> int:
+        target = r.body((10.0 + 6 * k, 50.0), Health(10.0, 10.0, safe_wait=0.0), fixed=True, radius=1.0)
+        r.world.spawn(Shot(), body=BodySpec(position=(10.0 + 6 * k - 1.05, 50.0), velocity=(5.0, 0.0), radius=0.125,
+                                            max_speed=math.inf, extra={"shot": int(kinds[k]), "team": -1,
+                                                                       "shot_damage": float(damage[k]),
+                                                                       "solid": bool(kinds[k] == RUBBER)}))
+        return target
+
+    together = make_range(Weapon("b"))
+    targets = [hit(together, k) for k in range(n)]
+    together.game.run_steps(5)
+    bulk = [together.world.component(t, Health).value for t in targets]
+    alone = []
+    for k in range(n):
+        r = make_range(Weapon("b"))
+        t = hit(r, k)
+        r.game.run_steps(5)
+        alone.append(r.world.component(t, Health).value)
+    assert bulk == alone
+    np.testing.assert_allclose(bulk, 10.0 - damage)  # each shot hurt its target once
+    assert together.world.resources["combat"]["hits"] == n
+
+
+def test_a_team_column_of_zeros_changes_no_contact():
+    from popecs.collisions import collision_plugin
+    from popecs.collisions.teams import add_team_column
+    from popecs.ecs import World
+    from popecs.physics import Border
+
+    def contacts(with_teams: bool) -> list[tuple[int, int]]:
+        rng = np.random.default_rng(4)
+        world = World(seed=1, border=Border.sized(30, 30))
+        system = collision_plugin(world)
+        if with_teams:
+            add_team_column(world)
+        world.spawn_many(400, body=BodySpec(radius=0.5), positions=rng.uniform(1, 29, (400, 2)))
+        system.process(DT)
+        c = system.last_contacts
+        return sorted(zip(c.i.tolist(), c.j.tolist(), strict=True))
+
+    assert contacts(True) == contacts(False) and len(contacts(False)) > 50
