@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -32,6 +32,9 @@ from popecs.physics.forces import FORCE_TYPES
 from popecs.render.animation import AnimationSet
 from popecs.render.animation_system import MD2AnimationSystem
 from popecs.render.components import add_sprite_columns
+
+if TYPE_CHECKING:
+    from popecs.combat.system import ArmedSystem
 
 log = logging.getLogger("popecs.config")
 
@@ -79,7 +82,7 @@ class ConfiguredGame(Game):
         self.input = input_plugin(self, input_source)
         self.spawners = self.add_system(SpawnerSystem(world, config.spawners, self.prefabs))
         self.add_system(GameStateSystem(world, self))
-        self.combat = None  # the ArmedSystem, when some prefab is armed (popecs.combat)
+        self.combat: ArmedSystem | None = None  # the ArmedSystem, when some prefab is armed (popecs.combat)
         if any(p.get("weapons") for p in config.prefabs.values()):
             from popecs.combat.config import combat_plugin
             self.combat = combat_plugin(self)
@@ -204,6 +207,9 @@ class ConfiguredGame(Game):
         if p is not None and self.world.exists(p):
             x, y = self.world.body(p).position
             out["player"] = [round(x, 6), round(y, 6)]
+        if self.combat is not None:  # shooting's running totals: shots, hits, kills, stopped (HUD fields too)
+            totals = self.world.resources.get("combat", {})
+            out.update({k: int(totals.get(k, 0)) for k in ("shots", "hits", "kills", "stopped")})
         if counters is not None:
             out.update({k: int(v) for k, v in sorted(counters.values.items())})
         if self.rules is not None and hasattr(self.rules, "summary"):

@@ -174,3 +174,11 @@ def test_a_bullet_prefab_cannot_carry_a_gun(tmp_path):
     with pytest.raises(ConfigError) as info:
         load_config(demo(tmp_path, text))
     assert info.value.key == "prefabs.ship.armed[0].bullet" and "is armed itself" in str(info.value)
+
+
+def test_status_and_hud_fields_have_the_combat_totals(tmp_path):
+    text = FRAGMENT.replace("[input]\n", '[hud]\nfields = ["score", "health", "kills", "shots"]\n\n[input]\n', 1)
+    game = ConfiguredGame(demo(tmp_path, text), input_source=ScriptedInput.steps([(0, "fire", 12)]))
+    assert game.status()["shots"] == 0 and game.status()["kills"] == 0
+    game.run_steps(12)
+    assert game.status()["shots"] >= 2 and game.status()["shots"] == game.world.resources["combat"]["shots"]
