@@ -186,7 +186,7 @@ class ArmedSystem(System):
         return len(stopped)
 
     def _fire(self, dt: float) -> int:
-        """Fire every ready weapon whose trigger is held; one bulk spawn per bullet kind. Returns the shots."""
+        """Fire every ready weapon whose trigger is held, one bulk spawn per bullet prefab and kind; the shots fired."""
         world = self.world
         cols = world.columns
         armed = cols.column(ARMED)
@@ -195,7 +195,7 @@ class ArmedSystem(System):
             return 0
         state = InputState.of(world)
         reload = cols.column(RELOAD)
-        batches: dict[str, list[dict[str, np.ndarray]]] = {}
+        batches: dict[tuple[str, str], list[dict[str, np.ndarray]]] = {}  # (bullet, kind): the parts of one spawn
         for k, loadout in enumerate(self.loadouts, start=1):  # bounded by the configured loadouts
             rows = shooters[armed[shooters] == k]
             if len(rows) == 0:
@@ -214,13 +214,14 @@ class ArmedSystem(System):
                     ready = r <= 1e-9
                     r[ready] += weapon.wait
                     if ready.any():
-                        batches.setdefault(weapon.bullet, []).append(self._shots(index, weapon, rows[ready]))
+                        batches.setdefault((weapon.bullet, weapon.kind), []).append(
+                            self._shots(index, weapon, rows[ready]))
                     r = np.maximum(r - dt, -dt)
                 else:
                     r = np.maximum(r - dt, 0.0)
                 reload[rows, slot] = r
         fired = 0
-        for bullet, parts in batches.items():  # bounded by the bullet kinds
+        for (bullet, _), parts in batches.items():  # bounded by the bullet prefabs and kinds
             columns = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
             pos, vel = columns.pop("_pos"), columns.pop("_vel")
             self.spawn(bullet, pos, vel, columns)

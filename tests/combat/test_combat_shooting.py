@@ -387,3 +387,16 @@ def test_a_team_column_of_zeros_changes_no_contact():
         return sorted(zip(c.i.tolist(), c.j.tolist(), strict=True))
 
     assert contacts(True) == contacts(False) and len(contacts(False)) > 50
+
+
+def test_one_bullet_prefab_fired_as_plain_and_rubber_in_one_step(make_range):
+    r = make_range([Weapon("b", kind="plain", muzzle_speed=1.0), Weapon("b", kind="rubber", muzzle_speed=2.0)],
+                   source=held("fire", 1))
+    r.shooter((100.0, 100.0))
+    r.game.run_steps(1)
+    cols = r.world.columns
+    rows = r.shots()
+    assert sorted(cols.column("shot")[rows].tolist()) == [PLAIN, RUBBER]
+    plain, rubber = (rows[cols.column("shot")[rows] == k][0] for k in (PLAIN, RUBBER))
+    assert not cols.column("solid")[plain] and cols.column("solid")[rubber]
+    assert cols.vel[plain, 0] == 1.0 and cols.vel[rubber, 0] == 2.0
