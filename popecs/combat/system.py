@@ -13,9 +13,10 @@ Columns (added by :func:`add_combat_columns`):
 
 Each step (at ``priorities.RULES + 10``, after the collisions):
 
-1. plain shots and missiles that overlap a solid body or hit a wall this
-   step are deleted (their damage was dealt by the bulk rule handler on
-   ``Shot`` with ``Health``, which runs inside the collision step);
+1. the shots touching a body with Health deal their damage (one bulk pass
+   over the collision step's contacts; a rubber shot only when it comes to
+   touch), then plain shots and missiles that overlap a solid body or
+   another shot, or reach a wall, are deleted;
 2. every weapon of every shooter whose trigger is held (or ``auto``) and
    whose wait is over fires one shot: all of a step's shots of one bullet
    kind are made in one bulk spawn call, appearing at the step's flush;
@@ -32,7 +33,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from popecs.collisions.handlers import ContactEvents
+from popecs.collisions.handlers import ContactTracker
 from popecs.collisions.system import SOLID, CollisionSystem, collision_plugin
 from popecs.collisions.teams import TEAM, add_team_column
 from popecs.combat import _kernels
@@ -62,6 +63,7 @@ COLUMNS: dict[str, ColumnSpec] = {
 #: the muzzle: a shot starts max(MUZZLE_FACTOR * r, r + MUZZLE_GAP * r_bullet) from the shooter's centre (Pop)
 MUZZLE_FACTOR, MUZZLE_GAP = 1.3, 1.5
 _EDGE_DIE, _EDGE_BOUNCE = v.EDGE_CODES["die"], v.EDGE_CODES["bounce"]
+_NO_ROWS = np.empty(0, dtype=np.intp)
 
 
 @component
@@ -110,9 +112,10 @@ class ArmedSystem(System):
     column holds ``k``. ``spawn`` makes a step's shots of one bullet in
     bulk and ``bullet_radius`` gives a bullet's radius (for the muzzle);
     :func:`body_spawner` makes both from body specs, a configured game
-    from its prefabs. ``collisions`` is the world's collision system (its
-    contacts say what the shots hit; a bulk handler on Shot with Health
-    deals the damage).
+    from its prefabs. ``collisions`` is the world's collision system: its
+    contacts (which never pair a shot with its own team) say what the shots
+    hit. Shots carry the :class:`Shot` marker, so a game's own collision
+    rules can name them too (``collisions.on(Shot, Wall, ...)``).
     """
 
     priority = priorities.RULES + 10
@@ -126,9 +129,10 @@ class ArmedSystem(System):
         self.spawn = spawn
         self.bullet_radius = bullet_radius
         self.collisions = collisions if collisions is not None else collision_plugin(world)
-        self.collisions.on(Shot, Health, self._on_hit, phase="enter", bulk=True)
         self.counts = ShotCounts()
-        self._pending = ShotCounts()  # hits and kills the handler counted this step
+        self._pending = ShotCounts()
+        self._touching = ContactTracker()  # rubber shot - Health pairs touching last step ((shot << 32) | body)
+        world.add_state_hook("combat.touching", lambda: self._touching.active.tolist(), self._restore_touching)
         self._targets: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # this step's target rows and positions
         firsts, k = [], 0
         for a in self.loadouts:
@@ -137,14 +141,18 @@ class ArmedSystem(System):
         self._first_weapon = firsts
         self._missile_weapons = [i for i, w in enumerate(self.weapons) if w.kind == "missile"]
 
+    def _restore_touching(self, keys: list[int] | None) -> None:
+        self._touching = ContactTracker()
+        self._touching.active = np.array(sorted(keys or []), dtype=np.int64)
+
     # -- the step -------------------------------------------------------------------
     def process(self, dt: float) -> None:
-        """Stop the shots that hit, fire, then steer the missiles."""
-        counts = self._pending
-        self._pending = ShotCounts()
+        """Deal the step's hits, stop the shots that hit, fire, then steer the missiles."""
+        counts = self._pending = ShotCounts()
         self._targets = {}
         cols = self.world.columns
         if len(cols):
+            self._damage()
             counts.stopped = self._stop_hits()
             counts.shots = self._fire(float(dt))
             self._steer()
@@ -337,34 +345,63 @@ class ArmedSystem(System):
             _kernels.steer(rows, found, target_pos, raw("pos"), raw("vel"), raw("acc"), raw("heading"),
                            raw("max_speed"), float(weapon.muzzle_speed), float(weapon.homing))
 
-    # -- damage (a bulk collision handler) ---------------------------------------------
-    def _on_hit(self, world: World, events: ContactEvents) -> None:
-        """Shots entering contact with Health holders: damage, kills and the shooters' scores.
+    # -- damage ----------------------------------------------------------------------------
+    def _damage(self) -> None:
+        """Shots touching Health holders this step: damage, kills and the shooters' scores, in one bulk pass.
 
-        A plain shot or missile deals its damage once, to the first body of
-        the batch it touches (it dies this step); a rubber one to each body
-        it comes to touch. Health's safe-wait applies. A non-player whose
-        health a shot takes to 0 is deleted (a player's zero health ends
-        the game instead).
+        Read from the step's contacts (after the team filter, so never a
+        teammate). A plain shot or missile deals its damage once, to the
+        first Health body it touches (lowest entity id; it dies this step);
+        a rubber one to each Health body it comes to touch (a pair touching
+        last step too is not a new hit). Health's safe-wait applies. A
+        non-player whose health a shot takes to 0 is deleted (a player's
+        zero health ends the game instead). Shots and bodies already
+        queued for deletion hit nothing.
         """
+        world = self.world
         cols = world.columns
-        kind = cols.column(SHOT)[events.row_a]
-        _, first = np.unique(events.entity_a, return_index=True)
-        once = np.zeros(len(events), dtype=bool)
-        once[first] = True
-        damage = cols.column(SHOT_DAMAGE)[events.row_a]
-        keep = np.flatnonzero(((kind == RUBBER) | once) & (damage > 0))
-        if len(keep) == 0:
+        shot = cols.column(SHOT)
+        contacts = self.collisions.last_contacts
+        a = b = _NO_ROWS
+        if len(contacts):
+            touching = contacts.depth > 0
+            i, j = contacts.i[touching], contacts.j[touching]
+            si, sj = shot[i] > 0, shot[j] > 0
+            if si.any() or sj.any():
+                a, b = np.concatenate([i[si], j[sj]]), np.concatenate([j[si], i[sj]])
+        entity = cols.entity
+        ea, eb = entity[a].astype(np.int64), entity[b].astype(np.int64)
+        if len(a):
+            hurt = world.has(Health, eb)
+            pending = world.pending_delete_ids()
+            if len(pending) and hurt.any():
+                hurt &= ~np.isin(ea, pending) & ~np.isin(eb, pending)
+            a, b, ea, eb = a[hurt], b[hurt], ea[hurt], eb[hurt]
+        key = (ea << 32) | eb
+        rubber = np.flatnonzero(shot[a] == RUBBER)
+        rubber_keys, at = np.unique(key[rubber], return_index=True)
+        entered, _, _ = self._touching.update(rubber_keys)  # the rubber-Health pairs touching now, kept
+        others = np.flatnonzero(shot[a] != RUBBER)
+        order = others[np.argsort(key[others], kind="stable")]
+        _, first = np.unique(ea[order], return_index=True)  # each plain shot or missile: its lowest-id target
+        hits = np.concatenate([rubber[at[entered]], order[first]])
+        if len(hits) == 0:
             return
-        shooter = cols.column(SHOOTER)[events.row_a]
-        weapon_of = cols.column(SHOT_WEAPON)[events.row_a]
-        victims, amounts = events.entity_b[keep].tolist(), damage[keep].tolist()
-        by, weapons = shooter[keep].tolist(), weapon_of[keep].tolist()
+        hits = hits[np.argsort(key[hits], kind="stable")]  # one order: by (shot, target) entity ids
+        damage = cols.column(SHOT_DAMAGE)[a[hits]]
+        keep = damage > 0
+        hits = hits[keep]
+        if len(hits):
+            self._deal(eb[hits], damage[keep], cols.column(SHOOTER)[a[hits]], cols.column(SHOT_WEAPON)[a[hits]])
+
+    def _deal(self, victims: np.ndarray, amounts: np.ndarray, shooters: np.ndarray, weapons: np.ndarray) -> None:
+        """Apply hits in order: Health.damage (safe-wait), then kills (deleted unless a player) and scores."""
+        world = self.world
         counts = self._pending
         dead: list[int] = []
-        players = world.has(Player, events.entity_b[keep])
-        for victim, amount, who, w, is_player in zip(victims, amounts, by, weapons, players.tolist(),
-                                                     strict=True):  # bounded by this step's damaging hits
+        players = world.has(Player, victims).tolist()
+        for victim, amount, who, w, is_player in zip(victims.tolist(), amounts.tolist(), shooters.tolist(),
+                                                     weapons.tolist(), players, strict=True):  # this step's hits
             health = world.try_component(victim, Health)
             if health is None or health.dead or not health.damage(amount, world.time):
                 continue
