@@ -4,15 +4,17 @@ The scene: a 100 x 100 bounce box holding N shots (radius 0.125, speed
 10-20, in random directions; 60% plain, 30% rubber, 10% missiles homing on
 the nearest target), two teams of 4 auto shooters each (firing every 0.1 s,
 Pop's 8 live shots each), and 8 large fixed targets with Health that the
-shots hit and die on (the plain ones and the missiles). Every body is
-in one collision sweep; shots of a team pass through their team (the team
-filter), plain shots and missiles are sensors.
+shots hit and die on (the plain ones and the missiles). The shots are on
+their own collision layer, meeting ships and targets but not each other
+(Pop's bullets ignore their siblings), so the broadphase tests N shots
+against 16 bodies instead of sorting N; the team filter keeps shots off
+their own side; plain shots and missiles are sensors.
 
 - ``bulk``: ``game.step()`` of a Game with the physics systems, the
-  collision system and the :class:`popecs.combat.ArmedSystem` (which adds
-  the Shot-Health bulk damage rule).
+  collision system and the :class:`popecs.combat.ArmedSystem` (firing,
+  damage, stops, missile steering).
 - ``no-combat``: the same bodies and systems without the armed system (and
-  so without its rule or team column): what N bodies cost anyway.
+  so without its team column): what N bodies cost anyway.
 
 Both worlds are stepped in turn (one sample of each), so load on the
 machine hits them alike; ``extra.added_ms`` is the median of the paired
