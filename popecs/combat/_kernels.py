@@ -74,3 +74,25 @@ def shots_of(shooter: np.ndarray, weapon: np.ndarray, index: int, firing: np.nda
             out[count] = r
             count += 1
     return out[:count]
+
+
+@kernel
+def nearest_few(rows: np.ndarray, pos: np.ndarray, target_pos: np.ndarray, max_d2: float) -> np.ndarray:
+    """For each of ``rows``, the index of the nearest of a few ``target_pos`` within ``max_d2`` (-1: none).
+
+    Every pair is compared (rows x targets): for a handful of targets this
+    beats a sorted sweep. Equal distances go to the lowest target index,
+    as :func:`popecs.physics.targets.nearest` does.
+    """
+    out = np.full(len(rows), -1, dtype=np.intp)
+    for k in range(len(rows)):
+        r = rows[k]
+        best = max_d2
+        for t in range(len(target_pos)):
+            dx = target_pos[t, 0] - pos[r, 0]
+            dy = target_pos[t, 1] - pos[r, 1]
+            d2 = dx * dx + dy * dy
+            if d2 < best or (d2 == best and out[k] < 0):
+                best = d2
+                out[k] = t
+    return out

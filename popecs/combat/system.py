@@ -64,6 +64,8 @@ COLUMNS: dict[str, ColumnSpec] = {
 MUZZLE_FACTOR, MUZZLE_GAP = 1.3, 1.5
 _EDGE_DIE, _EDGE_BOUNCE = v.EDGE_CODES["die"], v.EDGE_CODES["bounce"]
 _NO_ROWS = np.empty(0, dtype=np.intp)
+#: up to this many targets, missiles find theirs by comparing every pair (faster than the sorted sweep)
+FEW_TARGETS = 32
 
 
 @component
@@ -341,7 +343,10 @@ class ArmedSystem(System):
             if len(rows) == 0:
                 continue
             _, target_pos = self._targets_of(weapon.target)
-            found, _ = nearest(cols.pos[rows], target_pos, weapon.range)
+            if len(target_pos) <= FEW_TARGETS:  # a handful: compare every pair, in one compiled pass
+                found = _kernels.nearest_few(rows, raw("pos"), target_pos, float(weapon.range) ** 2)
+            else:
+                found, _ = nearest(cols.pos[rows], target_pos, weapon.range)
             _kernels.steer(rows, found, target_pos, raw("pos"), raw("vel"), raw("acc"), raw("heading"),
                            raw("max_speed"), float(weapon.muzzle_speed), float(weapon.homing))
 

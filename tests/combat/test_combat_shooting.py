@@ -400,3 +400,16 @@ def test_one_bullet_prefab_fired_as_plain_and_rubber_in_one_step(make_range):
     plain, rubber = (rows[cols.column("shot")[rows] == k][0] for k in (PLAIN, RUBBER))
     assert not cols.column("solid")[plain] and cols.column("solid")[rubber]
     assert cols.vel[plain, 0] == 1.0 and cols.vel[rubber, 0] == 2.0
+
+
+@pytest.mark.parametrize("m", [1, 5, 32])
+def test_nearest_few_agrees_with_the_sorted_sweep(m):
+    from popecs.combat import _kernels
+    from popecs.physics.targets import nearest
+    rng = np.random.default_rng(m)
+    pos = np.round(rng.uniform(0, 20, (300, 2)), 1)  # rounded: ties happen
+    targets = np.round(rng.uniform(0, 20, (m, 2)), 1)
+    rows = np.arange(0, 300, 2, dtype=np.intp)
+    for reach in (math.inf, 3.0):
+        want, _ = nearest(pos[rows], targets, reach)
+        np.testing.assert_array_equal(_kernels.nearest_few(rows, pos, targets, reach**2), want)
