@@ -404,9 +404,8 @@ class ArmedSystem(System):
         world = self.world
         counts = self._pending
         dead: list[int] = []
-        players = world.has(Player, victims).tolist()
-        for victim, amount, who, w, is_player in zip(victims.tolist(), amounts.tolist(), shooters.tolist(),
-                                                     weapons.tolist(), players, strict=True):  # this step's hits
+        for victim, amount, who, w in zip(victims.tolist(), amounts.tolist(), shooters.tolist(), weapons.tolist(),
+                                          strict=True):  # bounded by this step's hits
             health = world.try_component(victim, Health)
             if health is None or health.dead or not health.damage(amount, world.time):
                 continue
@@ -414,7 +413,7 @@ class ArmedSystem(System):
             if not health.dead:
                 continue
             counts.kills += 1
-            if not is_player:
+            if world.try_component(victim, Player) is None:  # a player's zero health ends the game instead
                 dead.append(victim)
             score = world.try_component(who, Score) if who >= 0 and world.exists(who) else None
             if score is not None and 0 <= w < len(self.weapons):
