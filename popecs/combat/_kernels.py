@@ -77,18 +77,24 @@ def shots_of(shooter: np.ndarray, weapon: np.ndarray, index: int, firing: np.nda
 
 
 @kernel
-def nearest_few(rows: np.ndarray, pos: np.ndarray, target_pos: np.ndarray, max_d2: float) -> np.ndarray:
+def nearest_few(rows: np.ndarray, pos: np.ndarray, target_pos: np.ndarray, max_d2: float,
+                exclude: np.ndarray) -> np.ndarray:
     """For each of ``rows``, the index of the nearest of a few ``target_pos`` within ``max_d2`` (-1: none).
 
     Every pair is compared (rows x targets): for a handful of targets this
     beats a sorted sweep. Equal distances go to the lowest target index,
-    as :func:`popecs.physics.targets.nearest` does.
+    as :func:`popecs.physics.targets.nearest` does. ``exclude[k]`` is a
+    target index row ``k`` must not get (-1: none; an empty array: none for all).
     """
     out = np.full(len(rows), -1, dtype=np.intp)
+    skip_any = len(exclude) > 0
     for k in range(len(rows)):
         r = rows[k]
         best = max_d2
+        skip = exclude[k] if skip_any else -1
         for t in range(len(target_pos)):
+            if t == skip:
+                continue
             dx = target_pos[t, 0] - pos[r, 0]
             dy = target_pos[t, 1] - pos[r, 1]
             d2 = dx * dx + dy * dy

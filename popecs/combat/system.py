@@ -290,7 +290,11 @@ class ArmedSystem(System):
             return np.zeros(len(rows), dtype=bool), pos
         at = np.minimum(np.searchsorted(targets, rows), len(targets) - 1)
         exclude = np.where(targets[at] == rows, at, -1).astype(np.intp)
-        index, _ = nearest(pos, where, weapon.range, exclude=exclude)
+        if len(targets) <= FEW_TARGETS:
+            index = _kernels.nearest_few(rows, self.world.columns.raw("pos"), where, float(weapon.range) ** 2,
+                                         exclude)
+        else:
+            index, _ = nearest(pos, where, weapon.range, exclude=exclude)
         found = index >= 0
         target_pos = pos.copy()
         target_pos[found] = where[index[found]]
@@ -344,7 +348,7 @@ class ArmedSystem(System):
                 continue
             _, target_pos = self._targets_of(weapon.target)
             if len(target_pos) <= FEW_TARGETS:  # a handful: compare every pair, in one compiled pass
-                found = _kernels.nearest_few(rows, raw("pos"), target_pos, float(weapon.range) ** 2)
+                found = _kernels.nearest_few(rows, raw("pos"), target_pos, float(weapon.range) ** 2, _NO_ROWS)
             else:
                 found, _ = nearest(cols.pos[rows], target_pos, weapon.range)
             _kernels.steer(rows, found, target_pos, raw("pos"), raw("vel"), raw("acc"), raw("heading"),

@@ -410,6 +410,9 @@ def test_nearest_few_agrees_with_the_sorted_sweep(m):
     pos = np.round(rng.uniform(0, 20, (300, 2)), 1)  # rounded: ties happen
     targets = np.round(rng.uniform(0, 20, (m, 2)), 1)
     rows = np.arange(0, 300, 2, dtype=np.intp)
+    skip = rng.integers(-1, m, len(rows)).astype(np.intp)
     for reach in (math.inf, 3.0):
         want, _ = nearest(pos[rows], targets, reach)
-        np.testing.assert_array_equal(_kernels.nearest_few(rows, pos, targets, reach**2), want)
+        np.testing.assert_array_equal(_kernels.nearest_few(rows, pos, targets, reach**2, np.empty(0, np.intp)), want)
+        want, _ = nearest(pos[rows], targets, reach, exclude=skip)
+        np.testing.assert_array_equal(_kernels.nearest_few(rows, pos, targets, reach**2, skip), want)
