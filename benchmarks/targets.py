@@ -92,6 +92,8 @@ TARGETS: tuple[Target, ...] = (
     Target(13, "forces: 10k seekers toward a player <= 0.5 ms/step", "max_ms", "forces", "seek/player", 10_000, 0.5),
     Target(13, "sprites: a frame of 10k composite sprites (3 prefabs) in 1 draw call", "max_extra", "composites",
            "parts-table", 10_000, 1.0, key="draw_calls"),
+    Target(13, "bullets: 10k shots in flight (physics + collisions + armed system) <= 1 ms/step", "max_ms", "bullets",
+           "bulk", 10_000, 1.0),
 )
 
 

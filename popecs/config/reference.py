@@ -249,6 +249,8 @@ def reference_tables() -> list[TableDoc]:
         _fields_table("prefabs.NAME.sprite.parts", m.SPRITE_PART, "One part of a `kind = \"composite\"` sprite, "
                       "in units of the drawn radius (radius times scale), at heading 0 (+x forward); the parts "
                       "turn with the heading, and every composite of a frame is one draw call."),
+        _fields_table("prefabs.NAME.armed", m.ARMED, "A weapon (Pop's cCritterArmed): `armed = { bullet = "
+                      "\"shot\" }`, or an array of up to 4 such tables."),
     ]
     for kind, cls in LISTENER_TYPES.items():
         choices = {k: v for (t, k), v in m.LISTENER_CHOICES.items() if t == kind}

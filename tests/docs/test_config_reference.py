@@ -60,6 +60,7 @@ def schema_keys() -> dict[str, set[str]]:
         "[collision]": set(m.COLLISION), "[forces.NAME]": set(m.FORCE_COMMON), "[prefabs.NAME]": set(m.PREFAB),
         "[prefabs.NAME.health]": set(m.HEALTH), "[prefabs.NAME.sprite]": set(m.SPRITE), "[[spawn]]": set(m.SPAWN),
         "[[prefabs.NAME.sprite.parts]]": set(m.SPRITE_PART),
+        "[prefabs.NAME.armed]": set(m.ARMED),
         "[spawners.NAME]": set(m.SPAWNER), "[input]": set(m.INPUT), "[hud]": set(m.HUD),
         "[backdrop]": set(m.BACKDROP), "[input.bindings]": set(ACTIONS) | set(TOOL_KEYS),
         "[input.bindings.gamepad]": set(ACTIONS) | set(TOOL_KEYS),
@@ -144,6 +145,7 @@ EXAMPLES: dict[tuple[str, str], Any] = {
     ("[prefabs.NAME.sprite]", "parts"): [],
     ("[[prefabs.NAME.sprite.parts]]", "shape"): "circle",
     ("[[prefabs.NAME.sprite.parts]]", "color"): [1.0, 0.5, 0.0],
+    ("[prefabs.NAME.armed]", "bullet"): "shot",
 }
 #: what else a value needs to be valid: (heading, key, value) -> other keys of the same table
 COMPANIONS: dict[tuple[str, str, Any], dict[str, Any]] = {
@@ -156,6 +158,8 @@ COMPANIONS: dict[tuple[str, str, Any], dict[str, Any]] = {
        for kind in ("seek", "spring", "object_gravity")},
     ("[prefabs.NAME.sprite]", "kind", "composite"): {"parts": [{"shape": "circle"}]},
     ("[prefabs.NAME.sprite]", "kind", "image"): {"image": "content:models/coin_sheet.png", "frame": [32, 32]},
+    ("[prefabs.NAME.armed]", "kind", "missile"): {"target": "Target"},
+    ("[prefabs.NAME.armed]", "aim", "nearest"): {"target": "Target"},
 }
 
 
@@ -185,6 +189,8 @@ def place(heading: str, key: str, value: Any, companions: dict[str, Any] | None 
     elif path.startswith("prefabs.NAME"):
         sub = path.removeprefix("prefabs.NAME").lstrip(".")
         cfg["prefabs"] = {"p": {sub: table} if sub else table}
+        if sub == "armed":  # a weapon names its bullet prefab (and maybe a target tag): give it both
+            cfg["prefabs"] = {"p": {"armed": {"bullet": "shot", **table}}, "shot": {"tags": ["Target"]}}
     elif path == "spawners.NAME":
         cfg["prefabs"] = {"p": {}}
         cfg["spawners"] = {"s": {"prefab": "p", **table}}
