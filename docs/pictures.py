@@ -1,6 +1,6 @@
 """`python -m docs.pictures`: the README's pictures, made from the games and tools themselves.
 
-    python -m docs.pictures                       # docs/images/{ballworld,arena,md2-hopper}.png at 960x540
+    python -m docs.pictures                       # docs/images/{ballworld,arena,toolkit,md2-hopper}.png at 960x540
     python -m docs.pictures --out /tmp/pics --size 480x270 --seconds 1
 
 Each game runs headless through its own command line (its own world
@@ -54,7 +54,7 @@ def _quietly(fn: Callable[[], int]) -> tuple[int, str]:
 
 
 def game_picture(name: str, path: Path, size: tuple[int, int], seconds: float) -> Path:
-    """A headless run of game ``name`` ("ballworld" or "arena") for ``seconds`` of game time; its last frame."""
+    """A headless run of game ``name`` ("ballworld", "arena" or "toolkit") for ``seconds`` of game time; its last frame."""
     from popecs.loop.cli import game_main
 
     frames = max(1, round(seconds * 60))
@@ -66,8 +66,11 @@ def game_picture(name: str, path: Path, size: tuple[int, int], seconds: float) -
     elif name == "arena":
         from games.arena import CONFIG
         autopilot = arena_pilot
+    elif name == "toolkit":
+        from games.toolkit import CONFIG
+        from games.toolkit.autopilot import autopilot
     else:
-        raise ValueError(f"no game {name!r}; games: ballworld, arena")
+        raise ValueError(f"no game {name!r}; games: ballworld, arena, toolkit")
     code, printed = _quietly(lambda: game_main(CONFIG, argv, autopilot=autopilot, prog=name))
     if code != 0 or not path.is_file():
         raise RuntimeError(f"{name} run for its picture failed (exit {code}): {printed.strip()}")
@@ -97,10 +100,11 @@ def optimise(path: Path) -> Path:
 
 
 def make_pictures(out: Path = IMAGES, size: tuple[int, int] = (960, 540), seconds: float = 4.0) -> list[Path]:
-    """Every README picture into ``out``; returns their paths (ballworld, arena, md2-hopper)."""
+    """Every README picture into ``out``; returns their paths (ballworld, arena, toolkit, md2-hopper)."""
     out.mkdir(parents=True, exist_ok=True)
     made = [game_picture("ballworld", out / "ballworld.png", size, seconds),
             game_picture("arena", out / "arena.png", size, seconds),
+            game_picture("toolkit", out / "toolkit.png", size, 3 * seconds),
             md2_picture(out / "md2-hopper.png", size)]
     return [optimise(p) for p in made]
 

@@ -10,7 +10,7 @@ from PIL import Image
 from docs import pictures
 from tests.gl_check import headless_gl_problem
 
-NAMES = ["ballworld.png", "arena.png", "md2-hopper.png"]
+NAMES = ["ballworld.png", "arena.png", "toolkit.png", "md2-hopper.png"]
 
 
 def _looks_like_a_picture(px: np.ndarray) -> None:
