@@ -54,7 +54,7 @@ def _quietly(fn: Callable[[], int]) -> tuple[int, str]:
 
 
 def game_picture(name: str, path: Path, size: tuple[int, int], seconds: float) -> Path:
-    """A headless run of game ``name`` ("ballworld", "arena" or "toolkit") for ``seconds`` of game time; its last frame."""
+    """A headless run of game ``name`` (ballworld, arena or toolkit) for ``seconds`` of game time; its last frame."""
     from popecs.loop.cli import game_main
 
     frames = max(1, round(seconds * 60))

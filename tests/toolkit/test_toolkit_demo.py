@@ -23,14 +23,14 @@ def make(policy=autopilot, seed=None):
 def test_the_demo_uses_every_new_piece_of_the_toolkit():
     cfg = load_config(CONFIG)
     forces = {f["type"] for f in cfg.forces.values()}
-    assert NEW_FORCES <= forces
+    assert forces >= NEW_FORCES
     assert any(f["type"] == "drag" and any(f.get("wind", (0, 0))) for f in cfg.forces.values()), "drag with wind"
     prefabs = cfg.prefabs.values()
-    assert NEW_LISTENERS <= {p["listener"].get("type") for p in prefabs if p["listener"]}
-    assert NEW_SPRITES <= {p["sprite"].get("kind") for p in prefabs if p["sprite"]}
+    assert {p["listener"].get("type") for p in prefabs if p["listener"]} >= NEW_LISTENERS
+    assert {p["sprite"].get("kind") for p in prefabs if p["sprite"]} >= NEW_SPRITES
     assert any(p["sprite"].get("rotate") for p in prefabs if p["sprite"]), "a rotate = true sprite"
     kinds = {w.get("kind", "plain") for p in prefabs for w in (p.get("weapons") or [])}
-    assert SHOT_KINDS <= kinds
+    assert kinds >= SHOT_KINDS
     aims = {w.get("aim", "heading") for p in prefabs for w in (p.get("weapons") or [])}
     assert {"heading", "cursor", "nearest"} <= aims
     assert {"fire", "explode", "pickup", "hit", "game_over"} <= set(cfg.sounds["play"])
