@@ -1,7 +1,8 @@
-"""The `popecs` command line: tools for game makers (a new game, MD2 inspection, viewing, rendering).
+"""The `popecs` command line: tools for game makers (a new game, the game gallery, MD2 inspection, viewing, rendering).
 
 Each concern registers its own sub-commands; this module only wires them:
-``popecs new`` comes from :mod:`popecs.config.scaffold`, ``popecs md2 info``
+``popecs new`` comes from :mod:`popecs.config.scaffold`, ``popecs play`` (the game
+gallery) from :mod:`popecs.gallery`, ``popecs md2 info``
 from :mod:`popecs.md2.cli`, ``popecs md2 view`` and ``popecs md2 render``
 from :mod:`popecs.render.md2_viewer`.
 """
@@ -19,6 +20,9 @@ def build_parser() -> argparse.ArgumentParser:
     from popecs.config import scaffold
 
     scaffold.register(groups)
+    from popecs import gallery
+
+    gallery.register(groups)
     md2 = groups.add_parser("md2", help="inspect, view and render Quake II MD2 models")
     md2_commands = md2.add_subparsers(dest="command", required=True)
     from popecs.md2 import cli as md2_cli

@@ -1,5 +1,9 @@
 """`popecs new NAME`: a new game folder (world configuration, rules, __main__) that runs at once.
 
+It keeps the game contract of :mod:`popecs.gallery` (CONFIG, SUMMARY,
+CONTROLS, ``__main__.main``), so ``popecs new NAME --into games`` joins
+``popecs play`` at once.
+
 The game it makes is small and complete: a top-down arena where arrow keys
 move a player who collects coins and dodges a bouncing hazard. Edit the
 configuration and the rules from there.
@@ -124,14 +128,32 @@ def summary(game):
     return {{"coins": counters["coins"] if counters else 0}}
 '''
 
+INIT = '''"""{title}, a popecs game: collect the coins, dodge the bouncing hazards."""
+from pathlib import Path
+
+#: the game's world configuration
+CONFIG = Path(__file__).resolve().parent / "world.toml"
+#: one line for the gallery (`popecs play --list`): what the game is
+SUMMARY = "{title}: collect the coins, dodge the bouncing hazards."
+#: one line for the gallery: its keys
+CONTROLS = "Arrow keys move; P pauses, Enter restarts."
+'''
+
 MAIN = '''"""`python -m {module}`: play {title} (a window, or headless with no display)."""
 import sys
-from pathlib import Path
 
 from popecs.loop.cli import game_main
 
+from {module} import CONFIG
+
+
+def main(argv=None):
+    """Play {title} from the command line (`popecs play {name}` calls this too); returns the exit code."""
+    return game_main(CONFIG, argv, prog="{name}", description="{title}, a popecs game.")
+
+
 if __name__ == "__main__":
-    sys.exit(game_main(Path(__file__).resolve().parent / "world.toml", prog="{name}"))
+    sys.exit(main())
 '''
 
 
@@ -150,7 +172,7 @@ def create_game(name: str, into: str | Path = ".") -> Path:
     module = f"{into.resolve().name}.{name}" if (into / "__init__.py").exists() else name
     fill = {"name": name, "title": name.replace("_", " ").title(), "module": module}
     folder.mkdir()
-    (folder / "__init__.py").write_text(f'"""{fill["title"]}, a popecs game."""\n')
+    (folder / "__init__.py").write_text(INIT.format(**fill))
     (folder / "world.toml").write_text(WORLD.format(**fill))
     (folder / "rules.py").write_text(RULES.format(**fill))
     (folder / "__main__.py").write_text(MAIN.format(**fill))
