@@ -9,12 +9,19 @@ one of four kinds of check:
   cost per item at ``n_from`` (1.0 = linear; the log-log slope is shown);
 - ``max_extra``: the row's ``extra[key]`` (e.g. draw calls) is at most ``limit``.
 
+A target's ``n`` may be None (the row at any N: a game's row is at the N
+of bodies it has) and its ``variant`` a pattern (``"*"``, ``"frame/*"``,
+fnmatch): ``max_ms`` and ``max_extra`` then check every matching row and
+report the worst, so one target covers rows that do not exist yet (every
+game of the gallery, see :func:`game_frame`).
+
 :func:`evaluate` gives one :class:`Verdict` per target: met, missed (and by
 how much) or not measured (the run had no such row: ``--tiny``, ``--only``,
 or a failed benchmark).
 """
 from __future__ import annotations
 
+import fnmatch
 import math
 from dataclasses import dataclass
 from collections.abc import Iterable
@@ -30,11 +37,21 @@ class Target:
     label: str
     kind: str            # "max_ms" | "min_ratio" | "scaling" | "max_extra"
     name: str            # benchmark NAME
-    variant: str
-    n: int
+    variant: str         # a name, or an fnmatch pattern ("*") for every matching row
+    n: int | None        # None: the row at any N
     limit: float
     n_from: int | None = None   # scaling: the smaller N
     key: str | None = None      # max_extra: which extra field
+
+
+#: the most CPU ms a game's frame may take: its steps of 1/60 s + drawing, headless (issue 14: 60 fps)
+GAME_FRAME_MS = 16.0
+
+
+def game_frame(game: str) -> Target:
+    """Issue 14's target for one game of the gallery: its bench_games frame (any N of bodies) < 16 ms."""
+    return Target(14, f"games: one {game} frame, normal critter counts, steps + drawing < {GAME_FRAME_MS:g} ms",
+                  "max_ms", "games", game, None, GAME_FRAME_MS)
 
 
 TARGETS: tuple[Target, ...] = (
@@ -92,6 +109,11 @@ TARGETS: tuple[Target, ...] = (
     Target(13, "forces: 10k seekers toward a player <= 0.5 ms/step", "max_ms", "forces", "seek/player", 10_000, 0.5),
     Target(13, "sprites: a frame of 10k composite sprites (3 prefabs) in 1 draw call", "max_extra", "composites",
            "parts-table", 10_000, 1.0, key="draw_calls"),
+    # issue 14: one line per game (game_frame), and one target over every game bench_games finds
+    game_frame("ballworld"),
+    game_frame("arena"),
+    Target(14, f"games: every game's frame (each bench_games row) < {GAME_FRAME_MS:g} ms", "max_ms", "games", "*",
+           None, GAME_FRAME_MS),
 )
 
 
@@ -110,16 +132,36 @@ class Verdict:
         return f"{self.status} ({self.detail})" if self.status != "missed" else self.detail
 
 
-def _find(rows: Iterable[Row], name: str, variant: str, n: int) -> Row | None:
-    return next((r for r in rows if r.name == name and r.variant == variant and r.n == n), None)
+def _matches(row: Row, name: str, variant: str, n: int | None) -> bool:
+    return row.name == name and fnmatch.fnmatchcase(row.variant, variant) and (n is None or row.n == n)
+
+
+def _find(rows: Iterable[Row], name: str, variant: str, n: int | None) -> Row | None:
+    return next((r for r in rows if _matches(r, name, variant, n)), None)
+
+
+def _at(n: int | None) -> str:
+    return f" at N={n:,}" if n is not None else ""
+
+
+def _worst(target: Target, rows: list[Row]) -> tuple[Row | None, str]:
+    """The row a target checks, and (for a pattern matching several) which of how many it was."""
+    found = [r for r in rows if _matches(r, target.name, target.variant, target.n)]
+    if len(found) <= 1 or target.kind not in ("max_ms", "max_extra"):
+        return (found[0] if found else None), ""
+    if target.kind == "max_ms":
+        row = max(found, key=lambda r: r.median_ms)
+    else:
+        row = max(found, key=lambda r: float(r.extra.get(target.key or "", float("-inf"))))
+    return row, f"; worst of {len(found)}: {row.variant}"
 
 
 def evaluate_one(target: Target, rows: list[Row]) -> Verdict:
-    """Check one target against the rows of a run."""
+    """Check one target against the rows of a run (the worst matching row, for a pattern)."""
     t = target
-    row = _find(rows, t.name, t.variant, t.n)
+    row, which = _worst(t, rows)
     if row is None:
-        return Verdict(t, "not measured", None, f"no {t.name}/{t.variant} row at N={t.n:,}")
+        return Verdict(t, "not measured", None, f"no {t.name}/{t.variant} row{_at(t.n)}")
     if t.kind == "max_ms":
         v = row.median_ms
         ok = v < t.limit
@@ -128,14 +170,16 @@ def evaluate_one(target: Target, rows: list[Row]) -> Verdict:
     elif t.kind == "min_ratio":
         v = row.ratio
         if v is None:
-            return Verdict(t, "not measured", None, f"no {row.baseline or 'baseline'} row to compare at N={t.n:,}")
+            return Verdict(t, "not measured", None, f"no {row.baseline or 'baseline'} row to compare{_at(t.n)}")
         ok = v >= t.limit
         miss = f"missed by {t.limit - v:.1f}x ({(1 - v / t.limit) * 100:.0f}% short)"
         detail = f"{v:.1f}x vs >= {t.limit:g}x {row.baseline}"
     elif t.kind == "scaling":
+        if t.n is None:
+            raise ValueError(f"a scaling target needs its n, in {t.label!r}")
         base = _find(rows, t.name, t.variant, t.n_from or 0)
         if base is None or base.median_ms <= 0:
-            return Verdict(t, "not measured", None, f"no {t.name}/{t.variant} row at N={t.n_from:,}")
+            return Verdict(t, "not measured", None, f"no {t.name}/{t.variant} row{_at(t.n_from)}")
         v = (row.median_ms / row.n) / (base.median_ms / base.n)
         slope = math.log(row.median_ms / base.median_ms) / math.log(row.n / base.n)
         ok = v <= t.limit
@@ -151,6 +195,7 @@ def evaluate_one(target: Target, rows: list[Row]) -> Verdict:
         detail = f"{t.key}={v:g} vs <= {t.limit:g}"
     else:
         raise ValueError(f"unknown target kind {t.kind!r} in {t.label!r}")
+    detail += which
     return Verdict(t, "met" if ok else "missed", float(v), detail if ok else f"{miss}: {detail}")
 
 

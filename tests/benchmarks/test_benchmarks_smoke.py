@@ -19,7 +19,7 @@ from benchmarks.targets import TARGETS, evaluate, format_targets
 from tests.gl_check import headless_gl_problem
 
 ROW_KEYS = {"name", "variant", "n", "median_ms", "min_ms", "max_ms", "runs"}
-EXPECTED = {"physics", "collisions", "md2_load", "sprites", "md2_anim", "ballworld", "peers"}
+EXPECTED = {"physics", "collisions", "md2_load", "sprites", "md2_anim", "ballworld", "peers", "games"}
 
 
 @pytest.fixture(scope="module")

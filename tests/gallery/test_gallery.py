@@ -16,7 +16,6 @@ from pathlib import Path
 
 import pytest
 
-import games
 import games.arena
 import games.ballworld
 from popecs import gallery
@@ -29,20 +28,6 @@ REPO = Path(__file__).resolve().parents[2]
 def flat(text: str) -> str:
     """``text`` with its wrapping undone (runs of whitespace as one space)."""
     return re.sub(r"\s+", " ", text)
-
-
-@pytest.fixture
-def extra_games(tmp_path, monkeypatch):
-    """A temporary folder that is part of the ``games`` package, as if its games were dropped into games/."""
-    folder = tmp_path / "games"
-    folder.mkdir()
-    (folder / "__init__.py").write_text("")
-    monkeypatch.setattr(games, "__path__", [*games.__path__, str(folder)])
-    before = set(sys.modules)
-    yield folder
-    for name in set(sys.modules) - before:  # the temporary games' modules go with their folder
-        if name.startswith("games."):
-            del sys.modules[name]
 
 
 def scaffolded(into: Path, name: str) -> Path:
