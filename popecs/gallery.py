@@ -244,6 +244,8 @@ def format_list(games: Iterable[GameInfo], width: int = 100) -> str:
         if g.playable:
             lines += wrapped(g.summary, head)
             lines += wrapped(f"controls: {g.controls}", indent)
+            if g.origin != GAMES_PACKAGE:
+                lines += wrapped(f"from: {g.origin}", indent)
         else:
             lines += wrapped(f"NOT PLAYABLE: it does not keep the game contract ({g.origin}):", head)
             for problem in g.problems:

@@ -140,6 +140,10 @@ def test_an_installed_distribution_adds_its_game_through_the_entry_point(tmp_pat
         assert "already games.ballworld's" in taken.problems[0]
         assert gallery.find("ballworld", found).module == "games.ballworld"
         assert "must name the game's package" in by_module[("badvalue", "thirdgame:main")].problems[0]
+        assert popecs(["play", "--list"]) == 0
+        listed = flat(capsys.readouterr().out)
+        assert " thirdgame Thirdgame: collect the coins" in listed
+        assert "from: entry point thirdgame = 'thirdgame' of thirdgame" in listed
         assert popecs(["play", "thirdgame", "--headless", "--frames", "3", "--json"]) == 0
         assert json.loads(capsys.readouterr().out)["game"] == "thirdgame"
     finally:
