@@ -18,7 +18,6 @@ import contextlib
 import io
 import sys
 from pathlib import Path
-from typing import Any
 from collections.abc import Callable
 
 #: the repository root (this file is docs/pictures.py)
@@ -27,11 +26,6 @@ REPO = Path(__file__).resolve().parent.parent
 IMAGES = REPO / "docs" / "images"
 #: the project's own MD2 model shown (shipped content; the real Quake II models may not be shipped)
 MD2_MODEL = REPO / "content" / "models" / "hopper.md2"
-
-
-def arena_pilot(world: Any, step: int) -> set[str]:
-    """Arena's scripted pilot: thrust all the time, turn left one second in three (a wide loop)."""
-    return {"up", "left"} if (step // 120) % 3 == 1 else {"up"}
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -65,7 +59,7 @@ def game_picture(name: str, path: Path, size: tuple[int, int], seconds: float) -
         from games.ballworld.autopilot import autopilot
     elif name == "arena":
         from games.arena import CONFIG
-        autopilot = arena_pilot
+        from games.arena.autopilot import autopilot
     elif name == "toolkit":
         from games.toolkit import CONFIG
         from games.toolkit.autopilot import autopilot

@@ -105,3 +105,16 @@ def test_gems_taken_in_one_step_score_each_and_come_back_in_one_spawn(monkeypatc
     assert w.component(ship, Counters)["gems"] == 4
     assert sorted(e for e, _ in w.query(Gem)) != gems and len(list(w.query(Gem))) == 4
     w.close()
+
+
+def test_the_autopilot_collects_gems_and_its_run_is_reproducible():
+    from games.arena.autopilot import autopilot
+
+    digests = []
+    for _ in range(2):
+        game = make(autopilot, seed=1)
+        game.run_steps(2400)  # 20 s of game time
+        summary = game.summary()
+        assert summary["gems"] >= 3 and summary["score"] == summary["gems"] and not summary["game_over"]
+        digests.append(summary["state_digest"])
+    assert digests[0] == digests[1]

@@ -66,4 +66,4 @@ def test_a_new_game_gets_its_benchmark_row_with_no_edit(extra_games):
 
 def test_the_autopilot_is_found_beside_the_game_or_is_none():
     assert callable(bench_games.find_autopilot("games.ballworld"))
-    assert bench_games.find_autopilot("games.arena") is None
+    assert callable(bench_games.find_autopilot("games.arena"))
