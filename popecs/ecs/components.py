@@ -50,9 +50,16 @@ def component_to_dict(comp: Any) -> dict[str, Any]:
         if isinstance(value, (set, frozenset)):
             value = sorted(value)
         elif isinstance(value, tuple):
-            value = list(value)
+            # plain data: a dataclass inside (a composite Sprite's Parts) as its fields
+            value = [_plain(v) if dataclasses.is_dataclass(v) and not isinstance(v, type) else v for v in value]
         data[name] = value
     return data
+
+
+def _plain(value: Any) -> dict[str, Any]:
+    """A dataclass instance (not a registered component) as a dict of plain fields, tuples as lists."""
+    return {f.name: list(v) if isinstance(v := getattr(value, f.name), tuple) else v
+            for f in dataclasses.fields(value)}
 
 
 def component_from_dict(name: str, data: dict[str, Any]) -> Any:

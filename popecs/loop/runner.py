@@ -162,6 +162,9 @@ def draw_frame(game: ConfiguredGame, renderer: WorldRenderer, alpha: float, fps:
     record = game.profiler.record
     tools = tools_view(game, renderer)  # None unless the game runs with --tools
     t0 = time.perf_counter()
+    background = game.world.resources.get("background")  # a rules module may set it: [r, g, b(, a)]
+    if background is not None:
+        renderer.background = tuple(float(c) for c in background) + ((1.0,) if len(background) == 3 else ())
     follow(game, renderer, alpha)
     if renderer.stats.frames == 0:
         hud_update(game, renderer, fps, profile)
