@@ -188,7 +188,7 @@ class PickNPopSystem(System):
         jewels_left = state["jewels"] - state["boxed"] - state["jewels_popped"]
         if peanuts_left == 0 and jewels_left == 0:
             end_round(game, elapsed, "cleared")
-        elif elapsed >= rules["round_seconds"] - 1e-9:
+        elif elapsed + dt >= rules["round_seconds"] - 1e-9:  # this step takes the clock to the end
             end_round(game, rules["round_seconds"], "time")
 
     def _choose_tool(self, state: dict[str, Any], inp: InputState) -> None:
