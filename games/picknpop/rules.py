@@ -143,7 +143,8 @@ def seconds_left(game: Any) -> float:
     state = round_state(game.world)
     if state["ended"] is not None:
         return 0.0
-    return max(0.0, game.config.rules["round_seconds"] - (game.world.time - state["start"]))
+    left: float = max(0.0, float(game.config.rules["round_seconds"]) - (game.world.time - float(state["start"])))
+    return left
 
 
 # -- the step -----------------------------------------------------------------
@@ -198,7 +199,7 @@ class PickNPopSystem(System):
             tool = "pin"
         if inp.pressed("hand_tool"):
             tool = "hand"
-        wheel = int(round(inp.wheel))
+        wheel = round(inp.wheel)
         if wheel:
             tool = TOOLS[(TOOLS.index(tool) - wheel) % len(TOOLS)]
         self._set_tool(state, tool)
@@ -409,7 +410,7 @@ def end_round(game: Any, seconds: float, why: str) -> None:
     if state["held"] >= 0:
         let_go(game)
     bonus = final_bonus(game.config.rules, state, seconds)
-    score, counters = _scorekeeper(game)
+    score = _scorekeeper(game)[0]
     score.add(bonus)
     state["bonus"] = bonus
     state["ended"] = float(seconds)
@@ -434,9 +435,10 @@ def _check(game: Any) -> None:
         if not all(isinstance(v, int) for v in lo_hi) or not (1 <= lo_hi[0] <= lo_hi[1] <= 1000):
             raise ConfigError(cfg.file, f"rules.{key}", f"must be [least, most] with 1 <= least <= most <= 1000, "
                                                         f"got {lo_hi!r}")
-    if rules["peanut_share"] + rules["jewel_share"] + rules["time_share"] > MAXSCORE:
+    shares = rules["peanut_share"] + rules["jewel_share"] + rules["time_share"]
+    if shares > MAXSCORE:
         raise ConfigError(cfg.file, "rules", f"peanut_share + jewel_share + time_share must be at most {MAXSCORE}, "
-                                             f"got {rules['peanut_share'] + rules['jewel_share'] + rules['time_share']}")
+                                             f"got {shares}")
     if rules["par_seconds"] >= rules["round_seconds"]:
         raise ConfigError(cfg.file, "rules.par_seconds",
                           f"must be less than round_seconds ({rules['round_seconds']:g}), got {rules['par_seconds']:g}")
@@ -486,7 +488,7 @@ def summary(game: Any) -> dict[str, Any]:
     """PickNPop's report fields (and HUD fields: left, peanuts, jewels, tool)."""
     state = round_state(game.world)
     return {
-        "left": int(math.ceil(seconds_left(game) - 1e-9)),
+        "left": math.ceil(seconds_left(game) - 1e-9),
         "peanuts": state["peanuts"] - state["popped"],
         "jewels": f"{state['boxed']}/{state['jewels']}",
         "tool": state["tool"],

@@ -58,8 +58,11 @@ def component_to_dict(comp: Any) -> dict[str, Any]:
 
 def _plain(value: Any) -> dict[str, Any]:
     """A dataclass instance (not a registered component) as a dict of plain fields, tuples as lists."""
-    return {f.name: list(v) if isinstance(v := getattr(value, f.name), tuple) else v
-            for f in dataclasses.fields(value)}
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(value):
+        item = getattr(value, f.name)
+        out[f.name] = list(item) if isinstance(item, tuple) else item
+    return out
 
 
 def component_from_dict(name: str, data: dict[str, Any]) -> Any:

@@ -190,7 +190,7 @@ def test_the_tools_by_keys_wheel_toolbar_and_z_is_the_left_button():
     assert state(game)["tool"] == "hand"
     step(game, mouse, 1, 5.0, 5.0, wheel=-1.0)
     assert state(game)["tool"] == "pin"
-    (px, py), (hx, hy) = pnp.toolbar_positions(game.config.rules)
+    hx, hy = pnp.toolbar_positions(game.config.rules)[1]
     step(game, mouse, 1, hx, hy)
     step(game, mouse, 1, hx, hy, "mouse_left")                       # a click on the hand's button
     assert state(game)["tool"] == "hand"
