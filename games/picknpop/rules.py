@@ -417,7 +417,7 @@ def end_round(game: Any, seconds: float, why: str) -> None:
     state["why"] = why
     perfect = score.value == MAXSCORE
     head = "Perfect!" if perfect else "Cleared!" if why == "cleared" else "Time!"
-    game.message = f"{head} {score.value} / {MAXSCORE} - press Enter to play again"
+    game.message = f"{head} {score.value} / {MAXSCORE} - Enter plays again"
     game.game_over = True
 
 

@@ -38,7 +38,7 @@ def test_the_contract():
 
 def test_headless_autopilot_scores_the_same_digest_twice_and_replays(tmp_path):
     rec = tmp_path / "pnp.popin"
-    args = ("--headless", "--autopilot", "--frames", "1200", "--seed", "1", "--json")
+    args = ("--headless", "--autopilot", "--frames", "600", "--seed", "1", "--json")   # cleared by 7 s
     runs = [cli(*args), cli(*args, "--record-input", str(rec))]
     for code, _, err in runs:
         assert code == 0, err
