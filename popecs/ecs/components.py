@@ -50,12 +50,19 @@ def component_to_dict(comp: Any) -> dict[str, Any]:
         if isinstance(value, (set, frozenset)):
             value = sorted(value)
         elif isinstance(value, tuple):
-            # nested dataclasses (a composite sprite's parts) go as their fields; the owner rebuilds them
-            value = list(value)
-            if value and dataclasses.is_dataclass(value[0]):
-                value = [component_to_dict(v) for v in value]
+            # plain data: a dataclass inside (a composite Sprite's Parts) as its fields
+            value = [_plain(v) if dataclasses.is_dataclass(v) and not isinstance(v, type) else v for v in value]
         data[name] = value
     return data
+
+
+def _plain(value: Any) -> dict[str, Any]:
+    """A dataclass instance (not a registered component) as a dict of plain fields, tuples as lists."""
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(value):
+        item = getattr(value, f.name)
+        out[f.name] = list(item) if isinstance(item, tuple) else item
+    return out
 
 
 def component_from_dict(name: str, data: dict[str, Any]) -> Any:

@@ -71,12 +71,14 @@ class Sprite:
         if len(color) != 4 or not all(0.0 <= c <= 1.0 for c in color):
             raise ValueError(f"Sprite.color must be 3 or 4 numbers in [0, 1], got {self.color!r}")
         self.color = color
-        if any(isinstance(p, dict) for p in self.parts):  # parts from a save file or a digest: plain data
+        if any(isinstance(p, dict) for p in self.parts):  # loaded from a save: the Parts as plain dicts
             from popecs.render.sprite_book import Part
-            def rebuilt(data: dict[str, Any]) -> Part:
+
+            def part(data: dict[str, Any]) -> Part:
                 fields: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items()}
                 return Part(**fields)
-            self.parts = tuple(rebuilt(p) if isinstance(p, dict) else p for p in self.parts)
+
+            self.parts = tuple(part(p) if isinstance(p, dict) else p for p in self.parts)
 
 
 def add_sprite_columns(world: World) -> None:
