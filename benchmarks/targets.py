@@ -115,6 +115,7 @@ TARGETS: tuple[Target, ...] = (
     game_frame("ballworld"),
     game_frame("arena"),
     game_frame("toolkit"),
+    game_frame("picknpop"),
     Target(14, f"games: every game's frame (each bench_games row) < {GAME_FRAME_MS:g} ms", "max_ms", "games", "*",
            None, GAME_FRAME_MS),
 )
