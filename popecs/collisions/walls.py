@@ -129,6 +129,18 @@ class Walls:
         self._walls.clear()
         self._rebuild()
 
+    def replace(self, walls: list[Wall]) -> None:
+        """Make ``walls`` the world's walls, in one rebuild (a game whose walls move: Dambuilder's dam).
+
+        Wall indices are the list's order; hits and touching pairs kept from
+        before name the old indices, so call it between steps or before the
+        collision system runs.
+        """
+        if not all(isinstance(w, Wall) for w in walls):
+            raise TypeError("Walls.replace needs a list of Wall")
+        self._walls = list(walls)
+        self._rebuild()
+
     def _rebuild(self) -> None:
         w = self._walls
         self._box = np.array([[x.xmin, x.ymin, x.xmax, x.ymax] for x in w], dtype=np.float64).reshape(-1, 4)

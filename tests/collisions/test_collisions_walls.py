@@ -108,3 +108,19 @@ def test_wall_validation():
         Wall.segment((0, 0), (1, 1))
     w = Wall.segment((0, 2), (4, 2), thickness=0.2)
     assert (w.xmin, w.ymin, w.xmax, w.ymax) == pytest.approx((0, 1.9, 4, 2.1))
+
+
+def test_replace_swaps_every_wall_at_once_and_a_moved_wall_stops_bodies_where_it_now_is(make_sim):
+    sim = make_sim(border=Border.sized(20, 10, (-10, -5)))
+    walls = sim.collisions.walls
+    walls.add(Wall(-10.0, -1.0, 10.0, -0.9))                  # a floor at y = -1
+    body = sim.world.spawn(body=BodySpec(position=(0.0, 2.0), velocity=(0.0, -5.0), radius=0.2, max_speed=50))
+    walls.replace([Wall(-10.0, 0.9, 10.0, 1.0), Wall(-10.0, -4.0, -9.0, -3.0)])   # the floor moved up to y = 1
+    assert len(walls) == 2 and [w.ymax for w in walls] == [1.0, -3.0]
+    for _ in range(60):
+        sim.step(dt=1 / 60)
+        assert sim.world.body(body).position.y >= 1.0 + 0.2 - 1e-9   # it never reaches the old floor's height
+    walls.replace([])
+    assert len(walls) == 0
+    with pytest.raises(TypeError, match="list of Wall"):
+        walls.replace([(0, 0, 1, 1)])  # type: ignore[list-item]
