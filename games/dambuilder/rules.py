@@ -86,7 +86,7 @@ def wall_boxes(centres: np.ndarray, headings: np.ndarray, length: float, thickne
 
 def wall_ids(world: Any) -> np.ndarray:
     """The live dam walls' entity ids, in id order (the pending deletes left out)."""
-    ids = world.ids_with(DamWall)
+    ids: np.ndarray = world.ids_with(DamWall)
     gone = world.pending_delete_ids()
     return ids[~np.isin(ids, gone)] if len(gone) else ids
 
@@ -173,7 +173,7 @@ class DamSystem(System):
         world.columns.prev_pos[row] = (x, y)
 
     def replicate(self, source: int, mouse: tuple[float, float]) -> int:
-        """A copy of wall ``source`` beside it (or, for -1, a new flat wall at ``mouse``); returns it, or -1 at the cap."""
+        """A copy of wall ``source`` beside it (for -1: a new flat wall at ``mouse``); returns it, or -1 at the cap."""
         game, world, rules = self.game, self.world, self.game.config.rules
         if len(wall_ids(world)) >= rules["max_walls"]:
             return -1
@@ -225,10 +225,10 @@ class DamSystem(System):
             return
         rules = game.config.rules
         layers = game.config.layers
-        bits = dict(layer=1 << layers.index("wall"), mask=1 << layers.index("critter"))
+        layer, mask = 1 << layers.index("wall"), 1 << layers.index("critter")
         # one Wall per wall entity: bounded by max_walls, and only on a step when the dam changed
-        game.collisions.walls.replace([Wall(*map(float, b), bounciness=rules["wall_bounciness"], **bits)
-                                       for b in box.tolist()])
+        game.collisions.walls.replace([Wall(x0, y0, x1, y1, bounciness=rules["wall_bounciness"], layer=layer, mask=mask)
+                                       for x0, y0, x1, y1 in box.tolist()])
         self._synced = box.copy()
 
 
@@ -291,7 +291,8 @@ def setup(game: Any) -> None:
     b = game.world.border
     if not (b.ymin < rules["drain_height"] < b.ymax):
         raise ConfigError(cfg.file, "rules.drain_height",
-                          f"must lie inside the world's height ({b.ymin:g} to {b.ymax:g}), got {rules['drain_height']:g}")
+                          f"must lie inside the world's height ({b.ymin:g} to {b.ymax:g}), "
+                          f"got {rules['drain_height']:g}")
     game.dam = game.add_system(DamSystem(game.world, game))
     game.add_system(FlowSystem(game.world, game))
 
