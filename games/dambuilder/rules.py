@@ -138,7 +138,7 @@ class DamSystem(System):
             grabbed = dam["grab"] = -1
         if grabbed >= 0 and (not state.is_down("grab") or mouse is None):
             dam["grab"] = -1
-            emit(world, "wall_drop", positions=[world.body(grabbed).position])
+            emit(world, "wall_drop", positions=[tuple(world.body(grabbed).position)])
             grabbed = -1
         elif grabbed < 0 and state.pressed("grab"):
             picked = wall_at(game, mouse)
@@ -188,7 +188,7 @@ class DamSystem(System):
         self.place(made, at)
         if game.player is not None:
             world.component(game.player, Counters).bump("walls_added")
-        emit(world, "wall_add", positions=[world.body(made).position])
+        emit(world, "wall_add", positions=[tuple(world.body(made).position)])
         return int(made)
 
     def remove(self, wall: int) -> bool:
@@ -196,7 +196,7 @@ class DamSystem(System):
         world = self.world
         if wall < 0 or len(wall_ids(world)) <= self.game.config.rules["min_walls"]:
             return False
-        where = world.body(wall).position
+        where = tuple(world.body(wall).position)
         dam = dam_state(world)
         if int(dam["grab"]) == wall:
             dam["grab"] = -1
