@@ -20,6 +20,8 @@
   rate a slower flow scores more (each passing critter brings its longer
   time). No critter passing for ``blocked_after`` s while some wait shows
   "The dam is blocked".
+- **Restart.** There is no game over; Enter starts over at any time: the
+  parked walls, no critters, score 0.
 """
 from __future__ import annotations
 
@@ -123,6 +125,8 @@ class DamSystem(System):
         self._synced: np.ndarray | None = None
 
     def process(self, dt: float) -> None:
+        if InputState.of(self.world).pressed("restart") and not self.game.game_over:
+            self.game.restart()  # Dambuilder has no game over: Enter starts over at any time (Pop's Game | Restart)
         self.edit()
         self.sync_walls()
 

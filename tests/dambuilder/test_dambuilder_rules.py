@@ -186,3 +186,15 @@ def test_the_autopilot_builds_its_dam_and_scores_the_same_twice():
         np.testing.assert_allclose(centres(game), [w[:2] for w in LAYOUT], atol=1e-6)   # built by mouse
         assert s["walls_added"] == 2 and s["passed"] > 0
     assert scores[0] > 0 and digests[0] == digests[1]
+
+
+def test_enter_starts_over_at_any_time_with_the_parked_walls():
+    game = make_game(lambda step: ({"restart"} if step == 900 else set(), (16.0, 12.0)))
+    build(game, LAYOUT[:1])
+    game.run_steps(890)
+    assert game.summary(digest=False)["passed"] > 0
+    game.run_steps(20)
+    s = game.summary(digest=False)
+    assert s["restarts"] == 1 and s["score"] == 0 and s["passed"] == 0
+    np.testing.assert_allclose(centres(game), [[3.0, 3.0], [3.0, 7.0], [29.0, 3.0], [29.0, 7.0]])
+    assert len(game.collisions.walls) == 4
