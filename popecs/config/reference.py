@@ -43,7 +43,7 @@ ANY_CHOICES: dict[tuple[str, str], tuple[str, ...]] = {("prefabs.NAME", "edge"):
 DERIVED_DEFAULTS: dict[tuple[str, str], str] = {("prefabs.NAME", "mass"): "density * radius**3"}
 
 #: bundled games whose [rules] schemas the reference lists
-BUNDLED_RULES: tuple[str, ...] = ("games.ballworld.rules", "games.arena.rules")
+BUNDLED_RULES: tuple[str, ...] = ("games.ballworld.rules", "games.arena.rules", "games.dambuilder.rules")
 
 
 @dataclass(frozen=True)
