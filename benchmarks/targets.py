@@ -116,6 +116,7 @@ TARGETS: tuple[Target, ...] = (
     game_frame("arena"),
     game_frame("toolkit"),
     game_frame("picknpop"),
+    game_frame("dambuilder"),
     Target(14, f"games: every game's frame (each bench_games row) < {GAME_FRAME_MS:g} ms", "max_ms", "games", "*",
            None, GAME_FRAME_MS),
 )
