@@ -50,7 +50,10 @@ def component_to_dict(comp: Any) -> dict[str, Any]:
         if isinstance(value, (set, frozenset)):
             value = sorted(value)
         elif isinstance(value, tuple):
+            # nested dataclasses (a composite sprite's parts) go as their fields; the owner rebuilds them
             value = list(value)
+            if value and dataclasses.is_dataclass(value[0]):
+                value = [component_to_dict(v) for v in value]
         data[name] = value
     return data
 

@@ -71,6 +71,10 @@ class Sprite:
         if len(color) != 4 or not all(0.0 <= c <= 1.0 for c in color):
             raise ValueError(f"Sprite.color must be 3 or 4 numbers in [0, 1], got {self.color!r}")
         self.color = color
+        if any(isinstance(p, dict) for p in self.parts):  # parts from a save file or a digest: plain data
+            from popecs.render.sprite_book import Part
+            self.parts = tuple(p if not isinstance(p, dict) else Part(
+                **{k: tuple(v) if isinstance(v, list) else v for k, v in p.items()}) for p in self.parts)
 
 
 def add_sprite_columns(world: World) -> None:
