@@ -73,8 +73,10 @@ class Sprite:
         self.color = color
         if any(isinstance(p, dict) for p in self.parts):  # parts from a save file or a digest: plain data
             from popecs.render.sprite_book import Part
-            self.parts = tuple(p if not isinstance(p, dict) else Part(
-                **{k: tuple(v) if isinstance(v, list) else v for k, v in p.items()}) for p in self.parts)
+            def rebuilt(data: dict[str, Any]) -> Part:
+                fields: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items()}
+                return Part(**fields)
+            self.parts = tuple(rebuilt(p) if isinstance(p, dict) else p for p in self.parts)
 
 
 def add_sprite_columns(world: World) -> None:
