@@ -7,9 +7,12 @@
   gives them the ``lead_force`` (seek the player) in place of the spring; the
   followers get the spring back. Leaders also wander: a sideways push that
   swings with time (each leader its own phase), added after the forces.
-- **Shooting a segment** takes one side off its polygon (the ``sprite_sides``
-  column: the polygon sprite draws each body with its own side count, one
-  draw call per side count in play). Below ``min_sides`` the segment dies, and
+- **Shooting a segment** takes one side off its polygon (its count is the
+  ``segment_sides`` column). Each side count is a composite look of one
+  polygon part, added to the game's sprite book at start-up, and a segment's
+  ``sprite_layer`` is the look of its count: every composite of a frame is one
+  instanced draw, so all segments, whatever their sides, are drawn in one
+  call (with the faces and the player). Below ``min_sides`` the segment dies, and
   the worm **splits** there: the segment behind it has lost its target, so
   the next step makes it the leader of the rest (the chain column is re-linked
   in bulk, with no walk along the worm).
@@ -45,6 +48,7 @@ from popecs.ecs.system import System
 from popecs.ecs.world import World
 from popecs.events import emit
 from popecs.physics.targets import TARGET_COLUMN, TARGET_COLUMN_SPEC, link_chain
+from popecs.render.sprite_book import Composite, Part
 
 Segment = tag("Segment")
 Face = tag("Face")
@@ -54,6 +58,8 @@ Bubble = tag("Bubble")
 RELOAD_COLUMN = "blow_in"
 #: which side (+1 / -1) a face blows its next bubble to
 SIDE_COLUMN = "blow_side"
+#: each segment's polygon side count
+SIDES_COLUMN = "segment_sides"
 #: the game's running counters, kept in world.resources (saved, and part of the digest)
 COUNTERS = "worms"
 COUNTER_NAMES = ("eaten", "segments_shot", "segments_killed", "splits", "faces_popped", "worms_spawned", "touches")
@@ -62,6 +68,7 @@ RULES_SCHEMA = {
     "bubble_points": Field("nonneg", 100.0, doc="a bubble of radius r scores round(bubble_points * r**2)"),
     "touch_damage": Field("nonneg", 1.0, doc="health a worm segment takes from the player it touches"),
     "min_sides": Field("int", 3, low=1, high=64, doc="a segment shot below this many sides dies (Pop: 3)"),
+    "start_sides": Field("int", 5, low=1, high=64, doc="the sides of a new segment's polygon"),
     "lead_force": Field("str", "worm_lead", doc="the force a worm's leader moves by (a [forces] name)"),
     "follow_force": Field("str", "worm_link", doc="the spring force a follower moves by (a [forces] name)"),
     "wander": Field("nonneg", 6.0, doc="a leader's sideways wander acceleration (world units / s**2)"),
@@ -118,6 +125,7 @@ class WormSystem(System):
         bits = world.force_bits
         rules = game.config.rules
         self.lead_mask = np.uint32(1 << bits[rules["lead_force"]])
+        self.looks = side_looks(game)
         self.follow_mask = np.uint32(1 << bits[rules["follow_force"]])
 
     def process(self, dt: float) -> None:
@@ -132,6 +140,8 @@ class WormSystem(System):
             masks[rows] = (masks[rows] & ~both) | np.where(lead, self.lead_mask, self.follow_mask)
             cols.color[rows] = np.where(lead[:, None], np.asarray(rules["leader_color"], np.float32),
                                         np.asarray(rules["follower_color"], np.float32))
+            sides = cols.column(SIDES_COLUMN)[rows]
+            cols.sprite_layer[rows] = self.looks[np.clip(sides, 0, len(self.looks) - 1)]
         if len(rows) - len(world.pending_delete_ids()) < rules["worm_floor"] and not self.game.game_over:
             spawn_worm(self.game, rules["worm_length"])
         self._cycle_player_colour()
@@ -170,6 +180,17 @@ class WanderSystem(System):
         push = rules["wander"] * np.sin(world.time * rules["wander_rate"] * 2.0 + phase)
         cols.force_acc[rows, 0] += -uy * push
         cols.force_acc[rows, 1] += ux * push
+
+
+def side_looks(game: Any) -> np.ndarray:
+    """The sprite-book layer of each side count 0..start_sides: a composite of one polygon part of that many sides.
+
+    Counts below 3 (a dying segment's last frame) show the triangle.
+    """
+    book = game.prefabs.sprite_book
+    top = game.config.rules["start_sides"]
+    layers = [book.add(Composite((Part("polygon", sides=max(k, 3)),))) for k in range(top + 1)]
+    return np.asarray(layers, dtype=np.int16)
 
 
 def spawn_worm(game: Any, length: int) -> np.ndarray:
@@ -246,6 +267,7 @@ def setup(game: Any) -> None:
     world.add_column(TARGET_COLUMN, TARGET_COLUMN_SPEC)
     world.add_column(RELOAD_COLUMN, ColumnSpec(np.float64, (), math.nan))
     world.add_column(SIDE_COLUMN, ColumnSpec(np.float64, (), 1.0))
+    world.add_column(SIDES_COLUMN, ColumnSpec(np.int16, (), rules["start_sides"]))
     game.add_system(WormSystem(world, game))
     game.add_system(WanderSystem(world, game))
     min_sides = rules["min_sides"]
@@ -254,7 +276,7 @@ def setup(game: Any) -> None:
         """Each shot takes one side off the first segment it hit; below min_sides the segment dies (a split)."""
         first = first_per(events.row_a)
         seg_rows = events.row_b[first]
-        sides = world.columns.sprite_sides
+        sides = world.columns.column(SIDES_COLUMN)
         np.subtract.at(sides, seg_rows, 1)  # two shots on one segment in a step take two sides
         hit = np.unique(seg_rows)
         dead = hit[sides[hit] < min_sides]

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from worms_helpers import Bubble, Face, alive, bare_game, place_worm, target_of
 
-from games.worms.rules import RELOAD_COLUMN, SIDE_COLUMN, counters, worm_count
+from games.worms.rules import RELOAD_COLUMN, SIDE_COLUMN, SIDES_COLUMN, counters, worm_count
 from popecs.config.errors import ConfigError
 from popecs.config.game import ConfiguredGame
 from popecs.config.loader import load_config
@@ -14,7 +14,7 @@ from games.worms import CONFIG
 
 
 def sides(game, entity):
-    return int(game.world.columns.sprite_sides[game.world.row_of(entity)])
+    return int(game.world.columns.column(SIDES_COLUMN)[game.world.row_of(entity)])
 
 
 def test_a_shot_segment_loses_one_side():
@@ -30,7 +30,7 @@ def test_a_shot_segment_loses_one_side():
 def test_a_worm_splits_where_it_is_shot_and_the_rest_follows_its_new_leader():
     game = bare_game(fire_at=(1.8, 0.0), player_at=(1.8, -4.0))
     worm = place_worm(game, (0.0, 0.0), 6)
-    game.world.columns.sprite_sides[game.world.row_of(worm[2])] = 3  # one more hit takes it below three sides
+    game.world.columns.column(SIDES_COLUMN)[game.world.row_of(worm[2])] = 3  # one more hit takes it below three sides
     game.run_steps(60)
     assert not alive(game, worm[2]), "a segment shot below three sides dies"
     assert all(alive(game, e) for e in worm[:2] + worm[3:])
@@ -118,8 +118,8 @@ def test_faces_blow_bubbles_at_right_angles_to_the_player_bigger_faces_bigger_bu
         assert cols.radius[row] == pytest.approx(0.45 * face_r)
     # the line to the player turned a quarter turn counter-clockwise, times the face's side: the small face
     # (right of the player, side +1) blew toward -y, the big one (below it, side -1) toward +x
-    r_small = [r for r in rows if cols.pos[r, 1] > -4][0]
-    r_big = [r for r in rows if cols.pos[r, 1] <= -4][0]
+    r_small = next(r for r in rows if cols.pos[r, 1] > -4)
+    r_big = next(r for r in rows if cols.pos[r, 1] <= -4)
     assert cols.vel[r_small] == pytest.approx((0.0, -3.0)) and cols.vel[r_big] == pytest.approx((3.0, 0.0))
     assert cols.radius[r_big] > cols.radius[r_small]
     assert len(game.world.rows_with(Face)) == 2
