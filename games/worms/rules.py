@@ -16,8 +16,9 @@
   the worm **splits** there: the segment behind it has lost its target, so
   the next step makes it the leader of the rest (the chain column is re-linked
   in bulk, with no walk along the worm).
-- **Touching a segment** costs the player ``touch_damage`` health (Pop's
-  safe-wait keeps one hit in 0.3 s).
+- **Touching a segment** costs the player ``touch_damage`` health, on the
+  first step of the touch and again while it lasts (Pop's "sensitive"
+  player), with the player's safe-wait (0.75 s in world.toml) between hits.
 - **Faces** flee the player and every ``blow_every`` seconds blow a food
   bubble at right angles to the line to the player (alternately to either
   side), of radius ``bubble_ratio`` times their own: bigger faces blow bigger
@@ -338,6 +339,7 @@ def setup(game: Any) -> None:
     game.collisions.on(Shot, Face, shots_hit_faces, bulk=True)
     game.collisions.on(Segment, Face, segments_bump_faces, bulk=True)
     game.collisions.on(Player, Segment, player_touches_segments, bulk=True)
+    game.collisions.on(Player, Segment, player_touches_segments, phase="stay", bulk=True)  # Pop's sensitive player
     game.collisions.on(Player, Bubble, player_eats_bubbles, bulk=True)
 
 

@@ -140,7 +140,7 @@ def test_a_new_worm_comes_in_when_few_segments_are_left():
     for e in w.ids_with(Segment).tolist():
         w.delete(e)
     game.run_steps(1)
-    assert len(w.rows_with(Segment)) == 8 and worm_count(w) == 1   # one worm a step while below worm_floor (12)
+    assert len(w.rows_with(Segment)) == 8 and worm_count(w) == 1   # one worm a step while below worm_floor (16)
     game.run_steps(5)
     assert len(w.rows_with(Segment)) == 16 and worm_count(w) == 2 and counters(w)["worms_spawned"] == 2
 
@@ -161,3 +161,11 @@ def test_wander_swings_leaders_sideways_only():
     game.run_steps(1)
     vel = game.world.columns.vel[game.world.row_of(worm[0])]
     assert abs(vel[1]) > 0 and math.isfinite(vel[0])
+
+
+def test_staying_on_a_segment_keeps_costing_health_each_safe_wait():
+    game = bare_game(player_at=(0.0, 0.0))
+    health = game.world.component(game.player, Health)
+    place_worm(game, (0.7, 0.0), 1)
+    game.run_steps(int(2.0 * 120))  # 2 s on it: hits at 0, 0.75 and 1.5 s
+    assert health.value == health.maximum - 3
