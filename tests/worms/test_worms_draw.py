@@ -1,5 +1,4 @@
 """Worms on screen: segments of every side count are one draw (composite looks), and show their sides."""
-import numpy as np
 from worms_helpers import bare_game, place_worm
 
 from games.worms.rules import SIDES_COLUMN
