@@ -143,7 +143,7 @@ class WormSystem(System):
                                         np.asarray(rules["follower_color"], np.float32))
             sides = cols.column(SIDES_COLUMN)[rows]
             cols.sprite_layer[rows] = self.looks[np.clip(sides, 0, len(self.looks) - 1)]
-        if len(rows) - len(world.pending_delete_ids()) < rules["worm_floor"] and not self.game.game_over:
+        if len(rows) < rules["worm_floor"] and not self.game.game_over:
             spawn_worm(self.game, rules["worm_length"])
         self._cycle_player_colour()
         blow_bubbles(self.game, dt)

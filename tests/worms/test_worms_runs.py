@@ -35,3 +35,19 @@ def test_the_game_contract(capsys):
     out = json.loads(capsys.readouterr().out)
     for key in ("frames", "score", "health", "game_over", "state_digest", "worms", "eaten", "splits"):
         assert key in out
+
+
+def test_a_saved_game_goes_on_as_the_original_and_a_restart_plays():
+    def make():
+        return ConfiguredGame(CONFIG, seed=1, input_source=ScriptedInput.autopilot(autopilot))
+    game = make()
+    game.run_steps(360)
+    copy = make()
+    copy.load_bytes(game.save_bytes())  # the columns the rules add, the chains and the composite looks
+    game.run_steps(240)
+    copy.run_steps(240)
+    assert copy.summary()["state_digest"] == game.summary()["state_digest"]
+    game.restart()
+    game.run_steps(240)
+    after = game.summary(digest=False)
+    assert after["restarts"] == 1 and after["worms"] >= 3 and after["faces"] == 4
