@@ -169,3 +169,16 @@ def test_staying_on_a_segment_keeps_costing_health_each_safe_wait():
     place_worm(game, (0.7, 0.0), 1)
     game.run_steps(int(2.0 * 120))  # 2 s on it: hits at 0, 0.75 and 1.5 s
     assert health.value == health.maximum - 3
+
+
+def test_the_players_colour_cycles_through_the_hues():
+    import colorsys
+    game = bare_game(player_at=(0.0, 0.0))
+    row = game.world.row_of(game.player)
+    hues = []
+    for _ in range(5):
+        game.run_steps(60)  # 0.5 s: a fifth of a turn at 0.4 turns a second
+        r, g, b = game.world.columns.color[row, :3].tolist()
+        hues.append(colorsys.rgb_to_hsv(r, g, b)[0])
+    turns = np.diff(hues) % 1.0
+    assert np.allclose(turns, 0.2, atol=0.01), hues
