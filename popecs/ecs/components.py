@@ -49,8 +49,9 @@ def component_to_dict(comp: Any) -> dict[str, Any]:
         value = getattr(comp, name)
         if isinstance(value, (set, frozenset)):
             value = sorted(value)
-        elif isinstance(value, tuple):
-            value = list(value)
+        elif isinstance(value, tuple):  # a tuple of plain dataclasses (a composite sprite's parts) as tables
+            value = [dataclasses.asdict(x) if dataclasses.is_dataclass(x) and not isinstance(x, type) else x
+                     for x in value]
         data[name] = value
     return data
 
