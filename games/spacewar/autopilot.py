@@ -1,12 +1,13 @@
 """Spacewar's autopilot: an input policy that turns toward the nearest threat, thrusts a little and fires.
 
-Each step it picks a target: a missile or enemy shot closing within
-``DANGER`` (shoot it down), else the nearest asteroid or UFO (the short way
-round the wrapping world), and aims at where it will be when a shot gets
+Each step it picks a target: a missile or enemy shot within ``DANGER``
+(shoot it down), else the nearest asteroid or UFO straight across the
+world (shots die at its edge, so never the way round), and aims at where it will be when a shot gets
 there (one lead step). It turns with Left/Right toward that point, fires
 when the nose is within ``FIRE_CONE`` of it and it is in range, and thrusts
 while it is far and the ship is slow, or backs off (Down) when an asteroid
-is about to ram it. It is a pure function of the world state (no memory,
+is about to ram it; near a sun (the sun variant) it turns away and thrusts
+out first. It is a pure function of the world state (no memory,
 no RNG), so a run is reproducible, survives save/load, and replays exactly
 from a recording. At game over it waits (the summary keeps the score).
 """
@@ -19,7 +20,7 @@ import numpy as np
 from popecs.ecs.components import Player, tag
 from popecs.ecs.world import World
 
-from games.spacewar.rules import Asteroid, Ufo, wrapped
+from games.spacewar.rules import Asteroid, Sun, Ufo, wrapped
 
 EnemyShot = tag("EnemyShot")
 
@@ -31,6 +32,7 @@ TURN_DEADBAND = 0.04
 CRUISE = 1.2        # thrust while slower than this and the target is far
 FAR = 4.5
 RAM = 1.4           # an asteroid this close (surface to surface) and closing: back off
+SUN_GAP = 2.0       # nearer than this to a sun's surface (sun variant): turn away from it and thrust
 
 
 def _rows(world: World, kind: type) -> np.ndarray:
@@ -58,17 +60,26 @@ def autopilot(world: World, step: int) -> set[str]:
         if d[k] < DANGER:
             target = int(shots[k])
     actions: set[str] = set()
-    if target < 0 and len(rocks):
-        off = wrapped(cols.pos[rocks] - pos, size)
+    if len(rocks):
+        off = wrapped(cols.pos[rocks] - pos, size)  # rams come the short way round
         gap = np.hypot(off[:, 0], off[:, 1]) - cols.radius[rocks]
         k = int(np.argmin(gap))
-        target = int(rocks[k])
-        closing = float(np.dot(cols.vel[target] - vel, off[k])) < 0
-        if gap[k] < RAM and closing:
+        if gap[k] < RAM and float(np.dot(cols.vel[rocks[k]] - vel, off[k])) < 0:
             actions.add("down")
+    if target < 0 and len(rocks):
+        # shots die at the world's edge, so aim straight across the world, never round it
+        off = cols.pos[rocks] - pos
+        target = int(rocks[int(np.argmin(np.hypot(off[:, 0], off[:, 1]) - cols.radius[rocks]))])
+    suns = _rows(world, Sun)
+    if len(suns):
+        off = pos - cols.pos[suns]
+        gap = np.hypot(off[:, 0], off[:, 1]) - cols.radius[suns]
+        k = int(np.argmin(gap))
+        if gap[k] < SUN_GAP:
+            return _steer(heading, math.atan2(off[k, 1], off[k, 0]), thrust=True)
     if target < 0:
         return actions
-    off = wrapped(cols.pos[target] - pos, size)
+    off = cols.pos[target] - pos
     dist = float(np.hypot(*off))
     lead = off + (cols.vel[target] - vel) * (dist / SHOT_SPEED)
     want = math.atan2(lead[1], lead[0])
@@ -81,5 +92,14 @@ def autopilot(world: World, step: int) -> set[str]:
         actions.add("fire")
     speed = float(np.hypot(*vel))
     if "down" not in actions and dist > FAR and speed < CRUISE and abs(turn) < 0.5:
+        actions.add("up")
+    return actions
+
+
+def _steer(heading: float, want: float, *, thrust: bool) -> set[str]:
+    """Turn toward the direction ``want`` (radians); thrust once roughly facing it."""
+    turn = (want - heading + math.pi) % (2 * math.pi) - math.pi
+    actions = {"left"} if turn > TURN_DEADBAND else {"right"} if turn < -TURN_DEADBAND else set()
+    if thrust and abs(turn) < 0.6:
         actions.add("up")
     return actions
