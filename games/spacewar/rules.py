@@ -228,8 +228,9 @@ class SpacewarSystem(System):
         rocks = np.flatnonzero(prefab == self._asteroid)
         ufos = np.flatnonzero(prefab == self._ufo)
         pending = world.pending_delete_ids()
-        dead_rocks = rocks[np.isin(cols.entity[rocks], pending)] if len(pending) else rocks[:0]
-        dead_ufos = ufos[np.isin(cols.entity[ufos], pending)] if len(pending) else ufos[:0]
+        going = np.isin(cols.entity[rocks], pending) if len(pending) else np.zeros(len(rocks), bool)
+        dead_rocks = self._killed(rocks[going])
+        dead_ufos = self._killed(ufos[np.isin(cols.entity[ufos], pending)] if len(pending) else ufos[:0])
         pieces = split(game, dead_rocks) if len(dead_rocks) else 0
         player = game.player
         if player is not None and (len(dead_rocks) or len(dead_ufos)):
@@ -245,15 +246,27 @@ class SpacewarSystem(System):
                 counters.bump("asteroids_shot", len(dead_rocks))
                 counters.bump("splits", int(pieces // 2))
                 counters.bump("ufos_shot", len(dead_ufos))
-        if len(rocks) - len(dead_rocks) + pieces == 0 and not game.game_over:
+        if len(rocks) - int(going.sum()) + pieces == 0 and not game.game_over:
             wave = int(world.resources.get(WAVE, 1)) + 1
             spawn_wave(game, wave, later=True)
             emit(world, "wave")
             if player is not None and (counters := world.try_component(player, Counters)) is not None:
                 counters.bump("waves_cleared")
-        alive = rocks[~np.isin(cols.entity[rocks], pending)] if len(pending) else rocks
+        alive = rocks[~going]
         if len(alive):
             cols.heading[alive] += spin_rates(rules, cols.entity[alive]) * dt
+
+
+    def _killed(self, rows: np.ndarray) -> np.ndarray:
+        """Those of ``rows`` (queued for deletion) that a shot killed (zero health), not removed otherwise."""
+        if not len(rows):
+            return rows
+        world = self.world
+        # bounded by this step's deletions of asteroids and UFOs
+        dead = [(h := world.try_component(int(e), Health)) is not None and h.dead
+                for e in world.columns.entity[rows].tolist()]
+        out: np.ndarray = rows[np.asarray(dead, dtype=bool)]
+        return out
 
 
 class ShipAimSystem(System):
