@@ -12,4 +12,4 @@ SUN_CONFIG = Path(__file__).resolve().parent / "sun.toml"
 #: what the game is, in one line
 SUMMARY = "Pop's Asteroids: shoot splitting asteroids and UFOs in a wrapping world, wave after wave (--sun: with a sun)"
 #: its keys and mouse, in one line
-CONTROLS = "Left/Right turn, Up thrust, Down reverse, Space or left click fire (a click aims at the cursor), Enter restart"
+CONTROLS = "Left/Right turn, Up thrust, Down reverse, Space or left click fire (a click aims), Enter restart"

@@ -1,4 +1,4 @@
-"""`python -m games.spacewar`: play Spacewar (a window, or headless with no display); ``--sun`` plays the sun variant."""
+"""`python -m games.spacewar`: play Spacewar (a window, or headless without a display); ``--sun``: the sun variant."""
 import sys
 
 from games.spacewar import CONFIG, SUN_CONFIG

@@ -144,7 +144,7 @@ def place_wave(world: World, count: int, clearance: float, ship: np.ndarray | No
     b = world.border
     lo = np.array([b.xmin, b.ymin])
     size = np.array([b.xmax - b.xmin, b.ymax - b.ymin])
-    pos = lo + world.rng.random((count, 2)) * size
+    pos: np.ndarray = lo + world.rng.random((count, 2)) * size
     if ship is not None and count:
         near = np.hypot(*wrapped(pos - ship, size).T) < clearance
         pos[near] = lo + np.remainder(pos[near] + size / 2 - lo, size)

@@ -73,8 +73,11 @@ class Sprite:
         self.color = color
         if any(isinstance(p, dict) for p in self.parts):  # parts read back from a save or digest document
             from popecs.render.sprite_book import Part
-            self.parts = tuple(Part(**{k: tuple(v) if isinstance(v, list) else v for k, v in p.items()})
-                               if isinstance(p, dict) else p for p in self.parts)
+            def part(table: dict[str, Any]) -> Part:
+                fields: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in table.items()}
+                return Part(**fields)
+
+            self.parts = tuple(part(p) if isinstance(p, dict) else p for p in self.parts)
 
 
 def add_sprite_columns(world: World) -> None:
