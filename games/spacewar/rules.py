@@ -182,21 +182,21 @@ def split(game: Any, rows: np.ndarray) -> int:
     # sideways to the parent's motion (a still parent: sideways to its heading)
     heading = np.where(speed > 1e-9, np.arctan2(vel[:, 1], vel[:, 0]), cols.heading[rows])
     side = np.column_stack([-np.sin(heading), np.cos(heading)])
-    sign = np.array([1.0, -1.0])
     n = len(rows)
     # two pieces per parent, side by side just touching: parent k gives rows k and k + n
     c_pos = np.concatenate([pos + side * child_r[:, None], pos - side * child_r[:, None]])
-    c_vel = np.concatenate([vel + sign[0] * rules["split_speed"] * side, vel + sign[1] * rules["split_speed"] * side])
+    kick = rules["split_speed"] * side
+    c_vel = np.concatenate([vel + kick, vel - kick])
     radius = np.concatenate([child_r, child_r])
     density = game.config.prefabs[ASTEROID]["density"]
     max_speed = np.concatenate([cols.max_speed[rows], cols.max_speed[rows]]) * rules["split_speed_up"]
-    heading2 = np.concatenate([cols.heading[rows], cols.heading[rows] + math.pi / 3])
+    headings = np.concatenate([cols.heading[rows], cols.heading[rows] + math.pi / 3])
     b = world.border
     lo, size = np.array([b.xmin, b.ymin]), np.array([b.xmax - b.xmin, b.ymax - b.ymin])
     c_pos = lo + np.remainder(c_pos - lo, size)  # the world wraps
     game.prefabs.spawn_many(ASTEROID, c_pos, c_vel, later=True,
                             columns={"radius": radius, "mass": density * radius ** 3, "max_speed": max_speed,
-                                     "heading": heading2})
+                                     "heading": headings})
     return 2 * n
 
 

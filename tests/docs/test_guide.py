@@ -235,6 +235,7 @@ def bound(cfg, actions) -> tuple[set[str], set[str]]:
 @pytest.mark.parametrize("game, moves", [
     ("ballworld", {("left",), ("right",), ("hop", "up")}),
     ("arena", {("left",), ("right",), ("up",), ("down",)}),
+    ("spacewar", {("left",), ("right",), ("up",), ("down",), ("fire",)}),
 ])
 def test_the_keys_page_says_what_each_game_binds(game, moves):
     from popecs.input import COMMAND_ACTIONS
@@ -251,4 +252,4 @@ def test_the_keys_page_says_what_each_game_binds(game, moves):
                 *listener.get("hop_actions", ("hop", "up"))}
         assert read == {a for row in table for a in row}
     else:
-        assert listener["type"] == "scooter"
+        assert listener["type"] in ("scooter", "spaceship")

@@ -70,6 +70,7 @@ def test_a_new_wave_comes_when_all_are_gone_and_it_is_bigger():
     game.step()                                 # the rules see none left: wave 2 comes at the flush
     game.step()
     assert game.status()["wave"] == 2 and game.status()["waves_cleared"] == 1
+    assert game.events.totals["wave"] == 1      # the wave event (its sound: the fanfare)
     assert len(radii(game)) == 5 and radii(game) == pytest.approx([BIG] * 5)
     cols = game.world.columns
     size = np.array([16.0, 9.0])
