@@ -117,6 +117,8 @@ TARGETS: tuple[Target, ...] = (
     game_frame("toolkit"),
     game_frame("picknpop"),
     game_frame("dambuilder"),
+    game_frame("spacewar"),
+    game_frame("worms"),
     Target(14, f"games: every game's frame (each bench_games row) < {GAME_FRAME_MS:g} ms", "max_ms", "games", "*",
            None, GAME_FRAME_MS),
 )

@@ -44,7 +44,8 @@ DERIVED_DEFAULTS: dict[tuple[str, str], str] = {("prefabs.NAME", "mass"): "densi
 
 #: bundled games whose [rules] schemas the reference lists
 BUNDLED_RULES: tuple[str, ...] = ("games.ballworld.rules", "games.arena.rules", "games.picknpop.rules",
-                                  "games.dambuilder.rules")
+                                  "games.dambuilder.rules", "games.spacewar.rules", "games.worms.rules",
+                                  "games.toolkit.rules")
 
 
 @dataclass(frozen=True)

@@ -236,6 +236,7 @@ def bound(cfg, actions) -> tuple[set[str], set[str]]:
     ("ballworld", {("left",), ("right",), ("hop", "up")}),
     ("arena", {("left",), ("right",), ("up",), ("down",)}),
     ("dambuilder", {("left",), ("right",), ("up",), ("down",), ("grab",), ("replicate",), ("remove",), ("rotate",)}),
+    ("spacewar", {("left",), ("right",), ("up",), ("down",), ("fire",)}),
 ])
 def test_the_keys_page_says_what_each_game_binds(game, moves):
     from popecs.input import COMMAND_ACTIONS
@@ -252,4 +253,4 @@ def test_the_keys_page_says_what_each_game_binds(game, moves):
                 *listener.get("hop_actions", ("hop", "up"))}
         assert read == {a for row in table for a in row}
     else:
-        assert listener["type"] in ("scooter", "car")
+        assert listener["type"] in ("scooter", "car", "spaceship")
