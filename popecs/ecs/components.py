@@ -50,9 +50,16 @@ def component_to_dict(comp: Any) -> dict[str, Any]:
         if isinstance(value, (set, frozenset)):
             value = sorted(value)
         elif isinstance(value, tuple):
-            value = list(value)
+            value = [_plain_item(v) for v in value]  # a tuple of frozen dataclasses (sprite parts): their dicts
         data[name] = value
     return data
+
+
+def _plain_item(value: Any) -> Any:
+    """A dataclass instance as a dict of its fields (tuples as lists), anything else as it is."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in dataclasses.asdict(value).items()}
+    return value
 
 
 def component_from_dict(name: str, data: dict[str, Any]) -> Any:

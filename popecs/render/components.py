@@ -71,6 +71,11 @@ class Sprite:
         if len(color) != 4 or not all(0.0 <= c <= 1.0 for c in color):
             raise ValueError(f"Sprite.color must be 3 or 4 numbers in [0, 1], got {self.color!r}")
         self.color = color
+        if any(isinstance(p, dict) for p in self.parts):  # parts from a save file: rebuild the Part objects
+            from popecs.render.sprite_book import Part
+
+            self.parts = tuple(Part(**{k: tuple(v) if isinstance(v, list) else v for k, v in p.items()})
+                               if isinstance(p, dict) else p for p in self.parts)
 
 
 def add_sprite_columns(world: World) -> None:
