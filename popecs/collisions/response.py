@@ -260,7 +260,13 @@ def respond(columns: Columns, border: Border, walls: Walls, contacts: Contacts, 
     if physical or wall_hits:
         # pushing apart may have nudged a body past the border: the edge strategies have the last word
         # (a whole-column check, ~40 us at 10k; only bodies past an edge are touched)
+        # fixed bodies never move (the integrator skips them too): an edge must not push one that overlaps it
+        fixed_rows = np.flatnonzero(fixed)
+        kept = (pos[fixed_rows], vel[fixed_rows]) if len(fixed_rows) else None
         dead = apply_edges(border, pos, vel, radius, bounciness, cols.edge_x, cols.edge_y)
+        if kept is not None:
+            pos[fixed_rows], vel[fixed_rows] = kept
+            dead = dead[~fixed[dead]]
     return physical, wall_hits, dead
 
 
