@@ -125,3 +125,37 @@ def test_autopilot_scores_and_repeats():
         runs.append(game.summary())
     assert runs[0]["score"] > 0 and runs[0]["hits"] > 0
     assert runs[0]["state_digest"] == runs[1]["state_digest"]
+
+
+def test_a_saved_game_with_composite_sprites_loads_and_steps_alike(tmp_path):
+    from popecs.render.sprite_book import Part
+    from popecs.render.components import Sprite
+
+    game = ConfiguredGame(CONFIG, seed=1, input_source=ScriptedInput.autopilot(autopilot))
+    game.run_steps(200)
+    path = tmp_path / "game.save"
+    game.save(path)
+    other = ConfiguredGame(CONFIG, seed=1, input_source=ScriptedInput.autopilot(autopilot))
+    other.load(path)
+    assert other.summary()["state_digest"] == game.summary()["state_digest"]
+    sprite = other.world.component(other.player, Sprite)
+    assert sprite.kind == "composite" and all(isinstance(p, Part) for p in sprite.parts) and len(sprite.parts) == 3
+    game.run_steps(200)
+    other.run_steps(200)
+    assert other.summary()["state_digest"] == game.summary()["state_digest"]
+
+
+def test_bad_goal_scorers_are_refused_with_the_key(tmp_path):
+    import pytest
+
+    from popecs.config.errors import ConfigError
+
+    text = CONFIG.read_text().replace('goal_scorers = { goal_left = "robot"', 'goal_scorers = { goal_left = "robto"')
+    bad = tmp_path / "world.toml"
+    bad.write_text(text)
+    with pytest.raises(ConfigError, match=r"rules\.goal_scorers\.goal_left.*'robto'.*not a prefab"):
+        ConfiguredGame(bad)
+    text = CONFIG.read_text().replace("end_wall_x = 12.0", "end_wall_x = 14.0")
+    bad.write_text(text)
+    with pytest.raises(ConfigError, match=r"rules\.end_wall_x.*inside the world"):
+        ConfiguredGame(bad)
