@@ -21,7 +21,7 @@ from popecs.input.state import InputSample, mouse_axes
 from games.airhockey.rules import Puck, Robot, aim_points
 
 #: how fast the autopilot's hand moves the mouse, world units per second
-HAND_SPEED = 16.0
+HAND_SPEED = 15.0
 #: where across the robot's goal mouth it shoots: this far off the centre, on the side away from the robot
 SHOT = 1.3
 #: the game's fixed step (world.toml's [game].step default), seconds

@@ -61,7 +61,7 @@ RULES_SCHEMA = {
 #: how far (world units) behind the puck a striker lines up before it drives through it
 LINE_UP = 0.6
 #: the robot shoots at this share of the goal's half-width off its centre (the autopilot: AUTOPILOT_SHOT)
-ROBOT_SHOT = 0.5
+ROBOT_SHOT = 0.7
 #: where a defending striker waits: this far out from its own end wall, and this share of the puck's y
 DEFEND_X, DEFEND_Y_SHARE, DEFEND_Y_MAX = 2.5, 0.5, 2.0
 
@@ -382,7 +382,8 @@ def populate(game: Any) -> None:
 
 def robot(game: Any) -> int | None:
     """The robot entity, or None."""
-    return game.world.first(Robot)
+    found: int | None = game.world.first(Robot)
+    return found
 
 
 def summary(game: Any) -> dict[str, Any]:
