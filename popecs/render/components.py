@@ -74,8 +74,13 @@ class Sprite:
         if any(isinstance(p, dict) for p in self.parts):  # parts from a save file: rebuild the Part objects
             from popecs.render.sprite_book import Part
 
-            self.parts = tuple(Part(**{k: tuple(v) if isinstance(v, list) else v for k, v in p.items()})
-                               if isinstance(p, dict) else p for p in self.parts)
+            def rebuilt(p: Any) -> Any:
+                if not isinstance(p, dict):
+                    return p
+                fields: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in p.items()}
+                return Part(**fields)
+
+            self.parts = tuple(rebuilt(p) for p in self.parts)
 
 
 def add_sprite_columns(world: World) -> None:
