@@ -60,7 +60,7 @@ RULES_SCHEMA = {
 
 #: how far (world units) behind the puck a striker lines up before it drives through it
 LINE_UP = 0.6
-#: the robot shoots at this share of the goal's half-width off its centre (the autopilot: AUTOPILOT_SHOT)
+#: the robot shoots at this share of the goal's half-width off its centre (the autopilot: autopilot.SHOT, in units)
 ROBOT_SHOT = 0.7
 #: where a defending striker waits: this far out from its own end wall, and this share of the puck's y
 DEFEND_X, DEFEND_Y_SHARE, DEFEND_Y_MAX = 2.5, 0.5, 2.0
