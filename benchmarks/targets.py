@@ -119,6 +119,7 @@ TARGETS: tuple[Target, ...] = (
     game_frame("dambuilder"),
     game_frame("spacewar"),
     game_frame("worms"),
+    game_frame("airhockey"),
     Target(14, f"games: every game's frame (each bench_games row) < {GAME_FRAME_MS:g} ms", "max_ms", "games", "*",
            None, GAME_FRAME_MS),
 )
