@@ -17,7 +17,7 @@ body, but there equal negative groups also keep teammates apart.)
 
 The filter runs on the step's contacts, right after the broadphase and
 narrowphase, before the response: a world without a ``team`` column pays
-nothing, one with it pays one gather over the contacts.
+nothing, one with it pays one compiled pass over the contacts.
 """
 from __future__ import annotations
 
@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from popecs.collisions._team_kernels import teammate_pairs
 from popecs.collisions.narrowphase import Contacts
 from popecs.ecs.columns import ColumnSpec
 
@@ -55,8 +56,7 @@ def drop_teammates(contacts: Contacts, team: np.ndarray, overlapping: int) -> tu
     """
     if len(contacts) == 0:
         return contacts, overlapping
-    apart = teammates(team, contacts.i, contacts.j)
-    if not apart.any():
+    apart, n_apart, kept_overlapping = teammate_pairs(team, contacts.i, contacts.j, contacts.depth)
+    if n_apart == 0:
         return contacts, overlapping
-    kept = contacts.select(~apart)
-    return kept, int(np.count_nonzero(kept.depth > 0))
+    return contacts.select(~apart), kept_overlapping

@@ -1,7 +1,11 @@
 """Compiled kernels for the armed system (:mod:`popecs.combat.system`).
 
 - :func:`steer`: each missile's acceleration toward its target (Pop's seek)
-  and its heading along its velocity, in one pass over the missiles.
+  and its heading along its velocity, in one pass over the missiles;
+  :func:`steer_nearest` finds each missile's nearest target and steers it
+  in the same pass over the shot column.
+- :func:`shot_contacts`: the step's touching contacts that involve a shot,
+  and the shots they stop, in one pass over the contacts.
 """
 from __future__ import annotations
 
@@ -102,3 +106,115 @@ def nearest_few(rows: np.ndarray, pos: np.ndarray, target_pos: np.ndarray, max_d
                 best = d2
                 out[k] = t
     return out
+
+
+@kernel
+def shot_contacts(i: np.ndarray, j: np.ndarray, depth: np.ndarray, shot: np.ndarray, solid: np.ndarray,
+                  plain: int, missile: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The touching contacts (``depth > 0``) that involve a shot, in one pass over the contacts.
+
+    Returns ``(a, b, stops)``: ``a[k]`` a shot row touching row ``b[k]``
+    (first every contact whose ``i`` is a shot, as (i, j), then every one
+    whose ``j`` is, as (j, i), each in contact order: numpy's
+    ``concatenate([i[si], j[sj]])``), and the shot rows that stop there
+    (a ``plain`` or ``missile`` shot touching a ``solid`` body or another
+    shot; a row may appear more than once).
+    """
+    n = len(i)
+    a = np.empty(2 * n, dtype=np.intp)
+    b = np.empty(2 * n, dtype=np.intp)
+    stops = np.empty(2 * n, dtype=np.intp)
+    count = 0
+    n_stops = 0
+    for side in range(2):
+        for k in range(n):
+            if not depth[k] > 0.0:
+                continue
+            me, other = (i[k], j[k]) if side == 0 else (j[k], i[k])
+            kind = shot[me]
+            if kind <= 0:
+                continue
+            a[count] = me
+            b[count] = other
+            count += 1
+            if (kind == plain or kind == missile) and (solid[other] or shot[other] > 0):
+                stops[n_stops] = me
+                n_stops += 1
+    return a[:count], b[:count], stops[:n_stops]
+
+
+@kernel
+def steer_nearest(shot: np.ndarray, shot_weapon: np.ndarray, missile: int, index: int, target_pos: np.ndarray,
+                  max_d2: float, pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, heading: np.ndarray,
+                  max_speed: np.ndarray, fallback_speed: float, homing: float) -> int:
+    """:func:`nearest_few` then :func:`steer` for every ``missile`` row of weapon ``index`` (-1: any), in one pass.
+
+    The rows are found by scanning ``shot`` (no row array is gathered); the
+    arithmetic is theirs, so the result is the same bit for bit. Returns
+    how many missiles it steered.
+    """
+    rows = np.empty(1, dtype=np.intp)
+    target = np.empty(1, dtype=np.intp)
+    steered = 0
+    for r in range(len(shot)):
+        if shot[r] != missile or (index >= 0 and shot_weapon[r] != index):
+            continue
+        best = max_d2
+        found = -1
+        for t in range(len(target_pos)):
+            dx = target_pos[t, 0] - pos[r, 0]
+            dy = target_pos[t, 1] - pos[r, 1]
+            d2 = dx * dx + dy * dy
+            if d2 < best or (d2 == best and found < 0):
+                best = d2
+                found = t
+        rows[0] = r
+        target[0] = found
+        steer(rows, target, target_pos, pos, vel, acc, heading, max_speed, fallback_speed, homing)
+        steered += 1
+    return steered
+
+
+
+@kernel
+def shot_hits(ea: np.ndarray, eb: np.ndarray, kind: np.ndarray, rubber: int,
+              active: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Which shot-target pairs (shot ids ``ea``, target ids ``eb``, shot kinds ``kind``) hit this step.
+
+    Each pair's key is ``(ea << 32) | eb``. A non-``rubber`` shot hits the
+    target of its lowest key (its lowest-id target); a rubber pair hits
+    when its key is not in ``active`` (the sorted keys of the rubber pairs
+    touching last step). Returns the hits (indices into the pairs, one per
+    key, in key order) and the sorted unique keys of this step's rubber
+    pairs (the next ``active``).
+    """
+    n = len(ea)
+    keys = (ea << 32) | eb
+    order = np.argsort(keys, kind="mergesort")
+    hits = np.empty(n, dtype=np.intp)
+    touching = np.empty(n, dtype=np.int64)
+    n_hits = 0
+    n_touching = 0
+    m = len(active)
+    for s in range(n):
+        k = order[s]
+        key = keys[k]
+        if s > 0 and keys[order[s - 1]] == key:
+            continue  # the same pair again (only its first contact counts)
+        if kind[k] == rubber:
+            touching[n_touching] = key
+            n_touching += 1
+            lo, hi = 0, m
+            while lo < hi:  # binary search of last step's touching pairs
+                mid = (lo + hi) >> 1
+                if active[mid] < key:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            if not (lo < m and active[lo] == key):
+                hits[n_hits] = k
+                n_hits += 1
+        elif s == 0 or ea[order[s - 1]] != ea[k]:  # a shot's pairs are together in key order: its first one
+            hits[n_hits] = k
+            n_hits += 1
+    return hits[:n_hits], touching[:n_touching]

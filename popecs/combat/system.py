@@ -154,8 +154,9 @@ class ArmedSystem(System):
         self._targets = {}
         cols = self.world.columns
         if len(cols):
-            self._damage()
-            counts.stopped = self._stop_hits()
+            a, b, stops = self._shot_contacts()
+            self._damage(a, b)
+            counts.stopped = self._stop_hits(stops)
             counts.shots = self._fire(float(dt))
             self._steer()
         self.counts = counts
@@ -163,27 +164,32 @@ class ArmedSystem(System):
         for key, value in counts.as_dict().items():
             totals[key] = int(totals.get(key, 0)) + value
 
-    def _stop_hits(self) -> int:
+    def _shot_contacts(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """This step's touching contacts with a shot, as (shot rows, other rows), and the shot rows they stop.
+
+        One compiled pass over the collision step's contacts (after the team
+        filter, so never a teammate): see :func:`_kernels.shot_contacts`.
+        """
+        contacts = self.collisions.last_contacts
+        if not len(contacts):
+            return _NO_ROWS, _NO_ROWS, _NO_ROWS
+        cols = self.world.columns
+        return _kernels.shot_contacts(contacts.i, contacts.j, contacts.depth, cols.raw(SHOT), cols.raw(SOLID),
+                                      PLAIN, MISSILE)
+
+    def _stop_hits(self, stops: np.ndarray) -> int:
         """Delete the plain shots and missiles that overlap a solid body or another shot, or reach a wall, this step.
 
-        They are sensors (they push nothing, as Pop's bullets), so walls do
-        not stop them in the response: their swept box (from the step's
-        start to now) is tested against the walls here.
+        ``stops`` are the shots whose contacts stop them (from
+        :meth:`_shot_contacts`). They are sensors (they push nothing, as
+        Pop's bullets), so walls do not stop them in the response: their
+        swept box (from the step's start to now) is tested against the walls here.
         """
         cols = self.world.columns
-        shot = cols.column(SHOT)
-        contacts = self.collisions.last_contacts
-        rows = []
-        if len(contacts):
-            touching = contacts.depth > 0
-            i, j = contacts.i[touching], contacts.j[touching]
-            solid = cols.column(SOLID)
-            for me, other in ((i, j), (j, i)):
-                kind = shot[me]
-                stops = ((kind == PLAIN) | (kind == MISSILE)) & (solid[other] | (shot[other] > 0))
-                rows.append(me[stops])
+        rows = [stops] if len(stops) else []
         walls = self.collisions.walls
         if len(walls):
+            shot = cols.column(SHOT)
             ending = np.flatnonzero((shot == PLAIN) | (shot == MISSILE))
             if len(ending):
                 body, _ = walls._candidates(ending, cols.prev_pos, cols.pos, cols.radius, cols.layer, cols.mask)
@@ -334,28 +340,28 @@ class ArmedSystem(System):
         """Missiles accelerate toward the nearest body of their target (Pop's seek: (vmax dir - v) at ``homing``)."""
         if not self._missile_weapons:
             return
-        world = self.world
-        cols = world.columns
-        missiles = np.flatnonzero(cols.column(SHOT) == MISSILE)
-        if len(missiles) == 0:
-            return
-        weapon_of = cols.column(SHOT_WEAPON)[missiles]
+        cols = self.world.columns
         raw = cols.raw
+        shot, shot_weapon = cols.column(SHOT), cols.column(SHOT_WEAPON)  # the live rows only
+        several = len(self._missile_weapons) > 1  # else every missile is of the one missile weapon
         for index in self._missile_weapons:  # bounded by the configured missile weapons
             weapon = self.weapons[index]
-            rows = missiles[weapon_of == index] if len(self._missile_weapons) > 1 else missiles
+            _, target_pos = self._targets_of(weapon.target)
+            if len(target_pos) <= FEW_TARGETS:  # a handful: find and steer toward them in one compiled pass
+                _kernels.steer_nearest(shot, shot_weapon, MISSILE, index if several else -1, target_pos,
+                                       float(weapon.range) ** 2, raw("pos"), raw("vel"), raw("acc"), raw("heading"),
+                                       raw("max_speed"), float(weapon.muzzle_speed), float(weapon.homing))
+                continue
+            missiles = np.flatnonzero(shot == MISSILE)
+            rows = missiles[shot_weapon[missiles] == index] if several else missiles
             if len(rows) == 0:
                 continue
-            _, target_pos = self._targets_of(weapon.target)
-            if len(target_pos) <= FEW_TARGETS:  # a handful: compare every pair, in one compiled pass
-                found = _kernels.nearest_few(rows, raw("pos"), target_pos, float(weapon.range) ** 2, _NO_ROWS)
-            else:
-                found, _ = nearest(cols.pos[rows], target_pos, weapon.range)
+            found, _ = nearest(cols.pos[rows], target_pos, weapon.range)
             _kernels.steer(rows, found, target_pos, raw("pos"), raw("vel"), raw("acc"), raw("heading"),
                            raw("max_speed"), float(weapon.muzzle_speed), float(weapon.homing))
 
     # -- damage ----------------------------------------------------------------------------
-    def _damage(self) -> None:
+    def _damage(self, a: np.ndarray, b: np.ndarray) -> None:
         """Shots touching Health holders this step: damage, kills and the shooters' scores, in one bulk pass.
 
         Read from the step's contacts (after the team filter, so never a
@@ -369,15 +375,9 @@ class ArmedSystem(System):
         """
         world = self.world
         cols = world.columns
+        if len(a) == 0 and len(self._touching.active) == 0:
+            return  # no shot touches anything, and no rubber pair was touching: nothing to deal or forget
         shot = cols.column(SHOT)
-        contacts = self.collisions.last_contacts
-        a = b = _NO_ROWS
-        if len(contacts):
-            touching = contacts.depth > 0
-            i, j = contacts.i[touching], contacts.j[touching]
-            si, sj = shot[i] > 0, shot[j] > 0
-            if si.any() or sj.any():
-                a, b = np.concatenate([i[si], j[sj]]), np.concatenate([j[si], i[sj]])
         entity = cols.entity
         ea, eb = entity[a].astype(np.int64), entity[b].astype(np.int64)
         if len(a):
@@ -386,17 +386,10 @@ class ArmedSystem(System):
             if len(pending) and hurt.any():
                 hurt &= ~np.isin(ea, pending) & ~np.isin(eb, pending)
             a, b, ea, eb = a[hurt], b[hurt], ea[hurt], eb[hurt]
-        key = (ea << 32) | eb
-        rubber = np.flatnonzero(shot[a] == RUBBER)
-        rubber_keys, at = np.unique(key[rubber], return_index=True)
-        entered, _, _ = self._touching.update(rubber_keys)  # the rubber-Health pairs touching now, kept
-        others = np.flatnonzero(shot[a] != RUBBER)
-        order = others[np.argsort(key[others], kind="stable")]
-        _, first = np.unique(ea[order], return_index=True)  # each plain shot or missile: its lowest-id target
-        hits = np.concatenate([rubber[at[entered]], order[first]])
+        hits, touching = _kernels.shot_hits(ea, eb, shot[a], RUBBER, self._touching.active)
+        self._touching.active = touching  # the rubber-Health pairs touching now, kept
         if len(hits) == 0:
             return
-        hits = hits[np.argsort(key[hits], kind="stable")]  # one order: by (shot, target) entity ids
         damage = cols.column(SHOT_DAMAGE)[a[hits]]
         keep = damage > 0
         hits = hits[keep]
