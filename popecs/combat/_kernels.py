@@ -137,7 +137,7 @@ def shot_contacts(i: np.ndarray, j: np.ndarray, depth: np.ndarray, shot: np.ndar
             a[count] = me
             b[count] = other
             count += 1
-            if (kind == plain or kind == missile) and (solid[other] or shot[other] > 0):
+            if kind in (plain, missile) and (solid[other] or shot[other] > 0):
                 stops[n_stops] = me
                 n_stops += 1
     return a[:count], b[:count], stops[:n_stops]
