@@ -218,3 +218,57 @@ def shot_hits(ea: np.ndarray, eb: np.ndarray, kind: np.ndarray, rubber: int,
             hits[n_hits] = k
             n_hits += 1
     return hits[:n_hits], touching[:n_touching]
+
+
+@kernel
+def tick_reload(armed: np.ndarray, shooters: np.ndarray, reload: np.ndarray, team: np.ndarray,
+                loadout_team: np.ndarray, first_weapon: np.ndarray, n_weapons: np.ndarray, wait: np.ndarray,
+                firing: np.ndarray, dt: float) -> tuple[bool, np.ndarray, np.ndarray]:
+    """One step of every shooter's weapon waits; the ready shots, in one pass per weapon.
+
+    ``shooters`` (ascending) carry loadout ``armed[s]`` (1-based; others
+    are skipped). A shooter on no team joins its loadout's. Weapon
+    ``first_weapon[k] + slot`` of loadout ``k`` waits ``reload[s, slot]``:
+    where it ``firing`` and its wait is over it fires (the wait grows by
+    ``wait``), then the wait falls by ``dt`` (down to ``-dt`` while firing,
+    to 0 otherwise), numpy's ``maximum`` exactly. Returns (done, rows,
+    weapons): the firing rows and their weapon indices, by loadout, slot
+    and row; ``done`` is False, and nothing is changed, when a used wait
+    is still unset (NaN: the caller draws the first waits).
+    """
+    n_loadouts = len(loadout_team)
+    for s in shooters:
+        k = armed[s]
+        if 1 <= k <= n_loadouts:
+            for slot in range(n_weapons[k - 1]):
+                if math.isnan(reload[s, slot]):
+                    return False, np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
+    total = 0
+    for k in range(n_loadouts):
+        total += n_weapons[k]
+    rows = np.empty(len(shooters) * max(total, 1), dtype=np.intp)
+    weapons = np.empty(len(rows), dtype=np.intp)
+    count = 0
+    for k in range(1, n_loadouts + 1):
+        for s in shooters:
+            if armed[s] == k and team[s] == 0:
+                team[s] = loadout_team[k - 1]
+        for slot in range(n_weapons[k - 1]):
+            index = first_weapon[k - 1] + slot
+            for s in shooters:
+                if armed[s] != k:
+                    continue
+                r = reload[s, slot]
+                if firing[index]:
+                    if r <= 1e-9:
+                        r += wait[index]
+                        rows[count] = s
+                        weapons[count] = index
+                        count += 1
+                    r = r - dt
+                    r = r if r >= -dt else -dt
+                else:
+                    r = r - dt
+                    r = r if r >= 0.0 else 0.0
+                reload[s, slot] = r
+    return True, rows[:count], weapons[:count]

@@ -141,6 +141,11 @@ class ArmedSystem(System):
             firsts.append(k)
             k += len(a.weapons)
         self._first_weapon = firsts
+        # the loadouts as arrays, for the compiled reload pass (_kernels.tick_reload)
+        self._loadout_teams = np.array([a.team for a in self.loadouts], dtype=np.int64)
+        self._first_weapons = np.array(firsts, dtype=np.int64)
+        self._n_weapons = np.array([len(a.weapons) for a in self.loadouts], dtype=np.int64)
+        self._waits = np.array([float(w.wait) for w in self.weapons], dtype=np.float64)
         self._missile_weapons = [i for i, w in enumerate(self.weapons) if w.kind == "missile"]
 
     def _restore_touching(self, keys: list[int] | None) -> None:
@@ -212,6 +217,19 @@ class ArmedSystem(System):
         state = InputState.of(world)
         reload = cols.column(RELOAD)
         batches: dict[tuple[str, str], list[dict[str, np.ndarray]]] = {}  # (bullet, kind): the parts of one spawn
+        firing = np.array([w.auto or state.is_down(w.fire) for w in self.weapons], dtype=np.bool_)  # bounded: weapons
+        done, ready_rows, ready_weapons = _kernels.tick_reload(
+            armed, shooters, reload, cols.column(TEAM), self._loadout_teams, self._first_weapons, self._n_weapons,
+            self._waits, firing, float(dt))
+        if done:  # every wait was set: one compiled pass did them all
+            starts = np.flatnonzero(np.r_[True, ready_weapons[1:] != ready_weapons[:-1]]).tolist()
+            ends = [*starts[1:], len(ready_weapons)]
+            for start, end in zip(starts, ends, strict=True) if len(ready_weapons) else ():  # bounded by the weapons
+                index = int(ready_weapons[start])
+                weapon = self.weapons[index]
+                batches.setdefault((weapon.bullet, weapon.kind), []).append(
+                    self._shots(index, weapon, ready_rows[start:end]))
+            return self._spawn_batches(batches)
         for k, loadout in enumerate(self.loadouts, start=1):  # bounded by the configured loadouts
             rows = shooters[armed[shooters] == k]
             if len(rows) == 0:
@@ -236,6 +254,10 @@ class ArmedSystem(System):
                 else:
                     r = np.maximum(r - dt, 0.0)
                 reload[rows, slot] = r
+        return self._spawn_batches(batches)
+
+    def _spawn_batches(self, batches: dict[tuple[str, str], list[dict[str, np.ndarray]]]) -> int:
+        """Make each (bullet, kind)'s shots in one bulk spawn; how many."""
         fired = 0
         for (bullet, _), parts in batches.items():  # bounded by the bullet prefabs and kinds
             columns = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}

@@ -69,3 +69,49 @@ def test_steer_nearest_is_nearest_then_steer_bit_for_bit():
         _kernels.steer(rows, found, targets, pos, vel, acc_b, head_b, max_speed, 6.0, 30.0)
         assert count == len(rows) > 0 and (found < 0).any() and (found >= 0).any()
         assert np.array_equal(acc_a, acc_b) and np.array_equal(head_a, head_b)
+
+
+def reload_reference(armed, shooters, reload, team, loadout_team, first, n_weapons, wait, firing, dt):
+    """The numpy per-loadout, per-weapon pass the armed system used before :func:`_kernels.tick_reload`."""
+    out = []
+    for k in range(1, len(loadout_team) + 1):
+        rows = shooters[armed[shooters] == k]
+        team[rows[team[rows] == 0]] = loadout_team[k - 1]
+        for slot in range(n_weapons[k - 1]):
+            index = first[k - 1] + slot
+            r = reload[rows, slot]
+            if firing[index]:
+                ready = r <= 1e-9
+                r[ready] += wait[index]
+                out += [(int(s), index) for s in rows[ready]]
+                r = np.maximum(r - dt, -dt)
+            else:
+                r = np.maximum(r - dt, 0.0)
+            reload[rows, slot] = r
+    return out
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_tick_reload_matches_the_numpy_pass(seed):
+    rng = np.random.default_rng(seed)
+    n = 40
+    armed = rng.integers(0, 4, n).astype(np.int16)      # 3 loadouts, and a 4th value no loadout has
+    shooters = np.flatnonzero(armed > 0)
+    loadout_team, first, n_weapons = np.array([1, 2, 0]), np.array([0, 2, 3]), np.array([2, 1, 2])
+    wait, firing = rng.uniform(0.0, 0.2, 5), rng.random(5) < 0.7
+    reload = np.where(rng.random((n, 4)) < 0.3, -0.01, rng.uniform(-0.01, 0.1, (n, 4)))
+    reload[:, 2:] = np.nan                              # unused slots stay unset
+    reload[armed == 3, 2:] = 0.0
+    team = rng.integers(-1, 3, n).astype(np.int32)
+    for _ in range(5):
+        r_ref, t_ref = reload.copy(), team.copy()
+        want = reload_reference(armed, shooters, r_ref, t_ref, loadout_team, first, n_weapons, wait, firing, 0.01)
+        done, rows, weapons = _kernels.tick_reload(armed, shooters, reload, team, loadout_team, first, n_weapons,
+                                                   wait, firing, 0.01)
+        assert done and list(zip(rows.tolist(), weapons.tolist(), strict=True)) == want
+        assert np.array_equal(reload, r_ref, equal_nan=True) and np.array_equal(team, t_ref)
+    reload[shooters[0], 0] = np.nan                     # a wait not yet drawn: the caller's job, nothing changed
+    before = reload.copy()
+    done, rows, _ = _kernels.tick_reload(armed, shooters, reload, team, loadout_team, first, n_weapons, wait,
+                                         firing, 0.01)
+    assert not done and len(rows) == 0 and np.array_equal(reload, before, equal_nan=True)
