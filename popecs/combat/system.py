@@ -217,10 +217,10 @@ class ArmedSystem(System):
         state = InputState.of(world)
         reload = cols.column(RELOAD)
         batches: dict[tuple[str, str], list[dict[str, np.ndarray]]] = {}  # (bullet, kind): the parts of one spawn
-        firing = np.array([w.auto or state.is_down(w.fire) for w in self.weapons], dtype=np.bool_)  # bounded: weapons
+        triggers = np.array([w.auto or state.is_down(w.fire) for w in self.weapons], dtype=np.bool_)  # bounded: weapons
         done, ready_rows, ready_weapons = _kernels.tick_reload(
             armed, shooters, reload, cols.column(TEAM), self._loadout_teams, self._first_weapons, self._n_weapons,
-            self._waits, firing, float(dt))
+            self._waits, triggers, float(dt))
         if done:  # every wait was set: one compiled pass did them all
             starts = np.flatnonzero(np.r_[True, ready_weapons[1:] != ready_weapons[:-1]]).tolist()
             ends = [*starts[1:], len(ready_weapons)]
