@@ -272,3 +272,50 @@ def tick_reload(armed: np.ndarray, shooters: np.ndarray, reload: np.ndarray, tea
                     r = r if r >= 0.0 else 0.0
                 reload[s, slot] = r
     return True, rows[:count], weapons[:count]
+
+
+@kernel
+def oldest_shots(mine: np.ndarray, entity: np.ndarray, pending: np.ndarray, owner_col: np.ndarray,
+                 age_col: np.ndarray, cap: int) -> np.ndarray:
+    """Of shot rows ``mine`` not queued for deletion (``pending``: sorted ids), those past each shooter's ``cap - 1``.
+
+    Each shooter (``owner_col``) keeps its ``cap - 1`` youngest shots
+    (``age_col``); the others are returned in numpy's
+    ``lexsort((age, owner))`` order (by shooter, the youngest first; ties
+    in row order). Fewer than ``cap`` such shots in all: none.
+    """
+    m = len(pending)
+    keep = np.empty(len(mine), dtype=np.intp)
+    n = 0
+    for k in range(len(mine)):
+        e = entity[mine[k]]
+        lo, hi = 0, m
+        while lo < hi:  # binary search of the pending deletes
+            mid = (lo + hi) >> 1
+            if pending[mid] < e:
+                lo = mid + 1
+            else:
+                hi = mid
+        if not (lo < m and pending[lo] == e):
+            keep[n] = mine[k]
+            n += 1
+    if n < cap:
+        return keep[:0]
+    rows = keep[:n]
+    age = np.empty(n)
+    owner = np.empty(n, dtype=np.int64)
+    for k in range(n):
+        age[k] = age_col[rows[k]]
+        owner[k] = owner_col[rows[k]]
+    by_age = np.argsort(age, kind="mergesort")
+    order = by_age[np.argsort(owner[by_age], kind="mergesort")]  # stable twice: lexsort((age, owner))
+    out = np.empty(n, dtype=np.intp)
+    count = 0
+    rank = 0
+    for s in range(n):
+        k = order[s]
+        rank = rank + 1 if s > 0 and owner[k] == owner[order[s - 1]] else 0
+        if rank >= cap - 1:
+            out[count] = rows[k]
+            count += 1
+    return out[:count]

@@ -344,17 +344,8 @@ class ArmedSystem(System):
         mine = _kernels.shots_of(owner_col, cols.column(SHOT_WEAPON), index, np.sort(shooters).astype(np.int64))
         if len(mine) < cap:
             return
-        pending = world.pending_delete_ids()
-        if len(pending):
-            mine = mine[~np.isin(cols.entity[mine], pending)]
-        if len(mine) < cap:
-            return
-        owner, age = owner_col[mine], cols.age[mine]
-        order = np.lexsort((age, owner))  # by shooter, the youngest first
-        owner_sorted = owner[order]
-        starts = np.flatnonzero(np.r_[True, owner_sorted[1:] != owner_sorted[:-1]])
-        rank = np.arange(len(order)) - np.repeat(starts, np.diff(np.r_[starts, len(order)]))
-        old = mine[order[rank >= cap - 1]]
+        pending = np.sort(world.pending_delete_ids())
+        old = _kernels.oldest_shots(mine, cols.entity, pending, owner_col, cols.age, int(cap))  # past the youngest
         if len(old):
             world.delete_rows_later(old)
 

@@ -115,3 +115,30 @@ def test_tick_reload_matches_the_numpy_pass(seed):
     done, rows, _ = _kernels.tick_reload(armed, shooters, reload, team, loadout_team, first, n_weapons, wait,
                                          firing, 0.01)
     assert not done and len(rows) == 0 and np.array_equal(reload, before, equal_nan=True)
+
+
+def oldest_reference(mine, entity, pending, owner_col, age_col, cap):
+    """The numpy pass the armed system's shot cap used before :func:`_kernels.oldest_shots`."""
+    mine = mine[~np.isin(entity[mine], pending)]
+    if len(mine) < cap:
+        return mine[:0]
+    owner, age = owner_col[mine], age_col[mine]
+    order = np.lexsort((age, owner))
+    owner_sorted = owner[order]
+    starts = np.flatnonzero(np.r_[True, owner_sorted[1:] != owner_sorted[:-1]])
+    rank = np.arange(len(order)) - np.repeat(starts, np.diff(np.r_[starts, len(order)]))
+    return mine[order[rank >= cap - 1]]
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_oldest_shots_match_the_numpy_cap(seed):
+    rng = np.random.default_rng(seed)
+    n = 60
+    entity = rng.permutation(1000)[:n].astype(np.int64)
+    owner_col = rng.integers(0, 4, n).astype(np.int64)
+    age_col = rng.integers(0, 6, n) * 0.25                # equal ages: ties go by row
+    mine = np.sort(rng.choice(n, 40, replace=False)).astype(np.intp)
+    pending = np.sort(entity[rng.choice(n, 8, replace=False)])
+    for cap in (1, 3, 8, 40):
+        got = _kernels.oldest_shots(mine, entity, pending, owner_col, age_col, cap)
+        assert got.tolist() == oldest_reference(mine, entity, pending, owner_col, age_col, cap).tolist()
