@@ -8,8 +8,8 @@ def test_composite_parts_round_trip_through_plain_data():
     sprite = Sprite(kind="composite", parts=(Part("polygon", sides=3), Part("line", start=(0.1, 0.0), end=(1.4, 0.0),
                                                                             width=0.14, color=(0.8, 0.8, 0.9))))
     data = component_to_dict(sprite)
-    assert data["parts"][0] == {"shape": "polygon", "offset": (0.0, 0.0), "scale": 1.0, "angle": 0.0, "sides": 3,
-                                "width": 0.2, "start": (0.0, 0.0), "end": (1.0, 0.0), "color": None}
+    assert data["parts"][0] == {"shape": "polygon", "offset": [0.0, 0.0], "scale": 1.0, "angle": 0.0, "sides": 3,
+                                "width": 0.2, "start": [0.0, 0.0], "end": [1.0, 0.0], "color": None}
     import json
     back = component_from_dict("Sprite", json.loads(json.dumps(data)))
     assert back.parts == sprite.parts and all(isinstance(p, Part) for p in back.parts)
