@@ -6,6 +6,7 @@ import difflib
 import importlib
 import importlib.resources
 import importlib.util
+import logging
 import math
 import re
 import tomllib
@@ -385,6 +386,35 @@ def _load_rules(cfg: GameConfig, raw_rules: dict[str, Any]) -> None:
     cfg.rules_module = module
 
 
+
+def _check_force_targets(cfg: GameConfig) -> list[str]:
+    """Warn about a force whose target tag or entity name no prefab gives: a typo would make it do nothing.
+
+    A warning, not an error: rules may give entities tags and names of their own while the game runs.
+    Returns the warnings (also logged).
+    """
+    tags = {t for p in cfg.prefabs.values() for t in p["tags"]}
+    warnings = []
+    for name, f in cfg.forces.items():
+        target = f.get("target", "nearest" if f["type"] == "evade" else "")
+        if f["type"] == "evade" or target == "nearest":
+            wanted = f.get("tag", "Bullet" if f["type"] == "evade" else "")
+            if wanted not in tags:
+                close = difflib.get_close_matches(wanted, sorted(tags), n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                warnings.append(f"{cfg.file}: [forces.{name}.tag] no prefab has tag {wanted!r}{hint} (the "
+                                f"prefabs' tags: {', '.join(sorted(tags)) or '(none)'}); it acts only on bodies "
+                                f"your rules tag so")
+        if target == "entity" and f.get("name", "") not in cfg.prefabs:
+            close = difflib.get_close_matches(f.get("name", ""), list(cfg.prefabs), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            warnings.append(f"{cfg.file}: [forces.{name}.name] no prefab is called {f.get('name', '')!r}{hint} "
+                            f"(entities are named after their prefab: {', '.join(cfg.prefabs) or '(none)'})")
+    for line in warnings:
+        logging.getLogger("popecs.config").warning(line)
+    return warnings
+
+
 def load_config(path: str | Path) -> GameConfig:
     """Read and check a world configuration file; raises ConfigError naming file, key and expectation."""
     path = Path(path)
@@ -431,6 +461,7 @@ def load_config(path: str | Path) -> GameConfig:
         cfg.prefabs[name] = _check_prefab(name, table, cfg)
     from popecs.combat.config import check_armed
     check_armed(cfg)  # weapons name bullet prefabs, so after every prefab
+    _check_force_targets(cfg)  # forces name tags and entities, which the prefabs declare
     spawn = top["spawn"]
     if not isinstance(spawn, list):
         raise ConfigError(file, "spawn", "must be an array of tables ([[spawn]] entries)")

@@ -31,6 +31,8 @@ class Prefabs:
         self.column_values: dict[str, dict[str, Any]] = {}  # prefab -> {column: value} plugins set (team ...)
         self._factories: dict[str, Callable[[], list[Any]]] = {}
         for p in config.prefabs.values():
+            for tag_name in p["tags"]:  # every tag type known from the start, so a save holding one loads
+                tag(tag_name)           # in a process that has not spawned that prefab yet
             model = p["sprite"].get("model") if p["sprite"] else ""
             if model and model not in self.model_index:
                 self.model_index[model] = len(self.model_index)

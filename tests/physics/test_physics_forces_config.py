@@ -83,6 +83,10 @@ min_distance = 0.2
 type = "drag"
 coefficient = 1.0
 wind = [2.0, -1.0]
+[prefabs.rock]
+tags = ["Rock"]
+[prefabs.shot]
+tags = ["Bullet"]
 """))
     game = ConfiguredGame(cfg)
     forces = game.world.forces
