@@ -116,10 +116,18 @@ class StepKeyScript:
 
     @staticmethod
     def _xdotool(*args: str) -> None:
-        # a hang guard only (xdotool returns at once); the script's pace comes from the steps
-        result = subprocess.run(["xdotool", *args], capture_output=True, text=True, timeout=120)
-        if result.returncode != 0:
-            raise RuntimeError(f"xdotool {' '.join(args)} failed: {result.stderr.strip()}")
+        xdotool(*args)
+
+
+def xdotool(*args: str) -> str:
+    """Run ``xdotool ARGS`` and return what it printed; RuntimeError (with its stderr) when it fails.
+
+    The timeout is a hang guard only (xdotool returns at once); scripts take their pace from the steps.
+    """
+    result = subprocess.run(["xdotool", *args], capture_output=True, text=True, timeout=120)
+    if result.returncode != 0:
+        raise RuntimeError(f"xdotool {' '.join(args)} failed: {result.stderr.strip()}")
+    return result.stdout.strip()
 
 
 def focus_window(title: str) -> None:

@@ -11,14 +11,13 @@ reproduce the window run's state digest.
 from __future__ import annotations
 
 import json
-import subprocess
 
 import numpy as np
 import pytest
 from PIL import Image
 
 from games.airhockey import CONFIG
-from tests.key_script import focus_window
+from tests.key_script import focus_window, xdotool
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -27,12 +26,6 @@ MINE = (-6.0, -3.0)      # a point of your half
 THEIRS = (6.0, -3.0)     # a point of the robot's half: the striker must stop at the centre line
 MAX_STEPS = 4_000        # a stalled script gives up after this many steps (a count of work, not time)
 
-
-def xdotool(*args: str) -> str:
-    result = subprocess.run(["xdotool", *args], capture_output=True, text=True, timeout=120)  # a hang guard only
-    if result.returncode != 0:
-        raise RuntimeError(f"xdotool {' '.join(args)} failed: {result.stderr.strip()}")
-    return result.stdout.strip()
 
 
 class MouseScript:

@@ -10,11 +10,10 @@ the recorded inputs headless reproduces the window run's state digest.
 from __future__ import annotations
 
 import json
-import subprocess
 
 import pytest
 
-from tests.key_script import focus_window
+from tests.key_script import focus_window, xdotool
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -25,12 +24,6 @@ FOURTH = (29.0, 7.0)     # the wall the pin click removes
 DRIVE_STEPS = 60         # steps the game sees Up held
 MAX_STEPS = 6_000        # a stalled script gives up after this many steps (a count of work, not time)
 
-
-def xdotool(*args: str) -> str:
-    result = subprocess.run(["xdotool", *args], capture_output=True, text=True, timeout=120)  # a hang guard only
-    if result.returncode != 0:
-        raise RuntimeError(f"xdotool {' '.join(args)} failed: {result.stderr.strip()}")
-    return result.stdout.strip()
 
 
 class DamScript:

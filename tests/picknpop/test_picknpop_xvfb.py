@@ -12,24 +12,17 @@ reproduce the window run's state digest.
 from __future__ import annotations
 
 import json
-import subprocess
 
 import numpy as np
 import pytest
 
-from tests.key_script import focus_window
+from tests.key_script import focus_window, xdotool
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
 TITLE = "PickNPop"
 MAX_STEPS = 6_000       # a stalled script gives up after this many steps (a count of work, not time)
 
-
-def xdotool(*args: str) -> str:
-    result = subprocess.run(["xdotool", *args], capture_output=True, text=True, timeout=120)  # a hang guard only
-    if result.returncode != 0:
-        raise RuntimeError(f"xdotool {' '.join(args)} failed: {result.stderr.strip()}")
-    return result.stdout.strip()
 
 
 class MouseScript:

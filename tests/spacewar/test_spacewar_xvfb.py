@@ -17,18 +17,13 @@ import numpy as np
 import pytest
 
 from games.spacewar import CONFIG
-from tests.key_script import StepKeyScript, focus_window
+from tests.key_script import StepKeyScript, focus_window, xdotool
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
 TURN_STEPS, THRUST_STEPS, FIRE_STEPS, CLICK_STEPS = 60, 40, 30, 30
 TARGET = (-5.0, 3.0)      # the world point the pointer goes to
 
-
-def xdotool(*args):
-    result = subprocess.run(["xdotool", *args], capture_output=True, text=True, timeout=120)  # a hang guard only
-    assert result.returncode == 0, f"xdotool {' '.join(args)} failed: {result.stderr.strip()}"
-    return result.stdout.strip()
 
 
 def test_play_with_real_keys_and_a_mouse_click(xvfb_display, tmp_path, monkeypatch, capsys):

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.key_script import focus_window
+from tests.key_script import focus_window, xdotool
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -27,11 +27,6 @@ TITLE = "popecs-tools-e2e"
 DROP = (5.0, 6.0)        # where the drag carries the first ball (world units, inside the 20 x 10 box)
 MAX_STEPS = 4_000        # a stalled script gives up after this many steps (a count of work, not time)
 
-
-def xdotool(*args: str) -> None:
-    result = subprocess.run(["xdotool", *args], capture_output=True, text=True, timeout=120)  # a hang guard only
-    if result.returncode != 0:
-        raise RuntimeError(f"xdotool {' '.join(args)} failed: {result.stderr.strip()}")
 
 
 class ToolScript:
