@@ -10,14 +10,13 @@ reproduce the window run's state digest.
 """
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 from PIL import Image
 
 from games.airhockey import CONFIG
-from tests.key_script import focus_window, xdotool
+from tests.key_script import xdotool
+from tests.xvfb_helpers import assert_replays, play_in_window, script_between
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -82,39 +81,18 @@ class MouseScript:
 
 def test_the_real_mouse_drives_the_striker_up_to_the_centre_line(xvfb_display, tmp_path, monkeypatch, capsys):
     import games.airhockey.__main__ as airhockey_main
-    import popecs.loop.runner as runner
-    from popecs.config.game import ConfiguredGame
-    from popecs.input import ReplaySource
 
     shot, recording = tmp_path / "window.png", tmp_path / "inputs.json"
-    real_run_window = runner.run_window
-    scripts = []
 
-    def run_window_with_mouse(game, surface, options, keyboard, commands=None):
-        recorder = game.input.source
-        options.frames = 200_000  # a hang guard only: the script closes the window long before
-        focus_window(TITLE)
-        recorder.source = MouseScript(recorder.source, game, surface.close)
-        scripts.append(recorder.source)
-        return real_run_window(game, surface, options, keyboard, commands)
-
-    monkeypatch.setattr(runner, "run_window", run_window_with_mouse)
-    code = airhockey_main.main(["--size", "640x360", "--json", "--mute", "--screenshot", str(shot),
-                                "--record-input", str(recording)])
-    out = capsys.readouterr().out
-    assert code == 0, out
-    script = scripts[0]
-    assert script.stalled is None, script.stalled
+    summary, script = play_in_window(
+        monkeypatch, capsys, lambda: airhockey_main.main(["--size", "640x360", "--json", "--mute", "--screenshot",
+                                                          str(shot), "--record-input", str(recording)]),
+        script_between(MouseScript), title=TITLE)
     seen = script.seen
     assert seen["mine"] == pytest.approx(MINE, abs=0.2)          # the striker went where the pointer is
     assert seen["mouse"][0] == pytest.approx(THEIRS[0], abs=0.2)  # the pointer was deep in the robot's half ...
     assert seen["max_x"] <= -0.7 + 1e-9                         # ... but the striker never crossed the line
-    summary = json.loads(out)
-
-    replayed = ConfiguredGame(CONFIG)
-    replayed.input.source = ReplaySource.load(recording, game="airhockey", dt=replayed.dt, seed=replayed.world.seed)
-    replayed.run_steps(summary["steps"])
-    assert replayed.summary()["state_digest"] == summary["state_digest"], "the replay differs from the window run"
+    assert_replays(CONFIG, recording, "airhockey", summary)
 
     image = np.asarray(Image.open(shot).convert("RGB")).astype(int)
     assert image.shape == (360, 640, 3)

@@ -8,14 +8,13 @@ asserted holds at any frame rate: the player walked exactly as far as the
 steps it saw Right allow, the hop rose, and replaying the recorded inputs
 headless reproduces the window's final state bit for bit.
 """
-import json
-
 import numpy as np
 import pytest
 from PIL import Image
 
 from games.ballworld import CONFIG
-from tests.key_script import StepKeyScript, focus_window
+from tests.key_script import StepKeyScript
+from tests.xvfb_helpers import assert_replays, play_in_window
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -42,16 +41,12 @@ def script(keys):
 
 def test_play_with_real_keys_paced_by_steps(xvfb_display, tmp_path, monkeypatch, capsys):
     import games.ballworld.__main__ as ballworld_main
-    import popecs.loop.runner as runner
-    from popecs.config.game import ConfiguredGame
-    from popecs.input import ReplaySource
 
     shot, recording = tmp_path / "window.png", tmp_path / "inputs.json"
-    real_run_window = runner.run_window
     seen: dict = {"walking": 0, "max_y": -np.inf}
 
-    def run_window_with_keys(game, surface, options, keyboard, commands=None):
-        """The real window loop, with the key script between the keyboard and the input recorder."""
+    def drive(game, surface):
+        """The key script between the keyboard and the input recorder."""
         recorder = game.input.source
         player = game.player
         seen["start"] = tuple(game.world.body(player).position)
@@ -62,25 +57,14 @@ def test_play_with_real_keys_paced_by_steps(xvfb_display, tmp_path, monkeypatch,
             if "right" in actions and "left" not in actions and not game.game_over:
                 seen["walking"] += 1  # steps this sample makes the player walk right
 
-        keys = StepKeyScript(recorder.source, script, on_done=surface.close, observe=observe)
-        recorder.source = keys
-        seen["keys"] = keys
-        options.frames = 100_000  # a hang guard only: the key script closes the window long before
-        focus_window(game.config.game["title"])
-        try:
-            return real_run_window(game, surface, options, keyboard, commands)
-        finally:
-            keys.release_all()
+        recorder.source = StepKeyScript(recorder.source, script, on_done=surface.close, observe=observe)
+        return recorder.source
 
-    monkeypatch.setattr(runner, "run_window", run_window_with_keys)
-    code = ballworld_main.main(["--size", "960x540", "--json", "--screenshot", str(shot),
-                                "--record-input", str(recording)])
-    out = capsys.readouterr().out
-    assert code == 0, out
-    keys = seen["keys"]
-    assert keys.stalled is None, keys.stalled
+    summary, keys = play_in_window(
+        monkeypatch, capsys, lambda: ballworld_main.main(["--size", "960x540", "--json", "--screenshot", str(shot),
+                                                          "--record-input", str(recording)]),
+        drive, frames=100_000)
     assert keys.done
-    summary = json.loads(out)
 
     # what the game saw: Right for WALK_STEPS steps (a few more while the release travels), a whole hop
     assert WALK_STEPS <= keys.counts["right"] < WALK_STEPS + 120
@@ -99,11 +83,7 @@ def test_play_with_real_keys_paced_by_steps(xvfb_display, tmp_path, monkeypatch,
     assert summary["frames"] >= summary["steps"] / 30
 
     # the recorded inputs, replayed headless, end in the very state the window run ended in
-    replayed = ConfiguredGame(CONFIG)
-    replayed.input.source = ReplaySource.load(recording, game="ballworld", dt=replayed.dt, seed=replayed.world.seed)
-    replayed.run_steps(summary["steps"])
-    again = replayed.summary()
-    assert again["state_digest"] == summary["state_digest"], "the replay differs from the window run"
+    again = assert_replays(CONFIG, recording, "ballworld", summary).summary()
     assert again["player"] == end and again["score"] == summary["score"]
 
     # the picture: sky, scenery and the orange-shirted player

@@ -9,11 +9,10 @@ the recorded inputs headless reproduces the window run's state digest.
 """
 from __future__ import annotations
 
-import json
-
 import pytest
 
-from tests.key_script import focus_window, xdotool
+from tests.key_script import xdotool
+from tests.xvfb_helpers import assert_replays, play_in_window, script_between
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -106,39 +105,19 @@ class DamScript:
 
 def test_edit_the_dam_with_the_real_mouse_and_keys_and_replay_it(xvfb_display, tmp_path, monkeypatch, capsys):
     import games.dambuilder.__main__ as dambuilder_main
-    import popecs.loop.runner as runner
-    from popecs.config.game import ConfiguredGame
-    from popecs.input import ReplaySource
     from games.dambuilder import CONFIG
 
     recording = tmp_path / "inputs.json"
-    real_run_window = runner.run_window
-    scripts = []
-
-    def run_window_with_hand(game, surface, options, keyboard, commands=None):
-        recorder = game.input.source
-        options.frames = 200_000  # a hang guard only: the script closes the window long before
-        focus_window(TITLE)
-        recorder.source = DamScript(recorder.source, game, surface.close)
-        scripts.append(recorder.source)
-        return real_run_window(game, surface, options, keyboard, commands)
-
-    monkeypatch.setattr(runner, "run_window", run_window_with_hand)
-    code = dambuilder_main.main(["--size", "640x360", "--json", "--mute", "--record-input", str(recording)])
-    out = capsys.readouterr().out
-    assert code == 0, out
-    script = scripts[0]
-    assert script.stalled is None, script.stalled
+    summary, script = play_in_window(
+        monkeypatch, capsys,
+        lambda: dambuilder_main.main(["--size", "640x360", "--json", "--mute", "--record-input", str(recording)]),
+        script_between(DamScript), title=TITLE)
     seen = script.seen
     assert "grab" in seen["grabbed"] and "mouse_left" in seen["grabbed"]   # the left button is bound to grab
     assert seen["dropped"] == pytest.approx(DROP, abs=0.3)                # the wall went where it was carried
     assert seen["copy"] == pytest.approx((seen["dropped"][0], seen["dropped"][1] - 1.2))   # "=" copied it
     assert all(abs(x - FOURTH[0]) > 1.0 or abs(y - FOURTH[1]) > 1.0 for x, y in seen["after_remove"])
     assert seen["car_end"] != pytest.approx(seen["car_start"])          # Up drove the car
-    summary = json.loads(out)
     assert summary["walls"] == 4 and summary["walls_added"] == 1 and summary["walls_removed"] == 1
 
-    replayed = ConfiguredGame(CONFIG)
-    replayed.input.source = ReplaySource.load(recording, game="dambuilder", dt=replayed.dt, seed=replayed.world.seed)
-    replayed.run_steps(summary["steps"])
-    assert replayed.summary()["state_digest"] == summary["state_digest"], "the replay differs from the window run"
+    assert_replays(CONFIG, recording, "dambuilder", summary)

@@ -13,12 +13,12 @@ run's state digest.
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pytest
 
-from tests.key_script import focus_window, xdotool
+from tests.key_script import xdotool
+from tests.xvfb_helpers import assert_replays, play_in_window, script_between
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -112,40 +112,19 @@ class MouseScript:
 
 
 def test_the_real_mouse_moves_clicks_and_scrolls_and_replays(xvfb_display, tmp_path, monkeypatch, capsys):
-    import popecs.loop.runner as runner
-    from popecs.config.game import ConfiguredGame
-    from popecs.input import ReplaySource
     from popecs.loop.cli import game_main
 
     config = tmp_path / "world.toml"
     config.write_text(CONFIG + SNIPPET.read_text())
     recording = tmp_path / "inputs.json"
-    real_run_window = runner.run_window
-    scripts = []
-
-    def run_window_with_mouse(game, surface, options, keyboard, commands=None):
-        recorder = game.input.source
-        options.frames = 200_000  # a hang guard only: the script closes the window long before
-        focus_window(TITLE)
-        recorder.source = MouseScript(recorder.source, game, surface.close)
-        scripts.append(recorder.source)
-        return real_run_window(game, surface, options, keyboard, commands)
-
-    monkeypatch.setattr(runner, "run_window", run_window_with_mouse)
-    code = game_main(config, ["--size", "400x300", "--json", "--record-input", str(recording)], prog="mouse_e2e")
-    out = capsys.readouterr().out
-    assert code == 0, out
-    script = scripts[0]
-    assert script.stalled is None, script.stalled
+    summary, script = play_in_window(
+        monkeypatch, capsys,
+        lambda: game_main(config, ["--size", "400x300", "--json", "--record-input", str(recording)], prog="mouse_e2e"),
+        script_between(MouseScript), title=TITLE)
     assert script.done, script.stage
     seen = script.seen
     assert seen["position"] == pytest.approx(TARGET, abs=0.2)         # within a pixel of the world point
     assert seen["pointer"] == pytest.approx(seen["position"], abs=0.1)   # the cursor critter went there
     assert {"mouse_left", "fire"} <= set(seen["click"])               # fire = ["SPACE", "mouse_left"]
     assert seen["wheel_up"] == 1.0 and seen["wheel_down"] == -1.0
-    summary = json.loads(out)
-
-    replayed = ConfiguredGame(config)
-    replayed.input.source = ReplaySource.load(recording, game="mouse_e2e", dt=replayed.dt, seed=replayed.world.seed)
-    replayed.run_steps(summary["steps"])
-    assert replayed.summary()["state_digest"] == summary["state_digest"], "the replay differs from the window run"
+    assert_replays(config, recording, "mouse_e2e", summary)

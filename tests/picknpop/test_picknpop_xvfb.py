@@ -11,12 +11,11 @@ reproduce the window run's state digest.
 """
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 
-from tests.key_script import focus_window, xdotool
+from tests.key_script import xdotool
+from tests.xvfb_helpers import assert_replays, play_in_window, script_between
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -134,35 +133,15 @@ class MouseScript:
 
 def test_play_picknpop_with_the_real_mouse_and_replay(xvfb_display, tmp_path, monkeypatch, capsys):
     import games.picknpop.__main__ as picknpop_main
-    import popecs.loop.runner as runner
     from games.picknpop import CONFIG
-    from popecs.config.game import ConfiguredGame
-    from popecs.input import ReplaySource
 
     recording = tmp_path / "inputs.json"
-    real_run_window = runner.run_window
-    scripts = []
-
-    def run_window_with_mouse(game, surface, options, keyboard, commands=None):
-        recorder = game.input.source
-        options.frames = 200_000  # a hang guard only: the script closes the window long before
-        focus_window(TITLE)
-        recorder.source = MouseScript(recorder.source, game, surface.close)
-        scripts.append(recorder.source)
-        return real_run_window(game, surface, options, keyboard, commands)
-
-    monkeypatch.setattr(runner, "run_window", run_window_with_mouse)
-    code = picknpop_main.main(["--size", "640x360", "--json", "--mute", "--record-input", str(recording)])
-    out = capsys.readouterr().out
-    assert code == 0, out
-    script = scripts[0]
-    assert script.stalled is None, script.stalled
+    summary, script = play_in_window(
+        monkeypatch, capsys,
+        lambda: picknpop_main.main(["--size", "640x360", "--json", "--mute", "--record-input", str(recording)]),
+        script_between(MouseScript), title=TITLE)
     assert script.seen == {"clicked": 1, "hand": True, "boxed": 1, "wheel": True, "z": 2}
-    summary = json.loads(out)
     assert summary["peanuts_popped"] == 2 and summary["jewels_boxed"] == 1 and summary["jewels_popped"] == 0
     assert summary["score"] > 0
 
-    replayed = ConfiguredGame(CONFIG)
-    replayed.input.source = ReplaySource.load(recording, game="picknpop", dt=replayed.dt, seed=replayed.world.seed)
-    replayed.run_steps(summary["steps"])
-    assert replayed.summary()["state_digest"] == summary["state_digest"], "the replay differs from the window run"
+    assert_replays(CONFIG, recording, "picknpop", summary)

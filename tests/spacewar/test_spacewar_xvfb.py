@@ -9,7 +9,6 @@ left button is held there for CLICK_STEPS (the ship turns to face the
 cursor and fires). Replaying the recorded inputs headless reproduces the
 window's final state bit for bit.
 """
-import json
 import math
 import subprocess
 
@@ -17,7 +16,8 @@ import numpy as np
 import pytest
 
 from games.spacewar import CONFIG
-from tests.key_script import StepKeyScript, focus_window, xdotool
+from tests.key_script import StepKeyScript, xdotool
+from tests.xvfb_helpers import assert_replays, play_in_window
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -28,15 +28,12 @@ TARGET = (-5.0, 3.0)      # the world point the pointer goes to
 
 def test_play_with_real_keys_and_a_mouse_click(xvfb_display, tmp_path, monkeypatch, capsys):
     import games.spacewar.__main__ as spacewar_main
-    import popecs.loop.runner as runner
-    from popecs.config.game import ConfiguredGame
-    from popecs.input import GlfwMouse, InputState, ReplaySource
+    from popecs.input import GlfwMouse, InputState
 
     recording = tmp_path / "inputs.json"
-    real_run_window = runner.run_window
     seen: dict = {"headings": {}, "aims": []}
 
-    def run_window_with_input(game, surface, options, keyboard, commands=None):
+    def drive(game, surface):
         recorder = game.input.source
         player = game.player
         mouse = next(s for s in recorder.source.sources if isinstance(s, GlfwMouse))
@@ -80,25 +77,15 @@ def test_play_with_real_keys_and_a_mouse_click(xvfb_display, tmp_path, monkeypat
                 d = np.asarray(state.mouse) - world.columns.pos[row]
                 seen["aims"].append((heading, math.atan2(d[1], d[0])))
 
-        keys = StepKeyScript(recorder.source, script, on_done=surface.close, observe=observe)
-        recorder.source = keys
-        seen["keys"] = keys
-        options.frames = 100_000  # a hang guard only: the script closes the window long before
-        focus_window(game.config.game["title"])
-        try:
-            return real_run_window(game, surface, options, keyboard, commands)
-        finally:
-            keys.release_all()
-            subprocess.run(["xdotool", "mouseup", "1"], capture_output=True, timeout=120)
+        recorder.source = StepKeyScript(recorder.source, script, on_done=surface.close, observe=observe)
+        return recorder.source
 
-    monkeypatch.setattr(runner, "run_window", run_window_with_input)
-    code = spacewar_main.main(["--size", "640x360", "--json", "--mute", "--record-input", str(recording)])
-    out = capsys.readouterr().out
-    assert code == 0, out
-    keys = seen["keys"]
-    assert keys.stalled is None, keys.stalled
+    summary, keys = play_in_window(
+        monkeypatch, capsys,
+        lambda: spacewar_main.main(["--size", "640x360", "--json", "--mute", "--record-input", str(recording)]),
+        drive, frames=100_000,
+        after=lambda: subprocess.run(["xdotool", "mouseup", "1"], capture_output=True, timeout=120))
     assert keys.done
-    summary = json.loads(out)
 
     turned = seen["headings"]["turn"]
     assert abs(turned[-1] - turned[0]) > 0.5, "holding Left did not turn the ship"
@@ -110,7 +97,4 @@ def test_play_with_real_keys_and_a_mouse_click(xvfb_display, tmp_path, monkeypat
     late = seen["aims"][2:]
     assert late and all(abs((h - want + math.pi) % (2 * math.pi) - math.pi) < 0.15 for h, want in late), late[:5]
 
-    replayed = ConfiguredGame(CONFIG)
-    replayed.input.source = ReplaySource.load(recording, game="spacewar", dt=replayed.dt, seed=replayed.world.seed)
-    replayed.run_steps(summary["steps"])
-    assert replayed.summary()["state_digest"] == summary["state_digest"], "the replay differs from the window run"
+    assert_replays(CONFIG, recording, "spacewar", summary)

@@ -12,13 +12,13 @@ by themselves and reproduce the window run's state digest and tools state.
 """
 from __future__ import annotations
 
-import json
 import subprocess
 from pathlib import Path
 
 import pytest
 
-from tests.key_script import focus_window, xdotool
+from tests.key_script import xdotool
+from tests.xvfb_helpers import assert_replays, play_in_window, script_between
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -144,40 +144,24 @@ class ToolScript:
 
 
 def test_the_tools_pick_drag_and_zap_with_the_real_mouse_and_replay(xvfb_display, tmp_path, monkeypatch, capsys):
-    import popecs.loop.runner as runner
     from popecs.config.game import ConfiguredGame
-    from popecs.input import ReplaySource
     from popecs.loop.cli import game_main
     from popecs.tools import recorded_with_tools, tools_plugin, tools_state
 
     config = tmp_path / "world.toml"
     config.write_text(BOX.read_text().replace('name = "toolbox"', f'name = "toolbox"\ntitle = "{TITLE}"', 1))
     recording, save = tmp_path / "inputs.json", tmp_path / "end.json"
-    real_run_window = runner.run_window
-    scripts = []
-
-    def run_window_with_tools(game, surface, options, keyboard, commands=None):
-        recorder = game.input.source
-        options.frames = 200_000  # a hang guard only: the script closes the window long before
-        focus_window(TITLE)
-        recorder.source = ToolScript(recorder.source, game, surface.close)
-        scripts.append(recorder.source)
-        return real_run_window(game, surface, options, keyboard, commands)
-
-    monkeypatch.setattr(runner, "run_window", run_window_with_tools)
-    code = game_main(config, ["--size", "400x300", "--json", "--tools", "--record-input", str(recording),
-                              "--save", str(save)], prog="toolbox")
-    out = capsys.readouterr().out
-    assert code == 0, out
-    script = scripts[0]
-    assert script.stalled is None, script.stalled
+    summary, script = play_in_window(
+        monkeypatch, capsys,
+        lambda: game_main(config, ["--size", "400x300", "--json", "--tools", "--record-input", str(recording),
+                                   "--save", str(save)], prog="toolbox"),
+        script_between(ToolScript), title=TITLE)
     assert script.done, script.stage
     seen = script.seen
     ball, other = script.balls
     assert seen["selected"] == ball                                   # 1 + click: picked
     assert seen["carried"] == pytest.approx(DROP, abs=0.3)            # 2 + drag: moved to where the cursor went
     assert seen["zapped"] == other and seen["ball_exists"]            # 4 + click: the other ball is gone
-    summary = json.loads(out)
     loaded = ConfiguredGame(config)                                  # the --save file holds the tools' state
     tools_plugin(loaded)
     loaded.load(save)
@@ -187,11 +171,10 @@ def test_the_tools_pick_drag_and_zap_with_the_real_mouse_and_replay(xvfb_display
     x, y = loaded.world.body(ball).position                          # let go, it falls straight down from there
     assert x == pytest.approx(DROP[0], abs=0.3) and y <= seen["carried"][1]
 
-    replayed = ConfiguredGame(config)
-    replayed.input.source = ReplaySource.load(recording, game="toolbox", dt=replayed.dt, seed=replayed.world.seed)
-    assert recorded_with_tools(replayed.input.source), "the recording does not say it was made with the tools"
-    tools_plugin(replayed)
-    replayed.run_steps(summary["steps"])
+    def with_tools(replayed):
+        assert recorded_with_tools(replayed.input.source), "the recording does not say it was made with the tools"
+        tools_plugin(replayed)
+
+    replayed = assert_replays(config, recording, "toolbox", summary, prepare=with_tools)
     assert not replayed.world.exists(other) and replayed.world.exists(ball)
     assert tools_state(replayed.world) == state
-    assert replayed.summary()["state_digest"] == summary["state_digest"], "the replay differs from the window run"

@@ -8,14 +8,13 @@ window and the left button held (``fire`` is bound to it). The player
 walked right, both kinds of firing fired shots, and the recorded inputs
 replayed headless reproduce the window run's state digest.
 """
-import json
-
 import numpy as np
 import pytest
 from PIL import Image
 
 from games.worms import CONFIG
-from tests.key_script import StepKeyScript, focus_window
+from tests.key_script import StepKeyScript, xdotool
+from tests.xvfb_helpers import assert_replays, play_in_window
 
 pytestmark = [pytest.mark.xvfb, pytest.mark.fresh_process]
 
@@ -26,15 +25,11 @@ CLICK_STEPS = 30      # steps the left mouse button is held
 
 def test_play_worms_with_real_keys_and_mouse(xvfb_display, tmp_path, monkeypatch, capsys):
     import games.worms.__main__ as worms_main
-    import popecs.loop.runner as runner
-    from popecs.config.game import ConfiguredGame
-    from popecs.input import ReplaySource
 
     shot, recording = tmp_path / "window.png", tmp_path / "inputs.json"
-    real_run_window = runner.run_window
     seen: dict = {"walking": 0}
 
-    def run_window_with_keys(game, surface, options, keyboard, commands=None):
+    def drive(game, surface):
         recorder = game.input.source
         seen["start"] = tuple(game.world.body(game.player).position)
 
@@ -48,7 +43,7 @@ def test_play_worms_with_real_keys_and_mouse(xvfb_display, tmp_path, monkeypatch
             keys.up("space")
             yield keys.released("fire")
             seen["shots_by_key"] = game.world.resources.get("combat", {}).get("shots", 0)
-            window = focus_window_id(game.config.game["title"])
+            window = xdotool("search", "--name", game.config.game["title"]).split()[0]
             keys._xdotool("mousemove", "--window", window, "100", "100")
             yield keys.steps(5)
             keys._xdotool("mousedown", "1")
@@ -61,34 +56,20 @@ def test_play_worms_with_real_keys_and_mouse(xvfb_display, tmp_path, monkeypatch
             if "right" in actions:
                 seen["walking"] += 1
 
-        keys = StepKeyScript(recorder.source, script, on_done=surface.close, observe=observe)
-        recorder.source = keys
-        seen["keys"] = keys
-        options.frames = 100_000  # a hang guard only: the script closes the window long before
-        focus_window(game.config.game["title"])
-        try:
-            return real_run_window(game, surface, options, keyboard, commands)
-        finally:
-            keys.release_all()
+        recorder.source = StepKeyScript(recorder.source, script, on_done=surface.close, observe=observe)
+        return recorder.source
 
-    monkeypatch.setattr(runner, "run_window", run_window_with_keys)
-    code = worms_main.main(["--size", "800x480", "--json", "--screenshot", str(shot),
-                            "--record-input", str(recording)])
-    out = capsys.readouterr().out
-    assert code == 0, out
-    keys = seen["keys"]
-    assert keys.stalled is None, keys.stalled
+    summary, keys = play_in_window(
+        monkeypatch, capsys, lambda: worms_main.main(["--size", "800x480", "--json", "--screenshot", str(shot),
+                                                      "--record-input", str(recording)]),
+        drive, frames=100_000)
     assert keys.done
-    summary = json.loads(out)
     assert keys.counts["right"] >= WALK_STEPS and keys.counts["fire"] >= FIRE_STEPS + CLICK_STEPS
     assert summary["player"][0] - seen["start"][0] > 0.5 * 7.5 * WALK_STEPS / 120, "Right did not move the player"
     assert seen["shots_by_key"] >= 2, "Space fired no shots"
     assert summary["shots"] > seen["shots_by_key"], "the left mouse button fired no shots"
 
-    replayed = ConfiguredGame(CONFIG)
-    replayed.input.source = ReplaySource.load(recording, game="worms", dt=replayed.dt, seed=replayed.world.seed)
-    replayed.run_steps(summary["steps"])
-    assert replayed.summary()["state_digest"] == summary["state_digest"], "the replay differs from the window run"
+    assert_replays(CONFIG, recording, "worms", summary)
 
     image = np.asarray(Image.open(shot).convert("RGB")).astype(int)
     assert image.shape == (480, 800, 3)
@@ -97,9 +78,3 @@ def test_play_worms_with_real_keys_and_mouse(xvfb_display, tmp_path, monkeypatch
     assert green.sum() > 20, "no worm segments in the window"
     assert yellow.sum() > 20, "no faces in the window"
 
-
-def focus_window_id(title: str) -> str:
-    """The X window id of the window called ``title``."""
-    import subprocess
-    found = subprocess.run(["xdotool", "search", "--name", title], capture_output=True, text=True, timeout=120)
-    return found.stdout.split()[0]
