@@ -31,6 +31,8 @@ from popecs.render.buffers import InstanceBuffer, vertex_array
 from popecs.render.shaders import load_program, uniform
 from popecs.render.skins import resolve_skin
 from popecs.render.stats import RenderStats
+from popecs.render.topology import TOPOLOGIES, expand_triangles, indirect_commands, join_with_restart, \
+    md2_strips_and_fans
 
 if TYPE_CHECKING:
     from popecs.md2.model import MD2Model
@@ -38,6 +40,9 @@ if TYPE_CHECKING:
 ROW_FLOATS = 8
 INSTANCE_ATTRS = [("3f", "i_pos"), ("1f", "i_yaw"), ("1f", "i_scale"), ("2f", "i_frames"), ("1f", "i_blend")]
 FRAME_TEXTURE_WIDTH = 4096
+#: how :meth:`MD2Renderer.upload` submits a model's triangles (see popecs.render.topology and docs/md2.md:
+#: indexed triangles measured fastest of the four in benchmarks/bench_md2_draw.py)
+DEFAULT_TOPOLOGY = "indexed"
 LIGHT = np.array([-0.4, 0.6, 0.7], dtype=np.float32) / np.linalg.norm([-0.4, 0.6, 0.7])
 
 
@@ -52,8 +57,45 @@ def _matrix(view: Camera | np.ndarray) -> bytes:
 
 
 @dataclass(eq=False)
+class MD2Draw:
+    """One draw call of a mesh: its VAO, primitive mode and index (or vertex) count.
+
+    ``indirect`` (multi-draw only) holds one DrawElementsIndirectCommand per
+    run; ``commands`` is its staging copy, whose instance counts follow N.
+    """
+
+    vao: moderngl.VertexArray
+    mode: int
+    count: int
+    indirect: moderngl.Buffer | None = None
+    commands: np.ndarray | None = None
+
+    def render(self, instances: int) -> None:
+        """Issue this draw for ``instances`` instances."""
+        if self.indirect is None or self.commands is None:
+            self.vao.render(self.mode, vertices=self.count, instances=instances)
+            return
+        if int(self.commands[0, 1]) != instances:
+            self.commands[:, 1] = instances
+            self.indirect.write(self.commands)
+        self.vao.render_indirect(self.indirect, self.mode, count=len(self.commands))
+
+    def release(self) -> None:
+        """Free the VAO and the indirect buffer."""
+        self.vao.release()
+        if self.indirect is not None:
+            self.indirect.release()
+
+
+@dataclass(eq=False)
 class MD2Mesh:
-    """One model's GPU resources, shared by every instance drawn with it."""
+    """One model's GPU resources, shared by every instance drawn with it.
+
+    ``topology`` says how its triangles are submitted (popecs.render.topology):
+    ``draws`` is one entry per draw call an instanced draw of the mesh issues
+    (one for triangles or indexed, one per primitive kind for strips and
+    fans), ``vertices_submitted`` the vertices (or indices) each instance sends.
+    """
 
     model: MD2Model
     num_vertices: int
@@ -63,14 +105,19 @@ class MD2Mesh:
     frames: moderngl.Texture
     skin: moderngl.Texture
     skin_is_checker: bool
-    vao: moderngl.VertexArray
+    draws: list[MD2Draw]
     stream: InstanceBuffer
+    topology: str = DEFAULT_TOPOLOGY
+    frame_vertices: int = 0     # vertices per frame in ``frames`` (3 per triangle for "triangles")
+    vertices_submitted: int = 0
     cpu_vbo: moderngl.Buffer | None = None
     cpu_vao: moderngl.VertexArray | None = None
 
     def release(self) -> None:
         """Free the textures and buffers."""
-        for obj in (self.vao, self.frames, self.skin, self.cpu_vao, self.cpu_vbo):
+        for draw in self.draws:
+            draw.release()
+        for obj in (self.frames, self.skin, self.cpu_vao, self.cpu_vbo):
             if obj is not None:
                 obj.release()
         self.stream.release()
@@ -79,27 +126,37 @@ class MD2Mesh:
 class MD2Renderer:
     """Uploads MD2 models and draws their instances into the bound framebuffer."""
 
-    def __init__(self, ctx: moderngl.Context, stats: RenderStats | None = None) -> None:
+    def __init__(self, ctx: moderngl.Context, stats: RenderStats | None = None,
+                 topology: str = DEFAULT_TOPOLOGY) -> None:
         self.ctx = ctx
         self.stats = stats if stats is not None else RenderStats()
+        self.topology = _check_topology(topology)
         self.program = load_program(ctx, "md2")
         self._cpu_program: moderngl.Program | None = None
 
     # -- upload ----------------------------------------------------------------
     def upload(self, model: MD2Model, skin: str | os.PathLike[str] | np.ndarray | None = None,
-               model_path: str | os.PathLike[str] | None = None, *, center: bool = True) -> MD2Mesh:
+               model_path: str | os.PathLike[str] | None = None, *, center: bool = True,
+               topology: str | None = None) -> MD2Mesh:
         """Send ``model`` (a popecs.md2.MD2Model) to the GPU once; returns its MD2Mesh.
 
         ``skin`` is an image array, a skin path, or None to look beside
         ``model_path``; a missing or unreadable skin gives a checker texture
-        and one warning naming the file.
+        and one warning naming the file. ``topology`` (default: the
+        renderer's) is one of popecs.render.topology.TOPOLOGIES.
         """
         ctx = self.ctx
+        topology = self.topology if topology is None else _check_topology(topology)
         mesh = model.unwelded()
         frames, n = int(mesh.positions.shape[0]), int(mesh.positions.shape[1])
-        texels = np.empty((frames, n, 2, 4), dtype=np.float32)
-        texels[:, :, 0, :3] = mesh.positions
-        texels[:, :, 1, :3] = mesh.normals
+        positions, normals, texcoords = mesh.positions, mesh.normals, mesh.texcoords
+        if topology == "triangles":  # every triangle its own 3 vertices: no sharing at all
+            corner = expand_triangles(mesh.indices)
+            positions, normals, texcoords = positions[:, corner], normals[:, corner], texcoords[corner]
+        per_frame = int(positions.shape[1])
+        texels = np.empty((frames, per_frame, 2, 4), dtype=np.float32)
+        texels[:, :, 0, :3] = positions
+        texels[:, :, 1, :3] = normals
         texels[..., 3] = 0.0
         flat = texels.reshape(-1, 4)
         width = min(FRAME_TEXTURE_WIDTH, max(1, len(flat)))
@@ -118,14 +175,43 @@ class MD2Renderer:
         first = np.asarray(model.positions[0], np.float32)
         lo, hi = first.min(axis=0), first.max(axis=0)
         offset = -(lo + hi) / 2 if center else np.zeros(3, np.float32)
-        uv = ctx.buffer(np.ascontiguousarray(mesh.texcoords, dtype=np.float32).tobytes())
-        ibo = ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32).tobytes())
+        uv = ctx.buffer(np.ascontiguousarray(texcoords, dtype=np.float32).tobytes())
         stream = InstanceBuffer(ctx, ROW_FLOATS, capacity=64)
-        vao = vertex_array(ctx, self.program, [(uv, [("2f", "in_uv")], False), (stream.buffer, INSTANCE_ATTRS, True)],
-                           index_buffer=ibo)
+        draws = self._draws(model, topology, uv, stream)
+        submitted = sum(d.count for d in draws) if topology != "strips-fans-multidraw" else \
+            sum(int(d.commands[:, 0].sum()) for d in draws if d.commands is not None)
         return MD2Mesh(model=model, num_vertices=n, num_frames=frames, index_count=int(mesh.indices.size),
                        offset=offset.astype(np.float32), frames=frame_tex, skin=skin_tex, skin_is_checker=is_checker,
-                       vao=vao, stream=stream)
+                       draws=draws, stream=stream, topology=topology, frame_vertices=per_frame,
+                       vertices_submitted=submitted)
+
+    def _draws(self, model: MD2Model, topology: str, uv: moderngl.Buffer, stream: InstanceBuffer) -> list[MD2Draw]:
+        """The draw calls of one instanced draw of ``model`` submitted as ``topology``."""
+        ctx = self.ctx
+        content = [(uv, [("2f", "in_uv")], False), (stream.buffer, INSTANCE_ATTRS, True)]
+        indices = model.unwelded().indices
+        if topology == "triangles":
+            return [MD2Draw(vertex_array(ctx, self.program, content), moderngl.TRIANGLES, int(indices.size))]
+        if topology == "indexed":
+            ibo = ctx.buffer(np.ascontiguousarray(indices, dtype=np.uint32).tobytes())
+            return [MD2Draw(vertex_array(ctx, self.program, content, index_buffer=ibo), moderngl.TRIANGLES,
+                            int(indices.size))]
+        runs = md2_strips_and_fans(model)
+        if topology == "strips-only":
+            runs = runs.strips_only()
+        draws = []
+        for kind, mode in (("strip", moderngl.TRIANGLE_STRIP), ("fan", moderngl.TRIANGLE_FAN)):
+            group = runs.runs(kind)
+            if not group:
+                continue
+            joined = join_with_restart(group)
+            vao = vertex_array(ctx, self.program, content, index_buffer=ctx.buffer(joined.tobytes()))
+            if topology != "strips-fans-multidraw":
+                draws.append(MD2Draw(vao, mode, len(joined)))
+            else:
+                commands = indirect_commands(group, 1)
+                draws.append(MD2Draw(vao, mode, len(joined), ctx.buffer(commands.tobytes()), commands))
+        return draws
 
     # -- the instanced path ----------------------------------------------------
     def _begin(self, program: moderngl.Program, mesh: MD2Mesh, view: Camera | np.ndarray) -> None:
@@ -171,10 +257,11 @@ class MD2Renderer:
         self._begin(prog, mesh, view)
         mesh.frames.use(location=1)
         uniform(prog, "u_frames").value = 1
-        uniform(prog, "u_nverts").value = mesh.num_vertices
+        uniform(prog, "u_nverts").value = mesh.frame_vertices
         uniform(prog, "u_width").value = mesh.frames.width
-        mesh.vao.render(moderngl.TRIANGLES, vertices=mesh.index_count, instances=n)
-        self.stats.record("md2", n)
+        for call in mesh.draws:
+            call.render(n)
+            self.stats.record("md2", n)
         return n
 
     # -- the CPU baseline ------------------------------------------------------
@@ -219,6 +306,12 @@ class MD2Renderer:
             mesh.cpu_vao.render(moderngl.TRIANGLES)
             self.stats.record("md2-cpu", 1)
         return n
+
+
+def _check_topology(topology: str) -> str:
+    if topology not in TOPOLOGIES:
+        raise ValueError(f"MD2Renderer: topology must be one of {', '.join(TOPOLOGIES)}; got {topology!r}")
+    return topology
 
 
 def heading_for_velocity(vx: np.ndarray, default: float = 0.0) -> np.ndarray:
