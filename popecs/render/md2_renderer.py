@@ -7,6 +7,12 @@ into buffers, the skin into a texture (a checker when the skin is missing).
 heading, scale, frame_a, frame_b, blend), packs them into one instance
 buffer, and issues a single instanced draw; the vertex shader interpolates.
 
+The triangles go as indexed triangles into the deduplicated corners
+(``DEFAULT_TOPOLOGY``): measured against independent triangles and the
+file's strips and fans (``topology=``, popecs.render.topology;
+benchmarks/bench_md2_draw.py, docs/md2.md) it is the fastest on llvmpipe,
+and the only way in one draw call that beats independent triangles.
+
 :meth:`MD2Renderer.draw_cpu` is the classic path kept as a benchmark
 baseline: interpolate each instance's pose with numpy, upload it, one draw
 call per instance.
