@@ -138,6 +138,12 @@ def expand_triangles(indices: np.ndarray) -> np.ndarray:
     return np.asarray(indices, dtype=np.int64).reshape(-1)
 
 
+def degenerate(tris: np.ndarray) -> np.ndarray:
+    """(T,) bool: triangles with a vertex twice (they cover no pixels)."""
+    tris = np.asarray(tris).reshape(-1, 3)
+    return (tris[:, 0] == tris[:, 1]) | (tris[:, 1] == tris[:, 2]) | (tris[:, 0] == tris[:, 2])
+
+
 def _canonical(tris: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Key of each triangle up to rotation (winding kept) and the rotation that starts it at its least vertex."""
     rot = np.argmin(tris, axis=1)
@@ -170,7 +176,9 @@ def md2_strips_and_fans(model: MD2Model) -> StripsAndFans:
 
     Every command triangle is matched with the file triangle that has the
     same vertices in the same winding, which gives its corners (and so its
-    texcoords). A command whose triangles do not all match, or whose shared
+    texcoords); a degenerate command triangle (a join inside a strip) is
+    kept, its lone vertices given any corner of their model vertex. A command whose
+    triangles do not all match, or whose shared
     vertices would need different texcoords, is split into one 3-corner
     strip per matched triangle (unmatched ones are dropped: the file's
     triangle list is what the other two ways draw); file triangles no
@@ -203,7 +211,7 @@ def md2_strips_and_fans(model: MD2Model) -> StripsAndFans:
     first = np.searchsorted(sorted_keys, ckey)
     at = np.clip(first + _occurrence(ckey), 0, len(order) - 1)  # the j-th copy of a triangle -> the j-th file copy
     at = np.where(sorted_keys[at] == ckey, at, np.clip(first, 0, len(order) - 1))
-    matched = (sorted_keys[at] == ckey) & (np.ptp(verts, axis=1) > 0) & (flat[pos] < n).all(axis=1)
+    matched = (sorted_keys[at] == ckey) & ~degenerate(verts) & (flat[pos] < n).all(axis=1)
     t = order[at]
     slot = (frot[t][:, None] + np.arange(3)[None, :] - crot[:, None]) % 3
     tri_corners = corners[t[:, None], slot]                 # (K, 3) corners of each command triangle
@@ -211,6 +219,14 @@ def md2_strips_and_fans(model: MD2Model) -> StripsAndFans:
     corner_at = np.full(len(flat), -1, np.int64)
     corner_at[pos[matched].ravel()] = tri_corners[matched].ravel()
     consistent = matched & (corner_at[pos] == tri_corners).all(axis=1)
+    # a degenerate triangle inside a run (a tool's join) draws nothing, whatever the texcoords of a
+    # vertex only it uses: give such a vertex any corner of its model vertex
+    any_corner = np.full(n, -1, np.int64)
+    vertex_ids = np.asarray(um.vertex_ids, dtype=np.int64)
+    any_corner[vertex_ids[::-1]] = np.arange(len(vertex_ids) - 1, -1, -1)
+    unset = (corner_at < 0) & (flat < n)
+    corner_at[unset] = any_corner[flat[unset]]
+    consistent |= degenerate(verts) & (corner_at[pos] >= 0).all(axis=1)
     whole = np.ones(len(commands), bool)
     np.logical_and.at(whole, cmd, consistent)
 
@@ -224,6 +240,6 @@ def md2_strips_and_fans(model: MD2Model) -> StripsAndFans:
     covered = np.zeros(len(file_tris), bool)
     covered[t[matched]] = True
     covered |= np.isin(fkey, ckey[matched])                 # duplicates of a drawn triangle
-    missing = ~covered & (np.ptp(file_tris, axis=1) > 0)
+    missing = ~covered & ~degenerate(file_tris)
     strips.extend(list(corners[missing]))
     return StripsAndFans(strips, fans)

@@ -15,8 +15,8 @@ import pytest
 
 from popecs.camera import Camera
 from popecs.render.md2_renderer import DEFAULT_TOPOLOGY, MD2Renderer, scale_for_radius
-from popecs.render.topology import (RESTART_INDEX, TOPOLOGIES, StripsAndFans, fan_as_strips, indirect_commands,
-                                    join_with_restart, md2_strips_and_fans, run_triangles)
+from popecs.render.topology import (RESTART_INDEX, TOPOLOGIES, StripsAndFans, degenerate, fan_as_strips,
+                                    indirect_commands, join_with_restart, md2_strips_and_fans, run_triangles)
 from tests.render.conftest import lit_mask, shared_model
 from tests.render.md2_fixtures import leaning_box, two_colour_skin
 
@@ -34,9 +34,9 @@ def canonical(tris: np.ndarray) -> list[tuple[int, ...]]:
 
 
 def drawn_by_indexed(model) -> list[tuple[int, ...]]:
-    """The non-degenerate corner triangles of the model's indexed mesh."""
+    """The corner triangles of the model's indexed mesh that have three different vertices."""
     idx = model.unwelded().indices.astype(np.int64)
-    return canonical(idx[np.ptp(idx, axis=1) > 0])
+    return canonical(idx[~degenerate(model.triangles)])
 
 
 @pytest.mark.parametrize("name", REAL)
@@ -69,6 +69,21 @@ def test_a_model_without_gl_commands_gets_them_built_and_broken_commands_fall_ba
     runs = md2_strips_and_fans(box)
     assert canonical(runs.triangles()) == expected
     assert sorted(len(s) for s in runs.strips) == [3] * (10 + 2), "10 loose triangles + the two 1-triangle strips"
+
+
+def test_strips_joined_by_degenerate_triangles_stay_whole():
+    from popecs.md2.model import GLCommand
+
+    box = leaning_box()
+    a, b, c = box.glcmds
+    assert [len(x.indices) for x in (a, b, c)] == [12, 3, 3] and a.kind == b.kind == "strip"
+    joined = np.concatenate([a.indices, a.indices[-1:], b.indices[:1], b.indices])  # a tool's join
+    box.glcmds = [GLCommand("strip", np.zeros((len(joined), 2), np.float32), joined), c]
+    runs = md2_strips_and_fans(box)
+    assert [len(r) for r in runs.strips] == [17, 3] and runs.fans == []
+    drawn = runs.triangles()
+    assert degenerate(drawn).sum() == 4
+    assert canonical(drawn[~degenerate(drawn)]) == drawn_by_indexed(box)
 
 
 @pytest.mark.parametrize("length", range(3, 12))
