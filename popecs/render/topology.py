@@ -140,8 +140,9 @@ def expand_triangles(indices: np.ndarray) -> np.ndarray:
 
 def degenerate(tris: np.ndarray) -> np.ndarray:
     """(T,) bool: triangles with a vertex twice (they cover no pixels)."""
-    tris = np.asarray(tris).reshape(-1, 3)
-    return (tris[:, 0] == tris[:, 1]) | (tris[:, 1] == tris[:, 2]) | (tris[:, 0] == tris[:, 2])
+    t = np.asarray(tris).reshape(-1, 3)
+    same: np.ndarray = (t[:, 0] == t[:, 1]) | (t[:, 1] == t[:, 2]) | (t[:, 0] == t[:, 2])
+    return same
 
 
 def _canonical(tris: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
