@@ -4,12 +4,16 @@ Most MD2 files name their frames ``stand01..stand40``, ``run1..run6``, and
 Quake's own tools number sub-animations in hundreds (``pain101..pain104``,
 ``pain201..``), so a frame name is a prefix plus a number. Runs of
 consecutive frames with the same prefix become one animation.
+:func:`split_frame_names` splits every name of a model at once, in numpy;
+:func:`split_frame_name` is the same rule for one name.
 """
 from __future__ import annotations
 
-from typing import cast
-
 import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
 
 #: name -> (first frame, last frame, frames per second), Quake II player models.
 STANDARD_ANIMATIONS: dict[str, tuple[int, int, int]] = {
@@ -65,7 +69,103 @@ def split_frame_name(name: str) -> tuple[str, int | None]:
     return prefix, (int(digits) if digits else None)
 
 
-def derive_animations(frame_names: list[str]) -> dict[str, tuple[int, int]]:
+#: code points below 256 that ``str.strip()`` removes (``str.isspace``)
+_SPACES = np.zeros(256, bool)
+_SPACES[[0x09, 0x0A, 0x0B, 0x0C, 0x0D, 0x1C, 0x1D, 0x1E, 0x1F, 0x20, 0x85, 0xA0]] = True
+#: code points split_frame_name drops from the end of a prefix
+_SEPARATORS = np.array([ord(c) for c in " _-."], np.uint32)
+#: the most trailing digits an int64 holds exactly
+_MAX_DIGITS = 18
+_POW10 = 10 ** np.arange(_MAX_DIGITS + 1, dtype=np.int64)
+
+
+def split_frame_names(names: Sequence[str]) -> tuple[list[str], np.ndarray]:
+    """:func:`split_frame_name` of every name at once: (prefixes, numbers int64 (N,), -1 where no digits).
+
+    Names of code points 1..255 (every name read from a file) are split in
+    whole-array numpy; any other name, and a number of more than 18 digits
+    (kept as 2**63 - 1), by :func:`split_frame_name` itself.
+    """
+    split = _split_codes(names)
+    prefixes: list[str] = split.codes.view(f"<U{split.codes.shape[1]}").ravel().tolist()
+    for i, prefix in split.exact.items():
+        prefixes[i] = prefix
+    return prefixes, split.numbers
+
+
+@dataclass(frozen=True)
+class _Split:
+    """Names split in bulk: prefixes as zero-padded code points (N, W) with their lengths, and numbers."""
+
+    codes: np.ndarray  # uint32 (N, W)
+    lengths: np.ndarray  # int64 (N,)
+    numbers: np.ndarray  # int64 (N,), -1: no digits
+    exact: dict[int, str]  # the prefixes split one by one (a U array would drop their trailing NULs)
+
+    def same_as_previous(self) -> np.ndarray:
+        """bool (N,): whether each prefix equals the one before it (False for the first)."""
+        same = np.zeros(len(self.lengths), bool)
+        same[1:] = (self.codes[1:] == self.codes[:-1]).all(axis=1) & (self.lengths[1:] == self.lengths[:-1])
+        return same
+
+    def prefix(self, i: int) -> str:
+        """Name ``i``'s prefix."""
+        return self.exact.get(i) or self.codes[i, :self.lengths[i]].tobytes().decode("utf-32-le")
+
+
+def _split_codes(names: Sequence[str]) -> _Split:
+    n = len(names)
+    if "\0" in "".join(names):  # numpy's str arrays drop trailing NULs: no bulk form for such names
+        slow = np.ones(n, bool)
+        arr = np.array([""] * n, dtype="<U1")
+    else:
+        arr = np.array(names, dtype="<U1" if n == 0 else str)
+        slow = np.zeros(n, bool)
+    width = max(arr.dtype.itemsize // 4, 1)
+    codes = arr.view(np.uint32).reshape(n, width)
+    cols = np.arange(width)
+    valid = codes != 0
+    slow |= (codes >= 256).any(axis=1)
+    text = ~_SPACES[np.minimum(codes, 255)] & valid
+    has_text = text.any(axis=1)
+    start = np.where(has_text, np.argmax(text, axis=1), 0)
+    end = np.where(has_text, width - np.argmax(text[:, ::-1], axis=1), 0)  # one past the last non-space
+    inside = (cols >= start[:, None]) & (cols < end[:, None])
+    digit = (codes >= 48) & (codes <= 57)
+    digits_at = np.maximum(_last(inside & ~digit) + 1, start)  # where the trailing run of digits begins
+    n_digits = end - digits_at
+    slow |= n_digits > _MAX_DIGITS
+    in_number = (cols >= digits_at[:, None]) & (cols < end[:, None])
+    power = np.clip(end[:, None] - 1 - cols, 0, _MAX_DIGITS)
+    values = np.where(in_number, (codes.astype(np.int64) - 48) * _POW10[power], 0).sum(axis=1)
+    numbers = np.where(n_digits > 0, values, -1).astype(np.int64)
+    kept = (cols >= start[:, None]) & (cols < digits_at[:, None]) & ~np.isin(codes, _SEPARATORS)
+    lengths = (np.maximum(_last(kept) + 1, start) - start).astype(np.int64)
+    take = np.minimum(start[:, None] + cols, width - 1)
+    prefixes = np.where(cols < lengths[:, None], np.take_along_axis(codes, take, axis=1), 0).astype(np.uint32)
+    exact: dict[int, str] = {}
+    for i in np.flatnonzero(slow).tolist():  # only names no file holds: not a per-frame loop of a load
+        prefix, number = split_frame_name(names[i])
+        row = np.frombuffer(prefix.encode("utf-32-le"), np.uint32)
+        if len(row) > prefixes.shape[1]:
+            prefixes = np.pad(prefixes, ((0, 0), (0, len(row) - prefixes.shape[1])))
+        prefixes[i] = 0
+        prefixes[i, :len(row)] = row
+        lengths[i] = len(row)
+        numbers[i] = -1 if number is None else min(number, 2**63 - 1)
+        exact[i] = prefix
+    return _Split(prefixes, lengths, numbers, exact)
+
+
+def _last(mask: np.ndarray) -> np.ndarray:
+    """Per row, the last column where ``mask`` is true, or -1."""
+    width = mask.shape[1]
+    found = mask.any(axis=1)
+    last: np.ndarray = np.where(found, width - 1 - np.argmax(mask[:, ::-1], axis=1), -1)
+    return last
+
+
+def derive_animations(frame_names: Sequence[str]) -> dict[str, tuple[int, int]]:
     """Animation name -> (first, last) inclusive frame indices, derived from frame names.
 
     Consecutive frames sharing a prefix form one animation named by that
@@ -73,41 +173,48 @@ def derive_animations(frame_names: list[str]) -> dict[str, tuple[int, int]]:
     numbers inside such a run restart in hundreds (``death101..death106,
     death201..``), each hundred is also listed as ``death1``, ``death2``...
     so both the whole run and its parts can be played. Frames with no
-    letters at all are named ``frames``.
+    letters at all are named ``frames``. The names are split in bulk
+    (:func:`split_frame_names`); the loop is over runs, not frames.
     """
+    if not len(frame_names):
+        return {}
+    split = _split_codes(frame_names)
+    firsts = np.flatnonzero(~split.same_as_previous())
+    lasts = np.append(firsts[1:] - 1, len(frame_names) - 1)
     animations: dict[str, tuple[int, int]] = {}
-    runs: list[tuple[str, int, int]] = []
-    for index, name in enumerate(frame_names):
-        prefix = split_frame_name(name)[0] or "frames"
-        if runs and runs[-1][0] == prefix:
-            runs[-1] = (prefix, runs[-1][1], index)
-        else:
-            runs.append((prefix, index, index))
     seen: dict[str, int] = {}
+    runs: list[tuple[str, int, int]] = []
+    for first, last in zip(firsts.tolist(), lasts.tolist(), strict=True):
+        prefix = split.prefix(first) or "frames"
+        if runs and runs[-1][0] == prefix:  # "123" (unnamed: "frames") then "frames01": one run
+            runs[-1] = (prefix, runs[-1][1], last)
+        else:
+            runs.append((prefix, first, last))
     for prefix, first, last in runs:
         seen[prefix] = seen.get(prefix, 0) + 1
         name = prefix if seen[prefix] == 1 else f"{prefix}_{seen[prefix]}"
         animations[name] = (first, last)
-        for sub, (a, b) in _hundreds(frame_names, first, last).items():
+        for sub, (a, b) in _hundreds(split.numbers[first:last + 1], first).items():
             animations.setdefault(f"{name}{sub}", (a, b))
     return animations
 
 
-def _hundreds(frame_names: list[str], first: int, last: int) -> dict[int, tuple[int, int]]:
-    """Sub-ranges of a run numbered ``N01, N02, ... M01, ...``; empty unless there are two or more."""
-    numbers = [split_frame_name(frame_names[i])[1] for i in range(first, last + 1)]
-    if any(n is None or n < 100 or n > 999 for n in numbers):
+def _hundreds(numbers: np.ndarray, first: int) -> dict[int, tuple[int, int]]:
+    """Sub-ranges of a run numbered ``N01, N02, ... M01, ...``; empty unless there are two or more.
+
+    ``numbers`` are the run's frame numbers (-1: none) and ``first`` the
+    run's first frame. Each hundred must be one block of consecutive frames
+    (a hundred that comes back is not this numbering scheme).
+    """
+    if len(numbers) == 0 or numbers.min() < 100 or numbers.max() > 999:
         return {}
-    groups: dict[int, tuple[int, int]] = {}
-    for offset, n in enumerate(cast("list[int]", numbers)):  # all whole numbers: checked above
-        group = n // 100
-        if group in groups:
-            if groups[group][1] != first + offset - 1:
-                return {}  # a hundred that comes back is not this numbering scheme
-            groups[group] = (groups[group][0], first + offset)
-        else:
-            groups[group] = (first + offset, first + offset)
-    return groups if len(groups) >= 2 else {}
+    groups = numbers // 100
+    starts = np.flatnonzero(np.append(True, groups[1:] != groups[:-1]))
+    if len(starts) < 2 or len(np.unique(groups[starts])) != len(starts):
+        return {}
+    stops = np.append(starts[1:] - 1, len(numbers) - 1)
+    return {g: (first + a, first + b) for g, a, b in zip(groups[starts].tolist(), starts.tolist(), stops.tolist(),
+                                                         strict=True)}
 
 
 def standard_name(name: str) -> str | None:

@@ -1,7 +1,9 @@
 """The in-memory MD2 model: decoded arrays, frame interpolation and render-ready arrays."""
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
+from typing import overload
 
 import numpy as np
 
@@ -36,6 +38,106 @@ class GLCommand:
         return out
 
 
+class GLCommandList(Sequence[GLCommand]):
+    """A model's GL commands packed in flat arrays; :class:`GLCommand` objects are made only when asked for.
+
+    What the reader gives as ``MD2Model.glcmds``: a read-only sequence of
+    :class:`GLCommand` (index it, iterate it, ``len`` it) whose objects are
+    built on first use, once, as views into the packed arrays. Code that
+    wants every command at once uses the arrays themselves:
+
+    - ``counts`` int32 (C,): each command's vertex count, signed as the file
+      stores it (> 0 a strip, < 0 a fan);
+    - ``texcoords`` float32 (V, 2) and ``indices`` int32 (V,): every
+      command's vertices, one command after another;
+    - ``starts`` int64 (C + 1,): where each command's vertices begin
+      (``starts[-1] == V``).
+    """
+
+    __slots__ = ("counts", "texcoords", "indices", "starts", "_commands")
+
+    def __init__(self, counts: np.ndarray, texcoords: np.ndarray, indices: np.ndarray) -> None:
+        self.counts = np.asarray(counts, dtype=np.int32).reshape(-1)
+        self.texcoords = np.asarray(texcoords, dtype=np.float32).reshape(-1, 2)
+        self.indices = np.asarray(indices, dtype=np.int32).reshape(-1)
+        self.starts = np.zeros(len(self.counts) + 1, np.int64)
+        np.cumsum(np.abs(self.counts.astype(np.int64)), out=self.starts[1:])
+        if self.starts[-1] != len(self.indices) or len(self.texcoords) != len(self.indices):
+            raise MD2Error(f"GL commands: counts add up to {int(self.starts[-1])} vertices, but there are "
+                           f"{len(self.indices)} indices and {len(self.texcoords)} texcoords")
+        self._commands: list[GLCommand] | None = None
+
+    @classmethod
+    def pack(cls, commands: Iterable[GLCommand]) -> GLCommandList:
+        """The packed form of ``commands`` (itself when it is a list no command object was taken from)."""
+        if isinstance(commands, GLCommandList) and commands._commands is None:
+            return commands
+        cmds = list(commands)
+        for k, cmd in enumerate(cmds):
+            if cmd.kind not in ("strip", "fan"):
+                raise MD2Error(f"glcmd {k}: kind is {cmd.kind!r}, expected 'strip' or 'fan'")
+        sizes = np.array([len(c.indices) for c in cmds], np.int32)
+        counts = np.where(np.array([c.kind == "strip" for c in cmds], bool), sizes, -sizes)
+        if not cmds:
+            return cls(counts, np.zeros((0, 2), np.float32), np.zeros(0, np.int32))
+        texcoords = np.concatenate([np.asarray(c.texcoords, np.float32).reshape(-1, 2) for c in cmds])
+        indices = np.concatenate([np.asarray(c.indices).reshape(-1) for c in cmds])
+        return cls(counts, texcoords, indices)
+
+    def kinds(self) -> list[str]:
+        """Each command's kind, "strip" or "fan"."""
+        return ["strip" if c > 0 else "fan" for c in self.counts.tolist()]
+
+    def triangles(self) -> np.ndarray:
+        """int32 (T, 3): every command's triangles in GL's winding, in order (see :meth:`GLCommand.triangles`)."""
+        sizes = self.starts[1:] - self.starts[:-1]
+        tris_per = np.maximum(sizes - 2, 0)
+        total = int(tris_per.sum())
+        first = np.repeat(self.starts[:-1], tris_per)
+        i = np.arange(total) - np.repeat(np.cumsum(tris_per) - tris_per, tris_per)  # triangle within its command
+        fan = np.repeat(self.counts < 0, tris_per)
+        odd = (i % 2 == 1) & ~fan
+        a = np.where(fan, first, first + np.where(odd, i + 1, i))
+        b = np.where(fan, first + i + 1, first + np.where(odd, i, i + 1))
+        c = first + i + 2
+        return np.stack([self.indices[a], self.indices[b], self.indices[c]], axis=1).astype(np.int32)
+
+    def _items(self) -> list[GLCommand]:
+        if self._commands is None:
+            starts = self.starts.tolist()
+            self._commands = [GLCommand(kind, self.texcoords[a:b], self.indices[a:b])
+                              for kind, a, b in zip(self.kinds(), starts[:-1], starts[1:], strict=True)]
+        return self._commands
+
+    def __len__(self) -> int:
+        return len(self.counts)
+
+    @overload
+    def __getitem__(self, index: int) -> GLCommand: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> list[GLCommand]: ...
+
+    def __getitem__(self, index: int | slice) -> GLCommand | list[GLCommand]:
+        return self._items()[index]
+
+    def __iter__(self) -> Iterator[GLCommand]:
+        return iter(self._items())
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, GLCommandList):
+            return bool(np.array_equal(self.counts, other.counts) and np.array_equal(self.indices, other.indices)
+                        and np.array_equal(self.texcoords, other.texcoords))
+        if isinstance(other, Sequence) and not isinstance(other, (str, bytes)):
+            return len(self) == len(other) and list(self) == list(other)
+        return NotImplemented
+
+    __hash__ = None  # type: ignore[assignment]  # mutable arrays: not hashable, like a list
+
+    def __repr__(self) -> str:
+        return f"GLCommandList({len(self)} commands, {len(self.indices)} vertices)"
+
+
 @dataclass(eq=False)
 class UnweldedMesh:
     """Render arrays with one vertex per distinct (vertex index, st index) pair.
@@ -64,8 +166,10 @@ class MD2Model:
     quantisation grid the positions were read from, so that saving a loaded
     model reproduces its bytes (the writer recomputes them when positions
     no longer fit). ``animations`` is derived from ``frame_names`` when not
-    given. The unwelded mesh is cached: call :meth:`clear_cache` after
-    changing arrays in place.
+    given. ``glcmds`` is any sequence of :class:`GLCommand`; a loaded
+    model's is a :class:`GLCommandList` (the same commands, packed). The
+    unwelded mesh is cached: call :meth:`clear_cache` after changing arrays
+    in place.
     """
 
     skin_width: int
@@ -77,7 +181,7 @@ class MD2Model:
     texcoords: np.ndarray  # float32 (num_st, 2)
     triangles: np.ndarray  # int (tris, 3) vertex indices
     triangle_texcoords: np.ndarray  # int (tris, 3) st indices
-    glcmds: list[GLCommand] = field(default_factory=list)
+    glcmds: Sequence[GLCommand] = field(default_factory=list)
     animations: dict[str, tuple[int, int]] | None = None
     frame_scale: np.ndarray | None = None  # float32 (frames, 3)
     frame_translate: np.ndarray | None = None  # float32 (frames, 3)

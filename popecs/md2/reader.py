@@ -14,7 +14,8 @@ import numpy as np
 
 from popecs.md2 import format as fmt
 from popecs.md2.errors import MD2Error
-from popecs.md2.model import GLCommand, MD2Model
+from popecs.md2._kernels import GLCMDS_BAD_INDEX, GLCMDS_NO_END, GLCMDS_OVERRUN, walk_glcmds
+from popecs.md2.model import GLCommandList, MD2Model
 
 Source = str | os.PathLike[str] | bytes | bytearray | memoryview | BinaryIO
 
@@ -61,7 +62,7 @@ def parse(data: bytes) -> MD2Model:
         names: list[str] = []
     else:
         scale, translate, verts = frames["scale"], frames["translate"], frames["verts"]
-        names = [_cstring(n) for n in frames["name"]]
+        names = _cstrings(frames["name"])
         _check_finite(scale, "scale")
         _check_finite(translate, "translate")
     normal_indices = np.ascontiguousarray(verts[..., 3])
@@ -136,8 +137,15 @@ def read_header(data: bytes) -> dict[str, int]:
     return h
 
 
-def _cstring(raw: bytes) -> str:
-    return raw.split(b"\0", 1)[0].decode("latin-1")
+def _cstrings(raw: np.ndarray) -> list[str]:
+    """Fixed-size C strings (an ``S<n>`` array) as latin-1 text, each cut at its first NUL, in bulk."""
+    if len(raw) == 0:
+        return []
+    size = raw.dtype.itemsize
+    chars = np.ascontiguousarray(raw).view(np.uint8).reshape(len(raw), size).copy()
+    chars[np.cumsum(chars == 0, axis=1) > 0] = 0  # everything from the first NUL on
+    cut: list[bytes] = chars.view(f"S{size}").ravel().tolist()  # numpy drops the trailing NULs
+    return b"\0".join(cut).decode("latin-1").split("\0")  # no NUL is left inside a name
 
 
 def _check_finite(values: np.ndarray, field: str) -> None:
@@ -149,9 +157,10 @@ def _check_finite(values: np.ndarray, field: str) -> None:
 
 def _read_skins(data: bytes, h: dict[str, int]) -> list[str]:
     """Skin names with empty slots dropped and backslashes normalised to '/'."""
-    raw: np.ndarray | list[bytes] = np.frombuffer(data, dtype=fmt.SKIN_DTYPE, count=h["num_skins"],
-                                                offset=h["ofs_skins"]) if h["num_skins"] else []
-    names = (_cstring(bytes(r)).strip().replace("\\", "/") for r in raw)
+    if not h["num_skins"]:
+        return []
+    raw = np.frombuffer(data, dtype=fmt.SKIN_DTYPE, count=h["num_skins"], offset=h["ofs_skins"])
+    names = (n.strip().replace("\\", "/") for n in _cstrings(raw))  # at most 32 skins
     return [n for n in names if n]
 
 
@@ -179,34 +188,22 @@ def _read_triangles(data: bytes, h: dict[str, int]) -> tuple[np.ndarray, np.ndar
     return xyz, st
 
 
-def _read_glcmds(data: bytes, h: dict[str, int]) -> list[GLCommand]:
-    """Decode the strip/fan stream; every run must end inside the section and name valid vertices."""
+def _read_glcmds(data: bytes, h: dict[str, int]) -> GLCommandList:
+    """Decode the strip/fan stream in one compiled walk; every run must end inside the section and name valid vertices."""
     n_words = h["num_glcmds"]
-    if not n_words:
-        return []
     ofs = h["ofs_glcmds"]
-    words = np.frombuffer(data, dtype="<i4", count=n_words, offset=ofs)
-    commands: list[GLCommand] = []
-    pos = 0
-    while True:
-        if pos >= n_words:
-            raise MD2Error(f"glcmds: no terminating 0 within num_glcmds ({n_words}) words "
-                           f"(section at offset {ofs})")
-        count = int(words[pos])
-        if count == 0:
-            return commands
-        n = abs(count)
-        stop = pos + 1 + 3 * n
-        if stop > n_words:
-            raise MD2Error(f"glcmds: command at word {pos} (offset {ofs + 4 * pos}) has {n} vertices, "
-                           f"running past the section's {n_words} words")
-        run = np.frombuffer(data, dtype=fmt.GLCMD_VERTEX_DTYPE, count=n, offset=ofs + 4 * (pos + 1))
-        indices = run["index"].astype(np.int32)
-        bad = (indices < 0) | (indices >= h["num_xyz"])
-        if bad.any():
-            k = int(np.argmax(bad))
-            raise MD2Error(f"glcmds: command at word {pos} (offset {ofs + 4 * pos}) vertex {k}: "
-                           f"index {indices[k]} out of range (num_xyz is {h['num_xyz']})")
-        texcoords = np.stack([run["s"], run["t"]], axis=1).astype(np.float32)
-        commands.append(GLCommand("strip" if count > 0 else "fan", texcoords, indices))
-        pos = stop
+    if not n_words:
+        return GLCommandList(np.zeros(0, np.int32), np.zeros((0, 2), np.float32), np.zeros(0, np.int32))
+    words = np.frombuffer(data, dtype="<i4", count=n_words, offset=ofs).astype(np.int32, copy=False)
+    counts, texcoords, indices, status = walk_glcmds(words, words.view(np.float32), h["num_xyz"])
+    code, pos, k, value = (int(x) for x in status)
+    if code == GLCMDS_NO_END:
+        raise MD2Error(f"glcmds: no terminating 0 within num_glcmds ({n_words}) words "
+                       f"(section at offset {ofs})")
+    if code == GLCMDS_OVERRUN:
+        raise MD2Error(f"glcmds: command at word {pos} (offset {ofs + 4 * pos}) has {value} vertices, "
+                       f"running past the section's {n_words} words")
+    if code == GLCMDS_BAD_INDEX:
+        raise MD2Error(f"glcmds: command at word {pos} (offset {ofs + 4 * pos}) vertex {k}: "
+                       f"index {value} out of range (num_xyz is {h['num_xyz']})")
+    return GLCommandList(counts, texcoords, indices)

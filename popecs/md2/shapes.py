@@ -3,7 +3,10 @@
 A torus of ``segments x sides`` vertices has exactly twice as many
 triangles, so 64 x 32 fills the engine limits (2048 vertices, 4096
 triangles). Its texture seams give distinct st indices to shared vertices,
-as real models have.
+as real models have. :func:`modelled_torus` is the same surface laid out
+the way a modeller's mesh is: quads split along random diagonals and the
+skin cut into islands, so its GL commands are short strips and fans like
+those of real Quake II files.
 """
 from __future__ import annotations
 
@@ -64,3 +67,40 @@ def torus(segments: int = 16, sides: int = 8, *, skin_width: int = 256, skin_hei
     st_px = np.stack([np.rint(gi.ravel() * (skin_width - 1) / segments),
                       np.rint(gj.ravel() * (skin_height - 1) / sides)], axis=1).astype(np.int32)
     return TorusMesh(segments, sides, tris, st_px, sts, skin_width, skin_height)
+
+
+def modelled_torus(segments: int = 16, sides: int = 8, *, seed: int = 15, island: int = 4,
+                   skin_width: int = 256, skin_height: int = 128) -> TorusMesh:
+    """A torus with the irregular topology of a modelled mesh (same vertices as :func:`torus`).
+
+    Each quad is split along a diagonal chosen at random (``seed``), and the
+    skin is cut into islands of ``island x island`` quads whose border
+    vertices get one st index per island, as a UV layout's seams give. Quake's
+    stripifier then finds strips and fans of a few triangles each (64 x 32:
+    about 1,100 commands of 3 to 4 triangles, like real models) instead of
+    one long strip around each ring.
+    """
+    if segments < 3 or sides < 3:
+        raise ValueError(f"torus needs at least 3 segments and 3 sides, got {segments} x {sides}")
+    if island < 1:
+        raise ValueError(f"island must be at least 1 quad, got {island}")
+    grid = torus(segments, sides, skin_width=skin_width, skin_height=skin_height)
+    quads = segments * sides
+    first, second = grid.triangles[:quads], grid.triangles[quads:]  # (a, c, b) and (a, d, c) per quad
+    st_first, st_second = grid.triangle_texcoords[:quads], grid.triangle_texcoords[quads:]
+    flip = np.random.default_rng(seed).random(quads) < 0.5
+
+    def split(one: np.ndarray, two: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        a, c, b, d = one[:, 0], one[:, 1], one[:, 2], two[:, 1]
+        flipped = flip[:, None]  # the other diagonal, b-d: (a, d, b) and (b, d, c), same winding
+        return (np.where(flipped, np.stack([a, d, b], 1), one), np.where(flipped, np.stack([b, d, c], 1), two))
+
+    tris = np.concatenate(split(first, second)).astype(np.int32)
+    grid_st = np.concatenate(split(st_first, st_second)).astype(np.int64)
+    i, j = np.divmod(np.arange(quads), sides)
+    islands = np.tile((i // island) * (sides // island + 1) + j // island, 2)
+    keys = grid_st * (islands.max() + 1) + islands[:, None]  # one st per (grid st, island)
+    unique, inverse = np.unique(keys.ravel(), return_inverse=True)
+    st_px = grid.texcoords_px[unique // (islands.max() + 1)]
+    return TorusMesh(segments, sides, tris, st_px.astype(np.int32), inverse.reshape(-1, 3).astype(np.int32),
+                     skin_width, skin_height)

@@ -34,6 +34,12 @@ INTERESTING = [0, 1, -1, 2, 3, 4, 67, 68, 69, 255, 256, 511, 512, 513, 2047, 204
 MD2_CODE = str(Path(popecs.md2.__file__).resolve().parent)
 
 
+@pytest.fixture(autouse=True, scope="module")
+def _warm_kernels() -> None:
+    """Load one model first: the GL command kernel's one-time compile (or cache load) is not a load's work."""
+    load(save(small_model()))
+
+
 @dataclass
 class Work:
     """What one load cost: lines of popecs.md2 executed and the peak bytes allocated above the start."""
