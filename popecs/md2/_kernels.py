@@ -74,3 +74,90 @@ def walk_glcmds(words: np.ndarray, floats: np.ndarray,
             v += 1
         pos += 1 + 3 * abs(count)
     return counts, texcoords, indices, status
+
+
+@kernel
+def decode_frames(section: np.ndarray, framesize: int, scale: np.ndarray, translate: np.ndarray,
+                  table: np.ndarray, positions: np.ndarray, normals: np.ndarray,
+                  normal_indices: np.ndarray) -> np.ndarray:
+    """Decode every frame's packed vertices in one pass; returns int64 (2,): the first bad (frame, vertex) or -1s.
+
+    ``section`` uint8 is the frames section (``framesize`` bytes a frame, its
+    vertices from byte 40: x, y, z, normal index). Fills ``positions``
+    float32 (F, V, 3) with ``byte * scale + translate`` (float32: multiply,
+    round, add, round, as numpy does it), ``normals`` float32 (F, V, 3) with
+    the ``table`` rows and ``normal_indices`` uint8 (F, V). Stops at the
+    first normal index outside the table and returns its (frame, vertex);
+    the outputs are then incomplete.
+    """
+    bad = np.full(2, -1, np.int64)
+    n_normals = table.shape[0]
+    for f in range(positions.shape[0]):
+        sx, sy, sz = scale[f, 0], scale[f, 1], scale[f, 2]
+        tx, ty, tz = translate[f, 0], translate[f, 1], translate[f, 2]
+        at = f * framesize + 40
+        for v in range(positions.shape[1]):
+            n = section[at + 3]
+            if n >= n_normals:
+                bad[0], bad[1] = f, v
+                return bad
+            positions[f, v, 0] = np.float32(section[at]) * sx + tx
+            positions[f, v, 1] = np.float32(section[at + 1]) * sy + ty
+            positions[f, v, 2] = np.float32(section[at + 2]) * sz + tz
+            normals[f, v, 0] = table[n, 0]
+            normals[f, v, 1] = table[n, 1]
+            normals[f, v, 2] = table[n, 2]
+            normal_indices[f, v] = n
+            at += 4
+    return bad
+
+
+@kernel
+def split_names(codes: np.ndarray, spaces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Split frame names into prefix and number: (prefixes uint32 (N, W), lengths, numbers, slow) in one pass.
+
+    ``codes`` uint32 (N, W) are the names' code points, zero-padded (no
+    name holds a NUL); ``spaces`` bool (256,) marks what ``str.strip()``
+    removes. Per name, as :func:`popecs.md2.animations.split_frame_name`:
+    strip spaces, take the trailing run of digits as the number (-1: none),
+    drop `` _-.`` from the end of the rest, which is the prefix (left-aligned
+    in ``prefixes``, ``lengths`` long). ``slow`` marks the names this cannot
+    split exactly (a code point >= 256, or more than 18 digits).
+    """
+    n, width = codes.shape
+    prefixes = np.zeros((n, width), np.uint32)
+    lengths = np.zeros(n, np.int64)
+    numbers = np.full(n, -1, np.int64)
+    slow = np.zeros(n, np.bool_)
+    for i in range(n):
+        end = 0
+        while end < width and codes[i, end] != 0:
+            if codes[i, end] >= 256:
+                slow[i] = True
+            end += 1
+        if slow[i]:
+            continue
+        start = 0
+        while start < end and spaces[codes[i, start]]:
+            start += 1
+        while end > start and spaces[codes[i, end - 1]]:
+            end -= 1
+        digits = end
+        while digits > start and 48 <= codes[i, digits - 1] <= 57:
+            digits -= 1
+        if end - digits > 18:
+            slow[i] = True
+            continue
+        if end > digits:
+            value = 0
+            for k in range(digits, end):
+                value = value * 10 + np.int64(codes[i, k] - 48)
+            numbers[i] = value
+        stop = digits
+        while stop > start and (codes[i, stop - 1] == 32 or codes[i, stop - 1] == 95
+                                or codes[i, stop - 1] == 45 or codes[i, stop - 1] == 46):
+            stop -= 1
+        for k in range(start, stop):
+            prefixes[i, k - start] = codes[i, k]
+        lengths[i] = stop - start
+    return prefixes, lengths, numbers, slow

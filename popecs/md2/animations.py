@@ -4,7 +4,7 @@ Most MD2 files name their frames ``stand01..stand40``, ``run1..run6``, and
 Quake's own tools number sub-animations in hundreds (``pain101..pain104``,
 ``pain201..``), so a frame name is a prefix plus a number. Runs of
 consecutive frames with the same prefix become one animation.
-:func:`split_frame_names` splits every name of a model at once, in numpy;
+:func:`split_frame_names` splits every name of a model at once (one compiled pass);
 :func:`split_frame_name` is the same rule for one name.
 """
 from __future__ import annotations
@@ -14,6 +14,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
+from popecs.md2._kernels import split_names
 
 #: name -> (first frame, last frame, frames per second), Quake II player models.
 STANDARD_ANIMATIONS: dict[str, tuple[int, int, int]] = {
@@ -72,25 +74,17 @@ def split_frame_name(name: str) -> tuple[str, int | None]:
 #: code points below 256 that ``str.strip()`` removes (``str.isspace``)
 _SPACES = np.zeros(256, bool)
 _SPACES[[0x09, 0x0A, 0x0B, 0x0C, 0x0D, 0x1C, 0x1D, 0x1E, 0x1F, 0x20, 0x85, 0xA0]] = True
-#: code points split_frame_name drops from the end of a prefix
-_SEPARATORS = np.array([ord(c) for c in " _-."], np.uint32)
-#: the most trailing digits an int64 holds exactly
-_MAX_DIGITS = 18
-_POW10 = 10 ** np.arange(_MAX_DIGITS + 1, dtype=np.int64)
 
 
 def split_frame_names(names: Sequence[str]) -> tuple[list[str], np.ndarray]:
     """:func:`split_frame_name` of every name at once: (prefixes, numbers int64 (N,), -1 where no digits).
 
-    Names of code points 1..255 (every name read from a file) are split in
-    whole-array numpy; any other name, and a number of more than 18 digits
-    (kept as 2**63 - 1), by :func:`split_frame_name` itself.
+    Names of code points 1..255 (every name read from a file) are split by
+    one compiled pass over all of them; any other name, and a number of more
+    than 18 digits (kept as 2**63 - 1), by :func:`split_frame_name` itself.
     """
     split = _split_codes(names)
-    prefixes: list[str] = split.codes.view(f"<U{split.codes.shape[1]}").ravel().tolist()
-    for i, prefix in split.exact.items():
-        prefixes[i] = prefix
-    return prefixes, split.numbers
+    return split.prefixes_at(np.arange(len(names))), split.numbers
 
 
 @dataclass(frozen=True)
@@ -108,43 +102,31 @@ class _Split:
         same[1:] = (self.codes[1:] == self.codes[:-1]).all(axis=1) & (self.lengths[1:] == self.lengths[:-1])
         return same
 
-    def prefix(self, i: int) -> str:
-        """Name ``i``'s prefix."""
-        return self.exact.get(i) or self.codes[i, :self.lengths[i]].tobytes().decode("utf-32-le")
+    def prefixes_at(self, rows: np.ndarray) -> list[str]:
+        """The prefixes of names ``rows`` (ascending row numbers)."""
+        picked = self.codes[rows]
+        prefixes: list[str] = picked.view(f"<U{picked.shape[1]}").ravel().tolist()
+        if self.exact:
+            exact_rows = np.fromiter(self.exact, np.int64, len(self.exact))
+            at = np.minimum(np.searchsorted(rows, exact_rows), max(len(rows) - 1, 0))
+            for row, k in zip(exact_rows.tolist(), at.tolist(), strict=True):  # the few names split one by one
+                if len(rows) and rows[k] == row:
+                    prefixes[k] = self.exact[row]
+        return prefixes
 
 
 def _split_codes(names: Sequence[str]) -> _Split:
     n = len(names)
     if "\0" in "".join(names):  # numpy's str arrays drop trailing NULs: no bulk form for such names
+        codes = np.zeros((n, 1), np.uint32)
         slow = np.ones(n, bool)
-        arr = np.array([""] * n, dtype="<U1")
     else:
         arr = np.array(names, dtype="<U1" if n == 0 else str)
+        codes = arr.view(np.uint32).reshape(n, max(arr.dtype.itemsize // 4, 1))
         slow = np.zeros(n, bool)
-    width = max(arr.dtype.itemsize // 4, 1)
-    codes = arr.view(np.uint32).reshape(n, width)
-    cols = np.arange(width)
-    valid = codes != 0
-    slow |= (codes >= 256).any(axis=1)
-    text = ~_SPACES[np.minimum(codes, 255)] & valid
-    has_text = text.any(axis=1)
-    start = np.where(has_text, np.argmax(text, axis=1), 0)
-    end = np.where(has_text, width - np.argmax(text[:, ::-1], axis=1), 0)  # one past the last non-space
-    inside = (cols >= start[:, None]) & (cols < end[:, None])
-    digit = (codes >= 48) & (codes <= 57)
-    digits_at = np.maximum(_last(inside & ~digit) + 1, start)  # where the trailing run of digits begins
-    n_digits = end - digits_at
-    slow |= n_digits > _MAX_DIGITS
-    in_number = (cols >= digits_at[:, None]) & (cols < end[:, None])
-    power = np.clip(end[:, None] - 1 - cols, 0, _MAX_DIGITS)
-    values = np.where(in_number, (codes.astype(np.int64) - 48) * _POW10[power], 0).sum(axis=1)
-    numbers = np.where(n_digits > 0, values, -1).astype(np.int64)
-    kept = (cols >= start[:, None]) & (cols < digits_at[:, None]) & ~np.isin(codes, _SEPARATORS)
-    lengths = (np.maximum(_last(kept) + 1, start) - start).astype(np.int64)
-    take = np.minimum(start[:, None] + cols, width - 1)
-    prefixes = np.where(cols < lengths[:, None], np.take_along_axis(codes, take, axis=1), 0).astype(np.uint32)
+    prefixes, lengths, numbers, slow_kernel = split_names(codes, _SPACES)
     exact: dict[int, str] = {}
-    for i in np.flatnonzero(slow).tolist():  # only names no file holds: not a per-frame loop of a load
+    for i in np.flatnonzero(slow | slow_kernel).tolist():  # only names no file holds: not a load's per-frame loop
         prefix, number = split_frame_name(names[i])
         row = np.frombuffer(prefix.encode("utf-32-le"), np.uint32)
         if len(row) > prefixes.shape[1]:
@@ -157,14 +139,6 @@ def _split_codes(names: Sequence[str]) -> _Split:
     return _Split(prefixes, lengths, numbers, exact)
 
 
-def _last(mask: np.ndarray) -> np.ndarray:
-    """Per row, the last column where ``mask`` is true, or -1."""
-    width = mask.shape[1]
-    found = mask.any(axis=1)
-    last: np.ndarray = np.where(found, width - 1 - np.argmax(mask[:, ::-1], axis=1), -1)
-    return last
-
-
 def derive_animations(frame_names: Sequence[str]) -> dict[str, tuple[int, int]]:
     """Animation name -> (first, last) inclusive frame indices, derived from frame names.
 
@@ -174,47 +148,58 @@ def derive_animations(frame_names: Sequence[str]) -> dict[str, tuple[int, int]]:
     death201..``), each hundred is also listed as ``death1``, ``death2``...
     so both the whole run and its parts can be played. Frames with no
     letters at all are named ``frames``. The names are split in bulk
-    (:func:`split_frame_names`); the loop is over runs, not frames.
+    (:func:`split_frame_names`) and the hundreds found in whole-array numpy;
+    the loop is over runs, not frames.
     """
     if not len(frame_names):
         return {}
     split = _split_codes(frame_names)
-    firsts = np.flatnonzero(~split.same_as_previous())
+    starts = np.flatnonzero(~split.same_as_previous())
+    keys = [prefix or "frames" for prefix in split.prefixes_at(starts)]
+    keep = [0] + [k for k in range(1, len(keys)) if keys[k] != keys[k - 1]]  # "123" then "frames01": one run
+    firsts = starts[keep]
     lasts = np.append(firsts[1:] - 1, len(frame_names) - 1)
     animations: dict[str, tuple[int, int]] = {}
     seen: dict[str, int] = {}
-    runs: list[tuple[str, int, int]] = []
-    for first, last in zip(firsts.tolist(), lasts.tolist(), strict=True):
-        prefix = split.prefix(first) or "frames"
-        if runs and runs[-1][0] == prefix:  # "123" (unnamed: "frames") then "frames01": one run
-            runs[-1] = (prefix, runs[-1][1], last)
-        else:
-            runs.append((prefix, first, last))
-    for prefix, first, last in runs:
+    runs = zip([keys[k] for k in keep], firsts.tolist(), lasts.tolist(), _hundreds(split.numbers, firsts, lasts),
+               strict=True)
+    for prefix, first, last, parts in runs:
         seen[prefix] = seen.get(prefix, 0) + 1
         name = prefix if seen[prefix] == 1 else f"{prefix}_{seen[prefix]}"
         animations[name] = (first, last)
-        for sub, (a, b) in _hundreds(split.numbers[first:last + 1], first).items():
+        for sub, (a, b) in parts.items():
             animations.setdefault(f"{name}{sub}", (a, b))
     return animations
 
 
-def _hundreds(numbers: np.ndarray, first: int) -> dict[int, tuple[int, int]]:
-    """Sub-ranges of a run numbered ``N01, N02, ... M01, ...``; empty unless there are two or more.
+def _hundreds(numbers: np.ndarray, firsts: np.ndarray, lasts: np.ndarray) -> list[dict[int, tuple[int, int]]]:
+    """Per run of frames ``firsts[r]..lasts[r]``, its sub-ranges numbered ``N01, N02, ... M01, ...``.
 
-    ``numbers`` are the run's frame numbers (-1: none) and ``first`` the
-    run's first frame. Each hundred must be one block of consecutive frames
-    (a hundred that comes back is not this numbering scheme).
+    A run has them when every frame's number (``numbers``, -1: none) is in
+    100..999 and its hundreds make two or more blocks of consecutive frames,
+    no hundred coming back (that is not this numbering scheme); the others
+    get ``{}``.
     """
-    if len(numbers) == 0 or numbers.min() < 100 or numbers.max() > 999:
-        return {}
+    n_runs = len(firsts)
+    out: list[dict[int, tuple[int, int]]] = [{} for _ in range(n_runs)]
+    run_of = np.repeat(np.arange(n_runs), lasts - firsts + 1)
+    numbered = np.logical_and.reduceat((numbers >= 100) & (numbers <= 999), firsts)
     groups = numbers // 100
-    starts = np.flatnonzero(np.append(True, groups[1:] != groups[:-1]))
-    if len(starts) < 2 or len(np.unique(groups[starts])) != len(starts):
-        return {}
-    stops = np.append(starts[1:] - 1, len(numbers) - 1)
-    return {g: (first + a, first + b) for g, a, b in zip(groups[starts].tolist(), starts.tolist(), stops.tolist(),
-                                                         strict=True)}
+    block = np.ones(len(numbers), bool)
+    block[1:] = (groups[1:] != groups[:-1]) | (run_of[1:] != run_of[:-1])
+    block_starts = np.flatnonzero(block)
+    block_stops = np.append(block_starts[1:] - 1, len(numbers) - 1)
+    block_run, block_group = run_of[block_starts], groups[block_starts]
+    order = np.lexsort((block_group, block_run))
+    again = (block_run[order][1:] == block_run[order][:-1]) & (block_group[order][1:] == block_group[order][:-1])
+    comes_back = np.zeros(n_runs, bool)
+    comes_back[block_run[order][1:][again]] = True
+    good = numbered & (np.bincount(block_run, minlength=n_runs) >= 2) & ~comes_back
+    chosen = good[block_run]  # only the blocks of runs that have sub-ranges
+    for r, g, a, b in zip(block_run[chosen].tolist(), block_group[chosen].tolist(),
+                          block_starts[chosen].tolist(), block_stops[chosen].tolist(), strict=True):
+        out[r][g] = (a, b)
+    return out
 
 
 def standard_name(name: str) -> str | None:

@@ -14,8 +14,9 @@ import numpy as np
 
 from popecs.md2 import format as fmt
 from popecs.md2.errors import MD2Error
-from popecs.md2._kernels import GLCMDS_BAD_INDEX, GLCMDS_NO_END, GLCMDS_OVERRUN, walk_glcmds
+from popecs.md2._kernels import GLCMDS_BAD_INDEX, GLCMDS_NO_END, GLCMDS_OVERRUN, decode_frames, walk_glcmds
 from popecs.md2.model import GLCommandList, MD2Model
+from popecs.md2.normals import NORMALS
 
 Source = str | os.PathLike[str] | bytes | bytearray | memoryview | BinaryIO
 
@@ -50,25 +51,27 @@ def _read_bytes(source: Source) -> bytes:
 
 def parse(data: bytes) -> MD2Model:
     """Decode the bytes of a whole MD2 file (trailing bytes after ``ofs_end`` are ignored)."""
+    if not isinstance(data, bytes):  # one kind of buffer for the kernels (read-only), so one compile
+        data = bytes(data)
     h = read_header(data)
     nf, nv = h["num_frames"], h["num_xyz"]
     skins = _read_skins(data, h)
     texcoords = _read_st(data, h)
     triangles, triangle_st = _read_triangles(data, h)
-    frames = np.frombuffer(data, dtype=fmt.frame_dtype(nv), count=nf, offset=h["ofs_frames"]) if nf else None
-    if frames is None:
-        scale = translate = np.zeros((0, 3), np.float32)
-        verts = np.zeros((0, nv, 4), np.uint8)
-        names: list[str] = []
-    else:
-        scale, translate, verts = frames["scale"], frames["translate"], frames["verts"]
-        names = _cstrings(frames["name"])
-        _check_finite(scale, "scale")
-        _check_finite(translate, "translate")
-    normal_indices = np.ascontiguousarray(verts[..., 3])
-    if normal_indices.size and int(normal_indices.max()) >= fmt.NUM_NORMALS:
-        f, v = np.argwhere(normal_indices >= fmt.NUM_NORMALS)[0]
-        raise MD2Error(f"frame {f} vertex {v}: normal index {normal_indices[f, v]} "
+    frames = np.frombuffer(data, dtype=fmt.frame_dtype(nv), count=nf, offset=h["ofs_frames"])
+    scale = np.array(frames["scale"], dtype=np.float32)  # copies: the model owns writable arrays
+    translate = np.array(frames["translate"], dtype=np.float32)
+    names = _cstrings(frames["name"])
+    _check_finite(scale, "scale")
+    _check_finite(translate, "translate")
+    positions = np.empty((nf, nv, 3), np.float32)
+    normals = np.empty((nf, nv, 3), np.float32)
+    normal_indices = np.empty((nf, nv), np.uint8)
+    section = np.frombuffer(data, dtype=np.uint8, count=nf * h["framesize"], offset=h["ofs_frames"])
+    bad = decode_frames(section, h["framesize"], scale, translate, NORMALS, positions, normals, normal_indices)
+    if bad[0] >= 0:
+        f, v = (int(x) for x in bad)
+        raise MD2Error(f"frame {f} vertex {v}: normal index {frames['verts'][f, v, 3]} "
                        f"(expected < {fmt.NUM_NORMALS})")
     with np.errstate(over="ignore", invalid="ignore"):
         # byte * scale + translate is monotonic in byte: bytes 0 and 255 bound every position
@@ -77,16 +80,11 @@ def parse(data: bytes) -> MD2Model:
         f = int(np.argwhere(~np.isfinite(top))[0][0])
         raise MD2Error(f"frame {f}: scale {scale[f].tolist()} and translate {translate[f].tolist()} "
                        f"overflow float32 positions, expected finite positions")
-    positions = np.empty((nf, nv, 3), np.float32)
-    for axis in range(3):  # one axis at a time keeps numpy's inner loop long (verts, not 3)
-        out = positions[:, :, axis]
-        np.multiply(verts[:, :, axis], scale[:, axis, None], out=out, dtype=np.float32)
-        out += translate[:, axis, None]
     return MD2Model(
         skin_width=h["skin_width"], skin_height=h["skin_height"], skins=skins, frame_names=names,
         positions=positions, normal_indices=normal_indices, texcoords=texcoords,
         triangles=triangles, triangle_texcoords=triangle_st, glcmds=_read_glcmds(data, h),
-        frame_scale=np.array(scale, np.float32), frame_translate=np.array(translate, np.float32),
+        frame_scale=scale, frame_translate=translate, normals=normals,
     )
 
 
