@@ -40,10 +40,10 @@ def walk_glcmds(words: np.ndarray, floats: np.ndarray,
         if pos >= n_words:
             status[0] = GLCMDS_NO_END
             break
-        count = np.int64(words[pos])
+        count = np.int64(words[pos])  # int64 first: abs(-2**31) overflows an int32
         if count == 0:
             break
-        n = abs(count)
+        n = int(abs(count))
         stop = pos + 1 + 3 * n
         if stop > n_words:
             status[0], status[1], status[3] = GLCMDS_OVERRUN, pos, n
@@ -64,15 +64,15 @@ def walk_glcmds(words: np.ndarray, floats: np.ndarray,
     pos = 0
     v = 0
     for c in range(n_cmds):  # pass 2: copy the checked commands
-        count = np.int64(words[pos])
-        counts[c] = count
-        for k in range(abs(count)):
+        counts[c] = words[pos]
+        size = int(abs(np.int64(words[pos])))
+        for k in range(size):
             w = pos + 1 + 3 * k
             texcoords[v, 0] = floats[w]
             texcoords[v, 1] = floats[w + 1]
             indices[v] = words[w + 2]
             v += 1
-        pos += 1 + 3 * abs(count)
+        pos += 1 + 3 * size
     return counts, texcoords, indices, status
 
 
@@ -151,7 +151,7 @@ def split_names(codes: np.ndarray, spaces: np.ndarray) -> tuple[np.ndarray, np.n
         if end > digits:
             value = 0
             for k in range(digits, end):
-                value = value * 10 + np.int64(codes[i, k] - 48)
+                value = value * 10 + int(np.int64(codes[i, k]) - 48)
             numbers[i] = value
         stop = digits
         while stop > start and (codes[i, stop - 1] == 32 or codes[i, stop - 1] == 95

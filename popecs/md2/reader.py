@@ -187,7 +187,7 @@ def _read_triangles(data: bytes, h: dict[str, int]) -> tuple[np.ndarray, np.ndar
 
 
 def _read_glcmds(data: bytes, h: dict[str, int]) -> GLCommandList:
-    """Decode the strip/fan stream in one compiled walk; every run must end inside the section and name valid vertices."""
+    """Decode the strip/fan stream in one compiled walk; each run must end in the section and name valid vertices."""
     n_words = h["num_glcmds"]
     ofs = h["ofs_glcmds"]
     if not n_words:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import BinaryIO
 
@@ -10,7 +11,7 @@ import numpy as np
 from popecs.md2 import format as fmt
 from popecs.md2.errors import MD2Error
 from popecs.md2.glcmds import build_glcmds
-from popecs.md2.model import GLCommand, MD2Model
+from popecs.md2.model import GLCommand, GLCommandList, MD2Model
 
 Target = str | os.PathLike[str] | BinaryIO | None
 
@@ -98,19 +99,22 @@ def _check_counts(model: MD2Model, nf: int, nv: int, nt: int) -> None:
         raise MD2Error(f"normal_indices has shape {np.shape(model.normal_indices)}, expected {(nf, nv)}")
 
 
-def _glcmd_words(commands: list[GLCommand], nv: int) -> np.ndarray:
-    parts = []
-    for k, cmd in enumerate(commands):
-        idx = np.asarray(cmd.indices, dtype=np.int32)
-        if idx.size and (idx.min() < 0 or idx.max() >= nv):
-            raise MD2Error(f"glcmd {k}: vertex index out of range 0..{nv - 1}")
-        run = np.zeros(len(idx), dtype=fmt.GLCMD_VERTEX_DTYPE)
-        run["s"], run["t"] = np.asarray(cmd.texcoords, np.float32).reshape(-1, 2).T
-        run["index"] = idx
-        count = len(idx) if cmd.kind == "strip" else -len(idx)
-        parts += [np.array([count], "<i4"), run.view("<i4")]
-    parts.append(np.zeros(1, "<i4"))
-    return np.concatenate(parts)
+def _glcmd_words(commands: Sequence[GLCommand], nv: int) -> np.ndarray:
+    """The GL command section's int32 words, laid out in bulk from the packed commands."""
+    packed = GLCommandList.pack(commands)
+    idx = packed.indices
+    bad = (idx < 0) | (idx >= nv)
+    if bad.any():
+        k = int(np.searchsorted(packed.starts, int(np.argmax(bad)), side="right")) - 1
+        raise MD2Error(f"glcmd {k}: vertex index out of range 0..{nv - 1}")
+    sizes = packed.starts[1:] - packed.starts[:-1]
+    words = np.zeros(len(packed) + 3 * len(idx) + 1, "<i4")  # the last word stays 0: the end
+    words[3 * packed.starts[:-1] + np.arange(len(packed))] = packed.counts
+    at = 3 * np.arange(len(idx)) + np.repeat(np.arange(len(packed)), sizes) + 1  # each vertex's first word
+    words[at] = packed.texcoords[:, 0].view(np.int32)
+    words[at + 1] = packed.texcoords[:, 1].view(np.int32)
+    words[at + 2] = idx
+    return words
 
 
 def to_bytes(model: MD2Model, *, rebuild_glcmds: bool = False) -> bytes:
