@@ -28,6 +28,7 @@ Two sets of rows:
 """
 from __future__ import annotations
 
+import gc
 import os
 import struct
 import sys
@@ -186,7 +187,23 @@ def real_files() -> list[Path]:
 
 
 def run(ctx: BenchContext) -> list[Row]:
-    """Rows per frame count ("bulk" vs "per-vertex") and for the real folder ("folder/popecs" vs "folder/vgio")."""
+    """Rows per frame count ("bulk" vs "per-vertex") and for the real folder ("folder/popecs" vs "folder/vgio").
+
+    The objects alive before the run (numba's, other benchmarks') are frozen
+    out of the garbage collector meanwhile: the per-vertex reader and vgio
+    make hundreds of thousands of small objects, and every collection they
+    trigger would otherwise also walk that unrelated heap (about 1.5x their
+    time in a process that has imported numba).
+    """
+    gc.collect()
+    gc.freeze()
+    try:
+        return _rows(ctx)
+    finally:
+        gc.unfreeze()
+
+
+def _rows(ctx: BenchContext) -> list[Row]:
     rows: list[Row] = []
     tiny = ctx.tiny
     for frames in ctx.sizes([64, 512], quick=[512], tiny=[4]):
@@ -200,6 +217,8 @@ def run(ctx: BenchContext) -> list[Row]:
         rows.append(timed_row(NAME, "per-vertex", frames, lambda: per_vertex_load(data), ctx,
                               runs=2 if tiny else (3 if ctx.quick else 5), **info))
     paths = real_files()
+    if tiny:  # the smoke test: the smallest file only
+        paths = sorted(paths, key=lambda p: p.stat().st_size)[:1]
     if paths:
         import_vgio_md2()  # fail at once, and visibly, when the peer is missing
         check_folder(paths)

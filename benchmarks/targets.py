@@ -122,6 +122,10 @@ TARGETS: tuple[Target, ...] = (
     game_frame("airhockey"),
     Target(14, f"games: every game's frame (each bench_games row) < {GAME_FRAME_MS:g} ms", "max_ms", "games", "*",
            None, GAME_FRAME_MS),
+    Target(15, "md2 load (512 frames, ~1,100 strips/fans): >= 20x vs per-vertex", "min_ratio", "md2_load", "bulk",
+           512, 20.0),
+    Target(15, "md2 load: every file of ../shared/md2/models >= 20x vs vgio 1.3", "min_ratio", "md2_load",
+           "folder/popecs", None, 20.0),
 )
 
 
