@@ -14,7 +14,7 @@ from popecs.md2.animations import DEFAULT_FPS, STANDARD_ANIMATIONS, animation_fp
 from popecs.md2.builder import build_model
 from popecs.md2.errors import MD2Error, SkinError
 from popecs.md2.glcmds import build_glcmds
-from popecs.md2.model import GLCommand, MD2Model, UnweldedMesh
+from popecs.md2.model import GLCommand, GLCommandList, MD2Model, UnweldedMesh
 from popecs.md2.normals import NORMALS
 from popecs.md2.reader import load, parse
 from popecs.md2.skins import find_skin, load_skin
@@ -22,6 +22,6 @@ from popecs.md2.writer import save, to_bytes
 
 __all__ = [
     "DEFAULT_FPS", "STANDARD_ANIMATIONS", "animation_fps", "derive_animations", "build_model",
-    "MD2Error", "SkinError", "build_glcmds", "GLCommand", "MD2Model", "UnweldedMesh", "NORMALS",
+    "MD2Error", "SkinError", "build_glcmds", "GLCommand", "GLCommandList", "MD2Model", "UnweldedMesh", "NORMALS",
     "load", "parse", "find_skin", "load_skin", "save", "to_bytes",
 ]

@@ -1,10 +1,14 @@
-"""The MD2 reader's compiled kernel: one walk over the GL command stream.
+"""The MD2 reader's compiled kernels: the GL command walk, the frame decode and the frame-name split.
 
-The stream is sequential by nature (each command's count says where the
-next one starts), so whole-array numpy cannot walk it; this loop does, in
-two passes over the words: check and count, then copy every vertex into
-flat arrays. :mod:`popecs.md2.reader` turns a failure code into the
-:class:`~popecs.md2.errors.MD2Error` naming the word, offset and value.
+The GL command stream is sequential by nature (each command's count says
+where the next one starts), so whole-array numpy cannot walk it;
+:func:`walk_glcmds` does, in two passes over the words: check and count,
+then copy every vertex into flat arrays. :func:`decode_frames` turns every
+frame's packed vertices into positions, normals and normal indices in one
+pass (numpy needs a strided pass per axis and another for the table);
+:func:`split_names` splits all frame names in one pass. The reader turns a
+failure code into the :class:`~popecs.md2.errors.MD2Error` naming the word,
+offset and value.
 """
 from __future__ import annotations
 
@@ -120,8 +124,8 @@ def split_names(codes: np.ndarray, spaces: np.ndarray) -> tuple[np.ndarray, np.n
     name holds a NUL); ``spaces`` bool (256,) marks what ``str.strip()``
     removes. Per name, as :func:`popecs.md2.animations.split_frame_name`:
     strip spaces, take the trailing run of digits as the number (-1: none),
-    drop `` _-.`` from the end of the rest, which is the prefix (left-aligned
-    in ``prefixes``, ``lengths`` long). ``slow`` marks the names this cannot
+    drop spaces, ``_``, ``-`` and ``.`` from the end of the rest, which is
+    the prefix (left-aligned in ``prefixes``, ``lengths`` long). ``slow`` marks the names this cannot
     split exactly (a code point >= 256, or more than 18 digits).
     """
     n, width = codes.shape
