@@ -158,7 +158,7 @@ def derive_animations(frame_names: Sequence[str]) -> dict[str, tuple[int, int]]:
     keys = [prefix or "frames" for prefix in split.prefixes_at(starts)]
     keep = [0] + [k for k in range(1, len(keys)) if keys[k] != keys[k - 1]]  # "123" then "frames01": one run
     firsts = starts[keep]
-    lasts = np.append(firsts[1:] - 1, len(frame_names) - 1)
+    lasts = np.concatenate((firsts[1:] - 1, [len(frame_names) - 1]))
     animations: dict[str, tuple[int, int]] = {}
     seen: dict[str, int] = {}
     runs = zip([keys[k] for k in keep], firsts.tolist(), lasts.tolist(), _hundreds(split.numbers, firsts, lasts),
@@ -182,13 +182,15 @@ def _hundreds(numbers: np.ndarray, firsts: np.ndarray, lasts: np.ndarray) -> lis
     """
     n_runs = len(firsts)
     out: list[dict[int, tuple[int, int]]] = [{} for _ in range(n_runs)]
-    run_of = np.repeat(np.arange(n_runs), lasts - firsts + 1)
     numbered = np.logical_and.reduceat((numbers >= 100) & (numbers <= 999), firsts)
+    if not numbered.any():  # most files: no run is numbered in hundreds
+        return out
+    run_of = np.repeat(np.arange(n_runs), lasts - firsts + 1)
     groups = numbers // 100
     block = np.ones(len(numbers), bool)
     block[1:] = (groups[1:] != groups[:-1]) | (run_of[1:] != run_of[:-1])
     block_starts = np.flatnonzero(block)
-    block_stops = np.append(block_starts[1:] - 1, len(numbers) - 1)
+    block_stops = np.concatenate((block_starts[1:] - 1, [len(numbers) - 1]))
     block_run, block_group = run_of[block_starts], groups[block_starts]
     order = np.lexsort((block_group, block_run))
     again = (block_run[order][1:] == block_run[order][:-1]) & (block_group[order][1:] == block_group[order][:-1])

@@ -141,7 +141,7 @@ def _cstrings(raw: np.ndarray) -> list[str]:
         return []
     size = raw.dtype.itemsize
     chars = np.ascontiguousarray(raw).view(np.uint8).reshape(len(raw), size).copy()
-    chars[np.cumsum(chars == 0, axis=1) > 0] = 0  # everything from the first NUL on
+    chars[np.logical_or.accumulate(chars == 0, axis=1)] = 0  # everything from the first NUL on
     cut: list[bytes] = chars.view(f"S{size}").ravel().tolist()  # numpy drops the trailing NULs
     return b"\0".join(cut).decode("latin-1").split("\0")  # no NUL is left inside a name
 
