@@ -9,6 +9,7 @@ same errors, same messages.
 """
 from __future__ import annotations
 
+import pickle
 import random
 
 import numpy as np
@@ -127,6 +128,7 @@ def test_the_packed_list_is_the_commands():
     assert sorted(map(sorted, cmds.triangles().tolist())) == sorted(map(sorted, model.triangles.tolist()))
     packed = GLCommandList.pack([GLCommand(c.kind, c.texcoords.copy(), c.indices.copy()) for c in cmds])
     assert packed == cmds and packed is not cmds
+    assert pickle.loads(pickle.dumps(cmds)) == cmds  # models travel to worker processes
     fresh = load(save(small_model(8, 4))).glcmds
     assert GLCommandList.pack(fresh) is fresh  # nothing taken from it yet: already packed
     assert load(save(small_model(8, 4))).glcmds != GLCommandList.pack(list(cmds)[:-1])
