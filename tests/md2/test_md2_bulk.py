@@ -23,7 +23,9 @@ from popecs.md2.animations import split_frame_name, split_frame_names
 from popecs.md2.model import GLCommandList
 from popecs.md2.reader import _read_glcmds, read_header
 
-REAL = ["irrlicht_sydney.md2", "irrlicht_faerie.md2", "q2_ghost_ernie.md2", "q2_cero_tris.md2", "q2_abm_w_bfg.md2"]
+#: every real file of ../shared/md2/models (the known five, skipped, where the folder is absent)
+REAL = sorted(p.name for p in REAL_MODELS.glob("*.md2")) if REAL_MODELS.is_dir() else [
+    "irrlicht_sydney.md2", "irrlicht_faerie.md2", "q2_ghost_ernie.md2", "q2_cero_tris.md2", "q2_abm_w_bfg.md2"]
 
 INTERESTING = [0, 1, -1, 2, 3, -3, 4, 7, 255, 2047, 2048, 4096, 2**15, 2**31 - 1, -2**31, 844121161]
 
