@@ -4,12 +4,18 @@ Most MD2 files name their frames ``stand01..stand40``, ``run1..run6``, and
 Quake's own tools number sub-animations in hundreds (``pain101..pain104``,
 ``pain201..``), so a frame name is a prefix plus a number. Runs of
 consecutive frames with the same prefix become one animation.
+:func:`split_frame_names` splits every name of a model at once (one compiled pass);
+:func:`split_frame_name` is the same rule for one name.
 """
 from __future__ import annotations
 
-from typing import cast
-
 import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from popecs.md2._kernels import split_names
 
 #: name -> (first frame, last frame, frames per second), Quake II player models.
 STANDARD_ANIMATIONS: dict[str, tuple[int, int, int]] = {
@@ -65,7 +71,75 @@ def split_frame_name(name: str) -> tuple[str, int | None]:
     return prefix, (int(digits) if digits else None)
 
 
-def derive_animations(frame_names: list[str]) -> dict[str, tuple[int, int]]:
+#: code points below 256 that ``str.strip()`` removes (``str.isspace``)
+_SPACES = np.zeros(256, bool)
+_SPACES[[0x09, 0x0A, 0x0B, 0x0C, 0x0D, 0x1C, 0x1D, 0x1E, 0x1F, 0x20, 0x85, 0xA0]] = True
+
+
+def split_frame_names(names: Sequence[str]) -> tuple[list[str], np.ndarray]:
+    """:func:`split_frame_name` of every name at once: (prefixes, numbers int64 (N,), -1 where no digits).
+
+    Names of code points 1..255 (every name read from a file) are split by
+    one compiled pass over all of them; any other name, and a number of more
+    than 18 digits (kept as 2**63 - 1), by :func:`split_frame_name` itself.
+    """
+    split = _split_codes(names)
+    return split.prefixes_at(np.arange(len(names))), split.numbers
+
+
+@dataclass(frozen=True)
+class _Split:
+    """Names split in bulk: prefixes as zero-padded code points (N, W) with their lengths, and numbers."""
+
+    codes: np.ndarray  # uint32 (N, W)
+    lengths: np.ndarray  # int64 (N,)
+    numbers: np.ndarray  # int64 (N,), -1: no digits
+    exact: dict[int, str]  # the prefixes split one by one (a U array would drop their trailing NULs)
+
+    def same_as_previous(self) -> np.ndarray:
+        """bool (N,): whether each prefix equals the one before it (False for the first)."""
+        same = np.zeros(len(self.lengths), bool)
+        same[1:] = (self.codes[1:] == self.codes[:-1]).all(axis=1) & (self.lengths[1:] == self.lengths[:-1])
+        return same
+
+    def prefixes_at(self, rows: np.ndarray) -> list[str]:
+        """The prefixes of names ``rows`` (ascending row numbers)."""
+        picked = self.codes[rows]
+        prefixes: list[str] = picked.view(f"<U{picked.shape[1]}").ravel().tolist()
+        if self.exact:
+            exact_rows = np.fromiter(self.exact, np.int64, len(self.exact))
+            at = np.minimum(np.searchsorted(rows, exact_rows), max(len(rows) - 1, 0))
+            for row, k in zip(exact_rows.tolist(), at.tolist(), strict=True):  # the few names split one by one
+                if len(rows) and rows[k] == row:
+                    prefixes[k] = self.exact[row]
+        return prefixes
+
+
+def _split_codes(names: Sequence[str]) -> _Split:
+    n = len(names)
+    if "\0" in "".join(names):  # numpy's str arrays drop trailing NULs: no bulk form for such names
+        codes = np.zeros((n, 1), np.uint32)
+        slow = np.ones(n, bool)
+    else:
+        arr = np.array(names, dtype="<U1" if n == 0 else str)
+        codes = arr.view(np.uint32).reshape(n, max(arr.dtype.itemsize // 4, 1))
+        slow = np.zeros(n, bool)
+    prefixes, lengths, numbers, slow_kernel = split_names(codes, _SPACES)
+    exact: dict[int, str] = {}
+    for i in np.flatnonzero(slow | slow_kernel).tolist():  # only names no file holds: not a load's per-frame loop
+        prefix, number = split_frame_name(names[i])
+        row = np.frombuffer(prefix.encode("utf-32-le"), np.uint32)
+        if len(row) > prefixes.shape[1]:
+            prefixes = np.pad(prefixes, ((0, 0), (0, len(row) - prefixes.shape[1])))
+        prefixes[i] = 0
+        prefixes[i, :len(row)] = row
+        lengths[i] = len(row)
+        numbers[i] = -1 if number is None else min(number, 2**63 - 1)
+        exact[i] = prefix
+    return _Split(prefixes, lengths, numbers, exact)
+
+
+def derive_animations(frame_names: Sequence[str]) -> dict[str, tuple[int, int]]:
     """Animation name -> (first, last) inclusive frame indices, derived from frame names.
 
     Consecutive frames sharing a prefix form one animation named by that
@@ -73,41 +147,61 @@ def derive_animations(frame_names: list[str]) -> dict[str, tuple[int, int]]:
     numbers inside such a run restart in hundreds (``death101..death106,
     death201..``), each hundred is also listed as ``death1``, ``death2``...
     so both the whole run and its parts can be played. Frames with no
-    letters at all are named ``frames``.
+    letters at all are named ``frames``. The names are split in bulk
+    (:func:`split_frame_names`) and the hundreds found in whole-array numpy;
+    the loop is over runs, not frames.
     """
+    if not len(frame_names):
+        return {}
+    split = _split_codes(frame_names)
+    starts = np.flatnonzero(~split.same_as_previous())
+    keys = [prefix or "frames" for prefix in split.prefixes_at(starts)]
+    keep = [0] + [k for k in range(1, len(keys)) if keys[k] != keys[k - 1]]  # "123" then "frames01": one run
+    firsts = starts[keep]
+    lasts = np.concatenate((firsts[1:] - 1, [len(frame_names) - 1]))
     animations: dict[str, tuple[int, int]] = {}
-    runs: list[tuple[str, int, int]] = []
-    for index, name in enumerate(frame_names):
-        prefix = split_frame_name(name)[0] or "frames"
-        if runs and runs[-1][0] == prefix:
-            runs[-1] = (prefix, runs[-1][1], index)
-        else:
-            runs.append((prefix, index, index))
     seen: dict[str, int] = {}
-    for prefix, first, last in runs:
+    runs = zip([keys[k] for k in keep], firsts.tolist(), lasts.tolist(), _hundreds(split.numbers, firsts, lasts),
+               strict=True)
+    for prefix, first, last, parts in runs:
         seen[prefix] = seen.get(prefix, 0) + 1
         name = prefix if seen[prefix] == 1 else f"{prefix}_{seen[prefix]}"
         animations[name] = (first, last)
-        for sub, (a, b) in _hundreds(frame_names, first, last).items():
+        for sub, (a, b) in parts.items():
             animations.setdefault(f"{name}{sub}", (a, b))
     return animations
 
 
-def _hundreds(frame_names: list[str], first: int, last: int) -> dict[int, tuple[int, int]]:
-    """Sub-ranges of a run numbered ``N01, N02, ... M01, ...``; empty unless there are two or more."""
-    numbers = [split_frame_name(frame_names[i])[1] for i in range(first, last + 1)]
-    if any(n is None or n < 100 or n > 999 for n in numbers):
-        return {}
-    groups: dict[int, tuple[int, int]] = {}
-    for offset, n in enumerate(cast("list[int]", numbers)):  # all whole numbers: checked above
-        group = n // 100
-        if group in groups:
-            if groups[group][1] != first + offset - 1:
-                return {}  # a hundred that comes back is not this numbering scheme
-            groups[group] = (groups[group][0], first + offset)
-        else:
-            groups[group] = (first + offset, first + offset)
-    return groups if len(groups) >= 2 else {}
+def _hundreds(numbers: np.ndarray, firsts: np.ndarray, lasts: np.ndarray) -> list[dict[int, tuple[int, int]]]:
+    """Per run of frames ``firsts[r]..lasts[r]``, its sub-ranges numbered ``N01, N02, ... M01, ...``.
+
+    A run has them when every frame's number (``numbers``, -1: none) is in
+    100..999 and its hundreds make two or more blocks of consecutive frames,
+    no hundred coming back (that is not this numbering scheme); the others
+    get ``{}``.
+    """
+    n_runs = len(firsts)
+    out: list[dict[int, tuple[int, int]]] = [{} for _ in range(n_runs)]
+    numbered = np.logical_and.reduceat((numbers >= 100) & (numbers <= 999), firsts)
+    if not numbered.any():  # most files: no run is numbered in hundreds
+        return out
+    run_of = np.repeat(np.arange(n_runs), lasts - firsts + 1)
+    groups = numbers // 100
+    block = np.ones(len(numbers), bool)
+    block[1:] = (groups[1:] != groups[:-1]) | (run_of[1:] != run_of[:-1])
+    block_starts = np.flatnonzero(block)
+    block_stops = np.concatenate((block_starts[1:] - 1, [len(numbers) - 1]))
+    block_run, block_group = run_of[block_starts], groups[block_starts]
+    order = np.lexsort((block_group, block_run))
+    again = (block_run[order][1:] == block_run[order][:-1]) & (block_group[order][1:] == block_group[order][:-1])
+    comes_back = np.zeros(n_runs, bool)
+    comes_back[block_run[order][1:][again]] = True
+    good = numbered & (np.bincount(block_run, minlength=n_runs) >= 2) & ~comes_back
+    chosen = good[block_run]  # only the blocks of runs that have sub-ranges
+    for r, g, a, b in zip(block_run[chosen].tolist(), block_group[chosen].tolist(),
+                          block_starts[chosen].tolist(), block_stops[chosen].tolist(), strict=True):
+        out[r][g] = (a, b)
+    return out
 
 
 def standard_name(name: str) -> str | None:

@@ -14,7 +14,9 @@ import numpy as np
 
 from popecs.md2 import format as fmt
 from popecs.md2.errors import MD2Error
-from popecs.md2.model import GLCommand, MD2Model
+from popecs.md2._kernels import GLCMDS_BAD_INDEX, GLCMDS_NO_END, GLCMDS_OVERRUN, decode_frames, walk_glcmds
+from popecs.md2.model import GLCommandList, MD2Model
+from popecs.md2.normals import NORMALS
 
 Source = str | os.PathLike[str] | bytes | bytearray | memoryview | BinaryIO
 
@@ -49,25 +51,27 @@ def _read_bytes(source: Source) -> bytes:
 
 def parse(data: bytes) -> MD2Model:
     """Decode the bytes of a whole MD2 file (trailing bytes after ``ofs_end`` are ignored)."""
+    if not isinstance(data, bytes):  # one kind of buffer for the kernels (read-only), so one compile
+        data = bytes(data)
     h = read_header(data)
     nf, nv = h["num_frames"], h["num_xyz"]
     skins = _read_skins(data, h)
     texcoords = _read_st(data, h)
     triangles, triangle_st = _read_triangles(data, h)
-    frames = np.frombuffer(data, dtype=fmt.frame_dtype(nv), count=nf, offset=h["ofs_frames"]) if nf else None
-    if frames is None:
-        scale = translate = np.zeros((0, 3), np.float32)
-        verts = np.zeros((0, nv, 4), np.uint8)
-        names: list[str] = []
-    else:
-        scale, translate, verts = frames["scale"], frames["translate"], frames["verts"]
-        names = [_cstring(n) for n in frames["name"]]
-        _check_finite(scale, "scale")
-        _check_finite(translate, "translate")
-    normal_indices = np.ascontiguousarray(verts[..., 3])
-    if normal_indices.size and int(normal_indices.max()) >= fmt.NUM_NORMALS:
-        f, v = np.argwhere(normal_indices >= fmt.NUM_NORMALS)[0]
-        raise MD2Error(f"frame {f} vertex {v}: normal index {normal_indices[f, v]} "
+    frames = np.frombuffer(data, dtype=fmt.frame_dtype(nv), count=nf, offset=h["ofs_frames"])
+    scale = np.array(frames["scale"], dtype=np.float32)  # copies: the model owns writable arrays
+    translate = np.array(frames["translate"], dtype=np.float32)
+    names = _cstrings(frames["name"])
+    _check_finite(scale, "scale")
+    _check_finite(translate, "translate")
+    positions = np.empty((nf, nv, 3), np.float32)
+    normals = np.empty((nf, nv, 3), np.float32)
+    normal_indices = np.empty((nf, nv), np.uint8)
+    section = np.frombuffer(data, dtype=np.uint8, count=nf * h["framesize"], offset=h["ofs_frames"])
+    bad = decode_frames(section, h["framesize"], scale, translate, NORMALS, positions, normals, normal_indices)
+    if bad[0] >= 0:
+        f, v = (int(x) for x in bad)
+        raise MD2Error(f"frame {f} vertex {v}: normal index {frames['verts'][f, v, 3]} "
                        f"(expected < {fmt.NUM_NORMALS})")
     with np.errstate(over="ignore", invalid="ignore"):
         # byte * scale + translate is monotonic in byte: bytes 0 and 255 bound every position
@@ -76,16 +80,11 @@ def parse(data: bytes) -> MD2Model:
         f = int(np.argwhere(~np.isfinite(top))[0][0])
         raise MD2Error(f"frame {f}: scale {scale[f].tolist()} and translate {translate[f].tolist()} "
                        f"overflow float32 positions, expected finite positions")
-    positions = np.empty((nf, nv, 3), np.float32)
-    for axis in range(3):  # one axis at a time keeps numpy's inner loop long (verts, not 3)
-        out = positions[:, :, axis]
-        np.multiply(verts[:, :, axis], scale[:, axis, None], out=out, dtype=np.float32)
-        out += translate[:, axis, None]
     return MD2Model(
         skin_width=h["skin_width"], skin_height=h["skin_height"], skins=skins, frame_names=names,
         positions=positions, normal_indices=normal_indices, texcoords=texcoords,
         triangles=triangles, triangle_texcoords=triangle_st, glcmds=_read_glcmds(data, h),
-        frame_scale=np.array(scale, np.float32), frame_translate=np.array(translate, np.float32),
+        frame_scale=scale, frame_translate=translate, normals=normals,
     )
 
 
@@ -136,8 +135,15 @@ def read_header(data: bytes) -> dict[str, int]:
     return h
 
 
-def _cstring(raw: bytes) -> str:
-    return raw.split(b"\0", 1)[0].decode("latin-1")
+def _cstrings(raw: np.ndarray) -> list[str]:
+    """Fixed-size C strings (an ``S<n>`` array) as latin-1 text, each cut at its first NUL, in bulk."""
+    if len(raw) == 0:
+        return []
+    size = raw.dtype.itemsize
+    chars = np.ascontiguousarray(raw).view(np.uint8).reshape(len(raw), size).copy()
+    chars[np.logical_or.accumulate(chars == 0, axis=1)] = 0  # everything from the first NUL on
+    cut: list[bytes] = chars.view(f"S{size}").ravel().tolist()  # numpy drops the trailing NULs
+    return b"\0".join(cut).decode("latin-1").split("\0")  # no NUL is left inside a name
 
 
 def _check_finite(values: np.ndarray, field: str) -> None:
@@ -149,9 +155,10 @@ def _check_finite(values: np.ndarray, field: str) -> None:
 
 def _read_skins(data: bytes, h: dict[str, int]) -> list[str]:
     """Skin names with empty slots dropped and backslashes normalised to '/'."""
-    raw: np.ndarray | list[bytes] = np.frombuffer(data, dtype=fmt.SKIN_DTYPE, count=h["num_skins"],
-                                                offset=h["ofs_skins"]) if h["num_skins"] else []
-    names = (_cstring(bytes(r)).strip().replace("\\", "/") for r in raw)
+    if not h["num_skins"]:
+        return []
+    raw = np.frombuffer(data, dtype=fmt.SKIN_DTYPE, count=h["num_skins"], offset=h["ofs_skins"])
+    names = (n.strip().replace("\\", "/") for n in _cstrings(raw))  # at most 32 skins
     return [n for n in names if n]
 
 
@@ -179,34 +186,22 @@ def _read_triangles(data: bytes, h: dict[str, int]) -> tuple[np.ndarray, np.ndar
     return xyz, st
 
 
-def _read_glcmds(data: bytes, h: dict[str, int]) -> list[GLCommand]:
-    """Decode the strip/fan stream; every run must end inside the section and name valid vertices."""
+def _read_glcmds(data: bytes, h: dict[str, int]) -> GLCommandList:
+    """Decode the strip/fan stream in one compiled walk; each run must end in the section and name valid vertices."""
     n_words = h["num_glcmds"]
-    if not n_words:
-        return []
     ofs = h["ofs_glcmds"]
-    words = np.frombuffer(data, dtype="<i4", count=n_words, offset=ofs)
-    commands: list[GLCommand] = []
-    pos = 0
-    while True:
-        if pos >= n_words:
-            raise MD2Error(f"glcmds: no terminating 0 within num_glcmds ({n_words}) words "
-                           f"(section at offset {ofs})")
-        count = int(words[pos])
-        if count == 0:
-            return commands
-        n = abs(count)
-        stop = pos + 1 + 3 * n
-        if stop > n_words:
-            raise MD2Error(f"glcmds: command at word {pos} (offset {ofs + 4 * pos}) has {n} vertices, "
-                           f"running past the section's {n_words} words")
-        run = np.frombuffer(data, dtype=fmt.GLCMD_VERTEX_DTYPE, count=n, offset=ofs + 4 * (pos + 1))
-        indices = run["index"].astype(np.int32)
-        bad = (indices < 0) | (indices >= h["num_xyz"])
-        if bad.any():
-            k = int(np.argmax(bad))
-            raise MD2Error(f"glcmds: command at word {pos} (offset {ofs + 4 * pos}) vertex {k}: "
-                           f"index {indices[k]} out of range (num_xyz is {h['num_xyz']})")
-        texcoords = np.stack([run["s"], run["t"]], axis=1).astype(np.float32)
-        commands.append(GLCommand("strip" if count > 0 else "fan", texcoords, indices))
-        pos = stop
+    if not n_words:
+        return GLCommandList(np.zeros(0, np.int32), np.zeros((0, 2), np.float32), np.zeros(0, np.int32))
+    words = np.frombuffer(data, dtype="<i4", count=n_words, offset=ofs).astype(np.int32, copy=False)
+    counts, texcoords, indices, status = walk_glcmds(words, words.view(np.float32), h["num_xyz"])
+    code, pos, k, value = (int(x) for x in status)
+    if code == GLCMDS_NO_END:
+        raise MD2Error(f"glcmds: no terminating 0 within num_glcmds ({n_words}) words "
+                       f"(section at offset {ofs})")
+    if code == GLCMDS_OVERRUN:
+        raise MD2Error(f"glcmds: command at word {pos} (offset {ofs + 4 * pos}) has {value} vertices, "
+                       f"running past the section's {n_words} words")
+    if code == GLCMDS_BAD_INDEX:
+        raise MD2Error(f"glcmds: command at word {pos} (offset {ofs + 4 * pos}) vertex {k}: "
+                       f"index {value} out of range (num_xyz is {h['num_xyz']})")
+    return GLCommandList(counts, texcoords, indices)
