@@ -1,0 +1,241 @@
+"""Quake III ``animation.cfg``: the keywords, then the BOTH_/TORSO_/LEGS_ animation list.
+
+Two layouts exist. Quake III's own (``cg_players.c``) is *positional*:
+optional keywords (``sex``, ``headoffset x y z``, ``footsteps``,
+``fixedlegs``, ``fixedtorso``) until the first line starting with a digit,
+then four numbers per animation (first frame, frame count, looping frames,
+frames per second) in the order of :data:`PLAYER_ANIMATIONS`, optionally
+followed by Team Arena's six :data:`TEAM_ARENA_ANIMATIONS` (which otherwise
+copy TORSO_GESTURE). Spearmint games (Turtle Arena) write *named* lines,
+``LEGS_WALK 277 12 12 19``, in any order and with extra names.
+
+Both number the frames as if lower.md3 held the torso-only animations too;
+it does not, so Quake III subtracts ``first(LEGS_WALKCR) - first(TORSO_GESTURE)``
+(:attr:`AnimationConfig.legs_skip`) from every LEGS_* first frame, giving
+frame numbers in lower.md3's own numbering. A negative count means the
+animation plays backwards; fps 0 reads as 1.
+"""
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from popecs.md3.errors import MD3Error, warn
+
+#: The 25 animations every Quake III player's animation.cfg lists, in file order (bg_public.h).
+PLAYER_ANIMATIONS: tuple[str, ...] = (
+    "BOTH_DEATH1", "BOTH_DEAD1", "BOTH_DEATH2", "BOTH_DEAD2", "BOTH_DEATH3", "BOTH_DEAD3",
+    "TORSO_GESTURE", "TORSO_ATTACK", "TORSO_ATTACK2", "TORSO_DROP", "TORSO_RAISE", "TORSO_STAND", "TORSO_STAND2",
+    "LEGS_WALKCR", "LEGS_WALK", "LEGS_RUN", "LEGS_BACK", "LEGS_SWIM", "LEGS_JUMP", "LEGS_LAND", "LEGS_JUMPB",
+    "LEGS_LANDB", "LEGS_IDLE", "LEGS_IDLECR", "LEGS_TURN",
+)
+#: Team Arena's optional six, after the 25; when absent each is a copy of TORSO_GESTURE.
+TEAM_ARENA_ANIMATIONS: tuple[str, ...] = (
+    "TORSO_GETFLAG", "TORSO_GUARDBASE", "TORSO_PATROL", "TORSO_FOLLOWME", "TORSO_AFFIRMATIVE", "TORSO_NEGATIVE",
+)
+#: Keywords Quake III reads before the numbers.
+PLAYER_KEYWORDS = ("footsteps", "headoffset", "sex", "fixedlegs", "fixedtorso")
+
+_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)$")
+_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9]*(_[A-Za-z0-9]+)+$")
+_COMMENT_NAME = re.compile(r"^\s*([A-Z][A-Z0-9]*(?:_[A-Z0-9]+)*)\b")
+
+
+@dataclass(frozen=True)
+class Animation:
+    """One animation: ``count`` frames from ``first`` (in the part's own model numbering), at ``fps``.
+
+    ``looping`` is how many of the last frames loop (0: play once and hold);
+    ``reversed`` plays it backwards (a negative count in the file).
+    """
+
+    name: str
+    first: int
+    count: int
+    looping: int
+    fps: float
+    reversed: bool = False
+
+    @property
+    def last(self) -> int:
+        """The last frame the animation shows."""
+        return self.first + max(self.count, 1) - 1
+
+    @property
+    def part(self) -> str:
+        """Which model it animates: "legs" (lower.md3), "torso" (upper.md3) or "both"."""
+        prefix = self.name.split("_", 1)[0].upper()
+        return {"LEGS": "legs", "TORSO": "torso"}.get(prefix, "both")
+
+
+@dataclass
+class AnimationConfig:
+    """An animation.cfg as read: its animations (legs already offset) and its keywords.
+
+    ``missing`` lists the standard player animations the file lacks,
+    ``extra`` the names it has beyond them (named layout), ``copied`` the
+    Team Arena animations filled in from TORSO_GESTURE; ``keywords`` holds
+    every keyword line Quake III does not know (Spearmint's
+    ``default_weapon``, ``speed``, ...) with its values.
+    """
+
+    animations: dict[str, Animation]
+    layout: str  # "positional" or "named"
+    legs_skip: int = 0
+    sex: str | None = None
+    footsteps: str | None = None
+    headoffset: tuple[float, float, float] | None = None
+    fixedlegs: bool = False
+    fixedtorso: bool = False
+    keywords: dict[str, list[str]] = field(default_factory=dict)
+    missing: list[str] = field(default_factory=list)
+    extra: list[str] = field(default_factory=list)
+    copied: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+
+    def __getitem__(self, name: str) -> Animation:
+        return self.animations[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.animations
+
+    def last_frames(self) -> dict[str, int]:
+        """The last frame used of each model: {"legs": lower.md3's, "torso": upper.md3's} (-1: none)."""
+        out = {"legs": -1, "torso": -1}
+        for a in self.animations.values():
+            for part in (("legs", "torso") if a.part == "both" else (a.part,)):
+                out[part] = max(out[part], a.last)
+        return out
+
+    def check_frames(self, legs_frames: int | None, torso_frames: int | None) -> list[str]:
+        """Problems: each animation whose frames do not fit lower.md3 / upper.md3 (``None``: not checked)."""
+        problems = []
+        for a in self.animations.values():
+            for part, have in (("legs", legs_frames), ("torso", torso_frames)):
+                if have is None or a.part not in (part, "both"):
+                    continue
+                if a.first < 0 or a.last >= have:
+                    model = "lower.md3" if part == "legs" else "upper.md3"
+                    problems.append(f"{a.name} uses frames {a.first}..{a.last}, but {model} has {have} frames")
+        return problems
+
+
+def load_animation_cfg(path: str | os.PathLike[str], names: tuple[str, ...] | None = None) -> AnimationConfig:
+    """Read the animation.cfg at ``path`` (see :func:`parse_animation_cfg`); MD3Error when unreadable."""
+    try:
+        text = Path(path).read_bytes().decode("latin-1")
+    except OSError as exc:
+        raise MD3Error(f"cannot read animation.cfg {os.fspath(path)!r}: {exc.strerror or exc}") from exc
+    return parse_animation_cfg(text, names)
+
+
+def _lines(text: str) -> list[tuple[int, list[str], str]]:
+    """(line number, tokens, the line's // comment) for each line, block comments removed."""
+    text = re.sub(r"/\*.*?\*/", lambda m: "\n" * m.group(0).count("\n"), text, flags=re.S)
+    out = []
+    for number, line in enumerate(text.splitlines(), 1):
+        code, _, comment = line.partition("//")
+        out.append((number, code.split(), comment))
+    return out
+
+
+def parse_animation_cfg(text: str, names: tuple[str, ...] | None = None) -> AnimationConfig:
+    """Parse animation.cfg text, positional or named.
+
+    ``names`` are the slots of a positional file (default: Quake III's 25
+    player animations then Team Arena's six; a Tremulous weapon's file has
+    its own list). Problems that Quake III would survive (unknown keywords,
+    a short list, comments naming another slot) become warnings; a named
+    animation without four numbers is skipped with a warning.
+    """
+    player = names is None
+    slots = (*PLAYER_ANIMATIONS, *TEAM_ARENA_ANIMATIONS) if names is None else tuple(names)
+    required = PLAYER_ANIMATIONS if player else slots
+    notes: list[str] = []
+    cfg = AnimationConfig(animations={}, layout="positional", warnings=notes)
+    raw: dict[str, tuple[int, int, int, float, int]] = {}  # name -> file numbers and line
+    numbers: list[tuple[str, int, str]] = []  # positional tokens with their line and comment
+    in_numbers = False
+    for line, tokens, comment in _lines(text):
+        if not tokens:
+            continue
+        head = tokens[0]
+        if _NUMBER.match(head) and (in_numbers or head[0].isdigit()):
+            in_numbers = True
+            numbers += [(tok, line, comment) for tok in tokens]
+            continue
+        if len(tokens) >= 4 and _NAME.match(head) and all(_NUMBER.match(t) for t in tokens[1:5]):
+            cfg.layout = "named"
+            first, count, looping, fps = (float(t) for t in tokens[1:5])
+            raw[head.upper()] = (int(first), int(count), int(looping), fps, line)
+            if len(tokens) > 5:
+                warn(notes, f"line {line}: {head}: {len(tokens) - 5} extra value(s) ignored")
+            continue
+        if in_numbers:
+            warn(notes, f"line {line}: {' '.join(tokens)!r} among the animation numbers ignored")
+            continue
+        _keyword(cfg, head, tokens[1:], line)
+    if numbers:
+        _positional(numbers, slots, raw, notes)
+    _finish(cfg, raw, required, player, slots)
+    return cfg
+
+
+def _keyword(cfg: AnimationConfig, key: str, values: list[str], line: int) -> None:
+    lowered = key.lower()
+    if lowered == "headoffset":
+        try:
+            x, y, z = (float(v) for v in values[:3])
+        except ValueError:
+            warn(cfg.warnings, f"line {line}: headoffset {' '.join(values)!r}, expected three numbers (ignored)")
+        else:
+            cfg.headoffset = (x, y, z)
+    elif lowered in ("sex", "footsteps"):
+        if values:
+            setattr(cfg, lowered, values[0].lower() if lowered == "sex" else values[0])
+        else:
+            warn(cfg.warnings, f"line {line}: {key} without a value (ignored)")
+    elif lowered in ("fixedlegs", "fixedtorso"):
+        setattr(cfg, lowered, True)
+    else:
+        cfg.keywords[key] = values
+
+
+def _positional(numbers: list[tuple[str, int, str]], slots: tuple[str, ...],
+                raw: dict[str, tuple[int, int, int, float, int]], notes: list[str]) -> None:
+    usable = len(numbers) - len(numbers) % 4
+    if usable != len(numbers):
+        warn(notes, f"line {numbers[usable][1]}: {len(numbers) - usable} number(s) left over after the last "
+                    f"complete animation (ignored)")
+    groups = [numbers[i: i + 4] for i in range(0, usable, 4)]
+    if len(groups) > len(slots):
+        warn(notes, f"line {groups[len(slots)][0][1]}: {len(groups) - len(slots)} animation(s) beyond the "
+                    f"{len(slots)} slots (ignored)")
+    for slot, group in zip(slots, groups, strict=False):
+        (first, line, comment), (count, _, _), (looping, _, _), (fps, _, _) = group
+        raw[slot] = (int(float(first)), int(float(count)), int(float(looping)), float(fps), line)
+        said = _COMMENT_NAME.match(comment)
+        if said and ("_" in said.group(1) or said.group(1) in slots) and said.group(1) != slot:
+            warn(notes, f"line {line}: comment names {said.group(1)}, the slot is {slot}")
+
+
+def _finish(cfg: AnimationConfig, raw: dict[str, tuple[int, int, int, float, int]], required: tuple[str, ...],
+            player: bool, slots: tuple[str, ...]) -> None:
+    if "LEGS_WALKCR" in raw and "TORSO_GESTURE" in raw:
+        cfg.legs_skip = raw["LEGS_WALKCR"][0] - raw["TORSO_GESTURE"][0]
+    for name, (first, count, looping, fps, _line) in raw.items():
+        if name.startswith("LEGS_"):
+            first -= cfg.legs_skip
+        cfg.animations[name] = Animation(name, first, abs(count), looping, fps if fps != 0 else 1.0, count < 0)
+    cfg.missing = [n for n in required if n not in raw]
+    if cfg.missing:
+        warn(cfg.warnings, f"{len(cfg.missing)} animation(s) missing: {', '.join(cfg.missing)}")
+    cfg.extra = [n for n in raw if n not in slots]
+    if player and "TORSO_GESTURE" in cfg.animations:
+        gesture = cfg.animations["TORSO_GESTURE"]
+        for name in TEAM_ARENA_ANIMATIONS:
+            if name not in cfg.animations:
+                cfg.animations[name] = Animation(name, gesture.first, gesture.count, gesture.looping, gesture.fps)
+                cfg.copied.append(name)
