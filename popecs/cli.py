@@ -4,7 +4,7 @@ Each concern registers its own sub-commands; this module only wires them:
 ``popecs new`` comes from :mod:`popecs.config.scaffold`, ``popecs play`` (the game
 gallery) from :mod:`popecs.gallery`, ``popecs md2 info``
 from :mod:`popecs.md2.cli`, ``popecs md2 view`` and ``popecs md2 render``
-from :mod:`popecs.render.md2_viewer`.
+from :mod:`popecs.render.md2_viewer`, ``popecs md3 ...`` from :mod:`popecs.md3.cli`.
 """
 from __future__ import annotations
 
@@ -34,6 +34,9 @@ def build_parser() -> argparse.ArgumentParser:
         pass
     else:
         md2_viewer.register(md2_commands)
+    from popecs.md3 import cli as md3_cli
+
+    md3_cli.register_group(groups)
     return parser
 
 

@@ -19,10 +19,15 @@ from popecs.md3.normals import decode_normals, encode_normals
 from popecs.md3.player import MD3Player, PartTransforms, PlayerPose, lerp_tag, load_player, pose_players
 from popecs.md3.reader import load, parse
 from popecs.md3.skins import Skin, load_skin_file, parse_skin
+from popecs.md3.textures import (
+    find_texture, load_texture, load_texture_or_fallback, missing_texture, player_textures, surface_textures,
+)
+from popecs.md3.writer import save, to_bytes
 
 __all__ = [
     "PLAYER_ANIMATIONS", "TEAM_ARENA_ANIMATIONS", "Animation", "AnimationConfig", "load_animation_cfg",
     "parse_animation_cfg", "MD3Error", "TextureError", "MD3Model", "MD3Surface", "decode_normals", "encode_normals",
     "MD3Player", "PartTransforms", "PlayerPose", "lerp_tag", "load_player", "pose_players", "load", "parse",
-    "Skin", "load_skin_file", "parse_skin",
+    "Skin", "load_skin_file", "parse_skin", "find_texture", "load_texture", "load_texture_or_fallback",
+    "missing_texture", "player_textures", "surface_textures", "save", "to_bytes",
 ]

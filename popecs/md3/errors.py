@@ -5,6 +5,7 @@ import logging
 
 #: The logger every popecs.md3 warning goes to (besides the model's ``warnings`` list).
 logger = logging.getLogger("popecs.md3")
+logger.addHandler(logging.NullHandler())  # a library: shown where the application configures logging
 
 
 class MD3Error(ValueError):

@@ -204,14 +204,14 @@ def _read_surface(data: bytes, start: int, k: int, h: dict[str, int | str], note
         raise MD3Error(f"{where}: ofs_end is {size}, expected at least {fmt.SURFACE_BYTES} and at most "
                        f"{end - start} (ofs_eof {end})")
     lengths = {"shaders": nsh, "triangles": ntri, "st": nv, "xyznormal": sf * nv}
-    placed = []
+    placed: list[tuple[int, bool, int, str]] = []
     for part, count in lengths.items():
         ofs, nbytes = int(s[f"ofs_{part}"]), count * fmt.SURFACE_PARTS[part]
         if nbytes and not (ofs >= fmt.SURFACE_BYTES and ofs + nbytes <= size):
             raise MD3Error(f"{where}: ofs_{part} is {ofs}: its {nbytes} bytes would end at {ofs + nbytes}, "
                            f"outside the surface's {fmt.SURFACE_BYTES}..ofs_end ({size})")
-        placed.append((ofs if nbytes else 1 << 40, part))
-    layout = tuple(part for _, part in sorted(placed))
+        placed.append((ofs, nbytes > 0, len(placed), part))  # empty parts sort before a part at their offset
+    layout = tuple(entry[3] for entry in sorted(placed))
 
     shaders_raw = np.frombuffer(data, dtype=fmt.SHADER_DTYPE, count=nsh, offset=start + int(s["ofs_shaders"])) \
         if nsh else np.zeros(0, fmt.SHADER_DTYPE)
