@@ -27,7 +27,8 @@ def contiguous(count: int = 25) -> list[tuple[int, int, int, float]]:
 def test_legs_are_offset_past_the_torso_only_animations():
     cfg = parse_animation_cfg(positional(contiguous(), "sex f\nheadoffset 1 2 3\nfootsteps boot\nfixedtorso\n"))
     assert cfg.layout == "positional" and cfg.warnings == [] and cfg.missing == []
-    assert (cfg.sex, cfg.footsteps, cfg.headoffset, cfg.fixedtorso, cfg.fixedlegs) == ("f", "boot", (1, 2, 3), True, False)
+    assert (cfg.sex, cfg.footsteps, cfg.headoffset) == ("f", "boot", (1, 2, 3))
+    assert (cfg.fixedtorso, cfg.fixedlegs) == (True, False)
     # TORSO_GESTURE starts at 24, LEGS_WALKCR at 52: the legs skip the 28 frames of the 7 torso-only animations
     assert cfg.legs_skip == 52 - 24
     assert cfg["LEGS_WALKCR"].first == 24 and cfg["LEGS_TURN"].first == 4 * 24 - 28
@@ -108,8 +109,8 @@ def test_every_real_animation_cfg_reads_as_the_readme_says():
                 frames = load(folder / f"{model}.md3").num_frames
                 assert f"{model}.md3 has {frames} frames" in line
                 assert last[part] < frames  # every animation fits its model
-    bugger = load_animation_cfg(real_path(f"q3shafe+trepidation/game-media/pak1-ccdata/models/players/bugger/"
-                                          f"animation.cfg"))
+    bugger = load_animation_cfg(real_path("q3shafe+trepidation/game-media/pak1-ccdata/models/players/bugger/"
+                                          "animation.cfg"))
     assert len(bugger.warnings) == 19
     assert bugger.warnings[0] == "line 10: comment names UPPER_GESTURE, the slot is TORSO_GESTURE"
 

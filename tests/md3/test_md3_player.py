@@ -55,7 +55,7 @@ def test_missing_parts_and_tags_are_refused(tmp_path):
     lower = part({"tag_torso": ((0, 0, 10), np.eye(3, dtype=np.float32))})
     upper = part({"tag_head": ((0, 0, 5), np.eye(3, dtype=np.float32))})
     write_player(tmp_path / "ok", lower, upper, part({}))
-    with pytest.raises(MD3Error, match="upper.md3 has no tag_weapon to hold a weapon"):
+    with pytest.raises(MD3Error, match=r"upper\.md3 has no tag_weapon to hold a weapon"):
         load_player(tmp_path / "ok", weapon=small_model(frames=1, tags=0))
     write_player(tmp_path / "no_torso", part({"tag_x": ((0, 0, 0), np.eye(3, dtype=np.float32))}), upper, part({}))
     with pytest.raises(MD3Error, match=r"lower.md3 has no tag_torso \(its tags: \['tag_x'\]\)"):
@@ -63,7 +63,7 @@ def test_missing_parts_and_tags_are_refused(tmp_path):
     with pytest.raises(MD3Error, match="does not exist"):
         load_player(tmp_path / "nowhere")
     player = load_player(tmp_path / "ok")
-    with pytest.raises(MD3Error, match="legs_frames holds frame 2, expected 0..1"):
+    with pytest.raises(MD3Error, match=r"legs_frames holds frame 2, expected 0\.\.1"):
         player.pose(np.array([[0, 2]]), np.zeros(1), np.array([[0, 0]]), np.zeros(1))
     with pytest.raises(MD3Error, match="expected integer"):
         player.pose(np.array([[0.5, 1]]), np.zeros(1), np.array([[0, 0]]), np.zeros(1))
@@ -72,7 +72,7 @@ def test_missing_parts_and_tags_are_refused(tmp_path):
 
 
 def test_raph_has_no_upper_here():
-    with pytest.raises(MD3Error, match="has no upper.md3"):
+    with pytest.raises(MD3Error, match=r"has no upper\.md3"):
         load_player(real_path(RAPH))
 
 

@@ -55,7 +55,8 @@ def test_loads_with_only_the_expected_warnings(relative):
 def test_agrees_with_the_readme(relative):
     facts = readme_files()[relative]
     model = load(real_path(relative))
-    assert (model.num_frames, len(model.surfaces), model.num_tags) == (facts["frames"], facts["surfaces"], facts["tags"])
+    counts = (model.num_frames, len(model.surfaces), model.num_tags)
+    assert counts == (facts["frames"], facts["surfaces"], facts["tags"])
     assert model.tag_names == facts["tag_names"]
     got = [(s.name, s.num_frames, s.num_vertices, s.num_triangles, [(n, str(i)) for n, i in
                                                                    zip(s.shaders, s.shader_indices, strict=True)])
@@ -76,7 +77,7 @@ def test_geometry_is_sane(relative):
         assert np.array_equal(s.positions * 64, np.rint(s.positions * 64))  # on the file's 1/64 grid
         assert s.triangles.shape == (s.num_triangles, 3) and s.texcoords.shape == (s.num_vertices, 2)
         if s.num_triangles:
-            assert 0 <= s.triangles.min() and s.triangles.max() < s.num_vertices
+            assert s.triangles.min() >= 0 and s.triangles.max() < s.num_vertices
         if s.num_vertices:
             assert np.allclose(np.linalg.norm(s.normals, axis=2), 1, atol=1e-6)
             assert np.abs(s.positions).max() < 512

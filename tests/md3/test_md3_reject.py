@@ -126,7 +126,7 @@ def read_with_warnings(data: bytes, caplog: pytest.LogCaptureFixture) -> tuple[l
 def test_tolerated_oddities_are_warned_about_and_read(caplog):
     cases = {
         "trailing bytes": (BASE + b"\n\n", "2 byte(s) after ofs_eof"),
-        "surface ident": (with_surface(BASE, ident=0), "ident is b'\\x00\\x00\\x00\\x00', expected b'IDP3' (read anyway)"),
+        "surface ident": (with_surface(BASE, ident=0), "ident is b'\\x00\\x00\\x00\\x00', expected b'IDP3'"),
         "header flags": (with_header(BASE, flags=3, num_skins=1), "header flags 3 and num_skins 1"),
         "more surface frames": (None, "num_frames is 4, the header has 3; only the first 3 are read"),
     }

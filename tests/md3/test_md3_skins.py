@@ -33,7 +33,7 @@ def test_every_real_skin_parses_and_names_the_models_surfaces():
             names = {s.name.lower() for s in model.surfaces}
             assert set(skin.surfaces) <= names | {"u_detect"}, path  # zveeep's upper skins name a surface it lacks
             assert all(t.lower().startswith("tag_") for t in skin.tags), path  # (a head skin may list tag_head)
-    # the one oddity (beret's two skins): a surface line with an empty right side (the surface then wears its own shader)
+    # the one oddity (beret's two skins): a surface line with an empty right side (it then wears its own shader)
     empty = ["line 2: surface 'u_vest' has no shader (ignored)"]
     assert warned == {"upper_cooldude.skin": empty, "upper_macho.skin": empty}
     major = real_path(PLAYERS["major"])

@@ -41,7 +41,7 @@ def test_images_load_as_rgba_and_missing_ones_fall_back(tmp_path):
     rgba = load_texture(model.parent / "Skin.TGA")
     assert rgba.shape == (2, 4, 4) and rgba.dtype == np.uint8 and tuple(rgba[0, 0]) == (10, 20, 30, 255)
     (model.parent / "broken.tga").write_bytes(b"not an image")
-    with pytest.raises(TextureError, match="broken.tga"):
+    with pytest.raises(TextureError, match=r"broken\.tga"):
         load_texture(model.parent / "broken.tga")
     with pytest.raises(TextureError, match="does not exist"):
         load_texture(model.parent / "nothing.tga")
