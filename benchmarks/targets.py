@@ -122,6 +122,8 @@ TARGETS: tuple[Target, ...] = (
     game_frame("airhockey"),
     Target(14, f"games: every game's frame (each bench_games row) < {GAME_FRAME_MS:g} ms", "max_ms", "games", "*",
            None, GAME_FRAME_MS),
+    Target(15, "md3: a three-part player (each real one in ../shared/md3) loads in <= 20 ms", "max_ms", "md3_load",
+           "player/*", None, 20.0),
 )
 
 

@@ -231,10 +231,12 @@ def _read_surface(data: bytes, start: int, k: int, h: dict[str, int | str], note
         v = int(np.argwhere(~np.isfinite(texcoords))[0][0])
         raise MD3Error(f"{where}: texcoord {v} is {texcoords[v].tolist()}, expected finite numbers")
     if nv:
-        xyzn = np.frombuffer(data, dtype=fmt.XYZNORMAL_DTYPE, count=nf * nv,
-                             offset=start + int(s["ofs_xyznormal"])).reshape(nf, nv)
-        positions = np.multiply(xyzn["xyz"], np.float32(fmt.XYZ_SCALE), dtype=np.float32)
-        codes = np.array(xyzn["normal"], np.uint16)
+        words = np.frombuffer(data, dtype="<i2", count=4 * nf * nv,
+                              offset=start + int(s["ofs_xyznormal"])).reshape(nf, nv, 4)
+        positions = np.empty((nf, nv, 3), np.float32)
+        for axis in range(3):  # one axis at a time keeps numpy's inner loop long (verts, not 3)
+            np.multiply(words[..., axis], np.float32(fmt.XYZ_SCALE), out=positions[..., axis], dtype=np.float32)
+        codes = words[..., 3].view(np.uint16).copy()
     else:
         positions, codes = np.zeros((nf, 0, 3), np.float32), np.zeros((nf, 0), np.uint16)
     if nv == 0 or ntri == 0:
