@@ -13,6 +13,7 @@ from __future__ import annotations
 from popecs.md3.animations import (
     PLAYER_ANIMATIONS, TEAM_ARENA_ANIMATIONS, Animation, AnimationConfig, load_animation_cfg, parse_animation_cfg,
 )
+from popecs.md3.builder import SurfaceSpec, build_model, build_surface, vertex_normals
 from popecs.md3.errors import MD3Error, TextureError
 from popecs.md3.model import MD3Model, MD3Surface
 from popecs.md3.normals import decode_normals, encode_normals
@@ -26,8 +27,9 @@ from popecs.md3.writer import save, to_bytes
 
 __all__ = [
     "PLAYER_ANIMATIONS", "TEAM_ARENA_ANIMATIONS", "Animation", "AnimationConfig", "load_animation_cfg",
-    "parse_animation_cfg", "MD3Error", "TextureError", "MD3Model", "MD3Surface", "decode_normals", "encode_normals",
-    "MD3Player", "PartTransforms", "PlayerPose", "lerp_tag", "load_player", "pose_players", "load", "parse",
-    "Skin", "load_skin_file", "parse_skin", "find_texture", "load_texture", "load_texture_or_fallback",
-    "missing_texture", "player_textures", "surface_textures", "save", "to_bytes",
+    "parse_animation_cfg", "SurfaceSpec", "build_model", "build_surface", "vertex_normals", "MD3Error",
+    "TextureError", "MD3Model", "MD3Surface", "decode_normals", "encode_normals", "MD3Player", "PartTransforms",
+    "PlayerPose", "lerp_tag", "load_player", "pose_players", "load", "parse", "Skin", "load_skin_file", "parse_skin",
+    "find_texture", "load_texture", "load_texture_or_fallback", "missing_texture", "player_textures",
+    "surface_textures", "save", "to_bytes",
 ]
