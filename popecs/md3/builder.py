@@ -41,13 +41,14 @@ def vertex_normals(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """Area-weighted outward vertex normals (frames, verts, 3) of clockwise-wound triangles (zero where unused)."""
     p = np.asarray(positions, np.float64)
     t = np.asarray(triangles, np.intp).reshape(-1, 3)
-    out = np.zeros_like(p)
     if not t.size:
-        return out
+        return np.zeros_like(p)
     a, b, c = p[:, t[:, 0]], p[:, t[:, 1]], p[:, t[:, 2]]
-    face = np.cross(c - a, b - a)
+    face = np.swapaxes(np.cross(c - a, b - a), 0, 1)  # (tris, frames, 3)
+    by_vertex = np.zeros((p.shape[1], p.shape[0], 3))
     for corner in range(3):
-        np.add.at(out, (slice(None), t[:, corner]), face)
+        np.add.at(by_vertex, t[:, corner], face)
+    out = np.swapaxes(by_vertex, 0, 1)
     length = np.linalg.norm(out, axis=2, keepdims=True)
     normals: np.ndarray = np.where(length > 0, out / np.where(length > 0, length, 1), 0.0)
     return normals
