@@ -1,4 +1,4 @@
-"""Quake III ``animation.cfg``: the keywords, then the BOTH_/TORSO_/LEGS_ animation list.
+"""Quake III ``animation.cfg``: the keywords, then the ``BOTH_``, ``TORSO_`` and ``LEGS_`` animation list.
 
 Two layouts exist. Quake III's own (``cg_players.c``) is *positional*:
 optional keywords (``sex``, ``headoffset x y z``, ``footsteps``,
@@ -11,7 +11,7 @@ copy TORSO_GESTURE). Spearmint games (Turtle Arena) write *named* lines,
 
 Both number the frames as if lower.md3 held the torso-only animations too;
 it does not, so Quake III subtracts ``first(LEGS_WALKCR) - first(TORSO_GESTURE)``
-(:attr:`AnimationConfig.legs_skip`) from every LEGS_* first frame, giving
+(:attr:`AnimationConfig.legs_skip`) from every ``LEGS_*`` first frame, giving
 frame numbers in lower.md3's own numbering. A negative count means the
 animation plays backwards; fps 0 reads as 1.
 """
