@@ -43,6 +43,15 @@ def real_files() -> list[str]:
     return sorted(p.relative_to(SHARED).as_posix() for p in SHARED.rglob("*.md3"))
 
 
+def file_params() -> list[object]:
+    """:func:`real_files` for ``pytest.mark.parametrize``: one skipped case, saying why, when there are none."""
+    files = real_files()
+    if files:
+        return list(files)
+    return [pytest.param("", marks=pytest.mark.skip(
+        reason=f"real MD3 test data not available: {SHARED} is missing (../shared/md3 is not in this checkout)"))]
+
+
 def readme_files() -> dict[str, dict[str, object]]:
     """The README's per-file figures: frames, surfaces, tags, tag names and each surface's row, by relative path."""
     text = (require_shared() / "README.md").read_text()

@@ -98,7 +98,10 @@ SMALL_REAL = ["katana_leo.md3", "missile.md3", "r_flag.md3", "bfg.md3", "vwep_ha
 
 
 def bases() -> list[bytes]:
-    out = [save(small_model()), save(small_model(frames=1, tags=0, verts=4))]
+    triangles_first = small_model(frames=2, tags=1, verts=5)
+    for surface in triangles_first.surfaces:
+        surface.layout = ("triangles", "shaders", "st", "xyznormal")
+    out = [save(small_model()), save(small_model(frames=1, tags=0, verts=4)), save(triangles_first)]
     for relative in real_files():
         if relative.rsplit("/", 1)[-1] in SMALL_REAL:
             out.append((SHARED / relative).read_bytes())
@@ -162,7 +165,8 @@ def test_seeded_mutations_load_or_raise_md3error():
     finally:
         tracemalloc.stop()
     assert peak < PEAK_BYTES, f"peak allocation {peak / 2**20:.1f} MiB"
-    assert outcomes["ok"] > 100 and outcomes["error"] > 500, outcomes  # both paths were exercised
+    total = sum(outcomes.values())
+    assert outcomes["ok"] > total / 8 and outcomes["error"] > total / 3, outcomes  # both paths were exercised
 
 
 def test_every_truncation_of_a_small_file():

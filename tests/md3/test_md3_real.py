@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from md3_testdata import SHARED, readme_files, real_files, real_path, require_shared
+from md3_testdata import SHARED, file_params, readme_files, real_files, real_path, require_shared
 from popecs.md3 import load, save
 from popecs.md3.reader import read_header
 
@@ -42,7 +42,7 @@ def test_the_readme_lists_every_file():
     assert len(FILES) == 20
 
 
-@pytest.mark.parametrize("relative", FILES)
+@pytest.mark.parametrize("relative", file_params())
 def test_loads_with_only_the_expected_warnings(relative):
     model = load(real_path(relative))
     expected = EXPECTED_WARNINGS.get(relative, [])
@@ -51,7 +51,7 @@ def test_loads_with_only_the_expected_warnings(relative):
         assert fragment in warning
 
 
-@pytest.mark.parametrize("relative", FILES)
+@pytest.mark.parametrize("relative", file_params())
 def test_agrees_with_the_readme(relative):
     facts = readme_files()[relative]
     model = load(real_path(relative))
@@ -64,7 +64,7 @@ def test_agrees_with_the_readme(relative):
     assert got == facts["rows"]
 
 
-@pytest.mark.parametrize("relative", FILES)
+@pytest.mark.parametrize("relative", file_params())
 def test_geometry_is_sane(relative):
     model = load(real_path(relative))
     assert len(model.frame_names) == model.num_frames
@@ -113,7 +113,7 @@ def test_normals_point_against_the_clockwise_face_normals():
     assert np.mean(allcos < -0.5) == pytest.approx(0.855, abs=0.01)
 
 
-@pytest.mark.parametrize("relative", FILES)
+@pytest.mark.parametrize("relative", file_params())
 def test_round_trips(relative):
     data = real_path(relative).read_bytes()
     model = load(data)
