@@ -8,13 +8,14 @@ resolved like the engine does, case-insensitively and with backslashes as
 slashes:
 
 1. ``$(dir)/x`` is ``x`` in the model's folder;
-2. otherwise the path relative to each folder above the model, nearest
-   first (one of them is the game folder);
+2. otherwise, for each folder above the model, nearest first (one of them
+   is the game folder): a script shader of that name in its
+   ``scripts/*.shader`` (the image of its first stage, see
+   :mod:`popecs.md3.shaders`), then the path relative to that folder;
 3. then the name's last component in the model's own folder;
 
 and at each place the name as written (when it has an image suffix), then
-its stem with each of :data:`TEXTURE_SUFFIXES`. Script shaders (``.shader``
-files) are not interpreted. A shader that names nothing gives None, and
+its stem with each of :data:`TEXTURE_SUFFIXES`. A shader that names nothing gives None, and
 :func:`load_texture_or_fallback` then gives :func:`missing_texture`, a
 checkerboard that is plainly not the model's texture.
 """
@@ -27,6 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from popecs.md3.errors import TextureError, warn
+from popecs.md3.shaders import shader_scripts
 
 if TYPE_CHECKING:
     from popecs.md3.model import MD3Model
@@ -73,6 +75,10 @@ def _resolve(base: Path, parts: tuple[str, ...]) -> Path | None:
     return None
 
 
+def _parts(path: str) -> tuple[str, ...]:
+    return tuple(p for p in PurePosixPath(path.replace("\\", "/").lstrip("/")).parts if p not in ("", ".", ".."))
+
+
 def find_texture(shader: str, model_path: str | os.PathLike[str]) -> Path | None:
     """The image file ``shader`` names for the model at ``model_path``, or None (see the module docstring)."""
     name = shader.replace("\\", "/").strip().strip('"')
@@ -88,7 +94,9 @@ def find_texture(shader: str, model_path: str | os.PathLike[str]) -> Path | None
         return None
     if drive_less == name and not name.startswith("/"):
         for base in (folder, *folder.parents):
-            found = _resolve(base, parts)
+            image = shader_scripts(base).get("/".join(parts).lower())
+            scripted = _resolve(base, _parts(image)) if image else None
+            found = scripted or _resolve(base, parts)
             if found is not None:
                 return found
     return _resolve(folder, parts[-1:])

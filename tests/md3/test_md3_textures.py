@@ -7,6 +7,7 @@ import pytest
 from PIL import Image
 
 from md3_testdata import BFG, PLAYERS, RAPH, real_path
+from popecs.md3.shaders import parse_shader_script
 from popecs.md3 import (
     TextureError, find_texture, load, load_player, load_texture, load_texture_or_fallback, missing_texture,
     player_textures, surface_textures,
@@ -74,7 +75,7 @@ def test_real_players_find_every_default_skin_image():
 def test_shaders_of_real_models_resolve_as_the_readme_says():
     cases = {
         "GrangerHub+aaa-assets/models/weapons/portalgun/portalgun.md3":
-            ["pgshell.jpg", "pgbarrel.jpg", None, None, "pgparts.jpg", "pgparts.jpg", "pgparts.jpg", "pgparts.jpg"],
+            ["pgshell.jpg", "pgbarrel.jpg", "pgcore1.tga", None, *["pgparts.jpg"] * 4],  # pgcore: its script
         "Turtle-Arena+turtle-arena-data/models/players/raph/head.md3":
             ["head.png", None, None, "head.png", "head.png", None, None],
         "UnvanquishedAssets+map-vega_src.dpkdir/models/mapobjects/vega/pump/pump.md3":
@@ -86,3 +87,30 @@ def test_shaders_of_real_models_resolve_as_the_readme_says():
     for relative, names in cases.items():
         path = real_path(relative)
         assert [t.name if t else None for t in surface_textures(load(path), path)] == names, relative
+
+
+def test_shader_scripts_give_their_first_stage_image(tmp_path):
+    text = """// a comment { with braces }
+models/Things/Lamp
+{
+    surfaceparm nolightmap
+    {
+        map $lightmap
+    }
+    {
+        clampMap models/things/lamp_glow.tga   /* block
+        comment */
+        blendFunc add
+    }
+}
+models/things/anim { { animMap 10 models/things/a1.tga models/things/a2.tga } }
+models/things/plain { cull none }
+"""
+    assert parse_shader_script(text) == {"models/things/lamp": "models/things/lamp_glow.tga",
+                                         "models/things/anim": "models/things/a1.tga", "models/things/plain": ""}
+    model = game(tmp_path)
+    (tmp_path / "game" / "scripts").mkdir()
+    script = "models/things/box/lid\n{\n{\nmap models/things/box/pic.tga\n}\n}\n"
+    (tmp_path / "game" / "scripts" / "things.shader").write_text(script)
+    assert find_texture("models/things/box/lid", model) == model.parent / "pic.png"  # the script's image, any suffix
+    assert find_texture("models/things/box/skin", model) == model.parent / "Skin.TGA"  # no script: the image
