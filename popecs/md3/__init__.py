@@ -11,7 +11,8 @@ Independent of any GL code. The main entry points::
 from __future__ import annotations
 
 from popecs.md3.animations import (
-    PLAYER_ANIMATIONS, TEAM_ARENA_ANIMATIONS, Animation, AnimationConfig, load_animation_cfg, parse_animation_cfg,
+    PLAYER_ANIMATIONS, TEAM_ARENA_ANIMATIONS, Animation, AnimationConfig, AnimationTable, load_animation_cfg,
+    parse_animation_cfg,
 )
 from popecs.md3.builder import SurfaceSpec, build_model, build_surface, vertex_normals
 from popecs.md3.errors import MD3Error, TextureError
@@ -26,10 +27,10 @@ from popecs.md3.textures import (
 from popecs.md3.writer import save, to_bytes
 
 __all__ = [
-    "PLAYER_ANIMATIONS", "TEAM_ARENA_ANIMATIONS", "Animation", "AnimationConfig", "load_animation_cfg",
-    "parse_animation_cfg", "SurfaceSpec", "build_model", "build_surface", "vertex_normals", "MD3Error",
-    "TextureError", "MD3Model", "MD3Surface", "decode_normals", "encode_normals", "MD3Player", "PartTransforms",
-    "PlayerPose", "lerp_tag", "load_player", "pose_players", "load", "parse", "Skin", "load_skin_file", "parse_skin",
-    "find_texture", "load_texture", "load_texture_or_fallback", "missing_texture", "player_textures",
-    "surface_textures", "save", "to_bytes",
+    "PLAYER_ANIMATIONS", "TEAM_ARENA_ANIMATIONS", "Animation", "AnimationConfig", "AnimationTable",
+    "load_animation_cfg", "parse_animation_cfg", "SurfaceSpec", "build_model", "build_surface", "vertex_normals",
+    "MD3Error", "TextureError", "MD3Model", "MD3Surface", "decode_normals", "encode_normals", "MD3Player",
+    "PartTransforms", "PlayerPose", "lerp_tag", "load_player", "pose_players", "load", "parse", "Skin",
+    "load_skin_file", "parse_skin", "find_texture", "load_texture", "load_texture_or_fallback", "missing_texture",
+    "player_textures", "surface_textures", "save", "to_bytes",
 ]

@@ -22,6 +22,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from popecs.md3.errors import MD3Error, warn
 
 #: The 25 animations every Quake III player's animation.cfg lists, in file order (bg_public.h).
@@ -239,3 +241,69 @@ def _finish(cfg: AnimationConfig, raw: dict[str, tuple[int, int, int, float, int
             if name not in cfg.animations:
                 cfg.animations[name] = Animation(name, gesture.first, gesture.count, gesture.looping, gesture.fps)
                 cfg.copied.append(name)
+
+
+@dataclass
+class AnimationTable:
+    """Animations as columns, for playing many players' animations in bulk (see :meth:`frames_at`).
+
+    Built by :meth:`from_config`; row ``i`` is ``names[i]``.
+    """
+
+    names: list[str]
+    first: np.ndarray  # int64 (A,)
+    count: np.ndarray  # int64 (A,), at least 1
+    looping: np.ndarray  # int64 (A,), 0..count
+    fps: np.ndarray  # float64 (A,), > 0
+    reversed: np.ndarray  # bool (A,)
+
+    @classmethod
+    def from_config(cls, cfg: AnimationConfig, names: tuple[str, ...] | list[str] | None = None) -> AnimationTable:
+        """The table of ``names`` (default: every animation of ``cfg``, in its order); MD3Error for a missing name."""
+        chosen = list(cfg.animations) if names is None else list(names)
+        missing = [n for n in chosen if n not in cfg.animations]
+        if missing:
+            raise MD3Error(f"animation.cfg has no {', '.join(missing)}")
+        anims = [cfg.animations[n] for n in chosen]
+        count = np.array([max(a.count, 1) for a in anims], np.int64)
+        return cls(chosen, np.array([a.first for a in anims], np.int64), count,
+                   np.clip(np.array([a.looping for a in anims], np.int64), 0, count),
+                   np.array([a.fps if a.fps > 0 else 1.0 for a in anims], np.float64),
+                   np.array([a.reversed for a in anims], bool))
+
+    def index(self, name: str) -> int:
+        """The row of animation ``name``; MD3Error when the table has none."""
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise MD3Error(f"no animation {name!r} in the table (it has {', '.join(self.names)})") from None
+
+    def frame_of(self, ids: np.ndarray, step: np.ndarray) -> np.ndarray:
+        """The model frame shown at step ``step`` (0, 1, ... at the animation's fps) of animations ``ids``.
+
+        Quake III's ``CG_RunLerpFrame``: past the end, a looping animation
+        cycles its last ``looping`` frames and any other holds its last frame;
+        a reversed one counts down from its last frame.
+        """
+        ids = np.asarray(ids, np.intp)
+        f = np.asarray(step, np.int64)
+        count, loop = self.count[ids], self.looping[ids]
+        past = f - count
+        wrapped = np.where(loop > 0, past % np.maximum(loop, 1) + count - loop, count - 1)
+        f = np.where(f >= count, wrapped, np.maximum(f, 0))
+        frame: np.ndarray = np.where(self.reversed[ids], self.first[ids] + count - 1 - f, self.first[ids] + f)
+        return frame
+
+    def frames_at(self, ids: np.ndarray, elapsed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Frame pairs (N, 2) and blends (N,) for N players ``elapsed`` seconds into animations ``ids``.
+
+        The pair is the frame shown at the last whole step and the next one,
+        the blend how far between them (the lerp Quake III draws), so it can
+        go straight to :func:`popecs.md3.player.pose_players` and a renderer.
+        """
+        ids = np.asarray(ids, np.intp)
+        t = np.maximum(np.asarray(elapsed, np.float64), 0.0) * self.fps[ids]
+        step = np.floor(t)
+        k = step.astype(np.int64)
+        frames = np.stack([self.frame_of(ids, k), self.frame_of(ids, k + 1)], axis=1)
+        return frames, t - step

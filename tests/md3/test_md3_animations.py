@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import pytest
 
 from md3_testdata import PLAYERS, RAPH, SHARED, real_path, require_shared
-from popecs.md3 import PLAYER_ANIMATIONS, TEAM_ARENA_ANIMATIONS, load, parse_animation_cfg
+from popecs.md3 import (
+    PLAYER_ANIMATIONS, TEAM_ARENA_ANIMATIONS, AnimationTable, MD3Error, load, parse_animation_cfg,
+)
 from popecs.md3.animations import load_animation_cfg
 
 WEAPON_SLOTS = ("IDLE", "LOWER", "RELOAD", "RAISE", *(f"ATTACK{i}" for i in range(1, 9)))
@@ -123,3 +126,41 @@ def test_each_players_animations_fit_its_models(player):
     torso = load(folder / "upper.md3").num_frames if (folder / "upper.md3").is_file() else None
     assert cfg.check_frames(legs, torso) == []
     assert cfg.check_frames(cfg.last_frames()["legs"], None) != []  # and the check can fail
+
+
+def table_of(*animations: tuple[str, int, int, int, float, bool]) -> AnimationTable:
+    text = "\n".join(f"{name} {first} {-count if rev else count} {loop} {fps}"
+                     for name, first, count, loop, fps, rev in animations)
+    return AnimationTable.from_config(parse_animation_cfg(text))
+
+
+def test_frames_at_plays_like_cg_runlerpframe():
+    table = table_of(("BOTH_WALK", 10, 4, 4, 10, False), ("BOTH_DEATH", 0, 3, 0, 10, False),
+                     ("BOTH_BACK", 5, 3, 3, 10, True), ("BOTH_IDLE", 0, 5, 2, 10, False))
+    walk, death, back, idle = (table.index(n) for n in ("BOTH_WALK", "BOTH_DEATH", "BOTH_BACK", "BOTH_IDLE"))
+    steps = np.arange(9)
+    assert table.frame_of(np.full(9, walk), steps).tolist() == [10, 11, 12, 13, 10, 11, 12, 13, 10]  # loops
+    assert table.frame_of(np.full(9, death), steps).tolist() == [0, 1, 2, 2, 2, 2, 2, 2, 2]  # holds the last
+    assert table.frame_of(np.full(9, back), steps).tolist() == [7, 6, 5, 7, 6, 5, 7, 6, 5]  # backwards
+    assert table.frame_of(np.full(9, idle), steps).tolist() == [0, 1, 2, 3, 4, 3, 4, 3, 4]  # loops its last 2
+    ids = np.array([walk, walk, death, back])
+    frames, blend = table.frames_at(ids, np.array([0.0, 0.35, 10.0, 0.15]))
+    assert frames.tolist() == [[10, 11], [13, 10], [2, 2], [6, 5]]
+    assert np.allclose(blend, [0.0, 0.5, 0.0, 0.5])
+    with pytest.raises(MD3Error, match="no animation 'LEGS_FLY'"):
+        table.index("LEGS_FLY")
+
+
+def test_a_real_players_table_stays_inside_its_models():
+    folder = real_path(PLAYERS["major"])
+    cfg = load_animation_cfg(folder / "animation.cfg")
+    legs_names = [n for n, a in cfg.animations.items() if a.part != "torso"]
+    table = AnimationTable.from_config(cfg, legs_names)
+    n = len(legs_names) * 50
+    ids = np.repeat(np.arange(len(legs_names)), 50)
+    frames, blend = table.frames_at(ids, np.tile(np.linspace(0, 20, 50), len(legs_names)))
+    frames_in_lower = load(folder / "lower.md3").num_frames
+    assert frames.shape == (n, 2) and frames.min() >= 0 and frames.max() < frames_in_lower
+    assert ((blend >= 0) & (blend < 1)).all()
+    with pytest.raises(MD3Error, match="has no NOPE"):
+        AnimationTable.from_config(cfg, ["NOPE"])
