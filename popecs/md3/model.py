@@ -45,6 +45,7 @@ class MD3Surface:
     shader_indices: list[int] = field(default_factory=list)
     layout: tuple[str, ...] = ("shaders", "triangles", "st", "xyznormal")
     _normals: np.ndarray | None = field(default=None, init=False)
+    _normals_of: np.ndarray | None = field(default=None, init=False)  # the codes they were decoded from
 
     def __post_init__(self) -> None:
         if len(self.shader_indices) != len(self.shaders):
@@ -52,9 +53,14 @@ class MD3Surface:
 
     @property
     def normals(self) -> np.ndarray:
-        """float32 (frames, verts, 3) unit normals decoded from ``normal_codes`` (cached)."""
-        if self._normals is None or self._normals.shape[:2] != self.normal_codes.shape:
+        """float32 (frames, verts, 3) unit normals decoded from ``normal_codes``.
+
+        Decoded on first use and cached until ``normal_codes`` is replaced by
+        another array (after changing it in place, assign it again).
+        """
+        if self._normals is None or self._normals_of is not self.normal_codes:
             self._normals = decode_normals(self.normal_codes)
+            self._normals_of = self.normal_codes
         return self._normals
 
     @property
@@ -90,7 +96,7 @@ class MD3Surface:
         if not isinstance(other, MD3Surface):
             return NotImplemented
         return all(_same(getattr(self, f.name), getattr(other, f.name)) for f in fields(self)
-                   if f.name not in ("layout", "_normals"))
+                   if f.name not in ("layout", "_normals", "_normals_of"))
 
     __hash__ = None  # type: ignore[assignment]
 

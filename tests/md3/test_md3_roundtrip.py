@@ -112,3 +112,10 @@ def test_interpolate_ends_at_the_frames():
     pos, nrm = s.interpolate(0, 2, 0.5)
     assert np.allclose(pos, (s.positions[0] + s.positions[2]) / 2)
     assert np.allclose(np.linalg.norm(nrm, axis=1), 1, atol=1e-5)
+
+
+def test_normals_follow_a_replaced_normal_codes_array():
+    s = small_model().surfaces[0]
+    before = s.normals.copy()
+    s.normal_codes = np.zeros_like(s.normal_codes)
+    assert np.allclose(s.normals, [0, 0, 1]) and not np.allclose(before, s.normals)
