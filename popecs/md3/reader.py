@@ -128,7 +128,7 @@ def parse(data: bytes) -> MD3Model:
     surfaces, chain_end = _read_surfaces(data, h, notes)
     if chain_end != end:
         warn(notes, f"the surface chain ends at {chain_end}, not at ofs_eof ({end})")
-    _note_unread_bytes(data, h, surfaces, chain_end, notes)
+    _note_unread_bytes(h, chain_end, notes)
     return MD3Model(frame_names=frame_names, frame_bounds=bounds, frame_origins=origins, frame_radii=radii,
                     tag_names=tag_names, tag_origins=tag_origins, tag_axes=tag_axes, surfaces=surfaces,
                     name=str(h["name"]), flags=_int(h, "flags"), num_skins=_int(h, "num_skins"), warnings=notes)
@@ -140,11 +140,9 @@ def _read_tags(data: bytes, h: dict[str, int | str], notes: list[str]) -> tuple[
         return [], np.zeros((nf, 0, 3), np.float32), np.zeros((nf, 0, 3, 3), np.float32)
     tags = np.frombuffer(data, dtype=fmt.TAG_DTYPE, count=nf * nt, offset=_int(h, "ofs_tags")).reshape(nf, nt)
     names = [cstring(bytes(n)) for n in tags["name"][0]]
-    if nf > 1:
-        first = tags["name"][0]
-        differ = np.array([cstring(bytes(n)) for n in tags["name"][1:].ravel()], dtype=object).reshape(nf - 1, nt) \
-            if not (tags["name"][1:] == first).all() else None
-        if differ is not None and any(list(row) != names for row in differ):
+    if nf > 1 and not (tags["name"] == tags["name"][:1]).all():  # the bytes differ: do the names?
+        others = {tuple(cstring(bytes(n)) for n in row) for row in tags["name"][1:]}
+        if others != {tuple(names)}:
             warn(notes, f"tag names differ between frames; frame 0's names {names} are used")
     origins = np.array(tags["origin"], np.float32)
     axes = np.array(tags["axis"], np.float32)
@@ -245,8 +243,7 @@ def _read_surface(data: bytes, start: int, k: int, h: dict[str, int | str], note
                       normal_codes=codes, flags=int(s["flags"]), shader_indices=shader_indices, layout=layout), size
 
 
-def _note_unread_bytes(data: bytes, h: dict[str, int | str], surfaces: list[MD3Surface], chain_end: int,
-                       notes: list[str]) -> None:
+def _note_unread_bytes(h: dict[str, int | str], chain_end: int, notes: list[str]) -> None:
     """Warn when the header's sections leave a gap (bytes no offset describes) before the surfaces."""
     nf, nt = _int(h, "num_frames"), _int(h, "num_tags")
     spans = sorted([(_int(h, "ofs_frames"), _int(h, "ofs_frames") + nf * fmt.FRAME_DTYPE.itemsize),

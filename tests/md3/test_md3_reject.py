@@ -162,3 +162,16 @@ def test_gaps_are_followed_by_offsets_not_assumed(caplog):
     gap = f"{len(junk)} bytes at {ofs_surfaces}..{ofs_surfaces + len(junk)} that no offset describes (ignored)"
     assert notes[-1] == gap and len(notes) == 2  # and the built model's empty surface
     assert load(patched) == m
+
+
+def test_tag_names_that_differ_between_frames_are_warned_about(caplog):
+    model = small_model(frames=2, tags=2)
+    data = bytearray(save(model))
+    ofs_tags = int(np.frombuffer(bytes(data), "<i4", 1, header_at("ofs_tags"))[0])
+    second_frame_first_tag = ofs_tags + 2 * fmt.TAG_DTYPE.itemsize
+    data[second_frame_first_tag: second_frame_first_tag + 6] = b"tag_zz"
+    notes, _ = read_with_warnings(bytes(data), caplog)
+    assert "tag names differ between frames; frame 0's names ['tag_0', 'tag_1'] are used" in notes
+    data[second_frame_first_tag: second_frame_first_tag + 8] = b"tag_0\0xy"  # junk after the NUL: same names
+    notes, _ = read_with_warnings(bytes(data), caplog)
+    assert not any("differ" in n for n in notes)
