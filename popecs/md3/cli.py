@@ -3,7 +3,7 @@
 The group is a table: :data:`EXTENSIONS` names the modules that add more
 sub-commands (``view`` and ``render`` come from the renderer); each has a
 ``register(commands)`` function like :func:`register` here, and a module
-that is not installed is skipped.
+that is not installed, or needs a package that is not, is skipped.
 """
 from __future__ import annotations
 
@@ -35,10 +35,8 @@ def register_group(groups: argparse._SubParsersAction[argparse.ArgumentParser]) 
     for name in EXTENSIONS:
         try:
             module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name is not None and name.startswith(exc.name):
-                continue  # the extension (or its package) is not installed
-            raise
+        except ModuleNotFoundError:
+            continue  # the extension, or a package it needs (the renderer's GL), is not installed: `info` still works
         module.register(commands)
     return md3
 
