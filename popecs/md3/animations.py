@@ -37,6 +37,8 @@ PLAYER_ANIMATIONS: tuple[str, ...] = (
 TEAM_ARENA_ANIMATIONS: tuple[str, ...] = (
     "TORSO_GETFLAG", "TORSO_GUARDBASE", "TORSO_PATROL", "TORSO_FOLLOWME", "TORSO_AFFIRMATIVE", "TORSO_NEGATIVE",
 )
+#: Frame numbers at or beyond this (an int32's range) are refused, with a warning, as no model has them.
+FRAME_LIMIT = 2**31 - 1
 #: Keywords Quake III reads before the numbers.
 PLAYER_KEYWORDS = ("footsteps", "headoffset", "sex", "fixedlegs", "fixedtorso")
 
@@ -166,7 +168,11 @@ def parse_animation_cfg(text: str, names: tuple[str, ...] | None = None) -> Anim
         head = tokens[0]
         if _NUMBER.match(head) and (in_numbers or head[0].isdigit()):
             in_numbers = True
-            numbers += [(tok, line, comment) for tok in tokens]
+            for tok in tokens:
+                if _NUMBER.match(tok):
+                    numbers.append((tok, line, comment))
+                else:
+                    warn(notes, f"line {line}: {tok!r} is not a number (ignored)")
             continue
         if len(tokens) >= 4 and _NAME.match(head) and all(_NUMBER.match(t) for t in tokens[1:5]):
             cfg.layout = "named"
@@ -226,15 +232,22 @@ def _positional(numbers: list[tuple[str, int, str]], slots: tuple[str, ...],
 def _finish(cfg: AnimationConfig, raw: dict[str, tuple[int, int, int, float, int]], required: tuple[str, ...],
             player: bool, slots: tuple[str, ...]) -> None:
     if "LEGS_WALKCR" in raw and "TORSO_GESTURE" in raw:
-        cfg.legs_skip = raw["LEGS_WALKCR"][0] - raw["TORSO_GESTURE"][0]
-    for name, (first, count, looping, fps, _line) in raw.items():
+        skip = raw["LEGS_WALKCR"][0] - raw["TORSO_GESTURE"][0]
+        cfg.legs_skip = skip if abs(skip) < FRAME_LIMIT else 0
+    for name, (first, count, looping, fps, line) in raw.items():
         if name.startswith("LEGS_"):
             first -= cfg.legs_skip
-        cfg.animations[name] = Animation(name, first, abs(count), looping, fps if fps != 0 else 1.0, count < 0)
-    cfg.missing = [n for n in required if n not in raw]
+        if max(abs(first), abs(count), abs(looping)) >= FRAME_LIMIT:
+            warn(cfg.warnings, f"line {line}: {name} has frame numbers beyond {FRAME_LIMIT} (ignored)")
+            continue
+        if fps < 0:
+            warn(cfg.warnings, f"line {line}: {name} has fps {fps:g}, expected a positive number (1 used)")
+        cfg.animations[name] = Animation(name, first, abs(count), max(looping, 0), fps if fps > 0 else 1.0,
+                                         count < 0)
+    cfg.missing = [n for n in required if n not in cfg.animations]
     if cfg.missing:
         warn(cfg.warnings, f"{len(cfg.missing)} animation(s) missing: {', '.join(cfg.missing)}")
-    cfg.extra = [n for n in raw if n not in slots]
+    cfg.extra = [n for n in cfg.animations if n not in slots]
     if player and "TORSO_GESTURE" in cfg.animations:
         gesture = cfg.animations["TORSO_GESTURE"]
         for name in TEAM_ARENA_ANIMATIONS:
