@@ -174,7 +174,11 @@ def parse_animation_cfg(text: str, names: tuple[str, ...] | None = None) -> Anim
                 else:
                     warn(notes, f"line {line}: {tok!r} is not a number (ignored)")
             continue
-        if len(tokens) >= 4 and _NAME.match(head) and all(_NUMBER.match(t) for t in tokens[1:5]):
+        if _NAME.match(head) and head.split("_", 1)[0].upper() in ("BOTH", "TORSO", "LEGS") and len(tokens) < 5:
+            warn(notes, f"line {line}: {head} needs four numbers (first, count, looping, fps), has "
+                        f"{len(tokens) - 1} (ignored)")
+            continue
+        if len(tokens) >= 5 and _NAME.match(head) and all(_NUMBER.match(t) for t in tokens[1:5]):
             cfg.layout = "named"
             first, count, looping, fps = (float(t) for t in tokens[1:5])
             raw[head.upper()] = (int(first), int(count), int(looping), fps, line)

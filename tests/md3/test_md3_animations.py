@@ -164,3 +164,9 @@ def test_a_real_players_table_stays_inside_its_models():
     assert ((blend >= 0) & (blend < 1)).all()
     with pytest.raises(MD3Error, match="has no NOPE"):
         AnimationTable.from_config(cfg, ["NOPE"])
+
+
+def test_a_short_named_line_is_skipped_with_a_warning():
+    cfg = parse_animation_cfg("LEGS_WALK 1 2 3\nTORSO_GESTURE 0 4 0 10\n")
+    assert "LEGS_WALK" not in cfg and cfg["TORSO_GESTURE"].count == 4
+    assert "line 1: LEGS_WALK needs four numbers (first, count, looping, fps), has 3 (ignored)" in cfg.warnings
