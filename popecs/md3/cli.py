@@ -19,7 +19,7 @@ from popecs.md3.errors import MD3Error
 from popecs.md3.model import MD3Model
 from popecs.md3.player import PARTS, load_player
 from popecs.md3.reader import load, read_bytes, read_header
-from popecs.md3.animations import load_animation_cfg
+from popecs.md3.animations import AnimationConfig, load_animation_cfg
 from popecs.md3.skins import find_file, load_skin_file, skin_names
 from popecs.md3.textures import surface_shaders, surface_textures
 
@@ -43,8 +43,9 @@ def register_group(groups: argparse._SubParsersAction[argparse.ArgumentParser]) 
 
 def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``info`` sub-command to the ``popecs md3`` sub-parsers."""
-    info = commands.add_parser("info", help="print what an .md3 file or a player folder holds")
-    info.add_argument("path", help="an .md3 file, or a player folder (lower/upper/head.md3, animation.cfg)")
+    info = commands.add_parser("info", help="print what an .md3 file, a player folder, a .skin or animation.cfg holds")
+    info.add_argument("path", help="an .md3 file, a player folder (lower/upper/head.md3, animation.cfg), "
+                                   "a .skin or an animation.cfg")
     info.add_argument("--skin", default="default", help="the player skin to resolve textures with (default: default)")
     info.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     info.set_defaults(func=run_info)
@@ -83,10 +84,28 @@ def describe(path: str | Path, skin: str = "default") -> dict[str, Any]:
     path = Path(path)
     if path.is_dir():
         return describe_folder(path, skin)
+    if path.suffix.lower() == ".cfg":
+        return {"animation_cfg": str(path), "animations": describe_animations(load_animation_cfg(path))}
+    if path.suffix.lower() == ".skin":
+        skin_file = load_skin_file(path)
+        return {"skin_file": str(path), "surfaces": skin_file.surfaces, "tags": skin_file.tags,
+                "warnings": skin_file.warnings}
     data = read_bytes(path)
     header = read_header(data)
     info = describe_model(load(data), path)
     return {"file": str(path), "bytes": len(data), "header": header, **info}
+
+
+def describe_animations(cfg: AnimationConfig) -> dict[str, Any]:
+    """A JSON-ready summary of an animation.cfg (legs frames already offset)."""
+    return {
+        "layout": cfg.layout, "sex": cfg.sex, "footsteps": cfg.footsteps, "headoffset": cfg.headoffset,
+        "legs_skip": cfg.legs_skip, "missing": cfg.missing, "extra": cfg.extra, "keywords": cfg.keywords,
+        "list": {a.name: {"part": a.part, "first": a.first, "last": a.last, "count": a.count,
+                          "looping": a.looping, "fps": a.fps, "reversed": a.reversed,
+                          "copied": a.name in cfg.copied} for a in cfg.animations.values()},
+        "warnings": cfg.warnings,
+    }
 
 
 def describe_folder(path: Path, skin: str = "default") -> dict[str, Any]:
@@ -117,15 +136,7 @@ def describe_folder(path: Path, skin: str = "default") -> dict[str, Any]:
         parts = {part: describe_model(getattr(player, part), path / f"{part}.md3", player.skins[part])
                  for part in PARTS}
         cfg, notes = player.animations, player.warnings
-    animations = None
-    if cfg is not None:
-        animations = {
-            "layout": cfg.layout, "sex": cfg.sex, "footsteps": cfg.footsteps, "headoffset": cfg.headoffset,
-            "legs_skip": cfg.legs_skip, "missing": cfg.missing, "extra": cfg.extra, "keywords": cfg.keywords,
-            "list": {a.name: {"part": a.part, "first": a.first, "last": a.last, "count": a.count,
-                              "looping": a.looping, "fps": a.fps, "reversed": a.reversed,
-                              "copied": a.name in cfg.copied} for a in cfg.animations.values()},
-        }
+    animations = describe_animations(cfg) if cfg is not None else None
     return {"player": str(path), "skin": skin, "skins": skin_names(path, "lower"), "parts": parts,
             "missing": missing, "problem": problem, "animations": animations, "warnings": notes}
 
@@ -147,6 +158,19 @@ def _print_model(info: dict[str, Any], indent: str = "") -> None:
         print(f"{indent}warning: {w}")
 
 
+def _print_animations(cfg: dict[str, Any]) -> None:
+    print(f"animation.cfg: {cfg['layout']}, sex {cfg['sex']}, footsteps {cfg['footsteps']}, headoffset "
+          f"{cfg['headoffset']}, legs offset {cfg['legs_skip']}; {len(cfg['list'])} animations")
+    for name, a in cfg["list"].items():
+        extra = (" reversed" if a["reversed"] else "") + (" (copy of TORSO_GESTURE)" if a["copied"] else "")
+        print(f"  {name:28} {a['part']:5} {a['first']:4d}-{a['last']:<4d} ({a['count']} frames, "
+              f"{a['looping']} loop, {a['fps']:g} fps){extra}")
+    if cfg["missing"]:
+        print(f"  missing: {', '.join(cfg['missing'])}")
+    if cfg["keywords"]:
+        print(f"  other keywords: {cfg['keywords']}")
+
+
 def run_info(args: argparse.Namespace) -> int:
     """Print the description of ``args.path``; exit code 2 (message on stderr) for a bad model or player."""
     try:
@@ -161,24 +185,29 @@ def run_info(args: argparse.Namespace) -> int:
         print(f"{info['file']}: {info['bytes']} bytes, name {info['name']!r}")
         _print_model(info)
         return 0
+    if "skin_file" in info:
+        print(f"{info['skin_file']}: {len(info['surfaces'])} surfaces, tags {info['tags']}")
+        for surface, shader in info["surfaces"].items():
+            print(f"  {surface:16} {shader}")
+        for w in info["warnings"]:
+            print(f"warning: {w}")
+        return 0
+    if "animation_cfg" in info:
+        print(f"{info['animation_cfg']}:")
+        _print_animations(info["animations"])
+        for w in info["animations"]["warnings"]:
+            print(f"warning: {w}")
+        return 0
     print(f"player {info['player']} (skin {info['skin']!r}; skins: {', '.join(info['skins']) or 'none'})")
     if info["problem"]:
         print(f"not a complete player: {info['problem']}")
     for part, part_info in info["parts"].items():
         print(f"{part}.md3:")
         _print_model(part_info, "  ")
-    cfg = info["animations"]
-    if cfg is None:
+    if info["animations"] is None:
         print("animation.cfg: none")
     else:
-        print(f"animation.cfg: {cfg['layout']}, sex {cfg['sex']}, footsteps {cfg['footsteps']}, headoffset "
-              f"{cfg['headoffset']}, legs offset {cfg['legs_skip']}; {len(cfg['list'])} animations")
-        for name, a in cfg["list"].items():
-            extra = (" reversed" if a["reversed"] else "") + (" (copy of TORSO_GESTURE)" if a["copied"] else "")
-            print(f"  {name:28} {a['part']:5} {a['first']:4d}-{a['last']:<4d} ({a['count']} frames, "
-                  f"{a['looping']} loop, {a['fps']:g} fps){extra}")
-        if cfg["missing"]:
-            print(f"  missing: {', '.join(cfg['missing'])}")
+        _print_animations(info["animations"])
     for w in info["warnings"]:
         print(f"warning: {w}")
     return 0

@@ -65,3 +65,16 @@ def test_the_group_is_extensible_and_md2_still_works(monkeypatch, tmp_path):
     assert {"md2", "md3"} <= set(sub.choices)
     md2 = next(a for a in sub.choices["md2"]._actions if isinstance(a, argparse._SubParsersAction))
     assert "info" in md2.choices
+
+
+def test_info_on_an_animation_cfg_and_a_skin(capsys):
+    cfg = real_path("q3shafe+trepidation/game-media/pak1-ccdata/models/players/bugger/animation.cfg")
+    assert popecs_main(["md3", "info", str(cfg)]) == 0
+    out = capsys.readouterr().out
+    assert "legs offset 133" in out and "251-257" in out  # LEGS_TURN: 384 in the file, 384 - 133 in lower.md3
+    assert out.count("warning: line") == 19
+    skin = real_path(PLAYERS["zveeep"]) / "upper_default.skin"
+    assert popecs_main(["md3", "info", str(skin), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["surfaces"]["u_entire"] == "models/players/zveeep/default.tga"
+    assert info["tags"] == ["tag_lower", "tag_head", "tag_weapon"]
