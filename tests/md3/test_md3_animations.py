@@ -170,3 +170,30 @@ def test_a_short_named_line_is_skipped_with_a_warning():
     cfg = parse_animation_cfg("LEGS_WALK 1 2 3\nTORSO_GESTURE 0 4 0 10\n")
     assert "LEGS_WALK" not in cfg and cfg["TORSO_GESTURE"].count == 4
     assert "line 1: LEGS_WALK needs four numbers (first, count, looping, fps), has 3 (ignored)" in cfg.warnings
+
+
+def readme_players() -> list[list[str]]:
+    text = (require_shared() / "README.md").read_text()
+    section = text.split("## Players", 1)[1].split("\n## ", 1)[0]
+    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in section.splitlines()
+            if line.startswith("| `")]
+    return rows
+
+
+def test_the_readmes_players_table_agrees():
+    rows = readme_players()
+    assert len(rows) == 5
+    for path, _parts, _cfg, legs_rule, frames, tags in rows:
+        folder = real_path(path.strip("`"))
+        cfg = load_animation_cfg(folder / "animation.cfg")
+        assert int(re.match(r"\**(\d+)", legs_rule).group(1)) == cfg.legs_skip, path
+        if frames == "-":
+            continue
+        for part, want_frames, want_tags in zip(("lower", "upper", "head"), frames.split(" / "), tags.split(" / "),
+                                                strict=True):
+            if want_frames == "-":
+                assert not (folder / f"{part}.md3").exists()
+                continue
+            model = load(folder / f"{part}.md3")
+            assert model.num_frames == int(re.match(r"\**(\d+)", want_frames).group(1)), (path, part)
+            assert model.tag_names == ([] if want_tags == "none" else want_tags.split(", ")), (path, part)
