@@ -126,6 +126,8 @@ TARGETS: tuple[Target, ...] = (
            512, 20.0),
     Target(15, "md2 load: every file of ../shared/md2/models >= 20x vs vgio 1.3", "min_ratio", "md2_load",
            "folder/popecs", None, 20.0),
+    Target(15, "md3: a three-part player (each real one in ../shared/md3) loads in <= 20 ms", "max_ms", "md3_load",
+           "player/*", None, 20.0),
 )
 
 
