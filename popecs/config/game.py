@@ -91,6 +91,8 @@ class ConfiguredGame(Game):
             self.combat = combat_plugin(self)
         self.models = self._load_models()
         self.animation = self.add_system(MD2AnimationSystem(world, [AnimationSet.for_model(m) for m in self.models]))
+        from popecs.render.md3_plugin import md3_plugin
+        self.md3 = md3_plugin(self)  # the MD3 players and their animation system; None unless a sprite is md3
         self.rules = config.rules_module
         if self.rules is not None and hasattr(self.rules, "setup"):
             self.rules.setup(self)

@@ -128,11 +128,14 @@ def _check_prefab(name: str, raw: Any, cfg: GameConfig) -> dict[str, Any]:
                               f"must be <= maximum ({h['maximum']!r}), got {h['value']!r}")
     if p["sprite"]:
         s = check_table(p["sprite"], m.SPRITE, file, f"{where}.sprite")
-        for key in ("model", "skin", "image"):
+        for key in ("model", "skin", "image") if s["kind"] != "md3" else ("model", "image"):  # md3: a skin name
             if s[key]:
                 s[key] = str(resolve_content(s[key], cfg.path.parent, file, f"{where}.sprite.{key}"))
         if s["kind"] == "md2" and not s["model"]:
             raise ConfigError(file, f"{where}.sprite.model", "is required for kind = \"md2\"")
+        if s["kind"] == "md3":
+            from popecs.config.md3_sprites import check_md3_sprite
+            check_md3_sprite(s, cfg.path.parent, file, f"{where}.sprite")  # player folder, skin, weapon
         if s["kind"] == "polygon" and s["sides"] < 3:
             raise ConfigError(file, f"{where}.sprite.sides", f"must be >= 3 for a polygon, got {s['sides']}")
         from popecs.config.sprites import check_sprite

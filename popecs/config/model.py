@@ -73,7 +73,7 @@ FORCE_COMMON = {"type": Field("str", choices=("gravity", "drag", "point_gravity"
 
 SPRITE = {
     "kind": Field("str", "circle", choices=("circle", "polygon", "texture", "md2", "composite", "image", "bubble",
-                                            "none"),
+                                            "none", "md3"),
                   doc="how it is drawn (none: invisible; composite: its parts; image: a flipbook from a sprite sheet; "
                       "bubble: a hollow ring; texture: a picture, an image of one cell)"),
     "color": Field("color", [1.0, 1.0, 1.0, 1.0], doc="fill colour (tints a texture or MD2 skin)"),
@@ -82,7 +82,14 @@ SPRITE = {
                    doc="texture image: a path relative to the configuration, or content:PATH for bundled files"),
     "model": Field("str", "",
                    doc="MD2 model: a path relative to the configuration, or content:models/NAME.md2 (bundled)"),
-    "skin": Field("str", "", doc="MD2 skin path; default: found beside the model"),
+    "skin": Field("str", "", doc="MD2 skin path; default: found beside the model. md3: the skin name, as in "
+                                 "lower_NAME.skin (default: \"default\")"),
+    # md3 players (popecs.config.md3_sprites checks them, popecs.render.md3_world draws them)
+    "player": Field("str", "", doc="md3: the player folder holding lower/upper/head.md3, animation.cfg and skins: a "
+                                   "path relative to the configuration, absolute, or md3:PATH inside the MD3 search "
+                                   "path (the POPECS_MD3_PATH folders; default ../shared/md3 beside the checkout)"),
+    "weapon": Field("str", "", doc="md3: a weapon .md3 held on the torso's tag_weapon (same path forms as player); "
+                                   "empty: none"),
     "scale": Field("positive", 1.0, doc="drawn size relative to the radius"),
     "offset": Field("vec2", [0.0, 0.0], doc="drawing offset in world units"),
     "animation": Field("str", "stand", doc="MD2 animation to start with (stand, run, jump, pain, death ...)"),

@@ -122,7 +122,8 @@ def make_renderer(game: ConfiguredGame, surface: Surface) -> WorldRenderer:
         if bd["hills"] or bd["clouds"] else None
     renderer = WorldRenderer(surface, game.world, camera, models, background=tuple(game.config.game["background"]),
                              ground=tuple(ground) if ground is not None else None, backdrop=backdrop,
-                             book=game.prefabs.sprite_book, step=game.clock.step)
+                             book=game.prefabs.sprite_book, step=game.clock.step,
+                             players=game.md3.entries if getattr(game, "md3", None) else None)
     follow(game, renderer, jump=True)
     return renderer
 

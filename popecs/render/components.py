@@ -17,7 +17,7 @@ from popecs.ecs.components import component
 if TYPE_CHECKING:
     from popecs.ecs.world import World
 
-SPRITE_KINDS = ("none", "circle", "polygon", "texture", "md2", "composite", "image", "bubble")
+SPRITE_KINDS = ("none", "circle", "polygon", "texture", "md2", "composite", "image", "bubble", "md3")
 KIND_CODES = {name: code for code, name in enumerate(SPRITE_KINDS)}
 
 SPRITE_COLUMNS: dict[str, ColumnSpec] = {
@@ -35,7 +35,7 @@ SPRITE_COLUMNS: dict[str, ColumnSpec] = {
 @component
 @dataclass
 class Sprite:
-    """How a critter looks: a shaded circle, a polygon, a textured quad, an animated MD2 model, a composite
+    """How a critter looks: a shaded circle, a polygon, a textured quad, an animated MD2 model or MD3 player, a composite
     of parts (``parts``: :class:`popecs.render.sprite_book.Part` s), a flipbook image from a sprite sheet
     (``image``, ``frame`` size in pixels, ``frames``, ``fps``, ``first_frame``) or a bubble (a ring of
     ``width`` times the radius).

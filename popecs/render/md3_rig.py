@@ -172,6 +172,7 @@ class PlayerRig:
     offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
     unit_scale: float = 1.0
     reach: float = 1.0  # the furthest a drawn vertex gets from the position, per unit radius (any frame, bounded)
+    player: Any = None  # the popecs.md3.MD3Player it was made from, when it was
 
     def __post_init__(self) -> None:
         self.offset, self.unit_scale, self.reach = self._fit()

@@ -192,6 +192,7 @@ class Batch:
     layers: np.ndarray | None = None
     cells: np.ndarray | None = None
     widths: np.ndarray | None = None
+    torso: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # md3: the torso clock's frames (legs: frames)
 
 
 class WorldRenderer:
@@ -205,7 +206,7 @@ class WorldRenderer:
                  background: tuple[float, ...] = (0.08, 0.09, 0.14), font_size: int = 22,
                  ground: tuple[float, ...] | None = None, view_turn: float = 0.6,
                  backdrop: Backdrop | None = None, cull: bool = True, cull_margin: float = 0.5,
-                 book: SpriteBook | None = None, step: float = 0.0) -> None:
+                 book: SpriteBook | None = None, step: float = 0.0, players: list[Any] | None = None) -> None:
         self.surface = surface
         self.world = world
         self.camera = camera
@@ -232,6 +233,10 @@ class WorldRenderer:
         self.book = book if book is not None else SpriteBook()
         self.step = float(step)
         self.sheets = [self._sheet(f) for f in self.book.flipbooks]  # once: the pictures on the GPU
+        self.md3: Any = None  # popecs.render.md3_world.MD3Layer: the MD3 players (``players``: PlayerEntry list)
+        if players:
+            from popecs.render.md3_world import MD3Layer
+            self.md3 = MD3Layer(ctx, self.stats, players, self.view_turn)
 
     def _sheet(self, flipbook: Flipbook) -> SheetTexture:
         from PIL import Image
@@ -279,6 +284,10 @@ class WorldRenderer:
                     reach = reach * (1.0 + max(self.camera.half_extents()) / self.camera.distance())
                 layer = np.clip(cols.sprite_layer[md2], 0, len(reach) - 1)
                 extent[md2] *= np.maximum(reach[layer], 1.0)
+        if self.md3 is not None:
+            growth = 1.0 + max(self.camera.half_extents()) / self.camera.distance() \
+                if self.camera.projection == "perspective" else 1.0
+            self.md3.grow(extent, cols, growth)
         return extent
 
     def instances(self, alpha: float = 1.0, extent: np.ndarray | None = None) -> InstanceSet:
@@ -326,6 +335,8 @@ class WorldRenderer:
         for sides, sel, rows in self._batches(cols.sprite_sides, src, kind == POLYGON):  # one draw per shape
             batches.append(Batch("polygon", sides, pos[sel], size[rows], cols.color[rows], rot[sel]))
         batches += self._book_batches(alpha, kind, src, pos, size, rot)
+        if self.md3 is not None:  # one batch per MD3 player in view
+            batches += self.md3.batches(cols, kind, src, pos, size)
         if self.meshes:
             for index, sel, rows in self._batches(cols.sprite_layer, src, kind == MD2):  # one draw per model
                 anims = self.models[index].animations
@@ -368,6 +379,9 @@ class WorldRenderer:
             assert batch.frames is not None, "an md2 batch carries its frame pairs"
             fa, fb, blend = batch.frames
             self.md2.draw(self.meshes[batch.key], self.camera, batch.pos, batch.headings, batch.sizes, fa, fb, blend)
+            return
+        if batch.kind == "md3":
+            self.md3.draw(batch, self.camera)
             return
         colors = batch.colors
         assert colors is not None, f"a {batch.kind} batch carries colours"
@@ -425,4 +439,6 @@ class WorldRenderer:
             mesh.release()
         for sheet in self.sheets:
             sheet.release()
+        if self.md3 is not None:
+            self.md3.release()
         self.sprites.release()
