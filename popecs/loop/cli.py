@@ -157,6 +157,8 @@ def _skin_problem(cfg: Any) -> str:
 
     for name, prefab in cfg.prefabs.items():
         sprite = prefab.get("sprite") or {}
+        if sprite.get("kind") == "md3":  # an md3 skin is a name the loader checked (lower_NAME.skin exists)
+            continue
         if sprite.get("skin"):
             problem = skin_problem(sprite["skin"])
             if problem:

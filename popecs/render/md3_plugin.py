@@ -71,8 +71,7 @@ def load_rig(folder: str | os.PathLike[str], skin: str = "default",
 
     player = md3.load_player(folder, skin, weapon or None)
     root = Path(player.folder)
-    rig = PlayerRig(player.lower, player.upper, player.head, player.weapon, player_animations(player), name=root.name)
-    rig.player = player
+    rig = PlayerRig(player, player_animations(player), name=root.name)
     skins: dict[str, dict[str, Path | None]] = {}
     for part, model in player.parts.items():  # bounded by the four parts and their surfaces
         where = Path(player.weapon_path) if part == "weapon" and player.weapon_path else root / f"{part}.md3"

@@ -7,8 +7,7 @@ clock upper.md3's). :meth:`PlayerRig.place` takes N instances' positions,
 yaws, scales and both clocks' (frame_a, frame_b, blend) and returns every
 part's per-instance placement (an origin and a 3x3 matrix, model units ->
 world) with the frames that part shows: all numpy over the N instances, the
-tags lerped between the two frames and their axes normalised as Quake III's
-R_LerpTag does.
+tags lerped and chained by :func:`popecs.md3.player.pose_players`.
 
 :class:`PlayerAnimations` is the animation.cfg table in each part's own frame
 numbering, indexable by small ids (the ``anim_state`` / torso state columns).
@@ -19,7 +18,7 @@ y up, z toward the viewer, so at yaw 0 a player faces +x and stands upright.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -30,48 +29,6 @@ from popecs.render.animation import frame_pairs
 MODEL_TO_WORLD = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
 
 PARTS = ("lower", "upper", "head", "weapon")
-
-
-class TaggedModel(Protocol):
-    """What the rig needs of an MD3 model (popecs.md3.MD3Model has it)."""
-
-    tag_names: list[str]
-    tag_origins: np.ndarray   # (F, T, 3)
-    tag_axes: np.ndarray      # (F, T, 3, 3): axes[f, t, i] is the tag's i-th axis vector
-    surfaces: list[Any]
-
-
-def lerp_tags(model: TaggedModel, tag: str, frame_a: npt.ArrayLike, frame_b: npt.ArrayLike,
-              blend: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    """Tag ``tag`` of ``model`` between two frames for N instances: origins (N, 3), axes (N, 3, 3), normalised.
-
-    A missing tag (or a model without frames) gives the identity at the origin, so a part whose parent lacks
-    the tag still shows, at the parent's own origin.
-    """
-    fa = np.atleast_1d(np.asarray(frame_a, dtype=np.intp))
-    n = len(fa)
-    if tag not in model.tag_names or np.asarray(model.tag_origins).shape[0] == 0:
-        return np.zeros((n, 3)), np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
-    t_index = model.tag_names.index(tag)
-    last = np.asarray(model.tag_origins).shape[0] - 1
-    fa = np.clip(fa, 0, last)
-    fb = np.clip(np.broadcast_to(np.asarray(frame_b, dtype=np.intp), fa.shape), 0, last)
-    t = np.broadcast_to(np.asarray(blend, dtype=np.float64), fa.shape)[:, None]
-    origins = np.asarray(model.tag_origins, dtype=np.float64)[:, t_index]
-    axes = np.asarray(model.tag_axes, dtype=np.float64)[:, t_index]
-    o = origins[fa] + (origins[fb] - origins[fa]) * t
-    a = axes[fa] + (axes[fb] - axes[fa]) * t[:, :, None]
-    length = np.linalg.norm(a, axis=2, keepdims=True)
-    a = np.where(length > 1e-12, a / np.where(length > 1e-12, length, 1.0), np.eye(3)[None])
-    return o, a
-
-
-def attach(origin: np.ndarray, matrix: np.ndarray, tag_origin: np.ndarray,
-           tag_axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The placement of a child hung on a tag: child point p -> origin + matrix @ (tag_origin + tag_axes^T p)."""
-    child_origin = origin + np.einsum("nij,nj->ni", matrix, tag_origin)
-    child_matrix = np.matmul(matrix, np.transpose(tag_axes, (0, 2, 1)))
-    return child_origin, child_matrix
 
 
 def base_placement(positions: np.ndarray, yaws: npt.ArrayLike, scales: npt.ArrayLike,
@@ -156,31 +113,27 @@ class PartPlacement:
 
 @dataclass
 class PlayerRig:
-    """A player's models (``head`` and ``weapon`` may be None), its animations and its placement constants.
+    """A loaded player (a :class:`popecs.md3.MD3Player`), its animation table and its placement constants.
 
     ``offset`` (model units, lower.md3's space) moves the standing player's box centre onto the
     instance position; ``unit_scale`` is the scale at which that standing player is 2 world units tall,
     so a critter of radius r is drawn ``2 r`` tall at ``r * unit_scale``.
     """
 
-    lower: Any
-    upper: Any
-    head: Any
-    weapon: Any
+    player: Any
     animations: PlayerAnimations
     name: str = ""
     offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
     unit_scale: float = 1.0
     reach: float = 1.0  # the furthest a drawn vertex gets from the position, per unit radius (any frame, bounded)
-    player: Any = None  # the popecs.md3.MD3Player it was made from, when it was
 
     def __post_init__(self) -> None:
         self.offset, self.unit_scale, self.reach = self._fit()
 
     def parts(self) -> dict[str, Any]:
-        """The present parts by name, in drawing order."""
-        found = {"lower": self.lower, "upper": self.upper, "head": self.head, "weapon": self.weapon}
-        return {k: v for k, v in found.items() if v is not None}
+        """The present part models by name (lower, upper, head, weapon when held), in drawing order."""
+        parts: dict[str, Any] = self.player.parts
+        return parts
 
     def standing(self) -> tuple[int, int]:
         """The (legs, torso) animation ids of a standing player."""
@@ -225,19 +178,25 @@ class PlayerRig:
         """Every present part's placement for N instances (``scales`` in model units per world unit).
 
         ``legs`` and ``torso`` are each (frame_a, frame_b, blend) arrays of N, in lower.md3's and
-        upper.md3's numbering. The head and the weapon show their frame 0.
+        upper.md3's numbering (clipped to the models' frames). The tags are lerped and chained by
+        :func:`popecs.md3.player.pose_players`; the head and the weapon show their frame 0.
         """
+        from popecs.md3.player import pose_players
+
         origin, matrix = base_placement(positions, yaws, scales, self.offset if offset is None else offset)
         n = len(origin)
-        out = {"lower": PartPlacement(origin, matrix, *legs)}
-        to, ta = lerp_tags(self.lower, "tag_torso", *legs)
-        u_origin, u_matrix = attach(origin, matrix, to, ta)
-        out["upper"] = PartPlacement(u_origin, u_matrix, *torso)
+        player = self.player
+
+        def pairs(frames: tuple[np.ndarray, np.ndarray, np.ndarray], count: int) -> np.ndarray:
+            a = np.broadcast_to(np.asarray(frames[0], np.int64), (n,))
+            b = np.broadcast_to(np.asarray(frames[1], np.int64), (n,))
+            return np.clip(np.column_stack([a, b]), 0, max(count - 1, 0))
+
+        lp, tp = pairs(legs, player.lower.num_frames), pairs(torso, player.upper.num_frames)
+        lb = np.broadcast_to(np.asarray(legs[2], np.float64), (n,))
+        tb = np.broadcast_to(np.asarray(torso[2], np.float64), (n,))
+        pose = pose_players(player, lp, lb, tp, tb, origin, np.transpose(matrix, (0, 2, 1)))
         still = (np.zeros(n, np.int32), np.zeros(n, np.int32), np.zeros(n, np.float32))
-        if self.head is not None:
-            ho, ha = lerp_tags(self.upper, "tag_head", *torso)
-            out["head"] = PartPlacement(*attach(u_origin, u_matrix, ho, ha), *still)
-        if self.weapon is not None:
-            wo, wa = lerp_tags(self.upper, "tag_weapon", *torso)
-            out["weapon"] = PartPlacement(*attach(u_origin, u_matrix, wo, wa), *still)
-        return out
+        frames = {"lower": (lp[:, 0], lp[:, 1], lb), "upper": (tp[:, 0], tp[:, 1], tb)}
+        return {name: PartPlacement(t.origins, np.transpose(t.axes, (0, 2, 1)), *frames.get(name, still))
+                for name, t in pose.parts().items()}
