@@ -4,7 +4,8 @@ Each concern registers its own sub-commands; this module only wires them:
 ``popecs new`` comes from :mod:`popecs.config.scaffold`, ``popecs play`` (the game
 gallery) from :mod:`popecs.gallery`, ``popecs md2 info``
 from :mod:`popecs.md2.cli`, ``popecs md2 view`` and ``popecs md2 render``
-from :mod:`popecs.render.md2_viewer`.
+from :mod:`popecs.render.md2_viewer`; ``popecs md3 view`` and ``popecs md3 render``
+from :mod:`popecs.render.md3_viewer` (``popecs md3 info`` from :mod:`popecs.md3.cli`, where present).
 """
 from __future__ import annotations
 
@@ -34,6 +35,20 @@ def build_parser() -> argparse.ArgumentParser:
         pass
     else:
         md2_viewer.register(md2_commands)
+    md3 = groups.add_parser("md3", help="inspect, view and render Quake III MD3 models and players")
+    md3_commands = md3.add_subparsers(dest="command", required=True)  # one table: popecs.md3.cli adds info
+    try:
+        from popecs.md3 import cli as md3_cli  # type: ignore[attr-defined, unused-ignore]
+    except ImportError:  # the format package's own commands (info ...), where it has them
+        pass
+    else:
+        md3_cli.register(md3_commands)
+    try:
+        from popecs.render import md3_viewer
+    except ImportError:  # the renderer is optional for `info`
+        pass
+    else:
+        md3_viewer.register(md3_commands)
     return parser
 
 

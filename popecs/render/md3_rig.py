@@ -83,6 +83,9 @@ class PlayerAnimations:
     def __contains__(self, name: str) -> bool:
         return name in self._ids
 
+    def __getitem__(self, name: str) -> PlayerAnimation:
+        return self.animations[self.index(name)]
+
     def index(self, name: str) -> int:
         """The id of animation ``name``; KeyError listing the known names otherwise."""
         try:
