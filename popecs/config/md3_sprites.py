@@ -36,9 +36,9 @@ def resolve_md3_ref(ref: str, base: Path, file: str, where: str, *, folder: bool
         inner = ref[len(PREFIX):].lstrip("/")
         roots = search_path()
         candidates = [r / inner for r in roots]
-        how = (f"the MD3 search path is {os.pathsep.join(str(r) for r in roots)} "
-               f"({'from $' + ENV if os.environ.get(ENV, '').strip() else 'the default: ../shared/md3 beside the checkout'}); "
-               f"set {ENV} to the folder that holds {inner.split('/')[0]!r}, e.g. export {ENV}=/path/to/shared/md3")
+        source = f"from ${ENV}" if os.environ.get(ENV, "").strip() else "the default: ../shared/md3 beside the checkout"
+        how = (f"the MD3 search path is {os.pathsep.join(str(r) for r in roots)} ({source}); set {ENV} to the "
+               f"folder that holds {inner.split('/')[0]!r}, e.g. export {ENV}=/path/to/shared/md3")
     else:
         candidates = [(base / ref).resolve()]
         how = f"(a path relative to {base}, absolute, or md3:PATH inside the MD3 search path ${ENV})"

@@ -123,7 +123,7 @@ def make_renderer(game: ConfiguredGame, surface: Surface) -> WorldRenderer:
     renderer = WorldRenderer(surface, game.world, camera, models, background=tuple(game.config.game["background"]),
                              ground=tuple(ground) if ground is not None else None, backdrop=backdrop,
                              book=game.prefabs.sprite_book, step=game.clock.step,
-                             players=game.md3.entries if getattr(game, "md3", None) else None)
+                             players=md3.entries if (md3 := getattr(game, "md3", None)) else None)
     follow(game, renderer, jump=True)
     return renderer
 

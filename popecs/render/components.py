@@ -35,8 +35,8 @@ SPRITE_COLUMNS: dict[str, ColumnSpec] = {
 @component
 @dataclass
 class Sprite:
-    """How a critter looks: a shaded circle, a polygon, a textured quad, an animated MD2 model or MD3 player, a composite
-    of parts (``parts``: :class:`popecs.render.sprite_book.Part` s), a flipbook image from a sprite sheet
+    """How a critter looks: a shaded circle, a polygon, a textured quad, an animated MD2 model or MD3 player, a
+    composite of parts (``parts``: :class:`popecs.render.sprite_book.Part` s), a flipbook image from a sprite sheet
     (``image``, ``frame`` size in pixels, ``frames``, ``fps``, ``first_frame``) or a bubble (a ring of
     ``width`` times the radius).
 

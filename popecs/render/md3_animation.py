@@ -168,7 +168,8 @@ class MD3AnimationSystem(System):
         torso = np.select([dead, fired & (ids["attack"] >= 0), attacking], [ids["death"], ids["attack"], now],
                           default=ids["stand"])
         restart = fired & ~dead & (ids["attack"] >= 0)  # every shot starts the attack over
-        for state, clock, new, again in ((legs_state, legs_time, legs, None), (torso_state, torso_time, torso, restart)):
+        clocks = ((legs_state, legs_time, legs, None), (torso_state, torso_time, torso, restart))
+        for state, clock, new, again in clocks:
             changed = (new >= 0) & (state[rows] != new)
             if again is not None:
                 changed |= again

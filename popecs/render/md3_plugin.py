@@ -21,6 +21,7 @@ from popecs.render.md3_rig import PlayerAnimation, PlayerAnimations, PlayerRig
 
 if TYPE_CHECKING:
     from popecs.config.game import ConfiguredGame
+    from popecs.render.md3_renderer import SkinImage
 
 
 @dataclass
@@ -32,6 +33,10 @@ class PlayerEntry:
     folder: str = ""
     skin: str = "default"
     weapon: str = ""
+
+    def skin_images(self) -> dict[str, dict[str, SkinImage]]:
+        """``skins`` typed as :meth:`MD3Renderer.upload_player` takes them."""
+        return {part: dict(table) for part, table in self.skins.items()}
 
 
 @dataclass

@@ -157,7 +157,7 @@ def _showing(anims: Any, anim: str | None, part: str, subject: Subject) -> int:
 def upload(renderer: MD3Renderer, subject: Subject) -> Drawn:
     """Send the subject to the GPU (a model's textures: its shaders' images, found as a player's are)."""
     if subject.entry is not None:
-        return Drawn(renderer, player=renderer.upload_player(subject.entry.rig, dict(subject.entry.skins)))
+        return Drawn(renderer, player=renderer.upload_player(subject.entry.rig, subject.entry.skin_images()))
     from popecs.render.md3_plugin import game_root
     from popecs.render.md3_renderer import skin_path
 

@@ -34,7 +34,7 @@ class MD3Layer:
                  view_turn: float = 0.6) -> None:
         self.renderer = MD3Renderer(ctx, stats)
         self.players = list(players)
-        self.meshes: list[PlayerMesh] = [self.renderer.upload_player(p.rig, dict(p.skins)) for p in self.players]
+        self.meshes: list[PlayerMesh] = [self.renderer.upload_player(p.rig, p.skin_images()) for p in self.players]
         self.view_turn = float(view_turn)
         self.unit_scales = np.array([p.rig.unit_scale for p in self.players] or [1.0])
         self.reach = np.array([p.rig.reach for p in self.players] or [1.0])
@@ -48,7 +48,7 @@ class MD3Layer:
 
     def batches(self, cols: Columns, kind: np.ndarray, src: np.ndarray, pos: np.ndarray,
                 size: np.ndarray) -> list[Batch]:
-        """One batch per player among the instances in view (``kind``/``src``/``pos`` as WorldRenderer.pack has them)."""
+        """One batch per player among the instances in view (``kind``, ``src``, ``pos`` as WorldRenderer.pack has)."""
         from popecs.render.world_renderer import Batch, WorldRenderer
 
         out: list[Batch] = []
