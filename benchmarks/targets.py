@@ -122,6 +122,8 @@ TARGETS: tuple[Target, ...] = (
     game_frame("airhockey"),
     Target(14, f"games: every game's frame (each bench_games row) < {GAME_FRAME_MS:g} ms", "max_ms", "games", "*",
            None, GAME_FRAME_MS),
+    Target(15, "md3: 100 animated players with weapons in <= 3 draws per surface", "max_extra", "md3_draw",
+           "gpu-instanced", 100, 3.0, key="draws_per_surface"),
 )
 
 

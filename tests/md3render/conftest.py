@@ -1,7 +1,7 @@
 """Fixtures for the MD3 drawing tests: a headless GL context, targets, and the real players in ../shared/md3.
 
 Tests that need the real files call :func:`shared_md3`, which skips (saying why) when ../shared/md3 is
-absent (a user's fresh clone); the synthetic box player (tests/md3render/synthetic.py) needs nothing.
+absent (a user's fresh clone); the box player (popecs.render.md3_shapes) needs nothing.
 """
 from __future__ import annotations
 

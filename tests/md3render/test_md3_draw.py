@@ -8,7 +8,7 @@ from popecs.render.md2_viewer import orbit_matrix
 from popecs.render.md3_renderer import MD3Renderer
 from popecs.render.md3_rig import PartPlacement
 from tests.md3render.conftest import BFG, MAJOR, lit_mask, shared_md3, solid
-from tests.md3render.synthetic import player
+from popecs.render.md3_shapes import box_player as player
 
 pytestmark = pytest.mark.gl
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from popecs.render.md3_rig import MODEL_TO_WORLD, PlayerAnimation, PlayerAnimations, base_placement
-from tests.md3render.synthetic import player
+from popecs.render.md3_shapes import box_player as player
 
 
 def standing(rig, n):

@@ -1,7 +1,8 @@
-"""A tiny synthetic MD3 player made in code (boxes joined by tags), for tests that need no model files.
+"""A small MD3 player made in code (boxes joined by tags), for tests and benchmarks that need no model files.
 
 Real :class:`popecs.md3.MD3Model` / :class:`popecs.md3.player.MD3Player` objects, built from numbers
-instead of read from files, so the renderer, the rig and the draw counts are tested without ../shared/md3.
+instead of read from files, so the renderer, the rig and the draw counts work without ../shared/md3.
+:func:`box_player` is the player: legs (two surfaces), a torso, a head and a gun held forward.
 """
 from __future__ import annotations
 
@@ -49,6 +50,7 @@ def model(surfaces: list[MD3Surface], tags: dict[str, tuple[float, float, float]
                     tag_names=names, tag_origins=origins, tag_axes=axes, surfaces=surfaces)
 
 
+#: the box player's animation table (its frames in both models' numbering)
 ANIMATIONS = [
     PlayerAnimation("BOTH_DEATH1", 0, 3, 10.0, False, "both"),
     PlayerAnimation("TORSO_ATTACK", 4, 5, 15.0, False, "torso"),
@@ -59,7 +61,7 @@ ANIMATIONS = [
 ]
 
 
-def player(frames: int = 8, weapon: bool = True) -> PlayerRig:
+def box_player(frames: int = 8, weapon: bool = True) -> PlayerRig:
     """A box player 56 units tall: legs (2 surfaces), torso, head and a gun held forward at the hand."""
     lower = model([box_surface("l_left", (3, 3, 12), (0, 5, -12), frames, 0.5),
                    box_surface("l_right", (3, 3, 12), (0, -5, -12), frames, -0.5)], {"tag_torso": (0, 0, 2)}, frames)
