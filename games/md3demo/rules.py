@@ -20,7 +20,7 @@ Target = tag("Target")
 
 
 class CorpseSystem(System):
-    """Each step: a corpse for every target whose health reached zero (bounded by the targets)."""
+    """Each step: every target whose health reached zero goes, and a corpse takes its place (bounded by the targets)."""
 
     priority = priorities.RULES - 5  # after the armed system (RULES + 10), before the step's deletes
 
@@ -33,6 +33,7 @@ class CorpseSystem(System):
         dead = [e for e, (h, _) in world.query(Health, Target) if h.dead]  # bounded by the live targets
         if not dead:
             return
+        world.delete_many_later(dead)  # the armed system deletes its kills too: the queue keeps each once
         rows = np.array([world.row_of(e) for e in dead], dtype=np.intp)
         cols = world.columns
         for (x, y), heading in zip(cols.pos[rows].tolist(), cols.heading[rows].tolist(), strict=True):
