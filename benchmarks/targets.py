@@ -124,6 +124,8 @@ TARGETS: tuple[Target, ...] = (
            None, GAME_FRAME_MS),
     Target(15, "md3: 100 animated players with weapons in <= 3 draws per surface", "max_extra", "md3_draw",
            "gpu-instanced", 100, 3.0, key="draws_per_surface"),
+    Target(15, "md3: a three-part player (each real one in ../shared/md3) loads in <= 20 ms", "max_ms", "md3_load",
+           "player/*", None, 20.0),
 )
 
 

@@ -204,14 +204,14 @@ def _read_surface(data: bytes, start: int, k: int, h: dict[str, int | str], note
         raise MD3Error(f"{where}: ofs_end is {size}, expected at least {fmt.SURFACE_BYTES} and at most "
                        f"{end - start} (ofs_eof {end})")
     lengths = {"shaders": nsh, "triangles": ntri, "st": nv, "xyznormal": sf * nv}
-    placed = []
+    placed: list[tuple[int, bool, int, str]] = []
     for part, count in lengths.items():
         ofs, nbytes = int(s[f"ofs_{part}"]), count * fmt.SURFACE_PARTS[part]
         if nbytes and not (ofs >= fmt.SURFACE_BYTES and ofs + nbytes <= size):
             raise MD3Error(f"{where}: ofs_{part} is {ofs}: its {nbytes} bytes would end at {ofs + nbytes}, "
                            f"outside the surface's {fmt.SURFACE_BYTES}..ofs_end ({size})")
-        placed.append((ofs if nbytes else 1 << 40, part))
-    layout = tuple(part for _, part in sorted(placed))
+        placed.append((ofs, nbytes > 0, len(placed), part))  # empty parts sort before a part at their offset
+    layout = tuple(entry[3] for entry in sorted(placed))
 
     shaders_raw = np.frombuffer(data, dtype=fmt.SHADER_DTYPE, count=nsh, offset=start + int(s["ofs_shaders"])) \
         if nsh else np.zeros(0, fmt.SHADER_DTYPE)
@@ -231,10 +231,12 @@ def _read_surface(data: bytes, start: int, k: int, h: dict[str, int | str], note
         v = int(np.argwhere(~np.isfinite(texcoords))[0][0])
         raise MD3Error(f"{where}: texcoord {v} is {texcoords[v].tolist()}, expected finite numbers")
     if nv:
-        xyzn = np.frombuffer(data, dtype=fmt.XYZNORMAL_DTYPE, count=nf * nv,
-                             offset=start + int(s["ofs_xyznormal"])).reshape(nf, nv)
-        positions = np.multiply(xyzn["xyz"], np.float32(fmt.XYZ_SCALE), dtype=np.float32)
-        codes = np.array(xyzn["normal"], np.uint16)
+        words = np.frombuffer(data, dtype="<i2", count=4 * nf * nv,
+                              offset=start + int(s["ofs_xyznormal"])).reshape(nf, nv, 4)
+        positions = np.empty((nf, nv, 3), np.float32)
+        for axis in range(3):  # one axis at a time keeps numpy's inner loop long (verts, not 3)
+            np.multiply(words[..., axis], np.float32(fmt.XYZ_SCALE), out=positions[..., axis], dtype=np.float32)
+        codes = words[..., 3].view(np.uint16).copy()
     else:
         positions, codes = np.zeros((nf, 0, 3), np.float32), np.zeros((nf, 0), np.uint16)
     if nv == 0 or ntri == 0:
