@@ -47,14 +47,6 @@ class MD3Players:
     system: MD3AnimationSystem
 
 
-def game_root(path: Path) -> Path:
-    """The game folder a model's shader names are relative to: the one holding its ``models/`` folder."""
-    for parent in path.parents:
-        if parent.name.lower() == "models":
-            return parent.parent
-    return path.parent
-
-
 def player_animations(player: Any) -> PlayerAnimations:
     """The rig's animation table from an MD3Player's animation.cfg (legs frames already in lower.md3's numbering).
 
@@ -72,25 +64,14 @@ def load_rig(folder: str | os.PathLike[str], skin: str = "default",
              weapon: str | os.PathLike[str] | None = None) -> PlayerEntry:
     """Load the player in ``folder`` (MD3Error for a bad one) with its ``skin`` and an optional weapon .md3."""
     import popecs.md3 as md3
-    from popecs.render.md3_renderer import skin_path
+    from popecs.md3.textures import player_textures
 
     player = md3.load_player(folder, skin, weapon or None)
     root = Path(player.folder)
     rig = PlayerRig(player, player_animations(player), name=root.name)
-    skins: dict[str, dict[str, Path | None]] = {}
-    for part, model in player.parts.items():  # bounded by the four parts and their surfaces
-        where = Path(player.weapon_path) if part == "weapon" and player.weapon_path else root / f"{part}.md3"
-        table = player.skins.get(part)
-        names: dict[str, Path | None] = {}
-        for s in model.surfaces:
-            shader = table.shader_for(s.name) if table is not None else None
-            found = skin_path(game_root(where), where.parent, shader) if shader else None
-            for name in ([] if found is not None else s.shaders):  # the surface's own shaders, in order
-                found = skin_path(game_root(where), where.parent, name)
-                if found is not None:
-                    break
-            names[s.name] = found
-        skins[part] = names
+    textures = player_textures(player)  # the skin's entry for each surface, else its own shader, as Quake III does
+    skins = {part: {s.name: path for s, path in zip(model.surfaces, textures[part], strict=True)}
+             for part, model in player.parts.items()}
     return PlayerEntry(rig, skins, str(root), skin, str(weapon or ""))
 
 

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import moderngl
@@ -224,26 +223,3 @@ class MD3Renderer:
             tex.release()
         self._skins.clear()
 
-
-def skin_path(root: str | os.PathLike[str], folder: str | os.PathLike[str], name: str) -> Path | None:
-    """The image a skin or shader line names: beside the game root, else in the model's folder, any extension.
-
-    Quake III names images relative to the game folder (the one holding ``models/``) and often with
-    an extension the file lacks (``.tga`` for a ``.jpg``); ``$(dir)/`` is the model's own folder.
-    """
-    name = name.strip().replace("\\", "/")
-    if not name:
-        return None
-    folder = Path(folder)
-    if name.startswith("$(dir)/"):
-        name = name[len("$(dir)/"):]
-        candidates = [folder / name]
-    else:
-        candidates = [Path(root) / name, folder / Path(name).name]
-    for c in candidates:
-        stem = c.with_suffix("") if c.suffix.lower() in (".tga", ".png", ".jpg", ".jpeg") else c
-        for ext in ("", ".tga", ".png", ".jpg", ".jpeg", ".TGA", ".PNG", ".JPG"):
-            p = c if ext == "" else stem.with_suffix(ext)
-            if p.is_file():
-                return p
-    return None

@@ -158,13 +158,10 @@ def upload(renderer: MD3Renderer, subject: Subject) -> Drawn:
     """Send the subject to the GPU (a model's textures: its shaders' images, found as a player's are)."""
     if subject.entry is not None:
         return Drawn(renderer, player=renderer.upload_player(subject.entry.rig, subject.entry.skin_images()))
-    from popecs.render.md3_plugin import game_root
-    from popecs.render.md3_renderer import skin_path
+    from popecs.md3.textures import surface_textures
 
-    path = Path(subject.path).resolve()
-    skins: dict[str, Any] = {}
-    for s in subject.model.surfaces:
-        skins[s.name] = next((p for p in (skin_path(game_root(path), path.parent, n) for n in s.shaders) if p), None)
+    found = surface_textures(subject.model, Path(subject.path).resolve())
+    skins: dict[str, Any] = {s.name: path for s, path in zip(subject.model.surfaces, found, strict=True)}
     return Drawn(renderer, mesh=renderer.upload(subject.model, skins))
 
 

@@ -37,7 +37,8 @@ edge = "clamp"
 forces = ["gravity"]
 max_speed = 40.0
 health = {{ value = 3, maximum = 3 }}
-listener = {{ type = "hopper", walk_speed = 5.0, hop_acceleration = 70.0, hop_time = 0.25, hop_min_time = 0.15, hop_wait = 0.5, ceiling = 6.5, max_chain = 1 }}
+listener = {{ type = "hopper", walk_speed = 5.0, hop_acceleration = 70.0, hop_time = 0.25, hop_min_time = 0.15, \
+hop_wait = 0.5, ceiling = 6.5, max_chain = 1 }}
 sprite = {{ kind = "md3", player = "{major}", weapon = "{bfg}" }}
 armed = {{ bullet = "shot", fire = "fire", wait = 0.35, muzzle_speed = 14.0, lifetime = 0.5 }}
 

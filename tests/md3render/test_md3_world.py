@@ -1,7 +1,6 @@
-"""A configured game of 100 animated MD3 players with weapons draws in one draw per surface, through the WorldRenderer."""
+"""A configured game of 100 animated MD3 players with weapons: one draw per surface, through the WorldRenderer."""
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from popecs.config.game import ConfiguredGame
