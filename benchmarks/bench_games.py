@@ -27,6 +27,7 @@ import time
 from typing import Any
 
 from benchmarks.harness import BenchContext, Row, row_from_samples
+from popecs.config.md3_sprites import MD3ContentMissing
 
 NAME = "games"
 DESCRIPTION = ("one frame of each game popecs play lists (steps of 1/60 s + camera + HUD + draw at 1280x720), "
@@ -134,6 +135,8 @@ def game_rows(games: list[Any], ctx: BenchContext) -> list[Row]:
             continue  # nothing to build; `popecs play --list` says what it lacks
         try:
             rows.append(game_row(info, ctx))
+        except MD3ContentMissing as exc:  # md3demo where ../shared/md3 is absent: no row, said why
+            ctx.progress(f"games: {info.name} skipped: {exc}")
         except Exception as exc:
             raise RuntimeError(f"game {info.name} ({info.module}): {type(exc).__name__}: {exc}") from exc
     return rows

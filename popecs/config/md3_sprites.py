@@ -20,6 +20,10 @@ PREFIX = "md3:"
 PARTS_REQUIRED = ("lower.md3", "upper.md3")
 
 
+class MD3ContentMissing(ConfigError):
+    """A player or weapon the configuration names is not on disk (third-party files a checkout may lack)."""
+
+
 def search_path() -> list[Path]:
     """The folders ``md3:`` references are looked up in: ``$POPECS_MD3_PATH``, else ../shared/md3 of the checkout."""
     env = os.environ.get(ENV, "")
@@ -46,7 +50,7 @@ def resolve_md3_ref(ref: str, base: Path, file: str, where: str, *, folder: bool
         if (c.is_dir() if folder else c.is_file()):
             return c.resolve()
     looked = ", ".join(str(c) for c in candidates)
-    raise ConfigError(file, where, f"MD3 {what} not found: {ref!r} (looked for {looked}); {how}")
+    raise MD3ContentMissing(file, where, f"MD3 {what} not found: {ref!r} (looked for {looked}); {how}")
 
 
 def check_md3_sprite(s: dict[str, Any], base: Path, file: str, where: str) -> dict[str, Any]:
