@@ -112,11 +112,8 @@ class MD3Renderer:
         if key not in self._skins:
             rgba, is_checker = resolve_skin(image)
             tex = self.ctx.texture((rgba.shape[1], rgba.shape[0]), 4, np.ascontiguousarray(rgba).tobytes())
-            if is_checker:
-                tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            else:
-                tex.build_mipmaps()
-                tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+            # linear, no mipmaps (as the MD2 skins): a software rasteriser spends a third longer on mipmapped fetches
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST) if is_checker else (moderngl.LINEAR, moderngl.LINEAR)
             self._skins[key] = (tex, is_checker)
         return self._skins[key]
 

@@ -5,8 +5,8 @@ PATH is a player folder (lower/upper/head.md3, animation.cfg, skins) or one
 textures). Both load first, so a bad file prints its MD3Error and exits with
 code 2 before any window opens. The player is shown centred, 2 units tall,
 from an orbiting perspective camera; an animation.cfg animation plays on its
-own part (a TORSO_ one over idle legs, a LEGS_ one under a standing torso,
-a BOTH_ one on both).
+own part (a ``TORSO_*`` one over idle legs, a ``LEGS_*`` one under a
+standing torso, a ``BOTH_*`` one on both).
 
 Viewer keys: Space / N next animation, P previous, Left/Right and Up/Down
 orbit (or drag with the mouse), +/- or the wheel zoom, F fullscreen, F12
