@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import re
+import tempfile
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -22,6 +23,10 @@ from popecs.config import model as m
 from popecs.config.errors import ConfigError
 from popecs.config.loader import load_config
 from popecs.config.reference import BUNDLED_RULES, reference_markdown, toml_value
+from popecs.render.md3_shapes import write_box_player
+
+#: a complete MD3 player folder made from numbers (kind = "md3" needs one; no third-party files)
+BOXMAN = write_box_player(Path(tempfile.mkdtemp(prefix="popecs-boxman-")) / "boxman")
 
 HEADING = re.compile(r"^## `(?P<table>.+)`$", re.M)
 
@@ -150,6 +155,7 @@ EXAMPLES: dict[tuple[str, str], Any] = {
 #: what else a value needs to be valid: (heading, key, value) -> other keys of the same table
 COMPANIONS: dict[tuple[str, str, Any], dict[str, Any]] = {
     ("[prefabs.NAME.sprite]", "kind", "md2"): {"model": "content:models/hopper.md2"},
+    ("[prefabs.NAME.sprite]", "kind", "md3"): {"player": str(BOXMAN)},
     ("[prefabs.NAME.sprite]", "kind", "polygon"): {"sides": 5},
     ("[prefabs.NAME.sprite]", "kind", "texture"): {"image": "content:models/hopper.pcx"},
     **{(f'[forces.NAME] type = "{kind}"', "target", "nearest"): {"tag": "Rock"}
