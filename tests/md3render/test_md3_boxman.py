@@ -31,7 +31,7 @@ def test_the_saved_player_loads_back_as_built(boxman):
 
 def test_a_configured_boxman_runs_when_it_walks(boxman, tmp_path):
     path = tmp_path / "world.toml"
-    path.write_text(f"""
+    path.write_text("""
 [game]
 name = "boxman"
 
@@ -44,8 +44,8 @@ tags = ["Player"]
 radius = 0.9
 max_speed = 10.0
 edge = "clamp"
-listener = {{ type = "hopper", walk_speed = 4.0 }}
-sprite = {{ kind = "md3", player = "models/players/boxman", weapon = "models/players/boxman/gun.md3" }}
+listener = { type = "hopper", walk_speed = 4.0 }
+sprite = { kind = "md3", player = "models/players/boxman", weapon = "models/players/boxman/gun.md3" }
 
 [[spawn]]
 prefab = "hero"
