@@ -1,4 +1,4 @@
-"""Quake III ``animation.cfg``: the keywords, then the BOTH_/TORSO_/LEGS_ animation list.
+"""Quake III ``animation.cfg``: the keywords, then the ``BOTH_``, ``TORSO_`` and ``LEGS_`` animation list.
 
 Two layouts exist. Quake III's own (``cg_players.c``) is *positional*:
 optional keywords (``sex``, ``headoffset x y z``, ``footsteps``,
@@ -11,7 +11,7 @@ copy TORSO_GESTURE). Spearmint games (Turtle Arena) write *named* lines,
 
 Both number the frames as if lower.md3 held the torso-only animations too;
 it does not, so Quake III subtracts ``first(LEGS_WALKCR) - first(TORSO_GESTURE)``
-(:attr:`AnimationConfig.legs_skip`) from every LEGS_* first frame, giving
+(:attr:`AnimationConfig.legs_skip`) from every ``LEGS_*`` first frame, giving
 frame numbers in lower.md3's own numbering. A negative count means the
 animation plays backwards; fps 0 reads as 1.
 """
@@ -21,6 +21,8 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+
+import numpy as np
 
 from popecs.md3.errors import MD3Error, warn
 
@@ -35,6 +37,8 @@ PLAYER_ANIMATIONS: tuple[str, ...] = (
 TEAM_ARENA_ANIMATIONS: tuple[str, ...] = (
     "TORSO_GETFLAG", "TORSO_GUARDBASE", "TORSO_PATROL", "TORSO_FOLLOWME", "TORSO_AFFIRMATIVE", "TORSO_NEGATIVE",
 )
+#: Frame numbers at or beyond this (an int32's range) are refused, with a warning, as no model has them.
+FRAME_LIMIT = 2**31 - 1
 #: Keywords Quake III reads before the numbers.
 PLAYER_KEYWORDS = ("footsteps", "headoffset", "sex", "fixedlegs", "fixedtorso")
 
@@ -164,7 +168,11 @@ def parse_animation_cfg(text: str, names: tuple[str, ...] | None = None) -> Anim
         head = tokens[0]
         if _NUMBER.match(head) and (in_numbers or head[0].isdigit()):
             in_numbers = True
-            numbers += [(tok, line, comment) for tok in tokens]
+            for tok in tokens:
+                if _NUMBER.match(tok):
+                    numbers.append((tok, line, comment))
+                else:
+                    warn(notes, f"line {line}: {tok!r} is not a number (ignored)")
             continue
         if len(tokens) >= 4 and _NAME.match(head) and all(_NUMBER.match(t) for t in tokens[1:5]):
             cfg.layout = "named"
@@ -224,18 +232,91 @@ def _positional(numbers: list[tuple[str, int, str]], slots: tuple[str, ...],
 def _finish(cfg: AnimationConfig, raw: dict[str, tuple[int, int, int, float, int]], required: tuple[str, ...],
             player: bool, slots: tuple[str, ...]) -> None:
     if "LEGS_WALKCR" in raw and "TORSO_GESTURE" in raw:
-        cfg.legs_skip = raw["LEGS_WALKCR"][0] - raw["TORSO_GESTURE"][0]
-    for name, (first, count, looping, fps, _line) in raw.items():
+        skip = raw["LEGS_WALKCR"][0] - raw["TORSO_GESTURE"][0]
+        cfg.legs_skip = skip if abs(skip) < FRAME_LIMIT else 0
+    for name, (first, count, looping, fps, line) in raw.items():
         if name.startswith("LEGS_"):
             first -= cfg.legs_skip
-        cfg.animations[name] = Animation(name, first, abs(count), looping, fps if fps != 0 else 1.0, count < 0)
-    cfg.missing = [n for n in required if n not in raw]
+        if max(abs(first), abs(count), abs(looping)) >= FRAME_LIMIT:
+            warn(cfg.warnings, f"line {line}: {name} has frame numbers beyond {FRAME_LIMIT} (ignored)")
+            continue
+        if fps < 0:
+            warn(cfg.warnings, f"line {line}: {name} has fps {fps:g}, expected a positive number (1 used)")
+        cfg.animations[name] = Animation(name, first, abs(count), max(looping, 0), fps if fps > 0 else 1.0,
+                                         count < 0)
+    cfg.missing = [n for n in required if n not in cfg.animations]
     if cfg.missing:
         warn(cfg.warnings, f"{len(cfg.missing)} animation(s) missing: {', '.join(cfg.missing)}")
-    cfg.extra = [n for n in raw if n not in slots]
+    cfg.extra = [n for n in cfg.animations if n not in slots]
     if player and "TORSO_GESTURE" in cfg.animations:
         gesture = cfg.animations["TORSO_GESTURE"]
         for name in TEAM_ARENA_ANIMATIONS:
             if name not in cfg.animations:
                 cfg.animations[name] = Animation(name, gesture.first, gesture.count, gesture.looping, gesture.fps)
                 cfg.copied.append(name)
+
+
+@dataclass
+class AnimationTable:
+    """Animations as columns, for playing many players' animations in bulk (see :meth:`frames_at`).
+
+    Built by :meth:`from_config`; row ``i`` is ``names[i]``.
+    """
+
+    names: list[str]
+    first: np.ndarray  # int64 (A,)
+    count: np.ndarray  # int64 (A,), at least 1
+    looping: np.ndarray  # int64 (A,), 0..count
+    fps: np.ndarray  # float64 (A,), > 0
+    reversed: np.ndarray  # bool (A,)
+
+    @classmethod
+    def from_config(cls, cfg: AnimationConfig, names: tuple[str, ...] | list[str] | None = None) -> AnimationTable:
+        """The table of ``names`` (default: every animation of ``cfg``, in its order); MD3Error for a missing name."""
+        chosen = list(cfg.animations) if names is None else list(names)
+        missing = [n for n in chosen if n not in cfg.animations]
+        if missing:
+            raise MD3Error(f"animation.cfg has no {', '.join(missing)}")
+        anims = [cfg.animations[n] for n in chosen]
+        count = np.array([max(a.count, 1) for a in anims], np.int64)
+        return cls(chosen, np.array([a.first for a in anims], np.int64), count,
+                   np.clip(np.array([a.looping for a in anims], np.int64), 0, count),
+                   np.array([a.fps if a.fps > 0 else 1.0 for a in anims], np.float64),
+                   np.array([a.reversed for a in anims], bool))
+
+    def index(self, name: str) -> int:
+        """The row of animation ``name``; MD3Error when the table has none."""
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise MD3Error(f"no animation {name!r} in the table (it has {', '.join(self.names)})") from None
+
+    def frame_of(self, ids: np.ndarray, step: np.ndarray) -> np.ndarray:
+        """The model frame shown at step ``step`` (0, 1, ... at the animation's fps) of animations ``ids``.
+
+        Quake III's ``CG_RunLerpFrame``: past the end, a looping animation
+        cycles its last ``looping`` frames and any other holds its last frame;
+        a reversed one counts down from its last frame.
+        """
+        ids = np.asarray(ids, np.intp)
+        f = np.asarray(step, np.int64)
+        count, loop = self.count[ids], self.looping[ids]
+        past = f - count
+        wrapped = np.where(loop > 0, past % np.maximum(loop, 1) + count - loop, count - 1)
+        f = np.where(f >= count, wrapped, np.maximum(f, 0))
+        frame: np.ndarray = np.where(self.reversed[ids], self.first[ids] + count - 1 - f, self.first[ids] + f)
+        return frame
+
+    def frames_at(self, ids: np.ndarray, elapsed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Frame pairs (N, 2) and blends (N,) for N players ``elapsed`` seconds into animations ``ids``.
+
+        The pair is the frame shown at the last whole step and the next one,
+        the blend how far between them (the lerp Quake III draws), so it can
+        go straight to :func:`popecs.md3.player.pose_players` and a renderer.
+        """
+        ids = np.asarray(ids, np.intp)
+        t = np.maximum(np.asarray(elapsed, np.float64), 0.0) * self.fps[ids]
+        step = np.floor(t)
+        k = step.astype(np.int64)
+        frames = np.stack([self.frame_of(ids, k), self.frame_of(ids, k + 1)], axis=1)
+        return frames, t - step
