@@ -56,8 +56,10 @@ def player_animations(player: Any) -> PlayerAnimations:
     if cfg is None or not cfg.animations:
         last = min(player.lower.num_frames, player.upper.num_frames) - 1
         return PlayerAnimations([PlayerAnimation("BOTH_ALL", 0, max(last, 0), 10.0, True, "both")])
+    from popecs.md3.animations import AnimationTable
+
     return PlayerAnimations([PlayerAnimation(a.name, int(a.first), int(a.last), float(a.fps), a.looping > 0, a.part)
-                             for a in cfg.animations.values()])
+                             for a in cfg.animations.values()], AnimationTable.from_config(cfg))
 
 
 def load_rig(folder: str | os.PathLike[str], skin: str = "default",

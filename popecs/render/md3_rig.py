@@ -65,12 +65,18 @@ class PlayerAnimation:
 class PlayerAnimations:
     """A player's animations indexable by id; legs animations are in lower.md3's numbering already.
 
-    :meth:`frames` maps (N,) ids and seconds to the renderer's (frame_a, frame_b, blend).
+    :meth:`frames` maps (N,) ids and seconds to the renderer's (frame_a, frame_b, blend). With a
+    ``table`` (a :class:`popecs.md3.animations.AnimationTable` of the same animations, in the same
+    order) the frames are Quake III's (partial loops of the last ``looping`` frames, reversed
+    animations); without one (a player made in code) a looping animation cycles all its frames.
     """
 
-    def __init__(self, animations: list[PlayerAnimation]) -> None:
+    def __init__(self, animations: list[PlayerAnimation], table: Any = None) -> None:
         if not animations:
             raise ValueError("a player needs at least one animation")
+        if table is not None and list(table.names) != [a.name for a in animations]:
+            raise ValueError(f"the animation table's names {table.names} differ from the animations'")
+        self.table = table
         self.animations = list(animations)
         self.names = [a.name for a in animations]
         self._ids = {a.name: i for i, a in enumerate(animations)}
@@ -100,6 +106,9 @@ class PlayerAnimations:
     def frames(self, ids: npt.ArrayLike, elapsed: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(frame_a, frame_b, blend) for (N,) animation ids and seconds elapsed in each."""
         ids = np.asarray(ids, dtype=np.int64)
+        if self.table is not None:
+            pairs, blend = self.table.frames_at(ids, np.broadcast_to(np.asarray(elapsed, np.float64), ids.shape))
+            return pairs[:, 0].astype(np.int32), pairs[:, 1].astype(np.int32), np.asarray(blend, np.float32)
         return frame_pairs(self.first[ids], self.last[ids], self.fps[ids], elapsed, self.loop[ids])
 
 

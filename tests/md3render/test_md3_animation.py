@@ -127,9 +127,20 @@ def test_zero_health_plays_the_death_on_both_and_holds_it(world_toml):
     row = game.world.row_of(game.player)
     entry = game.md3.entries[0]
     cols = game.world.columns
-    fa, fb, blend = entry.rig.animations.frames(cols.anim_state[[row]], cols.anim_time[[row]])
+    fa, fb, _ = entry.rig.animations.frames(cols.anim_state[[row]], cols.anim_time[[row]])
     death = entry.rig.animations["BOTH_DEATH1"]
-    assert fa[0] == fb[0] == death.last and blend[0] == 0.0
+    assert fa[0] == fb[0] == death.last  # held: both frames the last one, whatever the blend
+
+
+def test_real_players_play_quake_iiis_partial_loops(world_toml):
+    """A loaded player's frames come from popecs.md3's AnimationTable (Quake III's looping rules), in range."""
+    game = ConfiguredGame(world_toml)
+    anims = game.md3.entries[0].rig.animations
+    assert anims.table is not None and anims.table.names == anims.names
+    run = anims.index("LEGS_RUN")
+    a = anims["LEGS_RUN"]
+    fa, fb, _ = anims.frames(np.full(40, run), np.linspace(0.0, 5.0, 40))
+    assert fa.min() >= a.first and fa.max() <= a.last and fb.min() >= a.first and fb.max() <= a.last
 
 
 def test_the_clocks_are_simulation_state(world_toml):
