@@ -83,3 +83,19 @@ def test_headless_run_prints_the_summary(have_models, capsys):
     assert main(["--headless", "--autopilot", "--frames", "30", "--json", "--quiet"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["frames"] == 30 and "targets" in out and out["game"] == "md3demo"
+
+
+def test_a_saved_game_resumes_with_its_animation_clocks(have_models):
+    from popecs.ecs.persist import state_digest
+
+    script = [(0, "right", 90), (30, "fire", 10), (60, "hop", 5)]
+    straight = ConfiguredGame(CONFIG, input_source=ScriptedInput.steps(script))
+    straight.run_steps(160)
+    first = ConfiguredGame(CONFIG, input_source=ScriptedInput.steps(script))
+    first.run_steps(80)
+    data = first.save_bytes()
+    resumed = ConfiguredGame(CONFIG, input_source=ScriptedInput.steps(script))
+    resumed.load_bytes(data)
+    assert TORSO_STATE in resumed.world.columns.names
+    resumed.run_steps(80)
+    assert state_digest(resumed.world) == state_digest(straight.world)
