@@ -28,6 +28,7 @@ from popecs.ecs import priorities
 from popecs.ecs.components import Counters, Health, Player, Score, tag
 from popecs.ecs.system import System
 from popecs.ecs.world import World
+from popecs.ecs.worlds import worlds_of
 
 Ball = tag("Ball")
 Hoop = tag("Hoop")
@@ -51,6 +52,8 @@ RULES_SCHEMA = {
     "difficulty_cap": Field("nonneg", 40.0, doc="the score beyond which difficulty rises no more"),
 }
 
+#: the rules keep every number per world and spawn per world: a batch of worlds can run them (popecs.config.batch)
+BATCH_READY = True
 #: where the game time of the latest (re)start is kept in world.resources
 ROUND_START = "round_start"
 #: how many stress balls populate() spawns per bulk call (the progress bar moves once per chunk)
@@ -77,13 +80,34 @@ class BallworldPaceSystem(System):
     def process(self, dt: float) -> None:
         game, world = self.game, self.world
         rules = game.config.rules
-        player = game.player
-        score_component = world.try_component(player, Score) if player is not None else None
-        score = score_component.value if score_component is not None else 0
-        factors = difficulty(rules, score)
-        if world.time - float(world.resources.get(ROUND_START, 0.0)) < rules["grace"] - 1e-9:
-            factors["rate"] = 0.0
+        axis = worlds_of(world)
+        factors = difficulty_many(rules, player_scores(game))
+        grace = axis.time - axis.get((ROUND_START,), 0.0) < rules["grace"] - 1e-9
+        factors["rate"] = np.where(grace, 0.0, factors["rate"])
         game.spawners.tune("balls", **factors)
+
+
+def player_scores(game: Any) -> np.ndarray:
+    """Each world's player's score (0 where a world has no player), one element per world."""
+    world = game.world
+    rows = worlds_of(world).player_rows(Player)
+
+    def scores() -> list[Any]:  # each world's player's Score component, found once per change of the index
+        entities = world.columns.entity[rows[rows >= 0]].tolist()
+        return [world.try_component(e, Score) for e in entities]
+
+    found = world.cached(("ballworld.scores", len(rows)), scores)
+    out = np.zeros(len(rows))
+    out[rows >= 0] = [0 if c is None else c.value for c in found]  # bounded by the worlds' players
+    return out
+
+
+def difficulty_many(rules: dict[str, Any], scores: np.ndarray) -> dict[str, np.ndarray]:
+    """:func:`difficulty` for one score per world, as arrays (the same numbers, element by element)."""
+    level = np.minimum(np.maximum(np.asarray(scores, dtype=np.float64), 0.0), rules["difficulty_cap"])
+    return {"rate": 1.0 + rules["rate_per_point"] * level,
+            "max_alive": 1.0 + rules["alive_per_point"] * level,
+            "speed": 1.0 + rules["speed_per_point"] * level}
 
 
 def is_jump(player_bottom: float, ball_center_y: float) -> bool:
@@ -110,16 +134,20 @@ def setup(game: Any) -> None:
         # one event per ball touching a player this step (bounded by the balls around the players' bodies):
         # score and damage in event order, as Pop's safe-wait and health-for-points depend on it; the tests,
         # the deletes and the replacements are in bulk
-        for player, was_jump in zip(events.entity_a.tolist(), jumped.tolist(), strict=True):
+        now = np.broadcast_to(worlds_of(world).time_of_rows(events.row_a), (len(events),)).tolist()
+        for player, was_jump, at in zip(events.entity_a.tolist(), jumped.tolist(), now, strict=True):
             counters = world.component(player, Counters)
             if was_jump:
                 world.component(player, Score).add(rules["jump_score"], world.component(player, Health))
                 counters.bump("jumps")
             else:
-                world.component(player, Health).damage(rules["bump_damage"], world.time)
+                world.component(player, Health).damage(rules["bump_damage"], at)
                 counters.bump("bumps")
         world.delete_rows_later(events.row_b)
-        replace_balls(game, len(events))
+        axis = worlds_of(world)
+        per_world = np.bincount(axis.of_rows(events.row_b), minlength=axis.count)
+        for k in np.flatnonzero(per_world).tolist():  # bounded by the worlds where a ball met the player
+            replace_balls(game, int(per_world[k]), world=k)
 
     def player_reaches_hoop(world: World, events: ContactEvents) -> None:
         """Hoop score, and back to the start (one event per player in a hoop: bounded by the players)."""
@@ -137,7 +165,7 @@ def setup(game: Any) -> None:
     game.collisions.on(Player, Hoop, player_reaches_hoop, bulk=True)
 
 
-def replace_balls(game: Any, count: int) -> None:
+def replace_balls(game: Any, count: int, world: int = 0) -> None:
     """``count`` new balls to the right of the player (at the next flush), in one bulk spawn.
 
     The same balls as ``count`` calls of :func:`replace_ball` (the spawner
@@ -145,7 +173,7 @@ def replace_balls(game: Any, count: int) -> None:
     """
     if count > 0:
         spec = game.config.spawners["balls"]
-        game.spawners.spawn_many(spec, count, x_range=tuple(game.config.rules["replacement_offset"]))
+        game.spawners.spawn_many(spec, count, x_range=tuple(game.config.rules["replacement_offset"]), world=world)
 
 
 def replace_ball(game: Any) -> None:
@@ -170,16 +198,20 @@ def _check_grace(game: Any) -> None:
                           f"(touching included) in the {rules['grace']:g} s grace period: start at {reach:g} or more")
 
 
-def populate(game: Any) -> None:
-    """After (re)start: the grace period's clock, the first balls far to the right, and the stress balls."""
+def populate(game: Any, worlds: Any = (0,)) -> None:
+    """After (re)start of each of ``worlds``: the grace period's clock, the first balls far right, the stress balls."""
     rules = game.config.rules
-    game.world.resources[ROUND_START] = float(game.world.time)
-    if rules["first_balls"]:
-        game.spawners.spawn_many(game.config.spawners["balls"], rules["first_balls"], later=False,
-                                 x_range=tuple(rules["first_balls_x"]))
+    axis = worlds_of(game.world)
+    for k in worlds:  # bounded by the worlds (re)starting
+        axis.put_one((ROUND_START,), int(k), float(axis.time[int(k)]))
+        if rules["first_balls"]:
+            game.spawners.spawn_many(game.config.spawners["balls"], rules["first_balls"], later=False,
+                                     x_range=tuple(rules["first_balls_x"]), world=int(k))
     n = rules["extra_balls"]
     if n <= 0:
         return
+    if game.world.batch is not None:
+        raise ConfigError(game.config.file, "rules.extra_balls", "stress balls are for one world, not a batch")
     spec = dict(game.config.spawners["balls"], relative_to="")
     b = game.world.border
     spec["x"] = [b.xmin + 1.0, b.xmax - 1.0]

@@ -39,6 +39,7 @@ from popecs.collisions.response import (CONTACT_MARGIN, POSITION_ITERATIONS, RES
 from popecs.collisions.teams import TEAM, drop_teammates
 from popecs.collisions.walls import Wall, WallHits, Walls
 from popecs.collisions.wrap import real_pairs
+from popecs.ecs.worlds import WORLD
 from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.kinds import KindIndex
@@ -252,6 +253,14 @@ class CollisionSystem(System):
                 ci, cj, normal, depth, n_overlapping = _kernels.circle_contacts(
                     pos, radius, i, j, skin, True, ex, ey, WRAP, border.width, border.height)
                 return Contacts(ci, cj, normal, depth), n_overlapping
+        batch = self.world.batch
+        if batch is not None and batch.count > 1:  # a batch of worlds: bodies of different worlds never meet
+            i, j = same_world_pairs(self.broadphase, self.world.border, cols.column(WORLD), pos, radius, cols.layer,
+                                    cols.mask, skin)
+            stats.candidates, stats.pairs = self.broadphase.last_candidates, len(i)
+            ci, cj, normal, depth, n_overlapping = _kernels.circle_contacts(
+                pos, radius, i, j, skin, False, _NO_EDGES, _NO_EDGES, 0, 1.0, 1.0)
+            return Contacts(ci, cj, normal, depth), n_overlapping
         ci, cj, normal, depth, stats.pairs, n_overlapping = self.broadphase.contacts(
             pos, radius, cols.layer, cols.mask, margin=skin, skin=skin)
         stats.candidates = self.broadphase.last_candidates
@@ -524,3 +533,34 @@ def collisions_of(world: World) -> CollisionSystem:
     if system is None:
         raise LookupError(f"world {world.name!r} has no collision system; call collision_plugin(world) first")
     return system
+
+
+_NO_EDGES = np.empty(0, dtype=np.int8)
+#: how far apart (in world sizes plus reach) the worlds of a batch are laid out for the broadphase alone
+_CELL_PAD = 4.0
+
+
+def same_world_pairs(broadphase: Any, border: Any, world_index: np.ndarray, pos: np.ndarray, radius: np.ndarray,
+                     layer: np.ndarray, mask: np.ndarray, skin: float) -> tuple[np.ndarray, np.ndarray]:
+    """The broadphase's row pairs of a batch of worlds, only pairs within one world (see :mod:`popecs.ecs.worlds`).
+
+    For the sweep alone each world's bodies are moved into a cell of their
+    own on a grid (cells a world's size plus a reach apart), so the sweep
+    never looks across worlds; the pairs then keep those of one world only
+    (a body outside its world's border may reach a neighbour's cell). The
+    narrowphase measures the true positions, so every contact is exactly
+    the one the world would find alone; the sweep's margin is a hair wider
+    than the skin so the cell offsets' rounding never loses a pair.
+    """
+    k = int(world_index.max()) + 1 if len(world_index) else 1
+    reach = 2.0 * float(radius.max()) + skin if len(radius) else skin
+    cols_per_row = max(1, int(np.ceil(np.sqrt(k))))
+    cell_w = border.width + _CELL_PAD * reach + 1.0
+    cell_h = border.height + _CELL_PAD * reach + 1.0
+    shifted = np.empty_like(pos)
+    shifted[:, 0] = pos[:, 0] + (world_index % cols_per_row) * cell_w
+    shifted[:, 1] = pos[:, 1] + (world_index // cols_per_row) * cell_h
+    margin = skin + 1e-9 * cols_per_row * max(cell_w, cell_h)  # far above the offsets' rounding (~1e-15 of it)
+    i, j = broadphase.pairs(shifted, radius, layer, mask, margin=margin)
+    keep = world_index[i] == world_index[j]
+    return i[keep], j[keep]

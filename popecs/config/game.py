@@ -25,6 +25,7 @@ from popecs.ecs.components import Counters, Health, Player, Score
 from popecs.ecs.persist import dumps, loads, state_digest
 from popecs.ecs.system import System
 from popecs.ecs.world import World
+from popecs.ecs.worlds import worlds_of
 from popecs.input.plugin import input_plugin
 from popecs.input.state import InputState
 from popecs.loop.game import Game
@@ -52,6 +53,11 @@ class GameStateSystem(System):
 
     def process(self, dt: float) -> None:
         game = self.game
+        batch = self.world.batch
+        if batch is not None:  # a batch of worlds: each world's game over (its restart is the batch's reset)
+            over = batch.get(("game_over",), False).astype(bool) | player_dead(self.world)
+            batch.put(("game_over",), over, bool)
+            return
         state = InputState.of(self.world)
         if game.game_over and state.pressed("restart"):
             game.restart()
@@ -60,6 +66,20 @@ class GameStateSystem(System):
         if not game.game_over and health is not None and health.dead:
             game.game_over = True
             game.message = game.config.rules.get("game_over_message", "") or "Game over - press Enter to play again"
+
+
+def player_dead(world: World) -> np.ndarray:
+    """Whether each world's player is at zero health (False where a world has no player or no Health)."""
+    axis = worlds_of(world)
+    rows = axis.player_rows(Player)
+
+    def healths() -> list[Any]:  # each world's player's Health, found once per change of the component index
+        return [world.try_component(e, Health) for e in world.columns.entity[rows[rows >= 0]].tolist()]
+
+    found = world.cached(("game.player_health", len(rows)), healths)
+    dead = np.zeros(len(rows), dtype=bool)
+    dead[rows >= 0] = [h is not None and h.dead for h in found]  # bounded by the worlds' players
+    return dead
 
 
 class ConfiguredGame(Game):

@@ -234,6 +234,8 @@ class World:
         self._delete_queue: dict[int, None] = {}       # one-entity requests (and folded bulk ones)
         self._delete_chunks: list[np.ndarray] = []      # bulk requests not yet folded, in order after the dict's
         self._state_hooks: dict[str, tuple[Any, Any]] = {}
+        #: the per-world state when this World's columns hold a batch of worlds (see popecs.ecs.worlds)
+        self.batch: Any = None
         self.activate()
         esper.clear_database()
         self._packed.install()
@@ -694,6 +696,8 @@ class World:
             return entities
         rows = self.columns.append_many(entities, values)
         self._row_table.put(entities, rows)
+        if self.batch is not None:  # a batch of worlds: each new row's id within its own world
+            self.batch.created(rows)
         self._packed.install()
         # no esper objects per body (see popecs.ecs.packed); a handful spawned alone stay ordinary esper entities
         self._packed.pack(entities, rows, component_lists, min_group=PACK_MIN)

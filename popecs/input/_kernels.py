@@ -42,8 +42,8 @@ def _under_ceiling(ay: float, ceiling: float, y: float, r: float, g: float, vy: 
 @kernel
 def hopper_step(settings: np.ndarray, state: np.ndarray, walk_dir: np.ndarray, held: np.ndarray,
                 rows: np.ndarray, pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, force_acc: np.ndarray,
-                radius: np.ndarray, dt: float, now: float) -> None:
-    """One step of every hopper: walk, start / hold / end hops, thrust under the ceiling (see ``Hopper``)."""
+                radius: np.ndarray, dt: float, now: np.ndarray) -> None:
+    """One step of every hopper (``now``: each hopper's game time): walk, start / hold / end hops, thrust under the ceiling (see ``Hopper``)."""
     for k in range(len(rows)):
         row = rows[k]
         s, st = settings[k], state[k]
@@ -55,8 +55,8 @@ def hopper_step(settings: np.ndarray, state: np.ndarray, walk_dir: np.ndarray, h
         max_chain = s[MAX_CHAIN]
         chain_ok = max_chain == 0 or chain < max_chain
         thrust, forced = st[THRUST], st[FORCED]
-        if held[k] and st[HELD] == 0 and chain_ok and now - st[LAST_HOP] >= s[HOP_WAIT] - _EPS:
-            st[LAST_HOP] = now
+        if held[k] and st[HELD] == 0 and chain_ok and now[k] - st[LAST_HOP] >= s[HOP_WAIT] - _EPS:
+            st[LAST_HOP] = now[k]
             chain += 1
             thrust = s[HOP_TIME]
             forced = s[HOP_MIN]

@@ -122,16 +122,21 @@ class Hopper:
         rows = _rows(rows)
         if not len(rows):
             return
-        walk_dir = _per_listener(hoppers, ("left_action", "right_action"),
-                                 lambda left, right: _direction(state, left, right)[0], float)
-        held = _per_listener(hoppers, ("hop_actions",), state.any_down, bool)
+        per_row = getattr(state, "hopper_inputs", None)
+        if per_row is not None:  # a batch of worlds: each row's own world's actions (popecs.ecs.worlds)
+            walk_dir, held = per_row(hoppers, rows)
+        else:
+            walk_dir = _per_listener(hoppers, ("left_action", "right_action"),
+                                     lambda left, right: _direction(state, left, right)[0], float)
+            held = _per_listener(hoppers, ("hop_actions",), state.any_down, bool)
         # settings and running state as arrays: one pass over the hoppers each way (bounded by the hoppers)
         settings = np.array([(h.walk_speed, h.hop_acceleration, h.hop_time, h.hop_wait, h.hop_min_time, h.ceiling,
                               np.nan if h.ground is None else h.ground, h.max_chain) for h in hoppers], dtype=float)
         running = np.array([(h.hop_held, h.last_hop, h.thrust_left, h.hops, h.forced_left, h.chain)
                             for h in hoppers], dtype=float)
+        at = np.ascontiguousarray(np.broadcast_to(np.asarray(now, dtype=np.float64), (len(rows),)))
         _kernels.hopper_step(settings, running, walk_dir, held, rows, cols.pos, cols.vel, cols.acc, cols.force_acc,
-                             cols.radius, float(dt), float(now))
+                             cols.radius, float(dt), at)
         for hopper, (hop_held, last_hop, thrust, hops, forced, chain) in zip(hoppers, running.tolist(), strict=True):
             hopper.hop_held, hopper.last_hop, hopper.thrust_left = bool(hop_held), last_hop, thrust
             hopper.hops, hopper.forced_left, hopper.chain = int(hops), forced, int(chain)
@@ -313,9 +318,10 @@ class ListenerSystem(System):
         kinds = self._kinds()
         if not kinds:
             return
-        state = InputState.of(world)
+        batch = world.batch
+        state = batch.input if batch is not None and getattr(batch, "input", None) is not None else InputState.of(world)
         cols = world.columns
-        now = world.time
+        now: Any = world.time
         for listener_type, comps, rows in kinds:  # bounded by the listener kinds (three built in)
             if listener_type is Hopper:
                 for hopper in comps:  # bounded by the hoppers: the None grounds once, then never again
@@ -325,7 +331,7 @@ class ListenerSystem(System):
             if listener_type is Cursor:  # the cursor is clamped into the world's border
                 Cursor.listen_many(comps, state, cols, rows, dt, now, border=world.border)
             elif bulk is not None:
-                bulk(comps, state, cols, rows, dt, now)
+                bulk(comps, state, cols, rows, dt, now if batch is None else batch.time_of_rows(rows))
             else:
                 for listener, row in zip(comps, rows.tolist(), strict=True):  # a game's own per-row listener
                     listener.listen(state, cols, row, dt, now)

@@ -133,7 +133,12 @@ class MD2AnimationSystem(System):
         if not len(ents):
             return dead, hurt
         now, pain = world.time, self.pain_time
-        flags = np.array([(h.value <= 0, now - h.last_hit < pain) for h in comps], dtype=bool).reshape(-1, 2)
+        if world.batch is not None:  # a batch of worlds: each holder's own world's time
+            times = world.batch.time_of_rows(world.rows_of(ents)).tolist()
+            flags = np.array([(h.value <= 0, t - h.last_hit < pain) for h, t in zip(comps, times, strict=True)],
+                             dtype=bool).reshape(-1, 2)
+        else:
+            flags = np.array([(h.value <= 0, now - h.last_hit < pain) for h in comps], dtype=bool).reshape(-1, 2)
         # match the MD2 rows' entities against the holders (sorted search, no per-row Python)
         mine = world.columns.entity[rows].astype(np.int64)
         at = np.clip(np.searchsorted(ents, mine), 0, len(ents) - 1)
