@@ -46,6 +46,7 @@ class GameConfig:
     extra_actions: list[str] = field(default_factory=list)  # the game's own action names ([input].actions)
     events: dict[str, Any] = field(default_factory=dict)  # checked [events]: custom names, contact pairs
     sounds: dict[str, Any] = field(default_factory=dict)  # checked [sounds]: the mixer's settings and "play"
+    env: dict[str, Any] = field(default_factory=dict)  # checked [env]: the game as a Gymnasium environment
     rules_module: ModuleType | None = None
     key_bindings: Any = None  # the checked popecs.input.Bindings made from ``bindings``
 
@@ -501,4 +502,6 @@ def load_config(path: str | Path) -> GameConfig:
     cfg.events = check_events(top["events"], cfg)
     cfg.sounds = check_sounds(top["sounds"], cfg) if top["sounds"] else {}
     _load_rules(cfg, top["rules"])
+    from popecs.config.env_table import check_env_table
+    cfg.env = check_env_table(top["env"], cfg)
     return cfg

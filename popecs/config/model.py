@@ -237,6 +237,8 @@ TOP = {
     "rules": Field("table", {}, doc="parameters for the rules module, checked by its RULES_SCHEMA"),
     "events": Field("table", {}, doc="the game's own events and the contacts that raise events: see [events]"),
     "sounds": Field("table", {}, doc="the mixer and which sound each event plays: see [sounds] and [sounds.EVENT]"),
+    "env": Field("table", {}, doc="the game as a Gymnasium environment (popecs.envs): observation, actions, reward: "
+                                  "see [env]"),
 }
 
 EVENTS = {
@@ -252,6 +254,47 @@ SOUNDS = {
     "seed": Field("int", 0, low=0, high=2**63 - 1,
                   doc="seed of the pitch variation (its own numbers: sound never changes the simulation)"),
     "voices": Field("int", 16, low=1, high=256, doc="most sounds playing at once (a new one stops the oldest)"),
+}
+
+#: what a player's observation may hold ([env].player), in this order
+ENV_PLAYER_FEATURES = ("position", "velocity", "heading", "health")
+#: what each of the nearest bodies' observation may hold ([env].bodies), in this order, after a 1/0 "present" flag
+ENV_BODY_FEATURES = ("offset", "velocity", "radius", "kind")
+
+ENV = {
+    "observation": Field("str", "bodies", choices=("bodies", "pixels"),
+                         doc="bodies: a fixed-size vector (the player's state and the nearest bodies, relative and "
+                             "scaled); pixels: the headless renderer's picture, [env].pixels in size"),
+    "player": Field("list[str]", ["position", "velocity", "health"], choices=ENV_PLAYER_FEATURES,
+                    doc="the player's features: position (in the border, -1 to 1), velocity (/ velocity_scale), "
+                        "heading (cos, sin), health (value / maximum)"),
+    "bodies": Field("list[str]", list(ENV_BODY_FEATURES), choices=ENV_BODY_FEATURES,
+                    doc="each near body's features after its present flag: offset from the player (/ "
+                        "position_scale, the short way round a wrapping edge), velocity relative to the player (/ "
+                        "velocity_scale), radius (/ position_scale), kind (one-hot over [env].kinds)"),
+    "nearest": Field("int", 8, low=0, high=256, doc="how many of the nearest bodies are observed (fewer: the rest "
+                                                    "of the slots are zeros, present flag 0)"),
+    "kinds": Field("list[str]", [], doc="the prefabs whose bodies are observed, in one-hot order (empty: every "
+                                        "prefab but the player's)"),
+    "sight": Field("nonneg_inf", float("inf"), doc="bodies farther than this from the player are not observed"),
+    "position_scale": Field("positive", 10.0, doc="world units that count as 1.0 in offsets and radii"),
+    "velocity_scale": Field("positive", 10.0, doc="world units per second that count as 1.0 in velocities"),
+    "clip": Field("positive", 5.0, doc="every feature is clipped to [-clip, clip] (the observation space's bounds)"),
+    "pixels": Field("vec2", [84, 84], low=8, high=4096, doc="observation = \"pixels\": the picture's [width, height]"),
+    "render_size": Field("vec2", [640, 360], low=8, high=4096,
+                         doc="render_mode = \"rgb_array\": the frames' [width, height]"),
+    "actions": Field("list[str]", [], doc="the actions the agent presses (empty: those the player's listener "
+                                          "reads, its weapons' fire action and [input].actions)"),
+    "action_space": Field("str", "discrete", choices=("discrete", "multibinary"),
+                          doc="discrete: one of every combination of the actions (2**n, n at most 10); "
+                              "multibinary: one 0/1 per action"),
+    "frame_skip": Field("int", 4, low=1, high=1000, doc="simulation steps per env step (the action is held for all "
+                                                       "of them)"),
+    "max_frames": Field("int", 2000, low=1, high=10**9, doc="env steps after which an episode is truncated"),
+    "reward": Field("table", {"score": 1.0, "health": 1.0},
+                    doc="status field = weight: each env step's reward is the sum of weight times the field's change "
+                        "(the default: score gained minus health lost); fields are the --json summary's numbers"),
+    "alive_reward": Field("number", 0.0, doc="added to the reward of each env step that does not end the game"),
 }
 
 #: one [sounds] entry: ``EVENT = "file"`` is short for ``[sounds.EVENT] sound = "file"``

@@ -276,6 +276,9 @@ def reference_tables() -> list[TableDoc]:
                       "device sound is off with one notice; `--record-audio OUT.wav` writes the mix."),
         _fields_table("sounds.EVENT", m.SOUND, "What one event plays (an event popecs raises, a custom one or "
                       "a contact event). Many events of one name in one step play it once."),
+        _fields_table("env", m.ENV, "The game as a Gymnasium environment (`popecs.envs.make`, "
+                      "`popecs/NAME-v0`): what the agent sees, which actions it presses and what it is rewarded "
+                      "for; see the [RL guide](rl.md)."),
     ]
     tables += _rules_tables()
     return tables
