@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from popecs.config.loader import GameConfig
     from popecs.envs.env import PopEnv
+    from popecs.envs.vector import PopVectorEnv
 
 #: the namespace of the registered ids
 NAMESPACE = "popecs"
@@ -32,6 +33,12 @@ def make(game: str | Path | GameConfig = "ballworld", **options: Any) -> PopEnv:
     """The Gymnasium environment of ``game`` (see :class:`popecs.envs.env.PopEnv` for the options)."""
     from popecs.envs.env import PopEnv
     return PopEnv(game, **options)
+
+
+def make_vec(game: str | Path | GameConfig = "ballworld", num_envs: int = 1, **options: Any) -> PopVectorEnv:
+    """A Gymnasium VectorEnv of ``num_envs`` worlds of ``game`` in one set of columns (see popecs.envs.vector)."""
+    from popecs.envs.vector import PopVectorEnv
+    return PopVectorEnv(game, num_envs, **options)
 
 
 def register_envs() -> list[str]:
@@ -57,4 +64,4 @@ def register_envs() -> list[str]:
 #: the ids registered on import
 ENV_IDS = register_envs()
 
-__all__ = ["ENV_IDS", "NAMESPACE", "VERSION", "env_id", "make", "register_envs"]
+__all__ = ["ENV_IDS", "NAMESPACE", "VERSION", "env_id", "make", "make_vec", "register_envs"]

@@ -1,0 +1,36 @@
+"""popecs.envs.make_vec: a Gymnasium VectorEnv over a batch, world i = the single env with seed s + i."""
+from __future__ import annotations
+
+import numpy as np
+from gymnasium.vector import AutoresetMode
+
+import popecs.envs as E
+from popecs.config.batch import world_digest
+
+
+def test_vector_env_matches_single_envs_step_for_step() -> None:
+    """Observations, rewards, terminations and world digests equal K single envs', autoresets included."""
+    k = 3
+    vec = E.make_vec("ballworld", num_envs=k, max_frames=150)
+    assert vec.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    singles = [E.make("ballworld", max_frames=150) for _ in range(k)]
+    obs, _ = vec.reset(seed=5)
+    for i, env in enumerate(singles):
+        assert np.array_equal(env.reset(seed=5 + i)[0], obs[i])
+    assert vec.observation_space.shape == (k, *singles[0].observation_space.shape)
+    rng = np.random.default_rng(1)
+    done = [False] * k
+    ends = 0
+    for _ in range(320):
+        actions = rng.integers(0, vec.single_action_space.n, k)
+        obs, rewards, terminated, truncated, _ = vec.step(actions)
+        for i, env in enumerate(singles):
+            if done[i]:
+                o, r, te, tr = env.reset()[0], 0.0, False, False
+            else:
+                o, r, te, tr, _ = env.step(int(actions[i]))
+            done[i] = te or tr
+            ends += done[i]
+            assert np.array_equal(o, obs[i]) and r == rewards[i] and (te, tr) == (terminated[i], truncated[i])
+    assert ends >= k  # every world ended an episode (truncated at 150 frames) and was reset
+    assert [world_digest(vec.game, i) for i in range(k)] == [world_digest(e.game) for e in singles]
