@@ -30,7 +30,7 @@ import numpy as np
 from popecs.config.errors import ConfigError
 from popecs.config.game import ConfiguredGame
 from popecs.config.loader import GameConfig, load_config
-from popecs.ecs.components import COMPONENT_TYPES, Player, component_to_dict
+from popecs.ecs.components import COMPONENT_TYPES, component_to_dict
 from popecs.ecs.worlds import LOCAL, WORLD, Batch, make_batched, worlds_of
 from popecs.events.detect import EventDetector
 from popecs.input.listeners import Hopper
@@ -112,7 +112,8 @@ class BatchGame(ConfiguredGame):
             steps = np.arange(n, dtype=np.float64)
             one = np.column_stack([x + steps * dx, y + steps * dy])
             positions = np.tile(one, (len(worlds), 1))
-            vel = None if entry["velocity"] is None else np.tile(np.asarray(entry["velocity"], float), (len(positions), 1))
+            vel = (None if entry["velocity"] is None
+                   else np.tile(np.asarray(entry["velocity"], float), (len(positions), 1)))
             index = np.repeat(worlds, n).astype(np.int32)
             p = self.prefabs
             # one own set of components per entity (players' Score and Health are read every step)
@@ -261,9 +262,9 @@ def world_digest(game: ConfiguredGame, k: int = 0) -> str:
     entities = cols.entity[rows]
     to_local = dict(zip(entities.tolist(), local.tolist(), strict=True))
     numbers = list(DIGEST_NUMBERS)
-    for name, spec in getattr(game, "config").spawners.items():
+    for name, spec in game.config.spawners.items():
         numbers.append((("spawners", name), 0.0, float))
-        numbers.extend(((("spawner_tuning", name, what), 1.0, float) for what in ("rate", "max_alive", "speed")))
+        numbers.extend((("spawner_tuning", name, what), 1.0, float) for what in ("rate", "max_alive", "speed"))
         numbers.append((("spawned", spec["prefab"]), 0, int))
     doc: dict[str, Any] = dict(doc_head)
     doc["rng"] = axis.rng(k).bit_generator.state

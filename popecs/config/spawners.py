@@ -100,8 +100,8 @@ class SpawnerSystem(System):
         ``world``, drawn from its RNG, relative to its player.
         """
         k = world
-        world = self.world
-        axis = worlds_of(world)
+        w = self.world
+        axis = worlds_of(w)
         prefab = self.prefabs.config.prefabs[spec["prefab"]]
         has_radius = tuple(spec["radius"]) != (0.0, 0.0)
         colors = spec["colors"]
@@ -117,12 +117,12 @@ class SpawnerSystem(System):
         if spec["relative_to"] == "player":
             player = int(axis.player_rows(Player)[k])
             if player >= 0:
-                x = x + float(world.columns.pos[player, 0])
+                x = x + float(w.columns.pos[player, 0])
         r = draw(spec["radius"]) if has_radius else np.full(count, float(prefab["radius"]))
         y = draw(spec["y"])
         speed = self._spec_tuning(spec, k)["speed"]
         vx, vy = speed * draw(spec["vx"]), speed * draw(spec["vy"])
-        b = world.border
+        b = w.border
         positions = np.column_stack([np.clip(x, b.xmin + r, b.xmax - r), np.clip(y, b.ymin + r, b.ymax - r)])
         overrides: dict[str, Any] = {}
         if speed != 1.0:
@@ -140,10 +140,10 @@ class SpawnerSystem(System):
         make = self.prefabs.component_factory(spec["prefab"])
         velocities = np.column_stack([vx, vy])
         if later:
-            world.spawn_many_later(count, make, body=body, positions=positions, velocities=velocities,
+            w.spawn_many_later(count, make, body=body, positions=positions, velocities=velocities,
                                    columns=columns)
             return None
-        return world.spawn_many(count, make, body=body, positions=positions, velocities=velocities, columns=columns)
+        return w.spawn_many(count, make, body=body, positions=positions, velocities=velocities, columns=columns)
 
     def populate(self, worlds: Any = (0,)) -> None:
         """Spawn every spawner's ``start_count`` now in each of ``worlds`` (game start and restart)."""

@@ -104,7 +104,7 @@ class Batch(OneWorld):
 
     def __init__(self, world: World, seeds: Sequence[int]) -> None:
         super().__init__(world)
-        self.count = len(seeds)  # type: ignore[misc]
+        self.count = len(seeds)
         self.seeds = np.array([int(s) for s in seeds], dtype=np.int64)
         self.clock = np.zeros(self.count)
         self.steps = np.zeros(self.count, dtype=np.int64)
@@ -183,8 +183,8 @@ class Batch(OneWorld):
         w = self.of_rows(rows)
         if len(w) and (w.min() < 0 or w.max() >= self.count):
             bad = int(w[(w < 0) | (w >= self.count)][0])
-            raise ValueError(f"a body was spawned into world {bad}; a batch of {self.count} worlds has 0..{self.count - 1}"
-                             " (give the spawn columns={'world': k}: see popecs.ecs.worlds)")
+            raise ValueError(f"a body was spawned into world {bad}; a batch of {self.count} worlds has "
+                             f"0..{self.count - 1} (give the spawn columns={{'world': k}}: see popecs.ecs.worlds)")
         order = np.argsort(w, kind="stable")
         ws = w[order]
         counts = np.bincount(ws, minlength=self.count)

@@ -43,7 +43,10 @@ def _under_ceiling(ay: float, ceiling: float, y: float, r: float, g: float, vy: 
 def hopper_step(settings: np.ndarray, state: np.ndarray, walk_dir: np.ndarray, held: np.ndarray,
                 rows: np.ndarray, pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, force_acc: np.ndarray,
                 radius: np.ndarray, dt: float, now: np.ndarray) -> None:
-    """One step of every hopper (``now``: each hopper's game time): walk, start / hold / end hops, thrust under the ceiling (see ``Hopper``)."""
+    """One step of every hopper: walk, start / hold / end hops, thrust under the ceiling (see ``Hopper``).
+
+    ``now`` is each hopper's game time (its own world's, in a batch of worlds).
+    """
     for k in range(len(rows)):
         row = rows[k]
         s, st = settings[k], state[k]
