@@ -89,17 +89,8 @@ class BallworldPaceSystem(System):
 
 def player_scores(game: Any) -> np.ndarray:
     """Each world's player's score (0 where a world has no player), one element per world."""
-    world = game.world
-    rows = worlds_of(world).player_rows(Player)
-
-    def scores() -> list[Any]:  # each world's player's Score component, found once per change of the index
-        entities = world.columns.entity[rows[rows >= 0]].tolist()
-        return [world.try_component(e, Score) for e in entities]
-
-    found = world.cached(("ballworld.scores", len(rows)), scores)
-    out = np.zeros(len(rows))
-    out[rows >= 0] = [0 if c is None else c.value for c in found]  # bounded by the worlds' players
-    return out
+    found = worlds_of(game.world).player_components(Score)
+    return np.array([0 if c is None else c.value for c in found], dtype=np.float64)  # bounded by the players
 
 
 def difficulty_many(rules: dict[str, Any], scores: np.ndarray) -> dict[str, np.ndarray]:

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from popecs.collisions import _kernels
+from popecs.collisions import _batch_kernels, _kernels
 from popecs.collisions._dispatch_kernels import orient_contacts
 from popecs.collisions.broadphase import SweepBroadphase
 from popecs.collisions.handlers import (AnyHandler, CollisionHandlerError, ContactEvents, ContactTracker,
@@ -536,6 +536,8 @@ def collisions_of(world: World) -> CollisionSystem:
 
 
 _NO_EDGES = np.empty(0, dtype=np.int8)
+#: worlds of at most this many bodies have their pairs tested directly (bigger ones are swept)
+SMALL_WORLD = 64
 #: how far apart (in world sizes plus reach) the worlds of a batch are laid out for the broadphase alone
 _CELL_PAD = 4.0
 
@@ -544,15 +546,23 @@ def same_world_pairs(broadphase: Any, border: Any, world_index: np.ndarray, pos:
                      layer: np.ndarray, mask: np.ndarray, skin: float) -> tuple[np.ndarray, np.ndarray]:
     """The broadphase's row pairs of a batch of worlds, only pairs within one world (see :mod:`popecs.ecs.worlds`).
 
-    For the sweep alone each world's bodies are moved into a cell of their
-    own on a grid (cells a world's size plus a reach apart), so the sweep
-    never looks across worlds; the pairs then keep those of one world only
-    (a body outside its world's border may reach a neighbour's cell). The
-    narrowphase measures the true positions, so every contact is exactly
-    the one the world would find alone; the sweep's margin is a hair wider
-    than the skin so the cell offsets' rounding never loses a pair.
+    Many small worlds (at most ``SMALL_WORLD`` bodies each): every pair of
+    each world is tested directly (one compiled pass, work the sum of
+    n_k**2). Bigger worlds: for the sweep alone each world's bodies are
+    moved into a cell of their own on a grid (cells a world's size plus a
+    reach apart), so the sweep never looks across worlds, and the pairs then
+    keep those of one world only (a body outside its border may reach a
+    neighbour's cell); the sweep's margin is a hair wider than the skin so
+    the offsets' rounding never loses a pair. Either way the narrowphase
+    measures the true positions: every contact is the one the world finds alone.
     """
     k = int(world_index.max()) + 1 if len(world_index) else 1
+    i, j, biggest = _batch_kernels.world_pairs(np.ascontiguousarray(world_index, dtype=np.int64), k, pos, radius,
+                                               np.ascontiguousarray(layer, dtype=np.uint32),
+                                               np.ascontiguousarray(mask, dtype=np.uint32), 0.5 * skin, SMALL_WORLD)
+    if biggest <= SMALL_WORLD:
+        broadphase.last_candidates = len(i)
+        return i, j
     reach = 2.0 * float(radius.max()) + skin if len(radius) else skin
     cols_per_row = max(1, int(np.ceil(np.sqrt(k))))
     cell_w = border.width + _CELL_PAD * reach + 1.0

@@ -33,7 +33,7 @@ from popecs.config.loader import GameConfig, load_config
 from popecs.ecs.components import COMPONENT_TYPES, component_to_dict
 from popecs.ecs.worlds import LOCAL, WORLD, Batch, make_batched, worlds_of
 from popecs.events.detect import EventDetector
-from popecs.input.listeners import Hopper
+from popecs.input.listeners import Hopper, HopperStates
 
 #: the per-world numbers a world digest holds (path, default, kind); spawner paths are added per spawner
 DIGEST_NUMBERS: tuple[tuple[tuple[str, ...], Any, type], ...] = (
@@ -122,8 +122,13 @@ class BatchGame(ConfiguredGame):
             spec = p.body_spec(entry["prefab"])
             if vel is None:
                 vel = np.broadcast_to(np.asarray(spec.velocity, dtype=np.float64), (len(positions), 2))
-            self.world.spawn_many(len(positions), comps, body=spec, positions=positions, velocities=vel,
-                                  columns={WORLD: index})
+            made = self.world.spawn_many(len(positions), comps, body=spec, positions=positions, velocities=vel,
+                                         columns={WORLD: index})
+            if "Player" in self.config.prefabs[entry["prefab"]]["tags"]:  # each world's first player is its player
+                first = np.unique(index, return_index=True)[1]
+                fresh = batch.player_ids[index[first]] < 0
+                batch.player_ids[index[first][fresh]] = made[first][fresh]
+        self._players_changed()
         self.spawners.populate(worlds.tolist())
         if self.rules is not None and hasattr(self.rules, "populate"):
             self.rules.populate(self, worlds.tolist())
@@ -163,12 +168,34 @@ class BatchGame(ConfiguredGame):
             raise ValueError(f"seeds has {len(new)} entries for {len(worlds)} worlds")
         world = self.world
         world.flush()
+        self.sync_components()
+        batch.player_ids[worlds] = -1
         doomed = np.isin(world.columns.column(WORLD), worlds)
         world.delete_rows_later(np.flatnonzero(doomed))
         world.flush()
         batch.restart_worlds(worlds, new)
         self._forget_touching(worlds)
         self._populate_worlds(worlds)
+
+    def _players_changed(self) -> None:
+        """The players changed: what is derived from them is made again (their hoppers' arrays too)."""
+        batch = self.batch
+        assert batch is not None
+        batch.version += 1
+        hoppers = batch.player_components(Hopper)
+        if any(h is None for h in hoppers):
+            raise ConfigError(self.config.file, "prefabs", "every world of a batch needs a player with a hopper "
+                              "listener (the batch's players are driven by its actions)")
+        for h in hoppers:  # bounded by the worlds (at build and reset)
+            if h.ground is None:
+                h.ground = float(self.world.border.ymin)  # as the ListenerSystem does: the border's bottom
+        batch.hoppers = HopperStates(hoppers)
+
+    def sync_components(self) -> None:
+        """Write the state kept as arrays between steps (the players' hoppers) back into the components."""
+        batch = self.batch
+        if batch is not None and batch.hoppers is not None:
+            batch.hoppers.write_back()
 
     def _forget_touching(self, worlds: np.ndarray) -> None:
         """Drop the touching pairs of the reset worlds' bodies (a fresh world touches nothing yet)."""
@@ -218,6 +245,10 @@ def check_batch_ready(config: GameConfig) -> None:
             raise ConfigError(config.file, f"prefabs.{name}.listener",
                               f"a {listener.get('type')!r} listener is not batch-ready (only 'hopper' reads "
                               "each world's own actions)")
+        if listener and "Player" not in prefab["tags"]:
+            raise ConfigError(config.file, f"prefabs.{name}.listener", "only players' listeners are batch-ready")
+        if prefab.get("health") and "Player" not in prefab["tags"]:
+            raise ConfigError(config.file, f"prefabs.{name}.health", "only players' health is batch-ready")
         if prefab.get("weapons"):
             raise ConfigError(config.file, f"prefabs.{name}.weapons", "combat is not batch-ready")
         edges = prefab.get("edge")
@@ -241,6 +272,9 @@ def world_digest(game: ConfiguredGame, k: int = 0) -> str:
     """
     world = game.world
     axis = worlds_of(world)
+    sync = getattr(game, "sync_components", None)
+    if sync is not None:
+        sync()
     if not 0 <= k < axis.count:
         raise IndexError(f"world {k} out of range 0..{axis.count - 1}")
     cols = world.columns

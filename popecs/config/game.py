@@ -70,16 +70,8 @@ class GameStateSystem(System):
 
 def player_dead(world: World) -> np.ndarray:
     """Whether each world's player is at zero health (False where a world has no player or no Health)."""
-    axis = worlds_of(world)
-    rows = axis.player_rows(Player)
-
-    def healths() -> list[Any]:  # each world's player's Health, found once per change of the component index
-        return [world.try_component(e, Health) for e in world.columns.entity[rows[rows >= 0]].tolist()]
-
-    found = world.cached(("game.player_health", len(rows)), healths)
-    dead = np.zeros(len(rows), dtype=bool)
-    dead[rows >= 0] = [h is not None and h.dead for h in found]  # bounded by the worlds' players
-    return dead
+    found = worlds_of(world).player_components(Health)
+    return np.array([h is not None and h.value <= 0 for h in found], dtype=bool)  # bounded by the players
 
 
 class ConfiguredGame(Game):

@@ -88,6 +88,13 @@ class OneWorld:
         """Set the number at ``path`` for world ``k`` only."""
         self.put(path, np.array([value]), kind)
 
+    def player_components(self, component_type: type) -> list[Any]:
+        """Each world's player's ``component_type`` component (None: no player, or none of that type)."""
+        from popecs.ecs.components import Player
+
+        player = self.world.first(Player)
+        return [None if player is None else self.world.try_component(player, component_type)]
+
     def player_rows(self, player_type: type) -> np.ndarray:
         """Each world's player row (-1: none), from the cached index: the lowest id with ``player_type``."""
         first = self.world.first(player_type)
@@ -114,6 +121,13 @@ class Batch(OneWorld):
         self.kinds: dict[Path, type] = {}
         #: the actions held in each world this step (a BatchInput, set by the game that owns the batch)
         self.input: Any = None
+        #: the player entity of each world (-1: none), kept by the game that owns the batch; ``version``
+        #: counts its changes (what is derived from the players is kept until it changes)
+        self.player_ids = np.full(self.count, -1, dtype=np.int64)
+        self.version = 0
+        self._derived: dict[Any, tuple[int, Any]] = {}
+        #: the players' hoppers' state as arrays between steps (a popecs.input.listeners.HopperStates), or None
+        self.hoppers: Any = None
 
     @property
     def time(self) -> np.ndarray:
@@ -162,8 +176,36 @@ class Batch(OneWorld):
             self.put(path, np.zeros(self.count), kind)
         self.numbers[path][k] = value
 
+    def derived(self, key: Any, build: Any) -> Any:
+        """``build()``, kept under ``key`` until the players change (:attr:`version`)."""
+        found = self._derived.get(key)
+        if found is None or found[0] != self.version:
+            found = self._derived[key] = (self.version, build())
+        return found[1]
+
+    def player_rows_now(self) -> np.ndarray:
+        """Each world's player row now (-1: none), one gather from the entity -> row table."""
+        has = self.player_ids >= 0
+        rows = np.full(self.count, -1, dtype=np.intp)
+        rows[has] = self.world.rows_of(self.player_ids[has], missing=-1)
+        return rows
+
+    def player_components(self, component_type: type) -> list[Any]:
+        """Each world's player's ``component_type`` component (None: no player, or none of that type)."""
+        def build() -> list[Any]:
+            world = self.world
+            return [None if e < 0 else world.try_component(e, component_type) for e in self.player_ids.tolist()]
+
+        found: list[Any] = self.derived(("components", component_type), build)
+        return found
+
     def player_rows(self, player_type: type) -> np.ndarray:
         """Each world's player row (-1: none): the lowest id with ``player_type`` in each world."""
+        from popecs.ecs.components import Player
+
+        if player_type is Player:
+            return self.player_rows_now()
+
         def build() -> np.ndarray:
             rows = self.world.rows_with(player_type)
             ids = self.world.columns.entity[rows]

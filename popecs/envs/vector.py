@@ -31,7 +31,7 @@ from popecs.config.batch import BatchGame
 from popecs.config.errors import ConfigError
 from popecs.config.loader import GameConfig
 from popecs.config.spawners import PREFAB_COLUMN
-from popecs.ecs.components import Health, Player, Score
+from popecs.ecs.components import Health, Score
 from popecs.ecs.worlds import WORLD
 from popecs.envs import spec as S
 from popecs.envs.env import resolve_config
@@ -139,25 +139,17 @@ class PopVectorEnv(gym.vector.VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
     # -- reading the batch ----------------------------------------------------------
     def _players(self) -> tuple[np.ndarray, list[Any], list[Any]]:
         """Each world's player row, and the players' Score and Health components (kept until the index changes)."""
-        world = self.game.world
-        assert self.game.batch is not None
-        rows = self.game.batch.player_rows(Player)
-
-        def comps() -> tuple[list[Any], list[Any]]:
-            ents = world.columns.entity[rows[rows >= 0]].tolist()
-            return [world.try_component(e, Score) for e in ents], [world.try_component(e, Health) for e in ents]
-
-        scores, healths = world.cached(("vector.players", len(rows)), comps)
-        return rows, scores, healths
+        batch = self.game.batch
+        assert batch is not None
+        return batch.player_rows_now(), batch.player_components(Score), batch.player_components(Health)
 
     def _tracked_now(self) -> np.ndarray:
         """(K, R) the reward's fields (score, health) of every world now."""
-        rows, scores, healths = self._players()
-        has = rows >= 0
+        _, scores, healths = self._players()
         out = np.zeros((self.num_envs, len(self.settings.reward_fields)))
         for i, name in enumerate(self.settings.reward_fields):  # bounded by the reward's fields
             comps = scores if name == "score" else healths
-            out[has, i] = [0.0 if c is None else float(c.value) for c in comps]  # bounded by the players
+            out[:, i] = [0.0 if c is None else c.value for c in comps]  # bounded by the players
         return out
 
     def _observe(self) -> np.ndarray:
@@ -166,8 +158,7 @@ class PopVectorEnv(gym.vector.VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         cols = self.game.world.columns
         bodies = S.Bodies(cols.pos, cols.vel, cols.heading, cols.radius, cols.column(PREFAB_COLUMN),
                           cols.column(WORLD))
-        health = np.zeros(self.num_envs)
-        health[rows >= 0] = [0.0 if h is None else h.value / h.maximum for h in healths]  # bounded by the players
+        health = np.array([0.0 if h is None else h.value / h.maximum for h in healths])  # bounded by the players
         return S.observe(self.settings, bodies, rows.astype(np.int64), health)
 
 

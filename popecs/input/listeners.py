@@ -129,17 +129,9 @@ class Hopper:
             walk_dir = _per_listener(hoppers, ("left_action", "right_action"),
                                      lambda left, right: _direction(state, left, right)[0], float)
             held = _per_listener(hoppers, ("hop_actions",), state.any_down, bool)
-        # settings and running state as arrays: one pass over the hoppers each way (bounded by the hoppers)
-        settings = np.array([(h.walk_speed, h.hop_acceleration, h.hop_time, h.hop_wait, h.hop_min_time, h.ceiling,
-                              np.nan if h.ground is None else h.ground, h.max_chain) for h in hoppers], dtype=float)
-        running = np.array([(h.hop_held, h.last_hop, h.thrust_left, h.hops, h.forced_left, h.chain)
-                            for h in hoppers], dtype=float)
-        at = np.ascontiguousarray(np.broadcast_to(np.asarray(now, dtype=np.float64), (len(rows),)))
-        _kernels.hopper_step(settings, running, walk_dir, held, rows, cols.pos, cols.vel, cols.acc, cols.force_acc,
-                             cols.radius, float(dt), at)
-        for hopper, (hop_held, last_hop, thrust, hops, forced, chain) in zip(hoppers, running.tolist(), strict=True):
-            hopper.hop_held, hopper.last_hop, hopper.thrust_left = bool(hop_held), last_hop, thrust
-            hopper.hops, hopper.forced_left, hopper.chain = int(hops), forced, int(chain)
+        states = HopperStates(hoppers)  # settings and running state as arrays, one pass over the hoppers each way
+        states.step(walk_dir, held, cols, rows, dt, now)
+        states.write_back()
 
     def standing(self, cols: Any, row: int) -> bool:
         """Whether the body at ``row`` stands on the ground (its bottom there, not rising)."""
@@ -147,6 +139,37 @@ class Hopper:
             return False
         bottom = float(cols.pos[row, 1]) - float(cols.radius[row])
         return bottom <= self.ground + 1e-6 and float(cols.vel[row, 1]) <= _EPS
+
+
+class HopperStates:
+    """Many hoppers' settings and running state as arrays, for :func:`popecs.input._kernels.hopper_step`.
+
+    :meth:`Hopper.listen_many` makes one per step and writes it back at
+    once; a batch of worlds (:mod:`popecs.config.batch`) keeps its players'
+    between steps and writes them back only when the components are read
+    (a digest, a reset), so a step costs no Python per hopper.
+    """
+
+    def __init__(self, hoppers: Sequence[Hopper]) -> None:
+        self.hoppers = hoppers
+        self.settings = np.array([(h.walk_speed, h.hop_acceleration, h.hop_time, h.hop_wait, h.hop_min_time,
+                                   h.ceiling, np.nan if h.ground is None else h.ground, h.max_chain)
+                                  for h in hoppers], dtype=float).reshape(-1, 8)  # bounded by the hoppers
+        self.running = np.array([(h.hop_held, h.last_hop, h.thrust_left, h.hops, h.forced_left, h.chain)
+                                 for h in hoppers], dtype=float).reshape(-1, 6)  # bounded by the hoppers
+
+    def step(self, walk_dir: np.ndarray, held: np.ndarray, cols: Any, rows: np.ndarray, dt: float, now: Any) -> None:
+        """One step of every hopper (``now``: one game time, or one per hopper)."""
+        at = np.ascontiguousarray(np.broadcast_to(np.asarray(now, dtype=np.float64), (len(rows),)))
+        _kernels.hopper_step(self.settings, self.running, walk_dir, held, rows, cols.pos, cols.vel, cols.acc,
+                             cols.force_acc, cols.radius, float(dt), at)
+
+    def write_back(self) -> None:
+        """Put the running state back into the components (one pass over the hoppers)."""
+        for hopper, (hop_held, last_hop, thrust, hops, forced, chain) in zip(self.hoppers, self.running.tolist(),
+                                                                            strict=True):
+            hopper.hop_held, hopper.last_hop, hopper.thrust_left = bool(hop_held), last_hop, thrust
+            hopper.hops, hopper.forced_left, hopper.chain = int(hops), forced, int(chain)
 
 
 @component
@@ -315,10 +338,15 @@ class ListenerSystem(System):
 
     def process(self, dt: float) -> None:
         world = self.world
+        batch = world.batch
+        if batch is not None and batch.hoppers is not None:  # a batch of worlds: its players' hoppers, as arrays
+            rows = batch.player_rows_now()
+            walk_dir, held = batch.input.hopper_inputs(batch.hoppers.hoppers, rows)
+            batch.hoppers.step(walk_dir, held, world.columns, rows, dt, batch.time_of_rows(rows))
+            return
         kinds = self._kinds()
         if not kinds:
             return
-        batch = world.batch
         state = batch.input if batch is not None and getattr(batch, "input", None) is not None else InputState.of(world)
         cols = world.columns
         now: Any = world.time

@@ -129,16 +129,20 @@ class MD2AnimationSystem(System):
             found = sorted(world.query(Health), key=itemgetter(0))
             return np.array([e for e, _ in found], dtype=np.int64), [h for _, h in found]
 
+        batch = world.batch
+        if batch is not None:  # a batch of worlds: the Health holders are its players, each at its world's time
+            health = np.array([(np.nan, np.nan) if h is None else (h.value, h.last_hit)
+                               for h in batch.player_components(Health)]).reshape(-1, 2)  # bounded by the players
+            w = batch.of_rows(rows)
+            mine = world.columns.entity[rows] == batch.player_ids[w]
+            dead[mine] = health[w[mine], 0] <= 0
+            hurt[mine] = batch.clock[w[mine]] - health[w[mine], 1] < self.pain_time
+            return dead, hurt
         ents, comps = world.cached(("health", id(self)), holders)
         if not len(ents):
             return dead, hurt
         now, pain = world.time, self.pain_time
-        if world.batch is not None:  # a batch of worlds: each holder's own world's time
-            times = world.batch.time_of_rows(world.rows_of(ents)).tolist()
-            flags = np.array([(h.value <= 0, t - h.last_hit < pain) for h, t in zip(comps, times, strict=True)],
-                             dtype=bool).reshape(-1, 2)
-        else:
-            flags = np.array([(h.value <= 0, now - h.last_hit < pain) for h in comps], dtype=bool).reshape(-1, 2)
+        flags = np.array([(h.value <= 0, now - h.last_hit < pain) for h in comps], dtype=bool).reshape(-1, 2)
         # match the MD2 rows' entities against the holders (sorted search, no per-row Python)
         mine = world.columns.entity[rows].astype(np.int64)
         at = np.clip(np.searchsorted(ents, mine), 0, len(ents) - 1)
