@@ -89,8 +89,7 @@ class BallworldPaceSystem(System):
 
 def player_scores(game: Any) -> np.ndarray:
     """Each world's player's score (0 where a world has no player), one element per world."""
-    found = worlds_of(game.world).player_components(Score)
-    return np.array([0 if c is None else c.value for c in found], dtype=np.float64)  # bounded by the players
+    return worlds_of(game.world).player_values(Score, "value")
 
 
 def difficulty_many(rules: dict[str, Any], scores: np.ndarray) -> dict[str, np.ndarray]:
@@ -136,6 +135,7 @@ def setup(game: Any) -> None:
                 counters.bump("bumps")
         world.delete_rows_later(events.row_b)
         axis = worlds_of(world)
+        axis.players_changed(axis.of_rows(events.row_a))  # their score and health changed
         per_world = np.bincount(axis.of_rows(events.row_b), minlength=axis.count)
         for k in np.flatnonzero(per_world).tolist():  # bounded by the worlds where a ball met the player
             replace_balls(game, int(per_world[k]), world=k)
@@ -151,6 +151,8 @@ def setup(game: Any) -> None:
             body.position = tuple(rules["start"])
             body.velocity = (0.0, 0.0)
             world.columns.prev_pos[body.row] = body.position  # a teleport, not a motion: no smearing when drawn
+        axis = worlds_of(world)
+        axis.players_changed(axis.of_rows(events.row_a))  # their score changed
 
     game.collisions.on(Player, Ball, player_meets_balls, bulk=True)
     game.collisions.on(Player, Hoop, player_reaches_hoop, bulk=True)

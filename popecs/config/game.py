@@ -70,8 +70,7 @@ class GameStateSystem(System):
 
 def player_dead(world: World) -> np.ndarray:
     """Whether each world's player is at zero health (False where a world has no player or no Health)."""
-    found = worlds_of(world).player_components(Health)
-    return np.array([h is not None and h.value <= 0 for h in found], dtype=bool)  # bounded by the players
+    return worlds_of(world).player_values(Health, "value", np.inf) <= 0
 
 
 class ConfiguredGame(Game):

@@ -16,6 +16,7 @@ kept where they always were (``world.resources``, ``world.time``,
 from __future__ import annotations
 
 from collections.abc import Sequence
+from operator import attrgetter
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -95,6 +96,13 @@ class OneWorld:
         player = self.world.first(Player)
         return [None if player is None else self.world.try_component(player, component_type)]
 
+    def player_values(self, component_type: type, field: str, default: float = 0.0) -> np.ndarray:
+        """One number field of each world's player's ``component_type`` (``default`` where there is none)."""
+        return _values(self.player_components(component_type), field, default)
+
+    def players_changed(self, worlds: np.ndarray) -> None:
+        """Say that code changed the players' components of ``worlds`` (score, health ...); nothing to do here."""
+
     def player_rows(self, player_type: type) -> np.ndarray:
         """Each world's player row (-1: none), from the cached index: the lowest id with ``player_type``."""
         first = self.world.first(player_type)
@@ -126,6 +134,7 @@ class Batch(OneWorld):
         self.player_ids = np.full(self.count, -1, dtype=np.int64)
         self.version = 0
         self._derived: dict[Any, tuple[int, Any]] = {}
+        self._values: dict[Any, tuple[int, np.ndarray]] = {}
         #: the players' hoppers' state as arrays between steps (a popecs.input.listeners.HopperStates), or None
         self.hoppers: Any = None
 
@@ -190,6 +199,29 @@ class Batch(OneWorld):
         rows[has] = self.world.rows_of(self.player_ids[has], missing=-1)
         return rows
 
+    def player_values(self, component_type: type, field: str, default: float = 0.0) -> np.ndarray:
+        """One number field of each world's player's ``component_type`` (``default`` where there is none).
+
+        Read from a copy kept as an array (made again when the players
+        change): code that changes players' components must say so with
+        :meth:`players_changed` (the rules' handlers do, for the worlds of their events).
+        """
+        key = (component_type, field, default)
+        found = self._values.get(key)
+        if found is None or found[0] != self.version:
+            found = self._values[key] = (self.version, _values(self.player_components(component_type), field, default))
+        return found[1]
+
+    def players_changed(self, worlds: np.ndarray) -> None:
+        """Code changed the players' components of ``worlds``: read their kept numbers again (bounded by them)."""
+        worlds = np.asarray(worlds, dtype=np.intp).reshape(-1)
+        if not len(worlds):
+            return
+        for (component_type, field, default), (version, values) in self._values.items():
+            if version == self.version:
+                comps = self.player_components(component_type)
+                values[worlds] = [default if comps[k] is None else getattr(comps[k], field) for k in worlds.tolist()]
+
     def player_components(self, component_type: type) -> list[Any]:
         """Each world's player's ``component_type`` component (None: no player, or none of that type)."""
         def build() -> list[Any]:
@@ -249,6 +281,13 @@ class Batch(OneWorld):
             values[worlds] = 0
         for path in [p for p in self.numbers if p[0] == "spawner_tuning"]:
             self.numbers[path][worlds] = 1.0
+
+
+def _values(comps: list[Any], field: str, default: float) -> np.ndarray:
+    """``field`` of each component as float64 (``default`` for None), one pass over them."""
+    if all(c is not None for c in comps):  # one C-level pass over the components (bounded by them)
+        return np.fromiter(map(attrgetter(field), comps), dtype=np.float64, count=len(comps))
+    return np.array([default if c is None else getattr(c, field) for c in comps], dtype=np.float64)
 
 
 def worlds_of(world: World) -> OneWorld:

@@ -137,28 +137,24 @@ class PopVectorEnv(gym.vector.VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self.game.world.close()
 
     # -- reading the batch ----------------------------------------------------------
-    def _players(self) -> tuple[np.ndarray, list[Any], list[Any]]:
-        """Each world's player row, and the players' Score and Health components (kept until the index changes)."""
-        batch = self.game.batch
-        assert batch is not None
-        return batch.player_rows_now(), batch.player_components(Score), batch.player_components(Health)
-
     def _tracked_now(self) -> np.ndarray:
         """(K, R) the reward's fields (score, health) of every world now."""
-        _, scores, healths = self._players()
+        batch = self.game.batch
+        assert batch is not None
         out = np.zeros((self.num_envs, len(self.settings.reward_fields)))
         for i, name in enumerate(self.settings.reward_fields):  # bounded by the reward's fields
-            comps = scores if name == "score" else healths
-            out[:, i] = [0.0 if c is None else c.value for c in comps]  # bounded by the players
+            out[:, i] = batch.player_values(Score if name == "score" else Health, "value")
         return out
 
     def _observe(self) -> np.ndarray:
         """(K, D) every world's observation, in one bulk call over the batch's columns."""
-        rows, _, healths = self._players()
+        batch = self.game.batch
+        assert batch is not None
+        rows = batch.player_rows_now()
         cols = self.game.world.columns
         bodies = S.Bodies(cols.pos, cols.vel, cols.heading, cols.radius, cols.column(PREFAB_COLUMN),
                           cols.column(WORLD))
-        health = np.array([0.0 if h is None else h.value / h.maximum for h in healths])  # bounded by the players
+        health = batch.player_values(Health, "value") / batch.player_values(Health, "maximum", 1.0)
         return S.observe(self.settings, bodies, rows.astype(np.int64), health)
 
 

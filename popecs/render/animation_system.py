@@ -131,12 +131,12 @@ class MD2AnimationSystem(System):
 
         batch = world.batch
         if batch is not None:  # a batch of worlds: the Health holders are its players, each at its world's time
-            health = np.array([(np.nan, np.nan) if h is None else (h.value, h.last_hit)
-                               for h in batch.player_components(Health)]).reshape(-1, 2)  # bounded by the players
+            value = batch.player_values(Health, "value", np.inf)
+            last_hit = batch.player_values(Health, "last_hit", -np.inf)
             w = batch.of_rows(rows)
             mine = world.columns.entity[rows] == batch.player_ids[w]
-            dead[mine] = health[w[mine], 0] <= 0
-            hurt[mine] = batch.clock[w[mine]] - health[w[mine], 1] < self.pain_time
+            dead[mine] = value[w[mine]] <= 0
+            hurt[mine] = batch.clock[w[mine]] - last_hit[w[mine]] < self.pain_time
             return dead, hurt
         ents, comps = world.cached(("health", id(self)), holders)
         if not len(ents):
