@@ -34,6 +34,7 @@ from popecs.config.spawners import PREFAB_COLUMN
 from popecs.ecs.components import Health, Score
 from popecs.ecs.worlds import WORLD
 from popecs.envs import spec as S
+from popecs.envs._vector_kernels import FEATURE_CODES, nearest_bodies
 from popecs.envs.env import resolve_config
 
 
@@ -67,6 +68,10 @@ class PopVectorEnv(gym.vector.VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
                                                                       np.float32)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        # each prefab's observed-kind index (-1: not observed; the last entry answers prefab -1)
+        self._kind_of = np.full(len(self.config.prefabs) + 1, -1, dtype=np.int64)
+        self._kind_of[list(s.kind_index)] = np.arange(len(s.kind_index))
+        self._features = np.array([FEATURE_CODES[f] for f in s.bodies], dtype=np.int64)
         self.frames = np.zeros(self.num_envs, dtype=np.int64)
         self._done = np.zeros(self.num_envs, dtype=bool)
         self._tracked = self._tracked_now()
@@ -152,10 +157,35 @@ class PopVectorEnv(gym.vector.VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         assert batch is not None
         rows = batch.player_rows_now()
         cols = self.game.world.columns
-        bodies = S.Bodies(cols.pos, cols.vel, cols.heading, cols.radius, cols.column(PREFAB_COLUMN),
-                          cols.column(WORLD))
         health = batch.player_values(Health, "value") / batch.player_values(Health, "maximum", 1.0)
-        return S.observe(self.settings, bodies, rows.astype(np.int64), health)
+        s = self.settings
+        if s.wrap[0] or s.wrap[1] or not s.nearest:
+            bodies = S.Bodies(cols.pos, cols.vel, cols.heading, cols.radius, cols.column(PREFAB_COLUMN),
+                              cols.column(WORLD))
+            return S.observe(s, bodies, rows.astype(np.int64), health)
+        return self._observe_compiled(rows, health)
+
+    def _observe_compiled(self, rows: np.ndarray, health: np.ndarray) -> np.ndarray:
+        """:func:`popecs.envs.spec.observe`'s numbers: the player part from it, the nearest bodies compiled."""
+        s, cols = self.settings, self.game.world.columns
+        has = rows >= 0
+        mine = rows[has]
+        players = S.Bodies(cols.pos[mine], cols.vel[mine], cols.heading[mine], cols.radius[mine],
+                           np.full(len(mine), -1, dtype=np.int64), np.flatnonzero(has))
+        at = np.full(self.num_envs, -1, dtype=np.int64)
+        at[has] = np.arange(len(mine))
+        out = S.observe(s, players, at, health)  # the player's features (no bodies: each world holds only its player)
+        prefab = np.asarray(cols.column(PREFAB_COLUMN), dtype=np.int64)
+        kind = self._kind_of[np.clip(prefab, -1, len(self._kind_of) - 2)]
+        width = s.player_width
+        block = np.zeros((self.num_envs, s.nearest * s.body_width), dtype=np.float32)
+        nearest_bodies(np.ascontiguousarray(cols.column(WORLD), dtype=np.int64), self.num_envs,
+                       rows.astype(np.int64), cols.pos, cols.vel, cols.radius, kind, len(s.kinds), float(s.sight),
+                       float(s.position_scale), float(s.velocity_scale), s.nearest, self._features, block)
+        block[~has] = 0.0
+        np.clip(block, -s.clip, s.clip, out=block)
+        out[:, width:] = block
+        return out
 
 
 def make_vec(game: str | Path | GameConfig = "ballworld", num_envs: int = 1, **options: Any) -> PopVectorEnv:
