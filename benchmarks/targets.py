@@ -122,6 +122,10 @@ TARGETS: tuple[Target, ...] = (
     game_frame("airhockey"),
     Target(14, f"games: every game's frame (each bench_games row) < {GAME_FRAME_MS:g} ms", "max_ms", "games", "*",
            None, GAME_FRAME_MS),
+    Target(16, "envs: Ballworld make_vec, 4096 worlds, random actions >= 1,000,000 env-steps/s (a step <= 4.096 ms)",
+           "max_ms", "envs", "batch", 4096, 4.096),
+    Target(16, "envs: make_vec of 1 world no more than 1.5x slower than one PopEnv", "min_ratio", "envs", "batch", 1,
+           1.0 / 1.5),
 )
 
 

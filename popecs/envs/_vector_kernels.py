@@ -9,6 +9,47 @@ from popecs.accel import kernel
 
 #: the body feature codes :func:`nearest_bodies` takes, in :data:`popecs.envs.spec.BODY_WIDTH` names
 FEATURE_CODES = {"offset": 0, "velocity": 1, "radius": 2, "kind": 3}
+#: the player feature codes :func:`player_features` takes, in :data:`popecs.envs.spec.PLAYER_WIDTH` names
+PLAYER_CODES = {"position": 0, "velocity": 1, "heading": 2, "health": 3}
+
+
+@kernel
+def player_features(player_rows: np.ndarray, pos: np.ndarray, vel: np.ndarray, heading: np.ndarray,
+                    health: np.ndarray, origin_x: float, origin_y: float, half_x: float, half_y: float,
+                    velocity_scale: float, features: np.ndarray, out: np.ndarray) -> None:
+    """Each world's player features into ``out[:, :width]`` (float32), in the order of ``features``."""
+    for k in range(len(player_rows)):
+        p = player_rows[k]
+        if p < 0:
+            continue
+        col = 0
+        for f in features:
+            if f == 0:
+                out[k, col] = (pos[p, 0] - (origin_x + half_x)) / half_x
+                out[k, col + 1] = (pos[p, 1] - (origin_y + half_y)) / half_y
+                col += 2
+            elif f == 1:
+                out[k, col] = vel[p, 0] / velocity_scale
+                out[k, col + 1] = vel[p, 1] / velocity_scale
+                col += 2
+            elif f == 2:
+                out[k, col] = math.cos(heading[p])
+                out[k, col + 1] = math.sin(heading[p])
+                col += 2
+            else:
+                out[k, col] = health[k]
+                col += 1
+
+
+@kernel
+def clip_rows(out: np.ndarray, limit: float) -> None:
+    """Clip every number of ``out`` to [-limit, limit] in place."""
+    for k in range(out.shape[0]):
+        for c in range(out.shape[1]):
+            if out[k, c] > limit:
+                out[k, c] = limit
+            elif out[k, c] < -limit:
+                out[k, c] = -limit
 
 
 @kernel

@@ -34,7 +34,7 @@ from popecs.config.spawners import PREFAB_COLUMN
 from popecs.ecs.components import Health, Score
 from popecs.ecs.worlds import WORLD
 from popecs.envs import spec as S
-from popecs.envs._vector_kernels import FEATURE_CODES, nearest_bodies
+from popecs.envs._vector_kernels import FEATURE_CODES, PLAYER_CODES, clip_rows, nearest_bodies, player_features
 from popecs.envs.env import resolve_config
 
 
@@ -72,6 +72,7 @@ class PopVectorEnv(gym.vector.VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self._kind_of = np.full(len(self.config.prefabs) + 1, -1, dtype=np.int64)
         self._kind_of[list(s.kind_index)] = np.arange(len(s.kind_index))
         self._features = np.array([FEATURE_CODES[f] for f in s.bodies], dtype=np.int64)
+        self._player_features = np.array([PLAYER_CODES[f] for f in s.player], dtype=np.int64)
         self.frames = np.zeros(self.num_envs, dtype=np.int64)
         self._done = np.zeros(self.num_envs, dtype=bool)
         self._tracked = self._tracked_now()
@@ -166,27 +167,19 @@ class PopVectorEnv(gym.vector.VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         return self._observe_compiled(rows, health)
 
     def _observe_compiled(self, rows: np.ndarray, health: np.ndarray) -> np.ndarray:
-        """:func:`popecs.envs.spec.observe`'s numbers: the player part from it, the nearest bodies compiled."""
+        """:func:`popecs.envs.spec.observe`'s numbers for every world, compiled (checked equal in tests/batch)."""
         s, cols = self.settings, self.game.world.columns
-        has = rows >= 0
-        mine = rows[has]
-        players = S.Bodies(cols.pos[mine], cols.vel[mine], cols.heading[mine], cols.radius[mine],
-                           np.full(len(mine), -1, dtype=np.int64), np.flatnonzero(has))
-        at = np.full(self.num_envs, -1, dtype=np.int64)
-        at[has] = np.arange(len(mine))
-        out = S.observe(s, players, at, health)  # the player's features (no bodies: each world holds only its player)
-        prefab = np.asarray(cols.column(PREFAB_COLUMN), dtype=np.int64)
-        kind = self._kind_of[np.clip(prefab, -1, len(self._kind_of) - 2)]
-        width = s.player_width
-        block = np.zeros((self.num_envs, s.nearest * s.body_width), dtype=np.float32)
-        nearest_bodies(np.ascontiguousarray(cols.column(WORLD), dtype=np.int64), self.num_envs,
-                       rows.astype(np.int64), cols.pos, cols.vel, cols.radius, kind, len(s.kinds), float(s.sight),
-                       float(s.position_scale), float(s.velocity_scale), s.nearest, self._features, block)
-        block[~has] = 0.0
-        np.clip(block, -s.clip, s.clip, out=block)
-        out[:, width:] = block
+        out = np.zeros((self.num_envs, s.size_of_observation), dtype=np.float32)
+        prows = rows.astype(np.int64)
+        half_x, half_y = 0.5 * s.size[0], 0.5 * s.size[1]
+        player_features(prows, cols.pos, cols.vel, cols.heading, np.asarray(health, dtype=np.float64), s.origin[0],
+                        s.origin[1], half_x, half_y, float(s.velocity_scale), self._player_features, out)
+        kind = self._kind_of[np.clip(cols.column(PREFAB_COLUMN), -1, len(self._kind_of) - 2)]
+        nearest_bodies(np.ascontiguousarray(cols.column(WORLD), dtype=np.int64), self.num_envs, prows, cols.pos,
+                       cols.vel, cols.radius, kind, len(s.kinds), float(s.sight), float(s.position_scale),
+                       float(s.velocity_scale), s.nearest, self._features, out[:, s.player_width:])
+        clip_rows(out, float(s.clip))
         return out
-
 
 def make_vec(game: str | Path | GameConfig = "ballworld", num_envs: int = 1, **options: Any) -> PopVectorEnv:
     """A Gymnasium VectorEnv of ``num_envs`` worlds of ``game`` in one set of columns (next-step autoreset)."""

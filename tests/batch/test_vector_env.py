@@ -34,3 +34,29 @@ def test_vector_env_matches_single_envs_step_for_step() -> None:
             assert np.array_equal(o, obs[i]) and r == rewards[i] and (te, tr) == (terminated[i], truncated[i])
     assert ends >= k  # every world ended an episode (truncated at 150 frames) and was reset
     assert [world_digest(vec.game, i) for i in range(k)] == [world_digest(e.game) for e in singles]
+
+
+def test_compiled_observation_equals_the_bulk_numpy_one() -> None:
+    """The batch's compiled observation is exactly popecs.envs.spec.observe over its columns (heading too)."""
+    from popecs.config.spawners import PREFAB_COLUMN
+    from popecs.ecs.components import Health
+    from popecs.ecs.worlds import WORLD
+    from popecs.envs import spec as S
+
+    vec = E.make_vec("ballworld", num_envs=16, frame_skip=1, player=["position", "velocity", "heading", "health"],
+                     nearest=3)
+    vec.reset(seed=3)
+    rng = np.random.default_rng(2)
+    seen = 0
+    for t in range(600):
+        vec.step(rng.integers(0, vec.single_action_space.n, 16))
+        if t % 100 == 99:
+            batch, cols = vec.game.batch, vec.game.world.columns
+            rows = batch.player_rows_now()
+            health = batch.player_values(Health, "value") / batch.player_values(Health, "maximum", 1.0)
+            bodies = S.Bodies(cols.pos, cols.vel, cols.heading, cols.radius, cols.column(PREFAB_COLUMN),
+                              cols.column(WORLD))
+            want = S.observe(vec.settings, bodies, rows.astype(np.int64), health)
+            assert np.array_equal(vec._observe_compiled(rows, health), want)
+            seen += int(want[:, vec.settings.player_width].sum())  # worlds with a body in their first slot
+    assert seen > 0
