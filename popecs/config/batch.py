@@ -128,7 +128,15 @@ class BatchGame(ConfiguredGame):
                 first = np.unique(index, return_index=True)[1]
                 fresh = batch.player_ids[index[first]] < 0
                 batch.player_ids[index[first][fresh]] = made[first][fresh]
-        self._players_changed()
+        if batch.hoppers is None or len(worlds) == batch.count:
+            self._players_changed()
+        else:
+            batch.players_replaced(worlds)
+            hoppers = [batch.player_components(Hopper)[k] for k in worlds.tolist()]  # bounded by these worlds
+            if any(h is None for h in hoppers):
+                raise ConfigError(self.config.file, "prefabs", "every world of a batch needs a player with a "
+                                  "hopper listener (the batch's players are driven by its actions)")
+            batch.hoppers.replace(worlds, hoppers)
         self.spawners.populate(worlds.tolist())
         if self.rules is not None and hasattr(self.rules, "populate"):
             self.rules.populate(self, worlds.tolist())
@@ -168,7 +176,8 @@ class BatchGame(ConfiguredGame):
             raise ValueError(f"seeds has {len(new)} entries for {len(worlds)} worlds")
         world = self.world
         world.flush()
-        self.sync_components()
+        if len(worlds) == batch.count:
+            self.sync_components()
         batch.player_ids[worlds] = -1
         doomed = np.isin(world.columns.column(WORLD), worlds)
         world.delete_rows_later(np.flatnonzero(doomed))
@@ -186,10 +195,8 @@ class BatchGame(ConfiguredGame):
         if any(h is None for h in hoppers):
             raise ConfigError(self.config.file, "prefabs", "every world of a batch needs a player with a hopper "
                               "listener (the batch's players are driven by its actions)")
-        for h in hoppers:  # bounded by the worlds (at build and reset)
-            if h.ground is None:
-                h.ground = float(self.world.border.ymin)  # as the ListenerSystem does: the border's bottom
-        batch.hoppers = HopperStates(hoppers)
+        # a hopper that names no ground stands on the border's bottom (as the ListenerSystem sets it)
+        batch.hoppers = HopperStates(hoppers, ground=float(self.world.border.ymin))
 
     def sync_components(self) -> None:
         """Write the state kept as arrays between steps (the players' hoppers) back into the components."""

@@ -222,6 +222,21 @@ class Batch(OneWorld):
                 comps = self.player_components(component_type)
                 values[worlds] = [default if comps[k] is None else getattr(comps[k], field) for k in worlds.tolist()]
 
+    def players_replaced(self, worlds: np.ndarray) -> None:
+        """The players of ``worlds`` are new (:attr:`player_ids` set): what is kept for them is read again.
+
+        Work bounded by those worlds: the kept component lists, numbers and
+        hopper arrays of the other worlds stay as they are.
+        """
+        worlds = np.asarray(worlds, dtype=np.intp).reshape(-1)
+        world = self.world
+        ids = self.player_ids[worlds].tolist()
+        for key, (version, comps) in self._derived.items():
+            if version == self.version and key[0] == "components":
+                for k, e in zip(worlds.tolist(), ids, strict=True):  # bounded by the worlds replaced
+                    comps[k] = None if e < 0 else world.try_component(e, key[1])
+        self.players_changed(worlds)
+
     def player_components(self, component_type: type) -> list[Any]:
         """Each world's player's ``component_type`` component (None: no player, or none of that type)."""
         def build() -> list[Any]:

@@ -150,11 +150,16 @@ class HopperStates:
     (a digest, a reset), so a step costs no Python per hopper.
     """
 
-    def __init__(self, hoppers: Sequence[Hopper]) -> None:
+    def __init__(self, hoppers: Sequence[Hopper], ground: float | None = None) -> None:
         self.hoppers = hoppers
+        fallback = np.nan if ground is None else float(ground)  # a hopper's ground when it names none
         self.settings = np.array([(h.walk_speed, h.hop_acceleration, h.hop_time, h.hop_wait, h.hop_min_time,
-                                   h.ceiling, np.nan if h.ground is None else h.ground, h.max_chain)
+                                   h.ceiling, fallback if h.ground is None else h.ground, h.max_chain)
                                   for h in hoppers], dtype=float).reshape(-1, 8)  # bounded by the hoppers
+        # the hoppers whose ground is the fallback: it becomes theirs once they step (as the ListenerSystem does)
+        self._unset = [i for i, h in enumerate(hoppers) if h.ground is None] if ground is not None else []
+        self._stepped = False
+        self._has_fallback, self._fallback = ground is not None, fallback
         self.running = np.array([(h.hop_held, h.last_hop, h.thrust_left, h.hops, h.forced_left, h.chain)
                                  for h in hoppers], dtype=float).reshape(-1, 6)  # bounded by the hoppers
 
@@ -163,9 +168,29 @@ class HopperStates:
         at = np.ascontiguousarray(np.broadcast_to(np.asarray(now, dtype=np.float64), (len(rows),)))
         _kernels.hopper_step(self.settings, self.running, walk_dir, held, rows, cols.pos, cols.vel, cols.acc,
                              cols.force_acc, cols.radius, float(dt), at)
+        self._stepped = True
+
+    def replace(self, index: np.ndarray, hoppers: Sequence[Hopper]) -> None:
+        """Hoppers ``index`` become ``hoppers`` (new players), their state read from them; the rest keep theirs."""
+        fresh = HopperStates(hoppers, ground=None if not self._has_fallback else self._fallback)
+        index = np.asarray(index, dtype=np.intp)
+        self.settings[index] = fresh.settings
+        self.running[index] = fresh.running
+        held = list(self.hoppers)
+        for i, h in zip(index.tolist(), hoppers, strict=True):  # bounded by the hoppers replaced
+            held[i] = h
+        self.hoppers = held
+        gone = set(index.tolist())
+        self._unset = [i for i in self._unset if i not in gone] + [int(index[j]) for j in fresh._unset]
 
     def write_back(self) -> None:
-        """Put the running state back into the components (one pass over the hoppers)."""
+        """Put the running state back into the components, if they stepped since (one pass over the hoppers)."""
+        if not self._stepped:
+            return
+        self._stepped = False
+        for i in self._unset:  # bounded by the hoppers that named no ground, once
+            self.hoppers[i].ground = float(self.settings[i, 6])
+        self._unset = []
         for hopper, (hop_held, last_hop, thrust, hops, forced, chain) in zip(self.hoppers, self.running.tolist(),
                                                                             strict=True):
             hopper.hop_held, hopper.last_hop, hopper.thrust_left = bool(hop_held), last_hop, thrust
