@@ -238,32 +238,43 @@ def _player_actions(game: ConfiguredGame) -> tuple[str, ...]:
     return tuple(game.config.actions)
 
 
-def check_batch_ready(config: GameConfig) -> None:
-    """Refuse a configuration whose rules or pieces cannot run as a batch (ConfigError naming the piece)."""
+def batch_problems(config: GameConfig) -> list[tuple[str, str]]:
+    """What in ``config`` cannot run as a batch of worlds yet: (key path, why) pairs (empty: it can)."""
+    found: list[tuple[str, str]] = []
     rules = config.rules_module
     if rules is not None and not getattr(rules, "BATCH_READY", False):
-        raise ConfigError(config.file, "game.rules",
-                          f"{rules.__name__} is not batch-ready: its systems and collision handlers keep "
-                          "one world's state (a player, a score, spawns relative to one player); batching "
-                          "needs them per world, as games.ballworld.rules does (BATCH_READY = True)")
+        found.append(("game.rules", f"{rules.__name__} is not batch-ready: its systems and collision handlers keep "
+                      "one world's state (world.time, one player, spawns into world 0); batching needs them per "
+                      "world (popecs.ecs.worlds), as games.ballworld.rules does (then BATCH_READY = True)"))
     for name, prefab in config.prefabs.items():
         listener = prefab.get("listener") or {}
         if listener and listener.get("type") != "hopper":
-            raise ConfigError(config.file, f"prefabs.{name}.listener",
-                              f"a {listener.get('type')!r} listener is not batch-ready (only 'hopper' reads "
-                              "each world's own actions)")
+            found.append((f"prefabs.{name}.listener", f"a {listener.get('type')!r} listener is not batch-ready "
+                          "(only 'hopper' reads each world's own actions)"))
         if listener and "Player" not in prefab["tags"]:
-            raise ConfigError(config.file, f"prefabs.{name}.listener", "only players' listeners are batch-ready")
+            found.append((f"prefabs.{name}.listener", "only players' listeners are batch-ready"))
         if prefab.get("health") and "Player" not in prefab["tags"]:
-            raise ConfigError(config.file, f"prefabs.{name}.health", "only players' health is batch-ready")
+            found.append((f"prefabs.{name}.health", "only players' health is batch-ready"))
         if prefab.get("weapons"):
-            raise ConfigError(config.file, f"prefabs.{name}.weapons", "combat is not batch-ready")
+            found.append((f"prefabs.{name}.weapons", "combat is not batch-ready"))
         edges = prefab.get("edge")
         if edges == "wrap" or (isinstance(edges, list) and "wrap" in edges):
-            raise ConfigError(config.file, f"prefabs.{name}.edge", "wrapping edges are not batch-ready")
+            found.append((f"prefabs.{name}.edge", "wrapping edges are not batch-ready (their ghost pairs are "
+                          "not filtered by world)"))
         if prefab.get("solid", True):
-            raise ConfigError(config.file, f"prefabs.{name}.solid",
-                              "solid bodies are not batch-ready (the contact solver's order spans the batch)")
+            found.append((f"prefabs.{name}.solid", "solid bodies are not batch-ready (the contact solver works "
+                          "through the contacts of the whole batch in one order, so a world's bounces would "
+                          "differ in the last bits from the world alone)"))
+    return found
+
+
+def check_batch_ready(config: GameConfig) -> None:
+    """Refuse a configuration that cannot run as a batch (ConfigError listing every piece that is not ready)."""
+    found = batch_problems(config)
+    if found:
+        key = found[0][0]
+        why = "; ".join(f"[{k}] {w}" for k, w in found)
+        raise ConfigError(config.file, key, f"cannot run as a batch of worlds: {why}")
 
 
 # -- per-world digests -----------------------------------------------------------------

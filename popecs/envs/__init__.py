@@ -56,7 +56,8 @@ def register_envs() -> list[str]:
             continue
         eid = env_id(info.name)
         if eid not in gymnasium.registry:
-            gymnasium.register(id=eid, entry_point="popecs.envs.env:PopEnv", kwargs={"game": info.name})
+            gymnasium.register(id=eid, entry_point="popecs.envs.env:PopEnv", kwargs={"game": info.name},
+                               vector_entry_point="popecs.envs.vector:PopVectorEnv")
         ids.append(eid)
     return ids
 

@@ -105,3 +105,12 @@ def test_batch_of_one_is_the_single_game() -> None:
         batch.step()
         single.step()
     assert world_digest(batch, 0) == world_digest(single)
+
+
+def test_arena_is_refused_with_every_piece_named() -> None:
+    """Arena is not batch-ready yet: the error names its rules, its scooter, its wrapping edges and solid rocks."""
+    with pytest.raises(ConfigError) as err:
+        BatchGame("games/arena/world.toml", 2)
+    text = str(err.value)
+    for piece in ("game.rules", "'scooter' listener", "prefabs.ship.edge", "prefabs.rock.solid"):
+        assert piece in text

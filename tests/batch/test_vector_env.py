@@ -60,3 +60,15 @@ def test_compiled_observation_equals_the_bulk_numpy_one() -> None:
             assert np.array_equal(vec._observe_compiled(rows, health), want)
             seen += int(want[:, vec.settings.player_width].sum())  # worlds with a body in their first slot
     assert seen > 0
+
+
+def test_registered_ids_make_batched_vector_envs() -> None:
+    """gymnasium.make_vec on a registered id gives the batched env (the vector entry point)."""
+    import gymnasium
+
+    vec = gymnasium.make_vec("popecs/Ballworld-v0", num_envs=4, vectorization_mode="vector_entry_point")
+    assert isinstance(vec, E.vector.PopVectorEnv)
+    obs, _ = vec.reset(seed=1)
+    assert obs.shape == (4, *vec.single_observation_space.shape) and vec.observation_space.contains(obs)
+    obs, rewards, terminated, truncated, _ = vec.step(vec.action_space.sample())
+    assert vec.observation_space.contains(obs) and rewards.shape == terminated.shape == truncated.shape == (4,)
