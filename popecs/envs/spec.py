@@ -25,6 +25,7 @@ Nothing here imports Gymnasium; no per-body Python loop runs per step.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -64,6 +65,7 @@ class EnvSettings:
     nearest: int
     kinds: tuple[str, ...]          # observed prefabs, in one-hot order
     kind_index: tuple[int, ...]     # their indices in the configuration's prefabs (the prefab column's values)
+    prefab_count: int               # how many prefabs the configuration has
     sight: float
     position_scale: float
     velocity_scale: float
@@ -108,7 +110,7 @@ class EnvSettings:
         return cls(
             observation=table["observation"], player=tuple(f for f in PLAYER_WIDTH if f in table["player"]),
             bodies=tuple(f for f in (*BODY_WIDTH, "kind") if f in table["bodies"]), nearest=int(table["nearest"]),
-            kinds=kinds, kind_index=tuple(names.index(k) for k in kinds), sight=float(table["sight"]),
+            kinds=kinds, kind_index=tuple(names.index(k) for k in kinds), prefab_count=len(names), sight=float(table["sight"]),
             position_scale=float(table["position_scale"]), velocity_scale=float(table["velocity_scale"]),
             clip=float(table["clip"]), pixels=(int(table["pixels"][0]), int(table["pixels"][1])),
             render_size=(int(table["render_size"][0]), int(table["render_size"][1])),
@@ -117,6 +119,35 @@ class EnvSettings:
             reward_weights=tuple(float(v) for v in reward.values()), alive_reward=float(table["alive_reward"]),
             origin=(float(w["origin"][0]), float(w["origin"][1])), size=(float(w["width"]), float(w["height"])),
             wrap=(edges[0] == "wrap", edges[-1] == "wrap"))
+
+    # -- derived arrays (made once per settings) ------------------------------------
+    @cached_property
+    def center(self) -> np.ndarray:
+        """The world border's centre."""
+        return np.array(self.origin) + 0.5 * np.array(self.size)
+
+    @cached_property
+    def half_size(self) -> np.ndarray:
+        """Half the world border's width and height."""
+        return 0.5 * np.array(self.size)
+
+    @cached_property
+    def kind_table(self) -> np.ndarray:
+        """Prefab index -> one-hot slot (-1: not observed); index -1 (a body of no prefab) is the last entry."""
+        table = np.full(self.prefab_count + 1, -1, np.int64)
+        table[list(self.kind_index)] = np.arange(len(self.kind_index))
+        table[-1] = -1
+        return table
+
+    @cached_property
+    def body_columns(self) -> tuple[int, int, int, int]:
+        """Where offset, velocity, radius and kind start inside a body slot (-1: not observed)."""
+        starts, col = {}, 1
+        for f in self.bodies:
+            starts[f] = col
+            col += BODY_WIDTH.get(f, len(self.kinds))
+        return (starts.get("offset", -1), starts.get("velocity", -1), starts.get("radius", -1),
+                starts.get("kind", -1))
 
     # -- sizes ------------------------------------------------------------------
     @property
@@ -258,88 +289,145 @@ def observe(settings: EnvSettings, bodies: Bodies, player_rows: np.ndarray, heal
     Bodies are those of the observed prefabs (:attr:`EnvSettings.kinds`)
     within ``sight``, ordered by centre distance (ties: by row). A body slot
     is ``[1, features...]``, an empty one zeros. Every number is clipped to
-    ``[-clip, clip]``.
+    ``[-clip, clip]``. The body slots are two compiled passes over the rows
+    (:mod:`popecs.envs._kernels`); :func:`observe_reference` is the same in numpy.
     """
-    s = settings
+    return _observe(settings, bodies, player_rows, health, compiled=True)
+
+
+def observe_reference(settings: EnvSettings, bodies: Bodies, player_rows: np.ndarray,
+                      health: np.ndarray) -> np.ndarray:
+    """:func:`observe` in whole-array numpy only (the tests hold the compiled form to it)."""
+    return _observe(settings, bodies, player_rows, health, compiled=False)
+
+
+def _observe(s: EnvSettings, bodies: Bodies, player_rows: np.ndarray, health: np.ndarray, *,
+             compiled: bool) -> np.ndarray:
+    player_rows = np.asarray(player_rows, np.int64)
     k = len(player_rows)
     out = np.zeros((k, s.size_of_observation), np.float32)
-    has_player = player_rows >= 0
-    prow = np.where(has_player, player_rows, 0)
     if len(bodies.pos) == 0:
         return out
-    ppos, pvel = bodies.pos[prow], bodies.vel[prow]
+    has_player = player_rows >= 0
+    prow = np.where(has_player, player_rows, 0)
     col = 0
     for f in s.player:  # bounded by the feature kinds (four)
         if f == "position":
-            half = 0.5 * np.array(s.size)
-            value = (ppos - (np.array(s.origin) + half)) / half
+            value = (bodies.pos[prow] - s.center) / s.half_size
         elif f == "velocity":
-            value = pvel / s.velocity_scale
+            value = bodies.vel[prow] / s.velocity_scale
         elif f == "heading":
             h = bodies.heading[prow]
             value = np.stack([np.cos(h), np.sin(h)], axis=1)
         else:
             value = np.asarray(health, float).reshape(k, 1)
         width = PLAYER_WIDTH[f]
-        out[:, col:col + width] = value.reshape(k, width)
+        out[:, col:col + width] = value
         col += width
     if s.nearest:
-        _observe_bodies(s, bodies, player_rows, has_player, out[:, col:])
-    out[~has_player] = 0.0
+        kind = s.kind_table[np.asarray(bodies.prefab, np.int64)]
+        if compiled:
+            _write_bodies(s, bodies, kind, player_rows, out[:, col:])
+        else:
+            _observe_bodies(s, bodies, kind, player_rows, out[:, col:])
+    if not has_player.all():
+        out[~has_player] = 0.0
     np.clip(out, -s.clip, s.clip, out=out)
     return out
 
 
-def _observe_bodies(s: EnvSettings, bodies: Bodies, player_rows: np.ndarray, has_player: np.ndarray,
-                    out: np.ndarray) -> None:
-    """Fill ``out`` (K, nearest * body_width) with each world's nearest bodies (see :func:`observe`)."""
+def _write_bodies(s: EnvSettings, bodies: Bodies, kind: np.ndarray, player_rows: np.ndarray,
+                  out: np.ndarray) -> None:
+    """The body slots of :func:`observe`, by the kernels (``out`` is a (K, nearest * width) view)."""
+    from popecs.envs._kernels import write_bodies
+
+    rows, offsets = nearest_rows(s, bodies, kind, player_rows)
+    slots = np.zeros(out.shape, np.float32)
+    write_bodies(rows, offsets, np.ascontiguousarray(bodies.vel, np.float64),
+                 np.ascontiguousarray(bodies.radius, np.float64), kind, player_rows, s.position_scale,
+                 s.velocity_scale, *s.body_columns, s.body_width, slots)
+    out[:] = slots
+
+
+def nearest_rows(settings: EnvSettings, bodies: Bodies, kind: np.ndarray,
+                 player_rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rows (K, nearest), offsets (K, nearest, 2)): each world's nearest observed rows (-1: empty) and offsets.
+
+    A row is observed when its ``kind`` (:attr:`EnvSettings.kind_table` of its prefab) is >= 0, it
+    is not its world's player and it lies within ``sight``; nearest first by
+    centre distance, ties by row. Offsets go the short way round a wrapping
+    axis. The compiled form of :func:`nearest_rows_reference`.
+    """
+    from popecs.envs._kernels import nearest_rows as kernel
+
+    s = settings
     k = len(player_rows)
+    rows = np.empty((k, s.nearest), np.int64)
+    offsets = np.empty((k, s.nearest, 2))
+    sight2 = s.sight * s.sight if np.isfinite(s.sight) else np.inf
+    kernel(np.ascontiguousarray(bodies.pos, np.float64), np.ascontiguousarray(kind, np.int64),
+           np.ascontiguousarray(bodies.world, np.int64), np.ascontiguousarray(player_rows, np.int64), s.nearest,
+           float(sight2), s.wrap[0], s.wrap[1], s.size[0], s.size[1], rows, offsets)
+    return rows, offsets
+
+
+def nearest_rows_reference(settings: EnvSettings, bodies: Bodies, kind: np.ndarray,
+                           player_rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`nearest_rows` in whole-array numpy (a sort of every candidate by world, distance and row)."""
+    s = settings
+    k = len(player_rows)
+    rows = np.full((k, s.nearest), -1, np.int64)
+    offsets = np.zeros((k, s.nearest, 2))
     w = np.asarray(bodies.world, np.int64)
-    n = len(w)
     in_world = (w >= 0) & (w < k)
     wc = np.where(in_world, w, 0)
-    player_of_row = player_rows[wc]
-    kind_of = np.full(max(int(bodies.prefab.max(initial=0)) + 1, max(s.kind_index, default=0) + 1), -1, np.int64)
-    kind_of[list(s.kind_index)] = np.arange(len(s.kind_index))
-    prefab = np.asarray(bodies.prefab, np.int64)
-    kind = np.where(prefab >= 0, kind_of[np.maximum(prefab, 0)], -1)
-    rows = np.arange(n)
-    keep = in_world & has_player[wc] & (rows != player_of_row) & (kind >= 0)
+    player_of_row = np.asarray(player_rows, np.int64)[wc]
+    keep = in_world & (player_of_row >= 0) & (np.arange(len(w)) != player_of_row) & (np.asarray(kind) >= 0)
     idx = np.flatnonzero(keep)
-    if len(idx) == 0:
-        return
+    if len(idx) == 0 or s.nearest == 0:
+        return rows, offsets
     owner = wc[idx]
-    prow = player_rows[owner]
-    offset = bodies.pos[idx] - bodies.pos[prow]
+    offset = bodies.pos[idx] - bodies.pos[player_of_row[idx]]
     for axis in (0, 1):  # the short way round a wrapping edge
         if s.wrap[axis]:
             size = s.size[axis]
-            offset[:, axis] -= size * np.round(offset[:, axis] / size)
-    dist = np.hypot(offset[:, 0], offset[:, 1])
-    seen = dist <= s.sight
-    idx, owner, prow, offset, dist = idx[seen], owner[seen], prow[seen], offset[seen], dist[seen]
-    order = np.lexsort((idx, dist, owner))  # by world, then distance, then row: the same order every run
+            offset[:, axis] -= size * np.floor(offset[:, axis] / size + 0.5)
+    d2 = offset[:, 0] * offset[:, 0] + offset[:, 1] * offset[:, 1]
+    seen = d2 <= (s.sight * s.sight if np.isfinite(s.sight) else np.inf)
+    idx, owner, offset, d2 = idx[seen], owner[seen], offset[seen], d2[seen]
+    order = np.lexsort((idx, d2, owner))  # by world, then distance, then row
     owner_sorted = owner[order]
     rank = np.arange(len(order)) - np.searchsorted(owner_sorted, owner_sorted, side="left")
-    take = order[rank < s.nearest]
-    slot = rank[rank < s.nearest]
-    world_of = owner[take]
+    take, slot = order[rank < s.nearest], rank[rank < s.nearest]
+    rows[owner[take], slot] = idx[take]
+    offsets[owner[take], slot] = offset[take]
+    return rows, offsets
+
+
+def _observe_bodies(s: EnvSettings, bodies: Bodies, kind: np.ndarray, player_rows: np.ndarray,
+                    out: np.ndarray) -> None:
+    """The body slots of :func:`observe_reference`, in numpy (``out`` is a (K, nearest * width) view)."""
+    k = len(player_rows)
+    rows, offsets = nearest_rows_reference(s, bodies, kind, player_rows)
+    present = rows >= 0
+    r = np.where(present, rows, 0)
+    prow = np.where(player_rows >= 0, player_rows, 0)[:, None]
     width = s.body_width
-    feats = np.zeros((len(take), width))
-    feats[:, 0] = 1.0
+    view = out.reshape(k, s.nearest, width)
+    view[:, :, 0] = present
     col = 1
     for f in s.bodies:  # bounded by the feature kinds (four)
         if f == "offset":
-            feats[:, col:col + 2] = offset[take] / s.position_scale
+            view[:, :, col:col + 2] = offsets / s.position_scale
         elif f == "velocity":
-            feats[:, col:col + 2] = (bodies.vel[idx[take]] - bodies.vel[prow[take]]) / s.velocity_scale
+            view[:, :, col:col + 2] = (bodies.vel[r] - bodies.vel[prow]) / s.velocity_scale
         elif f == "radius":
-            feats[:, col] = bodies.radius[idx[take]] / s.position_scale
+            view[:, :, col] = bodies.radius[r] / s.position_scale
         else:
-            feats[np.arange(len(take)), col + kind[idx[take]]] = 1.0
+            wi, si = np.nonzero(present)
+            view[wi, si, col + kind[r[wi, si]]] = 1.0
         col += BODY_WIDTH.get(f, len(s.kinds))
-    view = out.reshape(k, s.nearest, width)
-    view[world_of, slot] = feats
+    view[~present] = 0.0
 
 
 def reward(settings: EnvSettings, before: np.ndarray, after: np.ndarray, game_over: np.ndarray) -> np.ndarray:
