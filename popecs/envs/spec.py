@@ -110,7 +110,8 @@ class EnvSettings:
         return cls(
             observation=table["observation"], player=tuple(f for f in PLAYER_WIDTH if f in table["player"]),
             bodies=tuple(f for f in (*BODY_WIDTH, "kind") if f in table["bodies"]), nearest=int(table["nearest"]),
-            kinds=kinds, kind_index=tuple(names.index(k) for k in kinds), prefab_count=len(names), sight=float(table["sight"]),
+            kinds=kinds, kind_index=tuple(names.index(k) for k in kinds), prefab_count=len(names),
+            sight=float(table["sight"]),
             position_scale=float(table["position_scale"]), velocity_scale=float(table["velocity_scale"]),
             clip=float(table["clip"]), pixels=(int(table["pixels"][0]), int(table["pixels"][1])),
             render_size=(int(table["render_size"][0]), int(table["render_size"][1])),
