@@ -33,6 +33,11 @@ def check_env_table(raw: Any, cfg: GameConfig, where: str = "env") -> dict[str, 
     """The checked ``[env]`` table (defaults filled in), or a ConfigError naming ``cfg.file`` and the key."""
     file = cfg.file
     env = check_table(raw, m.ENV, file, where)
+    for key, allowed in (("player", m.ENV_PLAYER_FEATURES), ("bodies", m.ENV_BODY_FEATURES)):
+        for name in env[key]:
+            if name not in allowed:
+                raise ConfigError(file, f"{where}.{key}", f"unknown feature {name!r}; expected any of: "
+                                  f"{', '.join(allowed)}")
     for name in env["kinds"]:
         if name not in cfg.prefabs:
             raise ConfigError(file, f"{where}.kinds", _unknown(name, list(cfg.prefabs), "prefab"))

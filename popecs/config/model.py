@@ -265,10 +265,10 @@ ENV = {
     "observation": Field("str", "bodies", choices=("bodies", "pixels"),
                          doc="bodies: a fixed-size vector (the player's state and the nearest bodies, relative and "
                              "scaled); pixels: the headless renderer's picture, [env].pixels in size"),
-    "player": Field("list[str]", ["position", "velocity", "health"], choices=ENV_PLAYER_FEATURES,
+    "player": Field("list[str]", ["position", "velocity", "health"],
                     doc="the player's features: position (in the border, -1 to 1), velocity (/ velocity_scale), "
                         "heading (cos, sin), health (value / maximum)"),
-    "bodies": Field("list[str]", list(ENV_BODY_FEATURES), choices=ENV_BODY_FEATURES,
+    "bodies": Field("list[str]", list(ENV_BODY_FEATURES),
                     doc="each near body's features after its present flag: offset from the player (/ "
                         "position_scale, the short way round a wrapping edge), velocity relative to the player (/ "
                         "velocity_scale), radius (/ position_scale), kind (one-hot over [env].kinds)"),

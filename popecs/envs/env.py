@@ -97,11 +97,12 @@ class PopEnv(gym.Env[np.ndarray, Any]):
         self.metadata = {**self.metadata, "render_fps": 1.0 / (s.frame_skip * self.game.dt)}
         status = self.game.status()
         for name in s.reward_fields:
-            value = status.get(name)
-            if not isinstance(value, int | float) or isinstance(value, bool):
+            value = status.get(name, "(no such field)")
+            if value is not None and (not isinstance(value, int | float) or isinstance(value, bool)):
                 numbers = sorted(k for k, v in status.items() if isinstance(v, int | float) and not isinstance(v, bool))
                 raise ConfigError(self.config.file, f"env.reward.{name}", f"is not a number of this game's status "
-                                  f"(got {value!r}); its numbers: {', '.join(numbers)}")
+                                  f"(got {value!r}); its numbers: {', '.join(numbers)} (a field that is None here, "
+                                  "such as health in a game without it, counts as 0)")
         self.frames = 0
         self._tracked = S.tracked_of(self.game, s)
 

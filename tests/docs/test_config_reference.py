@@ -65,6 +65,7 @@ def schema_keys() -> dict[str, set[str]]:
         "[backdrop]": set(m.BACKDROP), "[input.bindings]": set(ACTIONS) | set(TOOL_KEYS),
         "[input.bindings.gamepad]": set(ACTIONS) | set(TOOL_KEYS),
         "[events]": set(m.EVENTS), "[sounds]": set(m.SOUNDS), "[sounds.EVENT]": set(m.SOUND),
+        "[env]": set(m.ENV),
     }
     for kind, cls in FORCE_TYPES.items():
         known[variant("forces.NAME", "type", kind)] = {"type"} | {
