@@ -122,6 +122,8 @@ TARGETS: tuple[Target, ...] = (
     game_frame("airhockey"),
     Target(14, f"games: every game's frame (each bench_games row) < {GAME_FRAME_MS:g} ms", "max_ms", "games", "*",
            None, GAME_FRAME_MS),
+    Target(16, "envs: one Ballworld env step costs at most 1.2x its 4 engine steps (K = 1, random actions)",
+           "min_ratio", "envs", "env.step", 1, 1 / 1.2),
 )
 
 

@@ -151,22 +151,22 @@ class EnvSettings:
                 starts.get("kind", -1))
 
     # -- sizes ------------------------------------------------------------------
-    @property
+    @cached_property
     def player_width(self) -> int:
         """How many numbers the player's features take."""
         return sum(PLAYER_WIDTH[f] for f in self.player)
 
-    @property
+    @cached_property
     def body_width(self) -> int:
         """How many numbers one near body takes (its present flag included)."""
         return 1 + sum(BODY_WIDTH.get(f, len(self.kinds)) for f in self.bodies)
 
-    @property
+    @cached_property
     def size_of_observation(self) -> int:
         """D, the length of the observation vector."""
         return self.player_width + self.nearest * self.body_width
 
-    @property
+    @cached_property
     def action_count(self) -> int:
         """How many discrete actions there are (every combination of :attr:`actions`)."""
         return 1 << len(self.actions)
