@@ -37,7 +37,7 @@ def test_vector_env_matches_single_envs_step_for_step() -> None:
 
 
 def test_compiled_observation_equals_the_bulk_numpy_one() -> None:
-    """The batch's compiled observation is exactly popecs.envs.spec.observe over its columns (heading too)."""
+    """The batch's compiled observation is exactly spec.observe (and its numpy reference) over its columns."""
     from popecs.config.spawners import PREFAB_COLUMN
     from popecs.ecs.components import Health
     from popecs.ecs.worlds import WORLD
@@ -57,6 +57,7 @@ def test_compiled_observation_equals_the_bulk_numpy_one() -> None:
             bodies = S.Bodies(cols.pos, cols.vel, cols.heading, cols.radius, cols.column(PREFAB_COLUMN),
                               cols.column(WORLD))
             want = S.observe(vec.settings, bodies, rows.astype(np.int64), health)
+            assert np.array_equal(want, S.observe_reference(vec.settings, bodies, rows.astype(np.int64), health))
             assert np.array_equal(vec._observe_compiled(rows, health), want)
             seen += int(want[:, vec.settings.player_width].sum())  # worlds with a body in their first slot
     assert seen > 0
