@@ -130,6 +130,12 @@ TARGETS: tuple[Target, ...] = (
            "gpu-instanced", 100, 3.0, key="draws_per_surface"),
     Target(15, "md3: a three-part player (each real one in ../shared/md3) loads in <= 20 ms", "max_ms", "md3_load",
            "player/*", None, 20.0),
+    Target(16, "envs: one Ballworld env step costs at most 1.2x its 4 engine steps (K = 1, random actions)",
+           "min_ratio", "envs", "env.step", 1, 1 / 1.2),
+    Target(16, "envs: Ballworld make_vec, 4096 worlds, random actions >= 1,000,000 env-steps/s (a step <= 4.096 ms)",
+           "max_ms", "envs", "batch", 4096, 4.096),
+    Target(16, "envs: make_vec of 1 world no more than 1.5x slower than one PopEnv", "min_ratio", "envs", "batch", 1,
+           1.0 / 1.5),
 )
 
 

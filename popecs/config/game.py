@@ -25,6 +25,7 @@ from popecs.ecs.components import Counters, Health, Player, Score
 from popecs.ecs.persist import dumps, loads, state_digest
 from popecs.ecs.system import System
 from popecs.ecs.world import World
+from popecs.ecs.worlds import worlds_of
 from popecs.input.plugin import input_plugin
 from popecs.input.state import InputState
 from popecs.loop.game import Game
@@ -52,6 +53,11 @@ class GameStateSystem(System):
 
     def process(self, dt: float) -> None:
         game = self.game
+        batch = self.world.batch
+        if batch is not None:  # a batch of worlds: each world's game over (its restart is the batch's reset)
+            over = batch.get(("game_over",), False).astype(bool) | player_dead(self.world)
+            batch.put(("game_over",), over, bool)
+            return
         state = InputState.of(self.world)
         if game.game_over and state.pressed("restart"):
             game.restart()
@@ -60,6 +66,11 @@ class GameStateSystem(System):
         if not game.game_over and health is not None and health.dead:
             game.game_over = True
             game.message = game.config.rules.get("game_over_message", "") or "Game over - press Enter to play again"
+
+
+def player_dead(world: World) -> np.ndarray:
+    """Whether each world's player is at zero health (False where a world has no player or no Health)."""
+    return worlds_of(world).player_values(Health, "value", np.inf) <= 0
 
 
 class ConfiguredGame(Game):

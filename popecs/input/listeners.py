@@ -122,19 +122,16 @@ class Hopper:
         rows = _rows(rows)
         if not len(rows):
             return
-        walk_dir = _per_listener(hoppers, ("left_action", "right_action"),
-                                 lambda left, right: _direction(state, left, right)[0], float)
-        held = _per_listener(hoppers, ("hop_actions",), state.any_down, bool)
-        # settings and running state as arrays: one pass over the hoppers each way (bounded by the hoppers)
-        settings = np.array([(h.walk_speed, h.hop_acceleration, h.hop_time, h.hop_wait, h.hop_min_time, h.ceiling,
-                              np.nan if h.ground is None else h.ground, h.max_chain) for h in hoppers], dtype=float)
-        running = np.array([(h.hop_held, h.last_hop, h.thrust_left, h.hops, h.forced_left, h.chain)
-                            for h in hoppers], dtype=float)
-        _kernels.hopper_step(settings, running, walk_dir, held, rows, cols.pos, cols.vel, cols.acc, cols.force_acc,
-                             cols.radius, float(dt), float(now))
-        for hopper, (hop_held, last_hop, thrust, hops, forced, chain) in zip(hoppers, running.tolist(), strict=True):
-            hopper.hop_held, hopper.last_hop, hopper.thrust_left = bool(hop_held), last_hop, thrust
-            hopper.hops, hopper.forced_left, hopper.chain = int(hops), forced, int(chain)
+        per_row = getattr(state, "hopper_inputs", None)
+        if per_row is not None:  # a batch of worlds: each row's own world's actions (popecs.ecs.worlds)
+            walk_dir, held = per_row(hoppers, rows)
+        else:
+            walk_dir = _per_listener(hoppers, ("left_action", "right_action"),
+                                     lambda left, right: _direction(state, left, right)[0], float)
+            held = _per_listener(hoppers, ("hop_actions",), state.any_down, bool)
+        states = HopperStates(hoppers)  # settings and running state as arrays, one pass over the hoppers each way
+        states.step(walk_dir, held, cols, rows, dt, now)
+        states.write_back()
 
     def standing(self, cols: Any, row: int) -> bool:
         """Whether the body at ``row`` stands on the ground (its bottom there, not rising)."""
@@ -142,6 +139,62 @@ class Hopper:
             return False
         bottom = float(cols.pos[row, 1]) - float(cols.radius[row])
         return bottom <= self.ground + 1e-6 and float(cols.vel[row, 1]) <= _EPS
+
+
+class HopperStates:
+    """Many hoppers' settings and running state as arrays, for :func:`popecs.input._kernels.hopper_step`.
+
+    :meth:`Hopper.listen_many` makes one per step and writes it back at
+    once; a batch of worlds (:mod:`popecs.config.batch`) keeps its players'
+    between steps and writes them back only when the components are read
+    (a digest, a reset), so a step costs no Python per hopper.
+    """
+
+    def __init__(self, hoppers: Sequence[Hopper], ground: float | None = None) -> None:
+        self.hoppers = hoppers
+        fallback = np.nan if ground is None else float(ground)  # a hopper's ground when it names none
+        self.settings = np.array([(h.walk_speed, h.hop_acceleration, h.hop_time, h.hop_wait, h.hop_min_time,
+                                   h.ceiling, fallback if h.ground is None else h.ground, h.max_chain)
+                                  for h in hoppers], dtype=float).reshape(-1, 8)  # bounded by the hoppers
+        # the hoppers whose ground is the fallback: it becomes theirs once they step (as the ListenerSystem does)
+        self._unset = [i for i, h in enumerate(hoppers) if h.ground is None] if ground is not None else []
+        self._stepped = False
+        self._has_fallback, self._fallback = ground is not None, fallback
+        self.running = np.array([(h.hop_held, h.last_hop, h.thrust_left, h.hops, h.forced_left, h.chain)
+                                 for h in hoppers], dtype=float).reshape(-1, 6)  # bounded by the hoppers
+
+    def step(self, walk_dir: np.ndarray, held: np.ndarray, cols: Any, rows: np.ndarray, dt: float, now: Any) -> None:
+        """One step of every hopper (``now``: one game time, or one per hopper)."""
+        at = np.ascontiguousarray(np.broadcast_to(np.asarray(now, dtype=np.float64), (len(rows),)))
+        _kernels.hopper_step(self.settings, self.running, walk_dir, held, rows, cols.pos, cols.vel, cols.acc,
+                             cols.force_acc, cols.radius, float(dt), at)
+        self._stepped = True
+
+    def replace(self, index: np.ndarray, hoppers: Sequence[Hopper]) -> None:
+        """Hoppers ``index`` become ``hoppers`` (new players), their state read from them; the rest keep theirs."""
+        fresh = HopperStates(hoppers, ground=None if not self._has_fallback else self._fallback)
+        index = np.asarray(index, dtype=np.intp)
+        self.settings[index] = fresh.settings
+        self.running[index] = fresh.running
+        held = list(self.hoppers)
+        for i, h in zip(index.tolist(), hoppers, strict=True):  # bounded by the hoppers replaced
+            held[i] = h
+        self.hoppers = held
+        gone = set(index.tolist())
+        self._unset = [i for i in self._unset if i not in gone] + [int(index[j]) for j in fresh._unset]
+
+    def write_back(self) -> None:
+        """Put the running state back into the components, if they stepped since (one pass over the hoppers)."""
+        if not self._stepped:
+            return
+        self._stepped = False
+        for i in self._unset:  # bounded by the hoppers that named no ground, once
+            self.hoppers[i].ground = float(self.settings[i, 6])
+        self._unset = []
+        for hopper, (hop_held, last_hop, thrust, hops, forced, chain) in zip(self.hoppers, self.running.tolist(),
+                                                                            strict=True):
+            hopper.hop_held, hopper.last_hop, hopper.thrust_left = bool(hop_held), last_hop, thrust
+            hopper.hops, hopper.forced_left, hopper.chain = int(hops), forced, int(chain)
 
 
 @component
@@ -310,12 +363,18 @@ class ListenerSystem(System):
 
     def process(self, dt: float) -> None:
         world = self.world
+        batch = world.batch
+        if batch is not None and batch.hoppers is not None:  # a batch of worlds: its players' hoppers, as arrays
+            rows = batch.player_rows_now()
+            walk_dir, held = batch.input.hopper_inputs(batch.hoppers.hoppers, rows)
+            batch.hoppers.step(walk_dir, held, world.columns, rows, dt, batch.time_of_rows(rows))
+            return
         kinds = self._kinds()
         if not kinds:
             return
-        state = InputState.of(world)
+        state = batch.input if batch is not None and getattr(batch, "input", None) is not None else InputState.of(world)
         cols = world.columns
-        now = world.time
+        now: Any = world.time
         for listener_type, comps, rows in kinds:  # bounded by the listener kinds (three built in)
             if listener_type is Hopper:
                 for hopper in comps:  # bounded by the hoppers: the None grounds once, then never again
@@ -325,7 +384,7 @@ class ListenerSystem(System):
             if listener_type is Cursor:  # the cursor is clamped into the world's border
                 Cursor.listen_many(comps, state, cols, rows, dt, now, border=world.border)
             elif bulk is not None:
-                bulk(comps, state, cols, rows, dt, now)
+                bulk(comps, state, cols, rows, dt, now if batch is None else batch.time_of_rows(rows))
             else:
                 for listener, row in zip(comps, rows.tolist(), strict=True):  # a game's own per-row listener
                     listener.listen(state, cols, row, dt, now)

@@ -129,6 +129,15 @@ class MD2AnimationSystem(System):
             found = sorted(world.query(Health), key=itemgetter(0))
             return np.array([e for e, _ in found], dtype=np.int64), [h for _, h in found]
 
+        batch = world.batch
+        if batch is not None:  # a batch of worlds: the Health holders are its players, each at its world's time
+            value = batch.player_values(Health, "value", np.inf)
+            last_hit = batch.player_values(Health, "last_hit", -np.inf)
+            w = batch.of_rows(rows)
+            mine = world.columns.entity[rows] == batch.player_ids[w]
+            dead[mine] = value[w[mine]] <= 0
+            hurt[mine] = batch.clock[w[mine]] - last_hit[w[mine]] < self.pain_time
+            return dead, hurt
         ents, comps = world.cached(("health", id(self)), holders)
         if not len(ents):
             return dead, hurt
