@@ -4,7 +4,7 @@ Each concern registers its own sub-commands; this module only wires them:
 ``popecs new`` comes from :mod:`popecs.config.scaffold`, ``popecs play`` (the game
 gallery) from :mod:`popecs.gallery`, ``popecs md2 info``
 from :mod:`popecs.md2.cli`, ``popecs md2 view`` and ``popecs md2 render``
-from :mod:`popecs.render.md2_viewer`.
+from :mod:`popecs.render.md2_viewer`, ``popecs sweep`` (balance sweeps) from :mod:`popecs.sweep.cli`.
 """
 from __future__ import annotations
 
@@ -23,6 +23,9 @@ def build_parser() -> argparse.ArgumentParser:
     from popecs import gallery
 
     gallery.register(groups)
+    from popecs.sweep import cli as sweep_cli
+
+    sweep_cli.register(groups)
     md2 = groups.add_parser("md2", help="inspect, view and render Quake II MD2 models")
     md2_commands = md2.add_subparsers(dest="command", required=True)
     from popecs.md2 import cli as md2_cli

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
 from typing import TYPE_CHECKING, Any
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 
 from popecs.config import model as m
 from popecs.config.errors import ConfigError
@@ -415,8 +415,12 @@ def _check_force_targets(cfg: GameConfig) -> list[str]:
     return warnings
 
 
-def load_config(path: str | Path) -> GameConfig:
-    """Read and check a world configuration file; raises ConfigError naming file, key and expectation."""
+def load_config(path: str | Path, overrides: Mapping[str, Any] | None = None) -> GameConfig:
+    """Read and check a world configuration file; raises ConfigError naming file, key and expectation.
+
+    ``overrides`` (``{"rules.grace": 2.0, ...}``) replace keys of the file
+    before it is checked (see :mod:`popecs.config.overrides`).
+    """
     path = Path(path)
     file = str(path)
     try:
@@ -427,6 +431,9 @@ def load_config(path: str | Path) -> GameConfig:
         raise ConfigError(file, "", f"TOML syntax error: {exc}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(file, "", f"cannot read configuration: {exc}") from None
+    if overrides:
+        from popecs.config.overrides import apply_overrides
+        raw = apply_overrides(raw, overrides, file)
     top = check_table(raw, m.TOP, file, "")
     input_table = check_table(top["input"], m.INPUT, file, "input")
     collision = check_table(top["collision"], m.COLLISION, file, "collision")  # layers, then the solver's options

@@ -1,0 +1,93 @@
+"""The unit of a sweep's work: one setting, a group of seeds, each run headless to its summary.
+
+:func:`run_group` is the one place that decides how a group is stepped.
+Today each seed is one :class:`~popecs.config.game.ConfiguredGame` run
+exactly as ``python -m games.X --headless --json --seed S`` runs it
+(:func:`popecs.loop.runner.run_headless`, then the summary with the state
+digest), so a row equals that command's JSON. What a group can share
+without changing a result, it shares: the checked configuration of the
+setting (loaded once per process), the policy, and the content a game
+reads at start (MD2 models and decoded sounds), which a fresh game would
+only read again byte for byte.
+"""
+from __future__ import annotations
+
+import functools
+import json
+from typing import Any
+from collections.abc import Mapping, Sequence
+
+from popecs.config.game import ConfiguredGame
+from popecs.config.loader import GameConfig, load_config
+from popecs.sweep.games import GameRef
+from popecs.sweep.policies import PolicyMaker, policy_maker
+
+#: the column of a row that holds its seed (the setting's keys come before it, the summary after)
+SEED = "seed"
+
+
+@functools.lru_cache(maxsize=64)
+def _model(path: str) -> Any:
+    from popecs.md2 import load
+
+    return load(path)
+
+
+class SweepGame(ConfiguredGame):
+    """A ConfiguredGame that reads each MD2 model once per process (the same model objects, never changed)."""
+
+    def _load_models(self) -> list[Any]:
+        return [_model(path) for path in self.prefabs.model_index]
+
+
+@functools.lru_cache(maxsize=64)
+def _config(path: str, settings_json: str) -> GameConfig:
+    return load_config(path, json.loads(settings_json))
+
+
+def setting_config(game: GameRef, settings: Mapping[str, Any]) -> GameConfig:
+    """The checked configuration of ``game`` with ``settings`` (dotted keys) set, loaded once per process.
+
+    ConfigError (file, key, expectation) for a setting the game refuses.
+    """
+    return _config(game.config, json.dumps(dict(settings), sort_keys=True))
+
+
+def run_one(config: GameConfig, seed: int, frames: int, policy: Any = None) -> dict[str, Any]:
+    """One headless run of ``frames`` frames at ``seed``: the summary ``--headless --json`` prints.
+
+    ``policy`` is the input (``fn(world, step) -> actions``, or None for
+    none). The run is :func:`~popecs.loop.runner.run_headless`'s with
+    nothing to draw (each frame 1/fps of game time in whole steps, the
+    sound started and finished the same way) less its progress bar and
+    first-step compile notice, whose timer thread costs more than a short run.
+    """
+    from popecs.audio.run import finish_sound, start_sound
+    from popecs.input import ScriptedInput
+    from popecs.loop.runner import RunOptions
+
+    game = SweepGame(config, seed=seed)
+    game.input.source = ScriptedInput.autopilot(policy) if policy is not None else None
+    steps_per_frame = max(1, round((1.0 / RunOptions.fps) / game.dt))
+    sound = start_sound(game)
+    game.run_steps(frames * steps_per_frame)
+    result: dict[str, Any] = {"frames": frames}
+    finish_sound(sound, result)
+    return {**result, **game.summary(digest=True)}
+
+
+def run_group(game: GameRef, settings: Mapping[str, Any], seeds: Sequence[int], frames: int,
+              policy: str = "autopilot") -> list[dict[str, Any]]:
+    """Run ``game`` with ``settings`` once per seed of ``seeds``; one row per run, in seed order.
+
+    A row is the setting's values (its dotted keys), ``seed``, then the
+    run's ``--json`` summary. ``policy`` names who plays (see
+    :mod:`popecs.sweep.policies`).
+    """
+    config = setting_config(game, settings)
+    make: PolicyMaker = policy_maker(policy, game, config)
+    rows = []
+    for seed in seeds:  # bounded by the group's seeds; each run steps whole columns
+        summary = run_one(config, int(seed), frames, make(int(seed)))
+        rows.append({**settings, SEED: int(seed), **dict(sorted(summary.items()))})
+    return rows
