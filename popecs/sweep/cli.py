@@ -12,8 +12,8 @@ import sys
 import time
 from typing import Any
 
-from popecs.sweep.engine import LOCAL_RAY, default_workers, run_sweep
 from popecs.sweep.errors import SweepError
+from popecs.sweep.names import LOCAL_RAY
 
 PROG = "popecs sweep"
 
@@ -95,6 +95,7 @@ def _report(rows: list[dict[str, Any]], settings: list[dict[str, Any]]) -> list[
 def run(args: argparse.Namespace) -> int:
     """``popecs sweep``: check, run, write the table (and the plot); the exit code."""
     from popecs.loop.progress import progress
+    from popecs.sweep.engine import default_workers, run_sweep
 
     try:
         game, settings = prepare(args)

@@ -16,10 +16,8 @@ from typing import Any
 from collections.abc import Callable, Mapping, Sequence
 
 from popecs.sweep.games import GameRef
-from popecs.sweep.runs import SEED, run_group
-
-#: ``ray=`` value that starts a local Ray cluster (any other value is the address of one to join)
-LOCAL_RAY = "local"
+from popecs.sweep.names import LOCAL_RAY, SEED
+from popecs.sweep.runs import run_group
 #: groups per worker when the group size is left to the sweep (enough for the bar to move, few enough to be cheap)
 GROUPS_PER_WORKER = 4
 

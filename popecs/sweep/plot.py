@@ -44,8 +44,8 @@ def _groups(rows: Sequence[dict[str, Any]], settings: Sequence[dict[str, Any]]) 
     return out
 
 
-def _panel(axes: Any, data: list[np.ndarray], labels: list[str], what: str) -> None:
-    """A violin+box panel and an overlaid-histogram panel of ``data`` (one array per setting)."""
+def _panel(axes: Any, data: list[np.ndarray], labels: list[str], what: str, ticks: list[str] | None = None) -> None:
+    """A violin+box panel (``ticks`` under each violin) and an overlaid-histogram panel of ``data`` (per setting)."""
     violin, hist = axes
     positions = np.arange(1, len(data) + 1)
     spread = [d if np.ptp(d) > 0 else d + np.linspace(-1e-6, 1e-6, len(d)) for d in data]  # a violin needs spread
@@ -55,7 +55,7 @@ def _panel(axes: Any, data: list[np.ndarray], labels: list[str], what: str) -> N
         body.set_facecolor(color)
         body.set_alpha(0.35)
     violin.boxplot(data, positions=positions, widths=0.18, showfliers=False, patch_artist=False)
-    violin.set_xticks(positions, labels, rotation=15 if len(data) > 3 else 0, fontsize=8)
+    violin.set_xticks(positions, ticks or labels, rotation=15 if len(data) > 3 else 0, fontsize=8)
     violin.set_ylabel(what)
     violin.grid(axis="y", alpha=0.3)
     lo = min(float(d.min()) for d in data)
@@ -95,7 +95,7 @@ def plot_sweep(rows: Sequence[dict[str, Any]], settings: Sequence[dict[str, Any]
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), width_ratios=(1.1, 1.0), layout="constrained")
     _panel(axes[0], score, labels, "score")
     survival_labels = [f"{name}\ngame over {n}/{len(g)}" for name, n, g in zip(labels, over, groups, strict=True)]
-    _panel(axes[1], survived, survival_labels, "seconds survived (game time)")
+    _panel(axes[1], survived, labels, "seconds survived (game time)", ticks=survival_labels)
     runs = sum(len(g) for g in groups)
     fig.suptitle(title or f"{runs} runs, {len(groups)} settings")
     fig.savefig(path, dpi=90)

@@ -20,10 +20,9 @@ from collections.abc import Mapping, Sequence
 from popecs.config.game import ConfiguredGame
 from popecs.config.loader import GameConfig, load_config
 from popecs.sweep.games import GameRef
+from popecs.sweep.names import SEED
 from popecs.sweep.policies import PolicyMaker, policy_maker
 
-#: the column of a row that holds its seed (the setting's keys come before it, the summary after)
-SEED = "seed"
 
 
 @functools.lru_cache(maxsize=64)

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 from collections.abc import Sequence
 
-from popecs.sweep.runs import SEED
+from popecs.sweep.names import SEED
 
 
 def columns(rows: Sequence[dict[str, Any]], setting_keys: Sequence[str]) -> list[str]:
