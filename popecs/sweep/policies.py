@@ -17,7 +17,7 @@ the step function, or None for no input) with :func:`policy_maker`:
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import Any, cast
 from collections.abc import Callable
 
 import numpy as np
@@ -85,7 +85,7 @@ def load_function(spec: str) -> Policy:
     if not callable(fn):
         raise SweepError(f"--policy {spec}: {module_name}.{attr} is a {type(fn).__name__}, expected a function "
                          "fn(world, step) -> set of action names")
-    return fn  # type: ignore[return-value]  # checked callable: the autopilot interface is the contract
+    return cast(Policy, fn)  # checked callable: the autopilot interface is the contract
 
 
 def policy_maker(spec: str, game: GameRef, config: Any) -> PolicyMaker:

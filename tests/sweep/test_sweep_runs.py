@@ -29,7 +29,7 @@ def test_a_row_is_the_json_of_the_same_headless_run(game, capsys):
         ran = _json_run(capsys, ["--headless", "--autopilot", "--frames", "30", "--seed", str(seed), "--json",
                                  "--quiet"])
         assert row == {"seed": seed, **ran}
-    assert list(rows[0])[0] == "seed" and rows[0]["state_digest"] != rows[1]["state_digest"]
+    assert next(iter(rows[0])) == "seed" and rows[0]["state_digest"] != rows[1]["state_digest"]
 
 
 def test_a_row_with_a_setting_is_the_json_of_a_configuration_that_says_so(game, capsys, tmp_path):
