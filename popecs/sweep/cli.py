@@ -113,6 +113,9 @@ def run(args: argparse.Namespace) -> int:
     except SweepError as exc:
         print(f"{PROG}: {exc}", file=sys.stderr)
         return 2
+    except Exception as exc:  # noqa: BLE001 - a run (in a worker or a Ray task) raised: say which, exit 1
+        print(f"{PROG}: the sweep stopped, a run failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
     finally:
         bar.close()
     seconds = time.perf_counter() - start

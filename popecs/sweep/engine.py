@@ -70,12 +70,11 @@ def run_sweep(game: GameRef, settings: Sequence[Mapping[str, Any]], seeds: Seque
     ``on_runs(n)`` is called as each group's ``n`` runs finish.
     """
     workers = default_workers() if workers is None else max(1, int(workers))
-    size = group_size or auto_group_size(len(settings), len(seeds), workers)
-    groups = make_groups(settings, seeds, size)
     done = on_runs or (lambda n: None)
     if ray is not None:
-        results = _on_ray(game, groups, frames, policy, ray, workers, done)
-    elif workers == 1:
+        return _on_ray(game, settings, seeds, frames, policy, ray, workers, group_size, done)
+    groups = make_groups(settings, seeds, group_size or auto_group_size(len(settings), len(seeds), workers))
+    if workers == 1:
         results = []
         for g in groups:  # bounded by the sweep's groups
             results.append(run_group(game, g.settings, g.seeds, frames, policy))
@@ -102,9 +101,12 @@ def _on_pool(game: GameRef, groups: list[Group], frames: int, policy: str, worke
     return [results[k] for k in range(len(groups))]
 
 
-def _on_ray(game: GameRef, groups: list[Group], frames: int, policy: str, address: str, workers: int,
-            done: Callable[[int], None]) -> list[list[dict[str, Any]]]:
-    """Each group's rows, run as Ray tasks (a local cluster started here, or the one at ``address``)."""
+def _on_ray(game: GameRef, settings: Sequence[Mapping[str, Any]], seeds: Sequence[int], frames: int, policy: str,
+            address: str, workers: int, group_size: int | None, done: Callable[[int], None]) -> list[dict[str, Any]]:
+    """The sweep's rows, each group a Ray task (on a local cluster started here, or the one at ``address``).
+
+    Left to the sweep, the group size follows the cluster's CPUs.
+    """
     try:
         import ray
     except ImportError:
@@ -112,12 +114,19 @@ def _on_ray(game: GameRef, groups: list[Group], frames: int, policy: str, addres
         raise SweepError('--ray needs Ray: pip install "popecs[ray]"') from None
     started = False
     if not ray.is_initialized():
-        if address == LOCAL_RAY:
-            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
-        else:
-            ray.init(address=address, log_to_driver=False)
+        try:
+            if address == LOCAL_RAY:
+                ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+            else:
+                ray.init(address=address, log_to_driver=False)
+        except (ConnectionError, RuntimeError, ValueError) as exc:
+            from popecs.sweep.errors import SweepError
+            where = "start a local Ray cluster" if address == LOCAL_RAY else f"join the Ray cluster at {address}"
+            raise SweepError(f"--ray: cannot {where}: {exc}") from None
         started = True
     try:
+        cpus = max(1, int(ray.cluster_resources().get("CPU", workers)))
+        groups = make_groups(settings, seeds, group_size or auto_group_size(len(settings), len(seeds), cpus))
         task = ray.remote(run_group)
         refs = {task.remote(game, dict(g.settings), g.seeds, frames, policy): k for k, g in enumerate(groups)}
         results: dict[int, list[dict[str, Any]]] = {}
@@ -128,7 +137,7 @@ def _on_ray(game: GameRef, groups: list[Group], frames: int, policy: str, addres
                 k = refs[ref]
                 results[k] = ray.get(ref)
                 done(len(groups[k].seeds))
-        return [results[k] for k in range(len(groups))]
+        return sort_rows(groups, [results[k] for k in range(len(groups))])
     finally:
         if started:
             ray.shutdown()

@@ -45,31 +45,44 @@ def _groups(rows: Sequence[dict[str, Any]], settings: Sequence[dict[str, Any]]) 
 
 
 def _panel(axes: Any, data: list[np.ndarray], labels: list[str], what: str, ticks: list[str] | None = None) -> None:
-    """A violin+box panel (``ticks`` under each violin) and an overlaid-histogram panel of ``data`` (per setting)."""
+    """A violin+box panel (``ticks`` under each violin) and an overlaid-histogram panel of ``data`` (per setting).
+
+    Both panels start at 0 when every value is >= 0 (scores, seconds). A
+    setting whose values are all one number gets its box (a line) and no
+    violin, which needs a spread.
+    """
+    from matplotlib.ticker import MaxNLocator
+
     violin, hist = axes
     positions = np.arange(1, len(data) + 1)
-    spread = [d if np.ptp(d) > 0 else d + np.linspace(-1e-6, 1e-6, len(d)) for d in data]  # a violin needs spread
-    parts = violin.violinplot(spread, positions=positions, showextrema=False, widths=0.8)
     colors = [f"C{k % 10}" for k in range(len(data))]
-    for body, color in zip(parts["bodies"], colors, strict=True):
-        body.set_facecolor(color)
-        body.set_alpha(0.35)
-    violin.boxplot(data, positions=positions, widths=0.18, showfliers=False, patch_artist=False)
+    spread = [k for k, d in enumerate(data) if np.ptp(d) > 0]
+    if spread:
+        parts = violin.violinplot([data[k] for k in spread], positions=positions[spread], showextrema=False,
+                                  widths=0.8)
+        for body, k in zip(parts["bodies"], spread, strict=True):
+            body.set_facecolor(colors[k])
+            body.set_alpha(0.35)
+    violin.boxplot(data, positions=positions, widths=0.18, showfliers=False)
     violin.set_xticks(positions, ticks or labels, rotation=15 if len(data) > 3 else 0, fontsize=8)
     violin.set_ylabel(what)
     violin.grid(axis="y", alpha=0.3)
     lo = min(float(d.min()) for d in data)
     hi = max(float(d.max()) for d in data)
+    floor = 0.0 if lo >= 0 else lo
+    top = hi + 0.05 * max(hi - floor, 1.0)
+    violin.set_ylim(floor, top)
     integer = all(np.all(d == np.round(d)) for d in data)
-    if integer and hi - lo <= 60:
-        bins: Any = np.arange(lo - 0.5, hi + 1.5)
+    if integer and hi - floor <= 60:
+        bins: Any = np.arange(floor - 0.5, hi + 1.5)
     else:
-        bins = np.linspace(lo, hi if hi > lo else lo + 1, 31)
+        bins = np.linspace(floor, top, 31)
     for d, name, color in zip(data, labels, colors, strict=True):
         hist.hist(d, bins=bins, histtype="stepfilled", alpha=0.3, color=color, label=name)
         hist.hist(d, bins=bins, histtype="step", color=color)
     hist.set_xlabel(what)
     hist.set_ylabel("runs")
+    hist.yaxis.set_major_locator(MaxNLocator(integer=True))
     hist.legend(fontsize=8)
 
 

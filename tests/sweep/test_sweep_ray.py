@@ -38,3 +38,15 @@ def test_a_sweep_of_1000_seeds_x_2_settings_on_ray_equals_the_local_table(ray_cl
     write_csv(on_ray, tmp_path / "ray.csv", ["rules.first_balls"])
     write_csv(local, tmp_path / "local.csv", ["rules.first_balls"])
     assert (tmp_path / "ray.csv").read_bytes() == (tmp_path / "local.csv").read_bytes()
+
+
+def test_the_command_line_with_ray_writes_the_table_the_local_one_does(ray_cluster, tmp_path, capsys):
+    from popecs.cli import main as popecs
+
+    flags = ["sweep", "ballworld", "--seeds", "6", "--set", "rules.first_balls=1,3", "--frames", "2", "--policy",
+             "random", "--group-size", "2"]
+    assert popecs([*flags, "--ray", "--out", str(tmp_path / "ray.csv")]) == 0  # uses the module's running cluster
+    assert "12 runs in" in capsys.readouterr().err
+    assert ray_cluster.is_initialized()  # a cluster the sweep did not start is left running
+    assert popecs([*flags, "--workers", "1", "--out", str(tmp_path / "local.csv")]) == 0
+    assert (tmp_path / "ray.csv").read_bytes() == (tmp_path / "local.csv").read_bytes()
