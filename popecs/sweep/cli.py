@@ -105,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     seeds = list(range(args.seed_start, args.seed_start + args.seeds))
     total = len(settings) * len(seeds)
     workers = args.workers or default_workers()
-    bar = progress(total=total, desc="sweep", unit="run", enabled=False if args.quiet else None)
+    bar = progress(total=total, desc="sweep", unit="run", enabled=False if args.quiet else None, miniters=1)
     start = time.perf_counter()
     try:
         rows = run_sweep(game, settings, seeds, args.frames, args.policy, workers=workers, ray=args.ray,

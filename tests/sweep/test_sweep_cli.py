@@ -58,13 +58,16 @@ def test_an_unknown_game_or_folder_is_refused(capsys, tmp_path):
                                                  str(tmp_path / "nowhere" / "t.csv")])
 
 
-def test_a_sweep_writes_its_table_and_plot(capsys, tmp_path):
+def test_a_sweep_writes_its_table_and_plot(capsys, tmp_path, monkeypatch):
+    monkeypatch.setenv("POPECS_PROGRESS", "1")  # the bar, off a terminal too, from the first run on
+    monkeypatch.setenv("POPECS_PROGRESS_DELAY", "0")
     out, png = tmp_path / "t.csv", tmp_path / "t.png"
     assert popecs(["sweep", "ballworld", "--seeds", "3", "--seed-start", "5", "--set", "rules.first_balls=1,2",
                    "--frames", "2", "--policy", "none", "--workers", "1", "--out", str(out),
                    "--plot", str(png)]) == 0
     said = capsys.readouterr()
     assert "6 runs in" in said.err and "runs/s on 1 process" in said.err
+    assert all(f"| {n}/6 [" in said.err for n in (0, 2, 3, 5, 6))  # the bar counts the runs of each group
     assert "rules.first_balls=1: score mean 0.00" in said.out and f"plot written to {png}" in said.out
     rows = read_csv(out)
     assert [(r["rules.first_balls"], r["seed"]) for r in rows] == [(n, s) for n in (1, 2) for s in (5, 6, 7)]
