@@ -94,9 +94,10 @@ def _report(rows: list[dict[str, Any]], settings: list[dict[str, Any]]) -> list[
 
 def run(args: argparse.Namespace) -> int:
     """``popecs sweep``: check, run, write the table (and the plot); the exit code."""
-    from popecs.loop.progress import progress
+    from popecs.loop.progress import progress, set_quiet
     from popecs.sweep.engine import default_workers, run_sweep
 
+    set_quiet(args.quiet)  # this process's bars, as a game's --quiet sets them
     try:
         game, settings = prepare(args)
     except SweepError as exc:
