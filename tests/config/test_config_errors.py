@@ -151,10 +151,11 @@ def test_hop_actions_must_be_names():
         Hopper(hop_actions=5)
 
 
-def test_load_config_takes_no_overrides():
+def test_load_config_overrides_are_applied_not_kept():
     import inspect
-    assert list(inspect.signature(load_config).parameters) == ["path"]
-    assert not hasattr(load_config(CONFIG), "overrides")
+    assert list(inspect.signature(load_config).parameters) == ["path", "overrides"]  # popecs sweep's --set
+    cfg = load_config(CONFIG, {"rules.grace": 1.0})
+    assert cfg.rules["grace"] == 1.0 and not hasattr(cfg, "overrides")
 
 
 def test_a_game_can_declare_its_own_actions(tmp_path):
