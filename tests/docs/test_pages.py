@@ -26,8 +26,8 @@ from popecs.config.reference import toml_value
 
 REPO = Path(__file__).resolve().parents[2]
 DOCS = REPO / "docs"
-#: pages whose blocks run elsewhere (the guide: tests/docs/test_guide.py) or that have none to run
-ELSEWHERE = {"guide.md"}
+#: pages whose blocks run elsewhere (the guide: tests/docs/test_guide.py; rl.md: tests/envs/test_rl_guide.py)
+ELSEWHERE = {"guide.md", "rl.md"}
 FENCE = re.compile(r"(?:<!-- norun: (?P<why>[^>]+?) -->\n)?^ *```(?P<lang>[\w{}-]*)(?: [^\n]*)?\n(?P<body>.*?)^ *```",
                    re.S | re.M)
 MINIMAL = '[game]\nname = "page"\n\n[world]\nwidth = 40.0\nheight = 20.0\n'
