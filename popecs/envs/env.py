@@ -123,8 +123,13 @@ class PopEnv(gym.Env[np.ndarray, Any]):
         old = self.game
         self.game = self._build(seed)
         old.world.close()
+        self._release_renderers()
+
+    def _release_renderers(self) -> None:
+        """Free the renderers' GPU resources, each with its own GL context current."""
         for name in list(self._renderers):
-            self._renderers.pop(name).release()
+            with self._surfaces[name].ctx:
+                self._renderers.pop(name).release()
 
     @property
     def seed_of_run(self) -> int:
@@ -192,30 +197,29 @@ class PopEnv(gym.Env[np.ndarray, Any]):
 
     def _draw(self, which: str, size: tuple[int, int]) -> np.ndarray:
         """Draw the game into the headless surface ``which`` (made on first use) and read its pixels back."""
-        from popecs.loop.runner import draw_frame, follow, make_renderer
+        from popecs.loop.runner import follow, hud_update, make_renderer
 
         surface = self._surfaces.get(which)
         if surface is None:
             from popecs.render.context import create_headless
             surface = self._surfaces[which] = create_headless(*size)
-        renderer = self._renderers.get(which)
-        if renderer is None:
-            renderer = self._renderers[which] = make_renderer(self.game, surface)
-        if which == "render":
-            draw_frame(self.game, renderer, 1.0, None, False)  # with the HUD, as a person sees the game
-        else:
-            follow(self.game, renderer)  # the world only: no HUD text on the agent's picture
-            renderer.draw(1.0)
-        pixels: np.ndarray = surface.read_pixels()
+        with surface.ctx:  # current again, whatever other GL context was made or released since (another env's)
+            renderer = self._renderers.get(which)
+            if renderer is None:
+                renderer = self._renderers[which] = make_renderer(self.game, surface)
+            follow(self.game, renderer)
+            if which == "render":  # the HUD's status line and messages, as a person sees it (no FPS: no clock)
+                hud_update(self.game, renderer, None, False)
+                renderer.hud.remove("fps")
+            renderer.draw(1.0)  # the agent's picture ("pixels") is the world only: no HUD text
+            pixels: np.ndarray = surface.read_pixels()
         return pixels
 
     def close(self) -> None:
         """Free the renderers, their GL surfaces and the game's world."""
-        for renderer in self._renderers.values():
-            renderer.release()
+        self._release_renderers()
         for surface in self._surfaces.values():
             surface.release()
-        self._renderers.clear()
         self._surfaces.clear()
         self.game.world.close()
         super().close()

@@ -31,11 +31,16 @@ def test_rgb_array_frames_come_from_the_headless_renderer_and_pass_the_render_ch
     env.reset(seed=2)
     frame = env.render()
     assert frame.shape == (90, 160, 3) and frame.dtype == np.uint8
-    sky = frame[5, 80]
-    assert sky[2] > sky[0] and sky[2] > 150  # Ballworld's light-blue sky, not a black or empty frame
-    ground = frame[-1, 80]
-    assert ground[1] > ground[0] and ground[1] > ground[2]  # the green ground strip along the bottom
+    sky = np.median(frame[:30].reshape(-1, 3), axis=0)  # most of the top third (the HUD text and clouds aside)
+    assert sky[2] > sky[0] + 50 and sky[2] > 150  # Ballworld's light-blue sky, not a black or empty frame
+    ground = np.median(frame[-1].reshape(-1, 3), axis=0)
+    assert ground[1] > ground[0] + 30 and ground[1] > ground[2] + 30  # the green ground strip along the bottom
     assert envs.make("ballworld").render() is None  # no render_mode: no frames
+    other = envs.make("arena", render_mode="rgb_array", render_size=[160, 90])
+    other.reset(seed=0)
+    other.render()
+    other.close()  # another env's GL context came and went: this env's frames are still its own
+    assert np.array_equal(env.render(), frame)
     env.close()
 
 
