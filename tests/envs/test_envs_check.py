@@ -13,9 +13,10 @@ from popecs.config.errors import ConfigError
 from popecs.gallery import discover
 
 
-@pytest.mark.parametrize("game", ["ballworld", "arena"])
-def test_check_env_passes_without_warnings(game):
-    env = envs.make(game, max_frames=50)
+@pytest.mark.parametrize("game,options", [("ballworld", {}), ("arena", {}),
+                                          ("arena", {"action_space": "multibinary", "nearest": 3})])
+def test_check_env_passes_without_warnings(game, options):
+    env = envs.make(game, max_frames=50, **options)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a checker warning is a failure here
         check_env(env, skip_render_check=True)
@@ -47,6 +48,9 @@ def test_rgb_array_frames_come_from_the_headless_renderer_and_pass_the_render_ch
 @pytest.mark.gl
 def test_pixel_observations_are_pictures_of_the_configured_size():
     env = envs.make("ballworld", observation="pixels", pixels=[48, 32], max_frames=5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env, skip_render_check=True)
     obs, _ = env.reset(seed=1)
     assert env.observation_space.shape == (32, 48, 3) and obs.shape == (32, 48, 3)
     assert env.observation_space.contains(obs)
