@@ -61,7 +61,7 @@ def test_the_rl_guide_runs_as_written(tmp_path, monkeypatch):
     # what the page's code made: a model trained for its STEPS, three evaluations, a replay that agrees
     assert ns["model"].num_timesteps >= ns["STEPS"]
     assert (tmp_path / "ppo_ballworld.zip").is_file()
-    assert set(ns["results"]) == {"PPO", "random", "autopilot"}
+    assert set(ns["results"]) == {"PPO", "PPO, greedy", "random", "autopilot"}
     for result in ns["results"].values():
         assert result.episodes == ns["EPISODES"] and 0 < result.mean_frames <= ns["FRAMES"]
     assert "Discrete(8)" in outputs[0] and "('left', 'right', 'hop')" in outputs[0]
