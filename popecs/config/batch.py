@@ -2,7 +2,7 @@
 
 The K worlds live in one :class:`~popecs.ecs.world.World`: every row has a
 world index (the ``world`` column) and every per-world number is an array
-indexed by world (:class:`~popecs.ecs.worlds.Batch`). The systems are the
+indexed by world (:class:`~popecs.ecs.worlds.WorldBatch`). The systems are the
 game's own (physics, collisions, listeners, spawners, rules, game state,
 animation): each works on whole columns, and those that keep per-world
 state work on arrays over the world axis; a single game runs the same code
@@ -31,7 +31,7 @@ from popecs.config.errors import ConfigError
 from popecs.config.game import ConfiguredGame
 from popecs.config.loader import GameConfig, load_config
 from popecs.ecs.components import COMPONENT_TYPES, component_to_dict
-from popecs.ecs.worlds import LOCAL, WORLD, Batch, make_batched, worlds_of
+from popecs.ecs.worlds import LOCAL, WORLD, WorldBatch, make_batched, worlds_of
 from popecs.events.detect import EventDetector
 from popecs.input.listeners import Hopper, HopperStates
 
@@ -43,7 +43,7 @@ DIGEST_NUMBERS: tuple[tuple[tuple[str, ...], Any, type], ...] = (
 class BatchInput:
     """The actions held in each world of a batch this step, as a (K, actions) bool array (set by the caller)."""
 
-    def __init__(self, batch: Batch, actions: tuple[str, ...]) -> None:
+    def __init__(self, batch: WorldBatch, actions: tuple[str, ...]) -> None:
         self.batch = batch
         self.actions = actions
         self.held = np.zeros((batch.count, len(actions)), dtype=bool)
@@ -85,7 +85,7 @@ class BatchGame(ConfiguredGame):
         self._seeds = [base + k for k in range(int(num_worlds))] if seeds is None else [int(s) for s in seeds]
         if len(self._seeds) != num_worlds:
             raise ValueError(f"seeds has {len(self._seeds)} entries for {num_worlds} worlds")
-        self.batch: Batch | None = None
+        self.batch: WorldBatch | None = None
         self.actions: BatchInput | None = None
         super().__init__(config, seed=base)
 
@@ -296,7 +296,7 @@ def world_digest(game: ConfiguredGame, k: int = 0) -> str:
     if not 0 <= k < axis.count:
         raise IndexError(f"world {k} out of range 0..{axis.count - 1}")
     cols = world.columns
-    if isinstance(axis, Batch):
+    if isinstance(axis, WorldBatch):
         rows = np.flatnonzero(cols.column(WORLD) == k)
         local = cols.column(LOCAL)[rows]
         doc_head: dict[str, Any] = {"time": float(axis.clock[k]), "step_count": int(axis.steps[k]),

@@ -3,7 +3,7 @@
 A batched World keeps a world index per row (the ``world`` column) and a
 per-world id (``local_id``: the entity id the body would have in a world of
 its own), and its per-world state as arrays indexed by world
-(:class:`Batch`): clock, step count, seed and RNG stream, game over, the
+(:class:`WorldBatch`): clock, step count, seed and RNG stream, game over, the
 player of each world, and the rules' and spawners' numbers (ball budget,
 difficulty factors, round start ...).
 
@@ -109,7 +109,7 @@ class OneWorld:
         return np.array([-1 if first is None else self.world.row_of(first)], dtype=np.intp)
 
 
-class Batch(OneWorld):
+class WorldBatch(OneWorld):
     """The world axis of a batched World: K worlds, each with its own clock, seed, RNG and numbers.
 
     Made by :func:`make_batched` (which adds the ``world`` and ``local_id``
@@ -306,14 +306,14 @@ def _values(comps: list[Any], field: str, default: float) -> np.ndarray:
 
 
 def worlds_of(world: World) -> OneWorld:
-    """The world axis of ``world``: its :class:`Batch`, or a :class:`OneWorld` view of an ordinary World."""
+    """The world axis of ``world``: its :class:`WorldBatch`, or a :class:`OneWorld` view of an ordinary World."""
     batch: OneWorld | None = world.batch
     if batch is None:
         batch = OneWorld(world)
     return batch
 
 
-def make_batched(world: World, seeds: Sequence[int]) -> Batch:
+def make_batched(world: World, seeds: Sequence[int]) -> WorldBatch:
     """Turn an empty World into a batch of ``len(seeds)`` worlds (adds the ``world`` and ``local_id`` columns)."""
     from popecs.ecs.columns import ColumnSpec
 
@@ -323,6 +323,6 @@ def make_batched(world: World, seeds: Sequence[int]) -> Batch:
         raise ValueError("a batch needs at least one world")
     world.add_column(WORLD, ColumnSpec(np.int32, (), -1))
     world.add_column(LOCAL, ColumnSpec(np.int64, (), 0))
-    batch = Batch(world, seeds)
+    batch = WorldBatch(world, seeds)
     world.batch = batch
     return batch
