@@ -383,10 +383,16 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
         cap = count
 
 
+#: few_against_many tests every (few, many) pair directly below this many of them (the grids cost more there)
+FEW_DIRECT_TESTS = 2048
+#: cells per axis of few_against_many's masks (each cell: a bit per few body whose reach covers it)
+FEW_CELLS = 256
+
+
 @kernel
-def few_against_many(pos: np.ndarray, radius: np.ndarray, half_margin: float, few: np.ndarray,
-                     many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Bounding-square pairs (lo row, hi row) between each of ``few`` and each of ``many``, few by few."""
+def _few_direct(pos: np.ndarray, radius: np.ndarray, half_margin: float, few: np.ndarray,
+                many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`few_against_many` by testing every pair, few by few (the reference order)."""
     cap = 64
     while True:
         out_i = np.empty(cap, dtype=np.intp)
@@ -406,6 +412,140 @@ def few_against_many(pos: np.ndarray, radius: np.ndarray, half_margin: float, fe
         if count <= cap:
             return out_i[:count], out_j[:count]
         cap = count
+
+
+@kernel
+def _cover_cells(cells: np.ndarray, bit: np.uint64, lo: float, hi: float, origin: float, scale: float) -> None:
+    """Set ``bit`` in the cells covering ``[lo, hi]`` (one cell more each side: rounding never loses a body).
+
+    Never the two end cells (the grid leaves room for that), so a body clamped there is a candidate of none.
+    """
+    n = len(cells)
+    c0 = max(1, int(math.floor((lo - origin) * scale)) - 1)
+    c1 = min(n - 2, int(math.floor((hi - origin) * scale)) + 1)
+    for c in range(c0, c1 + 1):
+        cells[c] |= bit
+
+
+@kernel
+def _max_radius(radius: np.ndarray, rows: np.ndarray) -> float:
+    """The largest of ``radius[rows]`` (0 for none)."""
+    r = 0.0
+    for k in range(len(rows)):
+        r = max(r, radius[rows[k]])
+    return r
+
+
+@kernel
+def _few_hits(pos: np.ndarray, radius: np.ndarray, half_margin: float, many: np.ndarray, fx: np.ndarray,
+              fy: np.ndarray, fr: np.ndarray, cells_x: np.ndarray, cells_y: np.ndarray, origin_x: float,
+              scale_x: float, origin_y: float, scale_y: float, hit_f: np.ndarray, hit_g: np.ndarray,
+              per_few: np.ndarray) -> int:
+    """The pass of :func:`few_against_many` over ``many``: (few, many) index hits written while they fit, counted."""
+    nf = len(fx)
+    cap = len(hit_f)
+    top = len(cells_x) - 1.0
+    count = 0
+    for g in range(len(many)):
+        b = many[g]
+        xb, yb = pos[b, 0], pos[b, 1]
+        # off the grid (or NaN): clamped to an end cell, which no reach covers (no branch to mispredict)
+        tx = (xb - origin_x) * scale_x
+        tx = tx if tx >= 0.0 else 0.0
+        tx = tx if tx < top else top
+        ty = (yb - origin_y) * scale_y
+        ty = ty if ty >= 0.0 else 0.0
+        ty = ty if ty < top else top
+        bits = cells_x[int(tx)] & cells_y[int(ty)]
+        if bits == 0:
+            continue
+        rb = radius[b] + half_margin
+        for f in range(nf):
+            if (bits >> np.uint64(f)) & np.uint64(1) == 0:
+                continue
+            rr = fr[f] + rb
+            if abs(xb - fx[f]) < rr and abs(yb - fy[f]) < rr:
+                if count < cap:
+                    hit_f[count] = f
+                    hit_g[count] = g
+                    per_few[f + 1] += 1
+                count += 1
+    return count
+
+
+@kernel
+def few_against_many(pos: np.ndarray, radius: np.ndarray, half_margin: float, few: np.ndarray,
+                     many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding-square pairs (lo row, hi row) between each of ``few`` and each of ``many``, few by few.
+
+    The pairs come in the order of testing every one of ``few`` (in turn)
+    against every one of ``many`` (in turn): :func:`_few_direct`, which this
+    is below ``FEW_DIRECT_TESTS`` tests or above 64 few bodies. Otherwise
+    one pass over ``many`` finds its candidates through two masks of
+    ``FEW_CELLS`` cells along x and y, each cell holding a bit per few body
+    whose reach (its radius plus the largest of ``many``'s, plus the
+    margin) covers it; only a body whose two cells share a bit gets the
+    exact test, the same test as the direct one. The hits, found many by
+    many, are then put few by few (a stable counting sort), so the result is
+    exactly the direct one's.
+    """
+    nf, nm = len(few), len(many)
+    if nf * nm < FEW_DIRECT_TESTS or nf > 64:
+        return _few_direct(pos, radius, half_margin, few, many)
+    r_many = _max_radius(radius, many) + half_margin
+    fx = np.empty(nf)
+    fy = np.empty(nf)
+    fr = np.empty(nf)
+    lo_x, hi_x, lo_y, hi_y = np.inf, -np.inf, np.inf, -np.inf
+    for f in range(nf):
+        a = few[f]
+        fx[f], fy[f], fr[f] = pos[a, 0], pos[a, 1], radius[a] + half_margin
+        reach = fr[f] + r_many
+        lo_x = min(lo_x, fx[f] - reach)
+        hi_x = max(hi_x, fx[f] + reach)
+        lo_y = min(lo_y, fy[f] - reach)
+        hi_y = max(hi_y, fy[f] + reach)
+    if not (math.isfinite(lo_x) and math.isfinite(hi_x) and math.isfinite(lo_y) and math.isfinite(hi_y)):
+        return _few_direct(pos, radius, half_margin, few, many)
+    # a cell must dwarf the rounding of coordinates this far out (else the spare cells might not cover it)
+    far = max(max(abs(lo_x), abs(hi_x)), max(abs(lo_y), abs(hi_y)))
+    if min(hi_x - lo_x, hi_y - lo_y) <= far * 1e-9:
+        return _few_direct(pos, radius, half_margin, few, many)
+    cells_x = np.zeros(FEW_CELLS, dtype=np.uint64)
+    cells_y = np.zeros(FEW_CELLS, dtype=np.uint64)
+    # the grid spans the reach of every few body with two cells spare each side: the cover (one cell wider
+    # each side) never reaches the end cells, where bodies off the grid are put
+    scale_x = (FEW_CELLS - 4) / max(hi_x - lo_x, 1e-300)
+    scale_y = (FEW_CELLS - 4) / max(hi_y - lo_y, 1e-300)
+    origin_x = lo_x - 2.0 / scale_x
+    origin_y = lo_y - 2.0 / scale_y
+    for f in range(nf):
+        bit = np.uint64(1) << np.uint64(f)
+        reach = fr[f] + r_many
+        _cover_cells(cells_x, bit, fx[f] - reach, fx[f] + reach, origin_x, scale_x)
+        _cover_cells(cells_y, bit, fy[f] - reach, fy[f] + reach, origin_y, scale_y)
+    cap = 64
+    while True:  # hits written while they fit; the count is exact either way (then once more, the exact size)
+        hit_f = np.empty(cap, dtype=np.intp)
+        hit_g = np.empty(cap, dtype=np.intp)
+        per_few = np.zeros(nf + 1, dtype=np.intp)
+        count = _few_hits(pos, radius, half_margin, many, fx, fy, fr, cells_x, cells_y, origin_x, scale_x, origin_y,
+                          scale_y, hit_f, hit_g, per_few)
+        if count <= cap:
+            break
+        cap = count
+    for f in range(nf):
+        per_few[f + 1] += per_few[f]
+    out_i = np.empty(count, dtype=np.intp)
+    out_j = np.empty(count, dtype=np.intp)
+    for k in range(count):  # few by few, each few's hits in the order of many
+        f = hit_f[k]
+        at = per_few[f]
+        per_few[f] += 1
+        a, b = few[f], many[hit_g[k]]
+        out_i[at] = min(a, b)
+        out_j[at] = max(a, b)
+    return out_i, out_j
 
 
 @kernel
