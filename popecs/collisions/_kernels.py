@@ -421,8 +421,8 @@ def _cover_cells(cells: np.ndarray, bit: np.uint64, lo: float, hi: float, origin
     Never the two end cells (the grid leaves room for that), so a body clamped there is a candidate of none.
     """
     n = len(cells)
-    c0 = max(1, int(math.floor((lo - origin) * scale)) - 1)
-    c1 = min(n - 2, int(math.floor((hi - origin) * scale)) + 1)
+    c0 = max(1, math.floor((lo - origin) * scale) - 1)
+    c1 = min(n - 2, math.floor((hi - origin) * scale) + 1)
     for c in range(c0, c1 + 1):
         cells[c] |= bit
 
@@ -649,6 +649,78 @@ def layer_kinds(layer: np.ndarray, mask: np.ndarray, max_kinds: int
         rows[fill[g]] = k
         fill[g] += 1
     return keys[:nk][perm], rows, starts, nk
+
+
+@kernel
+def refresh_layer_kinds(kept_layer: np.ndarray, kept_mask: np.ndarray, kept_n: int, kind_of: np.ndarray,
+                        keys: np.ndarray, layer: np.ndarray, mask: np.ndarray, rows: np.ndarray, starts: np.ndarray,
+                        new_rows: np.ndarray, new_starts: np.ndarray) -> int:
+    """:func:`layer_kinds` again from last call's answer: 0 nothing changed, 1 made anew, -1 the kinds changed.
+
+    The kept answer: ``rows`` / ``starts`` (each kind's rows, ascending, kind
+    by kind, as :func:`layer_kinds` gives them) for the values
+    ``kept_layer[:kept_n]`` / ``kept_mask[:kept_n]``, with ``kind_of[:kept_n]``
+    each row's kind (an index into the sorted ``keys``); the kept arrays are
+    at least ``len(layer)`` long. A row holding its kept values keeps its
+    kind; any other is looked up among ``keys`` (and its kept values and
+    kind updated). Returns 0 (touching nothing else) when every row holds
+    its kept values. Otherwise each kind's list is its kept rows below the
+    first row whose kind changed (or the kept rows' end), then its rows from
+    there on, written to ``new_rows`` / ``new_starts``: exactly what
+    :func:`layer_kinds` gives for the new values, at the cost of the rows
+    that changed kind (or came) rather than of every row. Returns -1,
+    leaving the kept arrays half updated, when a row is of a kind not in
+    ``keys`` or a kind has no rows left (the caller then finds the kinds
+    from scratch).
+    """
+    n = len(layer)
+    nk = len(keys)
+    common = min(n, kept_n)
+    lo = common  # the first row whose kind changed: the rows from here on are listed again
+    changed = n != kept_n
+    last_key = np.uint64(0)
+    last_kind = -1
+    for k in range(n):
+        if k < kept_n and kept_layer[k] == layer[k] and kept_mask[k] == mask[k]:
+            continue
+        changed = True
+        key = (np.uint64(layer[k]) << np.uint64(32)) | np.uint64(mask[k])
+        if last_kind < 0 or key != last_key:
+            last_kind = -1
+            for g in range(nk):
+                if keys[g] == key:
+                    last_kind = g
+                    break
+            if last_kind < 0:
+                return -1
+            last_key = key
+        if k < lo and kind_of[k] != last_kind:
+            lo = k
+        kind_of[k] = last_kind
+        kept_layer[k] = layer[k]
+        kept_mask[k] = mask[k]
+    if not changed:
+        return 0
+    keep = np.empty(nk, dtype=np.intp)
+    for g in range(nk):  # each kind's kept rows below lo: a prefix of its ascending list
+        keep[g] = np.searchsorted(rows[starts[g]:starts[g + 1]], lo)
+    added = np.zeros(nk, dtype=np.intp)
+    for k in range(lo, n):
+        added[kind_of[k]] += 1
+    new_starts[0] = 0
+    for g in range(nk):
+        new_starts[g + 1] = new_starts[g] + keep[g] + added[g]
+        if new_starts[g + 1] == new_starts[g]:
+            return -1
+    fill = np.empty(nk, dtype=np.intp)
+    for g in range(nk):
+        new_rows[new_starts[g]:new_starts[g] + keep[g]] = rows[starts[g]:starts[g] + keep[g]]
+        fill[g] = new_starts[g] + keep[g]
+    for k in range(lo, n):
+        g = kind_of[k]
+        new_rows[fill[g]] = k
+        fill[g] += 1
+    return 1
 
 
 @kernel

@@ -78,21 +78,17 @@ class SweepBroadphase:
     index pairs the sweep examined before the exact bounding-square test.
     ``sorts`` counts the sorts (one per sweep: one a step when every body
     may meet every other, one per swept group otherwise), ``cold_sorts``
-    those that could not use the last step's order. The (layer, mask) groups are kept from step to step and rebuilt only
-    when the layers or masks change (or rows come and go);
-    ``group_builds`` counts the rebuilds.
+    those that could not use the last step's order. The (layer, mask) groups are kept from step to step
+    (:class:`LayerGroups`) and updated only when the layers or masks change
+    or rows come and go; ``group_builds`` counts the updates.
     """
 
     def __init__(self) -> None:
         self._work: dict[tuple[Any, ...], _SweepWork] = {}
         self.last_candidates = 0
-        self.group_builds = 0
         self.sorts = 0
         self.cold_sorts = 0
-        self._group_layer: np.ndarray | None = None
-        self._group_mask: np.ndarray | None = None
-        self._groups: list[_Group] | None = None
-        self._filter = False
+        self.layer_groups = LayerGroups()
         self._rows = np.arange(1024, dtype=np.intp)
 
     def pairs(self, pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,
@@ -121,9 +117,14 @@ class SweepBroadphase:
         if groups is None:  # everything collides with everything, or too many kinds to be worth splitting
             if len(self._rows) < n:
                 self._rows = np.arange(2 * n, dtype=np.intp)
-            if self._filter and layer is not None and mask is not None:
+            if self.layer_groups.filter and layer is not None and mask is not None:
                 return self._sweep(("all",), pos, radius, half, self._rows[:n], -1, _as_u32(layer), _as_u32(mask))
             return self._sweep(("all",), pos, radius, half, self._rows[:n], -1, None, None)
+        return self._grouped_pairs(pos, radius, half, groups)
+
+    def _grouped_pairs(self, pos: np.ndarray, radius: np.ndarray, half: float,
+                       groups: list[_Group]) -> tuple[np.ndarray, np.ndarray]:
+        """The pairs of each layer group in turn (swept, or a few bodies tested against many), concatenated."""
         i_parts, j_parts = [], []
         for g in groups:
             if g.rows_b is None:
@@ -155,9 +156,14 @@ class SweepBroadphase:
         n = len(radius)
         pos = np.ascontiguousarray(pos, dtype=np.float64)
         radius = np.ascontiguousarray(radius, dtype=np.float64)
-        if n >= 2 and margin >= 0 and math.isfinite(margin) and self._layer_groups(layer, mask) is None:
+        if n < 2 or not (margin >= 0 and math.isfinite(margin)):
+            i, j = self.pairs(pos, radius, layer, mask, margin=margin)  # (nothing to find, or the margin's error)
+        elif (groups := self._layer_groups(layer, mask)) is not None:
             self.last_candidates = 0
-            filtering = self._filter and layer is not None and mask is not None
+            i, j = self._grouped_pairs(pos, radius, 0.5 * margin, groups)
+        else:
+            self.last_candidates = 0
+            filtering = self.layer_groups.filter and layer is not None and mask is not None
             if len(self._rows) < n:
                 self._rows = np.arange(2 * n, dtype=np.intp)
             work = self._work_for(("all",), n)
@@ -168,7 +174,6 @@ class SweepBroadphase:
                 work.large, work.bodies, work.sorted, work.band, work.tmp, work.split, work.pairs_hint, float(skin))
             self._done(work, n, count, candidates, cold)
             return ci, cj, normal, depth, count, overlapping
-        i, j = self.pairs(pos, radius, layer, mask, margin=margin)
         ci, cj, normal, depth, overlapping = _kernels.circle_contacts(pos, radius, i, j, float(skin), False,
                                                                       _NO_EDGES, _NO_EDGES, 0, 1.0, 1.0)
         return ci, cj, normal, depth, len(i), overlapping
@@ -200,19 +205,16 @@ class SweepBroadphase:
         self._done(work, m, len(i), candidates, cold)
         return i, j
 
+    @property
+    def group_builds(self) -> int:
+        """How many times the layer groups were made or updated (see :class:`LayerGroups`)."""
+        return self.layer_groups.builds
+
     def _layer_groups(self, layer: np.ndarray | None, mask: np.ndarray | None) -> list[_Group] | None:
-        """:func:`_layer_groups`, kept while ``layer`` and ``mask`` hold the same values (one compiled compare)."""
+        """The groups to sweep for these layers and masks (None: one sweep of everything)."""
         if layer is None or mask is None:
             return None
-        layer, mask = _as_u32(layer), _as_u32(mask)
-        kept_layer, kept_mask = self._group_layer, self._group_mask
-        if kept_layer is not None and kept_mask is not None and _kernels.same_values(kept_layer, kept_mask,
-                                                                                      layer, mask):
-            return self._groups
-        self._groups, self._filter = _layer_groups(layer, mask)
-        self._group_layer, self._group_mask = layer.copy(), mask.copy()
-        self.group_builds += 1
-        return self._groups
+        return self.layer_groups.update(_as_u32(layer), _as_u32(mask))
 
 
 class _SweepWork:
@@ -257,7 +259,12 @@ class _Group:
     """
 
     def __init__(self, a: int, b: int, rows_a: np.ndarray, rows_b: np.ndarray | None) -> None:
-        self.a, self.b, self.rows_a, self.rows_b = a, b, rows_a, rows_b
+        self.a, self.b = a, b
+        self.set_rows(rows_a, rows_b)
+
+    def set_rows(self, rows_a: np.ndarray, rows_b: np.ndarray | None) -> None:
+        """The two kinds' rows now (after rows came, went or changed kind)."""
+        self.rows_a, self.rows_b = rows_a, rows_b
         self.few: np.ndarray | None = None
         self.many: np.ndarray | None = None
         self.both = rows_a
@@ -272,29 +279,141 @@ def _as_u32(a: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.uint32)
 
 
-def _layer_groups(layer: np.ndarray, mask: np.ndarray) -> tuple[list[_Group] | None, bool]:
+class LayerGroups:
+    """The broadphase's (layer, mask) groups, kept across steps: the one place they are made and updated.
+
+    :meth:`update` is called once a step with the rows' layers and masks and
+    returns the groups to sweep (None: one sweep of every body, which must
+    test layers when ``filter`` is set). Its answer is always what a
+    from-scratch build (:func:`layer_groups_from_scratch`) gives for the same
+    values; it is only cheaper to get:
+
+    - the rows' kinds (their distinct (layer, mask) values, at most
+      MAX_GROUPS of them) are kept with the values they came from; a step
+      whose rows hold the same values costs one compiled compare;
+    - when rows come or go or change (a flush, a body put on another layer)
+      and every row is still of a kept kind, one compiled pass looks up
+      only the rows whose values changed and lists each kind's rows again
+      (:func:`popecs.collisions._kernels.refresh_layer_kinds`); the groups
+      are then cut from those lists;
+    - only when a kind appears or vanishes are the kinds found from scratch
+      (:func:`popecs.collisions._kernels.layer_kinds`).
+
+    ``builds`` counts the updates that changed the rows or kinds,
+    ``kind_builds`` the from-scratch ones among them.
+    """
+
+    def __init__(self) -> None:
+        self.groups: list[_Group] | None = None
+        self.filter = False
+        self.builds = 0
+        self.kind_builds = 0
+        self._n = -1  # rows the kept answer is for; -1: none yet
+        self._keys: np.ndarray | None = None  # the kinds' keys (layer << 32 | mask), sorted; None: too many kinds
+        self._layer = np.empty(0, dtype=np.uint32)  # the values the kept answer came from (capacity long)
+        self._mask = np.empty(0, dtype=np.uint32)
+        self._kind_of = np.empty(0, dtype=np.intp)  # each row's kind (an index into _keys)
+        self._rows = np.empty(0, dtype=np.intp)  # each kind's rows, ascending, kind by kind
+        self._starts = np.zeros(MAX_GROUPS + 1, dtype=np.intp)
+        self._spare_rows = np.empty(0, dtype=np.intp)  # where the next update writes (then the two swap)
+        self._spare_starts = np.zeros(MAX_GROUPS + 1, dtype=np.intp)
+
+    def update(self, layer: np.ndarray, mask: np.ndarray) -> list[_Group] | None:
+        """The groups for rows with these ``layer`` and ``mask`` values (uint32, C-contiguous, one per row)."""
+        n = len(layer)
+        if self._n >= 0 and self._keys is not None:
+            self._reserve(n)
+            status = _kernels.refresh_layer_kinds(self._layer, self._mask, self._n, self._kind_of, self._keys, layer,
+                                                  mask, self._rows, self._starts, self._spare_rows, self._spare_starts)
+            if status == 0:
+                return self.groups
+            if status > 0:  # the new lists were written to the spare arrays: they become the kept ones
+                self._rows, self._spare_rows = self._spare_rows, self._rows
+                self._starts, self._spare_starts = self._spare_starts, self._starts
+                self._n = n
+                self.builds += 1
+                if self.groups is not None:  # (None: every kind accepts every other, whichever rows they hold)
+                    kind_rows = _kind_rows(self._rows, self._starts, len(self._keys))
+                    for group in self.groups:  # the same pairs of kinds, their rows now
+                        group.set_rows(kind_rows[group.a], None if group.a == group.b else kind_rows[group.b])
+                return self.groups
+        elif self._n == n and _kernels.same_values(self._layer[:n], self._mask[:n], layer, mask):
+            return self.groups  # more kinds than MAX_GROUPS, the same values as last step
+        self._from_scratch(layer, mask)
+        return self.groups
+
+    def _from_scratch(self, layer: np.ndarray, mask: np.ndarray) -> None:
+        n = len(layer)
+        self.builds += 1
+        self.kind_builds += 1
+        self._reserve(n)
+        self._layer[:n], self._mask[:n] = layer, mask
+        self._n = n
+        keys, rows, starts, count = _kernels.layer_kinds(layer, mask, MAX_GROUPS)
+        if count < 0:
+            self._keys = None
+            self.groups = None
+            self.filter = not (bool((mask == _ALL_BITS).all()) and bool((layer != 0).all()))
+            return
+        self._keys = keys
+        self._rows[:n] = rows
+        self._starts[: count + 1] = starts
+        for g in range(count):  # bounded by MAX_GROUPS
+            self._kind_of[rows[starts[g]:starts[g + 1]]] = g
+        self.filter = False
+        g_layer, g_mask = _kind_values(keys)
+        every_accepts = bool((g_mask == _ALL_BITS).all()) and bool((g_layer != 0).all())
+        self.groups = None if every_accepts else _groups_of_kinds(keys, self._rows, self._starts)
+
+    def _reserve(self, n: int) -> None:
+        """Make the kept arrays hold at least ``n`` rows (keeping their first ``_n``)."""
+        if len(self._layer) >= n:
+            return
+        cap = max(64, 2 * n)
+        keep = max(self._n, 0)
+        for name in ("_layer", "_mask", "_kind_of", "_rows", "_spare_rows"):
+            old = getattr(self, name)
+            new = np.zeros(cap, dtype=old.dtype)
+            new[:keep] = old[:keep]
+            setattr(self, name, new)
+
+
+def _kind_values(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The (layer, mask) of each kind key."""
+    return (keys >> np.uint64(32)).astype(np.uint32), (keys & np.uint64(0xFFFFFFFF)).astype(np.uint32)
+
+
+def _kind_rows(rows: np.ndarray, starts: np.ndarray, count: int) -> list[np.ndarray]:
+    """Each kind's rows (views of ``rows``)."""
+    bounds = starts[: count + 1].tolist()
+    return [rows[bounds[g]:bounds[g + 1]] for g in range(count)]
+
+
+def _groups_of_kinds(keys: np.ndarray, rows: np.ndarray, starts: np.ndarray) -> list[_Group]:
+    """The groups to sweep: each pair of kinds (a kind with itself too) whose layers and masks accept each other."""
+    count = len(keys)
+    g_layer, g_mask = _kind_values(keys)
+    kind_rows = _kind_rows(rows, starts, count)
+    out = []
+    for a in range(count):
+        for b in range(a, count):
+            if (g_layer[a] & g_mask[b]) and (g_layer[b] & g_mask[a]):
+                out.append(_Group(a, b, kind_rows[a], None if a == b else kind_rows[b]))
+    return out
+
+
+def layer_groups_from_scratch(layer: np.ndarray, mask: np.ndarray) -> tuple[list[_Group] | None, bool]:
     """(groups, filter): the (layer, mask) groups to sweep, or None with whether one sweep must filter layers.
 
     None when every body accepts every other (one sweep does it all, no
     filter) or there are more than MAX_GROUPS kinds of body (one sweep that
     filters by layers is then simpler). The kinds come from one pass over
     the rows (no sort of N), in the order of their (layer, mask) values.
+    What :class:`LayerGroups` keeps always equals this (the tests' reference).
     """
-    keys, rows, starts, count = _kernels.layer_kinds(_as_u32(layer), _as_u32(mask), MAX_GROUPS)
-    if count < 0:
-        accept_all = bool((mask == _ALL_BITS).all()) and bool((layer != 0).all())
-        return None, not accept_all
-    g_layer = (keys >> np.uint64(32)).astype(np.uint32)
-    g_mask = (keys & np.uint64(0xFFFFFFFF)).astype(np.uint32)
-    if bool((g_mask == _ALL_BITS).all()) and bool((g_layer != 0).all()):
-        return None, False
-    kind_rows = [rows[starts[g]:starts[g + 1]] for g in range(count)]
-    out = []
-    for a in range(count):
-        for b in range(a, count):
-            if (g_layer[a] & g_mask[b]) and (g_layer[b] & g_mask[a]):
-                out.append(_Group(a, b, kind_rows[a], None if a == b else kind_rows[b]))
-    return out, False
+    groups = LayerGroups()
+    groups.update(_as_u32(layer), _as_u32(mask))
+    return groups.groups, groups.filter
 
 
 def candidate_pairs(pos: np.ndarray, radius: np.ndarray, layer: np.ndarray | None = None,
