@@ -98,15 +98,16 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
 
     ``bodies`` is (m, 4): s, t, r, band (band as a float). On entry
     ``order[:prev_len]`` holds last call's order (a permutation of
-    ``0..prev_len-1``) and ``prev_band[:prev_len]`` each body's band then:
+    ``0..prev_len-1``) and ``prev_band[:prev_len]`` the band at each sorted
+    position then (so it is read in turn, not gathered):
     the warm start (rows that went are dropped, rows that came are new). In
     one pass the bodies that kept their band are gathered in last call's
     order, nearly sorted, then insertion-sorted where they lie (close to
     linear); the few that changed band, or are new, are sorted apart and
     merged in from the back. When too many moved it sorts cold (stable by
     s, then stable by band). Either way the result is the unique order by
-    (band, s, index), whatever the warm start was; ``prev_band`` is left
-    holding this call's bands. ``tmp`` (4, m) and ``split_rows`` (2, m) are
+    (band, s, index), whatever the warm start was; ``prev_band[:m]`` is left
+    holding this call's bands in sorted order. ``tmp`` (4, m) and ``split_rows`` (2, m) are
     scratch. Returns whether it sorted cold.
     """
     m = len(bodies)
@@ -120,7 +121,7 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
         if k < m:
             seen += 1
             band = bodies[k, 3]
-            if prev_band[k] == band:
+            if prev_band[p] == band:
                 order[n_stay] = k  # n_stay <= p: in place
                 out0[n_stay] = bodies[k, 0]
                 out1[n_stay] = bodies[k, 1]
@@ -130,11 +131,9 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
             else:
                 move[n_move] = k
                 n_move += 1
-            prev_band[k] = band
     for k in range(prev_len, m):  # rows that came since
         move[n_move] = k
         n_move += 1
-        prev_band[k] = bodies[k, 3]
     cold = seen != min(prev_len, m) or n_stay + n_move != m or n_move > m // 4 + 16
     if not cold:
         cold = not _insertion_sort(out0, out3, order, n_stay, WARM_MOVES_PER_BODY * m + 64, out1, out2)
@@ -174,7 +173,7 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
         for p in range(m):
             order[p] = sorted_rows[p]
             _put_body(bodies, sorted_rows[p], p, out0, out1, out2, out3)
-            prev_band[p] = bodies[p, 3]
+    prev_band[:m] = out3[:m]  # the bands in sorted order: next call reads them in turn
     return cold
 
 
@@ -293,7 +292,7 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
     match. ``candidates`` counts the pairs the sweep windows examined.
 
     ``order[:prev_len]`` and ``prev_band[:prev_len]`` are last call's sort
-    and bands (the warm start); on return they are this call's. ``r``,
+    and its bands in sorted order (the warm start); on return they are this call's. ``r``,
     ``large``, ``bodies``, ``sorted_bodies``, ``tmp`` and ``split_rows``
     are scratch, at least ``len(rows)`` long (kept by the caller: fresh
     memory each step costs page faults). ``cap_hint`` is a
@@ -367,7 +366,7 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
         bodies[k, 1] = t
         bodies[k, 2] = r[k]
         bodies[k, 3] = -np.inf if large[k] else math.floor(t * scale)
-    cold = _sort_bodies(bodies, order, prev_len, sorted_bodies, prev_band[:m], tmp[:, :m], split_rows[:, :m])
+    cold = _sort_bodies(bodies, order, prev_len, sorted_bodies, prev_band, tmp[:, :m], split_rows[:, :m])
     cap = max(16, cap_hint)
     while True:
         out_i = np.empty(cap, dtype=np.intp)

@@ -127,14 +127,16 @@ def test_sorted_order_is_unique_from_any_warm_start(seed, m, moved):
     for start in starts:
         order = np.empty(m + 40, dtype=np.intp)
         order[: len(start)] = start
-        prev_band = np.empty(m + 40)
-        prev_band[:m] = np.where(rng.random(m) < moved, bodies[:, 3] + 1, bodies[:, 3])
+        prev_band = np.full(m + 40, np.nan)  # the band at each sorted position last time
+        kept = start[start < m]
+        at = np.flatnonzero(start < m)
+        prev_band[at] = np.where(rng.random(len(at)) < moved, bodies[kept, 3] + 1, bodies[kept, 3])
         out = np.empty((4, m))
-        _kernels._sort_bodies(bodies, order, len(start), out, prev_band[:m], np.empty((4, m)),
+        _kernels._sort_bodies(bodies, order, len(start), out, prev_band, np.empty((4, m)),
                               np.empty((2, m), dtype=np.intp))
         assert order[:m].tolist() == want.tolist()
         assert np.array_equal(out.T, bodies[want])
-        assert np.array_equal(prev_band[:m], bodies[:, 3])
+        assert np.array_equal(prev_band[:m], bodies[want, 3])  # this call's bands, in sorted order
 
 
 @settings(max_examples=40, deadline=None)
