@@ -41,6 +41,7 @@ from __future__ import annotations
 import numpy as np
 
 from popecs.accel import kernel
+from popecs.physics._kernels import DIE, _edge
 
 #: a pass stops an island's iteration when its largest change is below this fraction of the step's scale
 #: (the largest approach speed, or overlap, of the step's constraints)
@@ -704,3 +705,54 @@ def _position_passes(order: np.ndarray, first: np.ndarray, iterations: int, alte
                 biggest = max(biggest, over - resid[k])
             if biggest <= tol:
                 break
+
+
+@kernel
+def _edges_of_movable(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, bounciness: np.ndarray,
+                      edge_x: np.ndarray, edge_y: np.ndarray, fixed: np.ndarray, bounds: np.ndarray) -> np.ndarray:
+    """:func:`popecs.physics._kernels.edges` on the rows that are not ``fixed`` (those keep pos and vel, never die)."""
+    n = len(radius)
+    xmin, xmax, ymin, ymax, x_top, y_top = bounds[0], bounds[1], bounds[2], bounds[3], bounds[4], bounds[5]
+    dead = np.empty(n, dtype=np.intp)
+    n_dead = 0
+    for k in range(n):
+        if fixed[k]:
+            continue
+        r, b = radius[k], bounciness[k]
+        px, vx, hit_x = _edge(pos[k, 0], vel[k, 0], r, edge_x[k], b, xmin, xmax, x_top)
+        py, vy, hit_y = _edge(pos[k, 1], vel[k, 1], r, edge_y[k], b, ymin, ymax, y_top)
+        if hit_x:
+            pos[k, 0] = px
+            vel[k, 0] = vx
+        if hit_y:
+            pos[k, 1] = py
+            vel[k, 1] = vy
+        if (hit_x and edge_x[k] == DIE) or (hit_y and edge_y[k] == DIE):
+            dead[n_dead] = k
+            n_dead += 1
+    return dead[:n_dead]
+
+
+@kernel
+def solve_then_edges(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, bounce: np.ndarray, fixed: np.ndarray,
+                     absorber: np.ndarray, solid: np.ndarray, acc: np.ndarray, force_acc: np.ndarray,
+                     ci: np.ndarray, cj: np.ndarray, cn: np.ndarray, cdepth: np.ndarray,
+                     solve_bounds: tuple[float, float, float, float], edge_x: np.ndarray, edge_y: np.ndarray,
+                     edge_bounce: np.ndarray, radius: np.ndarray, margin: float, dt: float, rest_steps: float,
+                     separation: float, velocity_iterations: int, position_iterations: int,
+                     edge_bounds: np.ndarray) -> tuple[int, np.ndarray]:
+    """A step's response without walls, in one call: :func:`solve_contacts`, then (if a contact was physical) the
+    border's edge strategies on the movable rows; returns (physical contacts, rows that hit a ``die`` edge).
+
+    Exactly what the collision system's response does with no walls (see
+    :func:`popecs.collisions.response.respond`), without the round trips.
+    """
+    no_rows = np.empty(0, dtype=np.intp)
+    no_values = np.empty(0)
+    physical = solve_contacts(pos, vel, mass, bounce, fixed, absorber, solid, acc, force_acc, ci, cj, cn, cdepth,
+                              no_rows, np.empty((0, 2)), no_values, no_values, solve_bounds, edge_x, edge_y,
+                              edge_bounce, radius, margin, dt, rest_steps, separation, velocity_iterations,
+                              position_iterations, no_values)
+    if physical == 0:
+        return physical, no_rows
+    return physical, _edges_of_movable(pos, vel, radius, bounce, edge_x, edge_y, fixed, edge_bounds)

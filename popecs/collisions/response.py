@@ -77,9 +77,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from popecs.collisions._response_kernels import solve_contacts
+from popecs.collisions._response_kernels import solve_contacts, solve_then_edges
 from popecs.collisions.narrowphase import Contacts
-from popecs.physics.border import Border, apply_edges
+from popecs.physics.border import Border, apply_edges, edge_bounds
 
 if TYPE_CHECKING:
     from popecs.collisions.walls import Walls
@@ -229,6 +229,14 @@ def respond(columns: Columns, border: Border, walls: Walls, contacts: Contacts, 
     cols = columns
     pos, vel, radius, bounciness = cols.pos, cols.vel, cols.radius, cols.bounciness
     fixed, absorber = cols.fixed, cols.absorber
+    if solver != "jacobi" and not len(walls):  # the common case in one compiled call: the solve, then the edges
+        normal = contacts.normal if contacts.normal.flags.c_contiguous else np.ascontiguousarray(contacts.normal)
+        physical, dead = solve_then_edges(
+            pos, vel, cols.mass, bounciness, fixed, absorber, solid, cols.acc, cols.force_acc, contacts.i, contacts.j,
+            normal, contacts.depth, (float(border.xmin), float(border.xmax), float(border.ymin), float(border.ymax)),
+            cols.edge_x, cols.edge_y, EDGE_BOUNCE, radius, float(margin), float(dt), float(rest_steps),
+            float(separation), int(velocity_iterations), int(position_iterations), edge_bounds(border))
+        return int(physical), 0, dead
     wall_hits = 0
     if solver == "jacobi":
         physical_rows = (contacts.depth > 0) & solid[contacts.i] & solid[contacts.j]

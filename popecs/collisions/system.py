@@ -217,9 +217,9 @@ class CollisionSystem(System):
         pos, radius = cols.pos, cols.radius
 
         contacts, n_overlapping = self._contacts(cols, pos, radius, skin)
-        if TEAM in cols.names:  # a shot never meets its own team (popecs.collisions.teams)
+        if cols.has_column(TEAM):  # a shot never meets its own team (popecs.collisions.teams)
             contacts, n_overlapping = drop_teammates(contacts, cols.column(TEAM), n_overlapping)
-        overlapping = contacts.depth > 0
+        overlapping = contacts.depth > 0 if tracking else None
         stats.physical, stats.wall_hits, dead = respond(
             cols, world.border, self.walls, contacts, cols.column(SOLID), dt, solver=self.solver,
             separation=self.separation, margin=self.contact_margin, velocity_iterations=self.velocity_iterations,
@@ -228,7 +228,7 @@ class CollisionSystem(System):
             world.delete_rows_later(dead)
         self.last_contacts = contacts
         stats.contacts = n_overlapping
-        if tracking:
+        if overlapping is not None:
             self._dispatch(contacts, overlapping)
 
     def _contacts(self, cols: Any, pos: np.ndarray, radius: np.ndarray, skin: float) -> tuple[Contacts, int]:

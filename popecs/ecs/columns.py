@@ -13,7 +13,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from popecs.ecs._kernels import move_rows
+from popecs.ecs._kernels import MOVE_BATCH, move_rows_of
+
+#: the placeholder block a batch of fewer than MOVE_BATCH columns is padded with (never touched)
+_NO_BLOCK = np.zeros((1, 1), dtype=np.uint8)
 
 
 def sorted_unique(values: np.ndarray) -> np.ndarray:
@@ -78,6 +81,7 @@ class Columns:
         self._entity = np.zeros(self._capacity, dtype=np.int64)
         self._private: dict[str, np.ndarray] = {}
         self._bytes: list[np.ndarray] | None = None  # every numeric array seen as (rows, row bytes), for moves
+        self._batches: list[tuple[int, tuple[np.ndarray, ...]]] | None = None  # _bytes in batches
         self._private_default: dict[str, Any] = {}
         self.on_move: Callable[[int, int, int], None] | None = None  # (entity, old_row, new_row)
         for name, spec in (specs or CORE_COLUMNS).items():
@@ -125,6 +129,10 @@ class Columns:
     def names(self) -> list[str]:
         """Names of all columns, in the order they were added."""
         return list(self._specs)
+
+    def has_column(self, name: str) -> bool:
+        """Whether there is a column ``name`` (no list of the names made)."""
+        return name in self._specs
 
     def spec(self, name: str) -> ColumnSpec:
         """The layout of column ``name``."""
@@ -229,8 +237,8 @@ class Columns:
         movers = np.flatnonzero(~doomed_tail) + new_n
         if len(holes):
             holes, movers = holes.astype(np.intp, copy=False), movers.astype(np.intp, copy=False)
-            for block in self._byte_views():
-                move_rows(block, holes, movers)
+            for count, blocks in self._byte_batches():  # a few calls for every column (bounded by the columns)
+                move_rows_of(holes, movers, count, *blocks)
             for arr in self._private.values():
                 if arr.dtype == object:
                     arr[holes] = arr[movers]
@@ -239,11 +247,23 @@ class Columns:
         self._n = new_n
         return self._entity[holes].copy(), holes
 
+    def _byte_batches(self) -> list[tuple[int, tuple[np.ndarray, ...]]]:
+        """:meth:`_byte_views` in batches of MOVE_BATCH (padded with a placeholder), for :func:`move_rows_of`."""
+        if self._batches is None or self._bytes is None:
+            views = self._byte_views()
+            self._batches = [(len(part), (*part, *(_NO_BLOCK,) * (MOVE_BATCH - len(part))))
+                             for part in (views[k:k + MOVE_BATCH] for k in range(0, len(views), MOVE_BATCH))]
+        return self._batches
+
     def _byte_views(self) -> list[np.ndarray]:
         """Every numeric array (columns, entity ids, private ones) as a (capacity, row bytes) uint8 view."""
         if self._bytes is None:
             arrays = [*self._data.values(), self._entity, *(a for a in self._private.values() if a.dtype != object)]
             self._bytes = [a.reshape(a.shape[0], -1).view(np.uint8) for a in arrays]
+            self._batches = None
+            # every backing array is made whole (np.empty), so each view is C-contiguous: one compiled signature
+            # moves them all (a copy here would move nothing)
+            assert all(b.flags.c_contiguous for b in self._bytes), "a column's backing array is not contiguous"
         return self._bytes
 
     def clear(self) -> None:
