@@ -38,8 +38,8 @@ import numpy as np
 from popecs.collisions import _kernels
 from popecs.collisions._kernels import LARGE_FACTOR, MAX_LARGE
 
-__all__ = ["LARGE_FACTOR", "MAX_GROUPS", "MAX_LARGE", "SweepBroadphase", "brute_force_pairs", "candidate_pairs",
-           "layers_match"]
+__all__ = ["LARGE_FACTOR", "MAX_GROUPS", "MAX_LARGE", "LayerGroups", "SweepBroadphase", "brute_force_pairs",
+           "candidate_pairs", "layer_groups_from_scratch", "layers_match"]
 
 #: at most this many (layer, mask) kinds of body are swept group by group
 MAX_GROUPS = 16
