@@ -98,15 +98,16 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
 
     ``bodies`` is (m, 4): s, t, r, band (band as a float). On entry
     ``order[:prev_len]`` holds last call's order (a permutation of
-    ``0..prev_len-1``) and ``prev_band[:prev_len]`` each body's band then:
+    ``0..prev_len-1``) and ``prev_band[:prev_len]`` the band at each sorted
+    position then (so it is read in turn, not gathered):
     the warm start (rows that went are dropped, rows that came are new). In
     one pass the bodies that kept their band are gathered in last call's
     order, nearly sorted, then insertion-sorted where they lie (close to
     linear); the few that changed band, or are new, are sorted apart and
     merged in from the back. When too many moved it sorts cold (stable by
     s, then stable by band). Either way the result is the unique order by
-    (band, s, index), whatever the warm start was; ``prev_band`` is left
-    holding this call's bands. ``tmp`` (4, m) and ``split_rows`` (2, m) are
+    (band, s, index), whatever the warm start was; ``prev_band[:m]`` is left
+    holding this call's bands in sorted order. ``tmp`` (4, m) and ``split_rows`` (2, m) are
     scratch. Returns whether it sorted cold.
     """
     m = len(bodies)
@@ -120,7 +121,7 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
         if k < m:
             seen += 1
             band = bodies[k, 3]
-            if prev_band[k] == band:
+            if prev_band[p] == band:
                 order[n_stay] = k  # n_stay <= p: in place
                 out0[n_stay] = bodies[k, 0]
                 out1[n_stay] = bodies[k, 1]
@@ -130,11 +131,9 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
             else:
                 move[n_move] = k
                 n_move += 1
-            prev_band[k] = band
     for k in range(prev_len, m):  # rows that came since
         move[n_move] = k
         n_move += 1
-        prev_band[k] = bodies[k, 3]
     cold = seen != min(prev_len, m) or n_stay + n_move != m or n_move > m // 4 + 16
     if not cold:
         cold = not _insertion_sort(out0, out3, order, n_stay, WARM_MOVES_PER_BODY * m + 64, out1, out2)
@@ -174,7 +173,7 @@ def _sort_bodies(bodies: np.ndarray, order: np.ndarray, prev_len: int, out: np.n
         for p in range(m):
             order[p] = sorted_rows[p]
             _put_body(bodies, sorted_rows[p], p, out0, out1, out2, out3)
-            prev_band[p] = bodies[p, 3]
+    prev_band[:m] = out3[:m]  # the bands in sorted order: next call reads them in turn
     return cold
 
 
@@ -293,7 +292,7 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
     match. ``candidates`` counts the pairs the sweep windows examined.
 
     ``order[:prev_len]`` and ``prev_band[:prev_len]`` are last call's sort
-    and bands (the warm start); on return they are this call's. ``r``,
+    and its bands in sorted order (the warm start); on return they are this call's. ``r``,
     ``large``, ``bodies``, ``sorted_bodies``, ``tmp`` and ``split_rows``
     are scratch, at least ``len(rows)`` long (kept by the caller: fresh
     memory each step costs page faults). ``cap_hint`` is a
@@ -367,7 +366,7 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
         bodies[k, 1] = t
         bodies[k, 2] = r[k]
         bodies[k, 3] = -np.inf if large[k] else math.floor(t * scale)
-    cold = _sort_bodies(bodies, order, prev_len, sorted_bodies, prev_band[:m], tmp[:, :m], split_rows[:, :m])
+    cold = _sort_bodies(bodies, order, prev_len, sorted_bodies, prev_band, tmp[:, :m], split_rows[:, :m])
     cap = max(16, cap_hint)
     while True:
         out_i = np.empty(cap, dtype=np.intp)
@@ -383,10 +382,16 @@ def sweep_pairs(pos: np.ndarray, radius: np.ndarray, half_margin: float, rows: n
         cap = count
 
 
+#: few_against_many tests every (few, many) pair directly below this many of them (the grids cost more there)
+FEW_DIRECT_TESTS = 2048
+#: cells per axis of few_against_many's masks (each cell: a bit per few body whose reach covers it)
+FEW_CELLS = 256
+
+
 @kernel
-def few_against_many(pos: np.ndarray, radius: np.ndarray, half_margin: float, few: np.ndarray,
-                     many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Bounding-square pairs (lo row, hi row) between each of ``few`` and each of ``many``, few by few."""
+def _few_direct(pos: np.ndarray, radius: np.ndarray, half_margin: float, few: np.ndarray,
+                many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`few_against_many` by testing every pair, few by few (the reference order)."""
     cap = 64
     while True:
         out_i = np.empty(cap, dtype=np.intp)
@@ -406,6 +411,140 @@ def few_against_many(pos: np.ndarray, radius: np.ndarray, half_margin: float, fe
         if count <= cap:
             return out_i[:count], out_j[:count]
         cap = count
+
+
+@kernel
+def _cover_cells(cells: np.ndarray, bit: np.uint64, lo: float, hi: float, origin: float, scale: float) -> None:
+    """Set ``bit`` in the cells covering ``[lo, hi]`` (one cell more each side: rounding never loses a body).
+
+    Never the two end cells (the grid leaves room for that), so a body clamped there is a candidate of none.
+    """
+    n = len(cells)
+    c0 = max(1, math.floor((lo - origin) * scale) - 1)
+    c1 = min(n - 2, math.floor((hi - origin) * scale) + 1)
+    for c in range(c0, c1 + 1):
+        cells[c] |= bit
+
+
+@kernel
+def _max_radius(radius: np.ndarray, rows: np.ndarray) -> float:
+    """The largest of ``radius[rows]`` (0 for none)."""
+    r = 0.0
+    for k in range(len(rows)):
+        r = max(r, radius[rows[k]])
+    return r
+
+
+@kernel
+def _few_hits(pos: np.ndarray, radius: np.ndarray, half_margin: float, many: np.ndarray, fx: np.ndarray,
+              fy: np.ndarray, fr: np.ndarray, cells_x: np.ndarray, cells_y: np.ndarray, origin_x: float,
+              scale_x: float, origin_y: float, scale_y: float, hit_f: np.ndarray, hit_g: np.ndarray,
+              per_few: np.ndarray) -> int:
+    """The pass of :func:`few_against_many` over ``many``: (few, many) index hits written while they fit, counted."""
+    nf = len(fx)
+    cap = len(hit_f)
+    top = len(cells_x) - 1.0
+    count = 0
+    for g in range(len(many)):
+        b = many[g]
+        xb, yb = pos[b, 0], pos[b, 1]
+        # off the grid (or NaN): clamped to an end cell, which no reach covers (no branch to mispredict)
+        tx = (xb - origin_x) * scale_x
+        tx = tx if tx >= 0.0 else 0.0
+        tx = tx if tx < top else top
+        ty = (yb - origin_y) * scale_y
+        ty = ty if ty >= 0.0 else 0.0
+        ty = ty if ty < top else top
+        bits = cells_x[int(tx)] & cells_y[int(ty)]
+        if bits == 0:
+            continue
+        rb = radius[b] + half_margin
+        for f in range(nf):
+            if (bits >> np.uint64(f)) & np.uint64(1) == 0:
+                continue
+            rr = fr[f] + rb
+            if abs(xb - fx[f]) < rr and abs(yb - fy[f]) < rr:
+                if count < cap:
+                    hit_f[count] = f
+                    hit_g[count] = g
+                    per_few[f + 1] += 1
+                count += 1
+    return count
+
+
+@kernel
+def few_against_many(pos: np.ndarray, radius: np.ndarray, half_margin: float, few: np.ndarray,
+                     many: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding-square pairs (lo row, hi row) between each of ``few`` and each of ``many``, few by few.
+
+    The pairs come in the order of testing every one of ``few`` (in turn)
+    against every one of ``many`` (in turn): :func:`_few_direct`, which this
+    is below ``FEW_DIRECT_TESTS`` tests or above 64 few bodies. Otherwise
+    one pass over ``many`` finds its candidates through two masks of
+    ``FEW_CELLS`` cells along x and y, each cell holding a bit per few body
+    whose reach (its radius plus the largest of ``many``'s, plus the
+    margin) covers it; only a body whose two cells share a bit gets the
+    exact test, the same test as the direct one. The hits, found many by
+    many, are then put few by few (a stable counting sort), so the result is
+    exactly the direct one's.
+    """
+    nf, nm = len(few), len(many)
+    if nf * nm < FEW_DIRECT_TESTS or nf > 64:
+        return _few_direct(pos, radius, half_margin, few, many)
+    r_many = _max_radius(radius, many) + half_margin
+    fx = np.empty(nf)
+    fy = np.empty(nf)
+    fr = np.empty(nf)
+    lo_x, hi_x, lo_y, hi_y = np.inf, -np.inf, np.inf, -np.inf
+    for f in range(nf):
+        a = few[f]
+        fx[f], fy[f], fr[f] = pos[a, 0], pos[a, 1], radius[a] + half_margin
+        reach = fr[f] + r_many
+        lo_x = min(lo_x, fx[f] - reach)
+        hi_x = max(hi_x, fx[f] + reach)
+        lo_y = min(lo_y, fy[f] - reach)
+        hi_y = max(hi_y, fy[f] + reach)
+    if not (math.isfinite(lo_x) and math.isfinite(hi_x) and math.isfinite(lo_y) and math.isfinite(hi_y)):
+        return _few_direct(pos, radius, half_margin, few, many)
+    # a cell must dwarf the rounding of coordinates this far out (else the spare cells might not cover it)
+    far = max(max(abs(lo_x), abs(hi_x)), max(abs(lo_y), abs(hi_y)))
+    if min(hi_x - lo_x, hi_y - lo_y) <= far * 1e-9:
+        return _few_direct(pos, radius, half_margin, few, many)
+    cells_x = np.zeros(FEW_CELLS, dtype=np.uint64)
+    cells_y = np.zeros(FEW_CELLS, dtype=np.uint64)
+    # the grid spans the reach of every few body with two cells spare each side: the cover (one cell wider
+    # each side) never reaches the end cells, where bodies off the grid are put
+    scale_x = (FEW_CELLS - 4) / max(hi_x - lo_x, 1e-300)
+    scale_y = (FEW_CELLS - 4) / max(hi_y - lo_y, 1e-300)
+    origin_x = lo_x - 2.0 / scale_x
+    origin_y = lo_y - 2.0 / scale_y
+    for f in range(nf):
+        bit = np.uint64(1) << np.uint64(f)
+        reach = fr[f] + r_many
+        _cover_cells(cells_x, bit, fx[f] - reach, fx[f] + reach, origin_x, scale_x)
+        _cover_cells(cells_y, bit, fy[f] - reach, fy[f] + reach, origin_y, scale_y)
+    cap = 64
+    while True:  # hits written while they fit; the count is exact either way (then once more, the exact size)
+        hit_f = np.empty(cap, dtype=np.intp)
+        hit_g = np.empty(cap, dtype=np.intp)
+        per_few = np.zeros(nf + 1, dtype=np.intp)
+        count = _few_hits(pos, radius, half_margin, many, fx, fy, fr, cells_x, cells_y, origin_x, scale_x, origin_y,
+                          scale_y, hit_f, hit_g, per_few)
+        if count <= cap:
+            break
+        cap = count
+    for f in range(nf):
+        per_few[f + 1] += per_few[f]
+    out_i = np.empty(count, dtype=np.intp)
+    out_j = np.empty(count, dtype=np.intp)
+    for k in range(count):  # few by few, each few's hits in the order of many
+        f = hit_f[k]
+        at = per_few[f]
+        per_few[f] += 1
+        a, b = few[f], many[hit_g[k]]
+        out_i[at] = min(a, b)
+        out_j[at] = max(a, b)
+    return out_i, out_j
 
 
 @kernel
@@ -509,6 +648,78 @@ def layer_kinds(layer: np.ndarray, mask: np.ndarray, max_kinds: int
         rows[fill[g]] = k
         fill[g] += 1
     return keys[:nk][perm], rows, starts, nk
+
+
+@kernel
+def refresh_layer_kinds(kept_layer: np.ndarray, kept_mask: np.ndarray, kept_n: int, kind_of: np.ndarray,
+                        keys: np.ndarray, layer: np.ndarray, mask: np.ndarray, rows: np.ndarray, starts: np.ndarray,
+                        new_rows: np.ndarray, new_starts: np.ndarray) -> int:
+    """:func:`layer_kinds` again from last call's answer: 0 nothing changed, 1 made anew, -1 the kinds changed.
+
+    The kept answer: ``rows`` / ``starts`` (each kind's rows, ascending, kind
+    by kind, as :func:`layer_kinds` gives them) for the values
+    ``kept_layer[:kept_n]`` / ``kept_mask[:kept_n]``, with ``kind_of[:kept_n]``
+    each row's kind (an index into the sorted ``keys``); the kept arrays are
+    at least ``len(layer)`` long. A row holding its kept values keeps its
+    kind; any other is looked up among ``keys`` (and its kept values and
+    kind updated). Returns 0 (touching nothing else) when every row holds
+    its kept values. Otherwise each kind's list is its kept rows below the
+    first row whose kind changed (or the kept rows' end), then its rows from
+    there on, written to ``new_rows`` / ``new_starts``: exactly what
+    :func:`layer_kinds` gives for the new values, at the cost of the rows
+    that changed kind (or came) rather than of every row. Returns -1,
+    leaving the kept arrays half updated, when a row is of a kind not in
+    ``keys`` or a kind has no rows left (the caller then finds the kinds
+    from scratch).
+    """
+    n = len(layer)
+    nk = len(keys)
+    common = min(n, kept_n)
+    lo = common  # the first row whose kind changed: the rows from here on are listed again
+    changed = n != kept_n
+    last_key = np.uint64(0)
+    last_kind = -1
+    for k in range(n):
+        if k < kept_n and kept_layer[k] == layer[k] and kept_mask[k] == mask[k]:
+            continue
+        changed = True
+        key = (np.uint64(layer[k]) << np.uint64(32)) | np.uint64(mask[k])
+        if last_kind < 0 or key != last_key:
+            last_kind = -1
+            for g in range(nk):
+                if keys[g] == key:
+                    last_kind = g
+                    break
+            if last_kind < 0:
+                return -1
+            last_key = key
+        if k < lo and kind_of[k] != last_kind:
+            lo = k
+        kind_of[k] = last_kind
+        kept_layer[k] = layer[k]
+        kept_mask[k] = mask[k]
+    if not changed:
+        return 0
+    keep = np.empty(nk, dtype=np.intp)
+    for g in range(nk):  # each kind's kept rows below lo: a prefix of its ascending list
+        keep[g] = np.searchsorted(rows[starts[g]:starts[g + 1]], lo)
+    added = np.zeros(nk, dtype=np.intp)
+    for k in range(lo, n):
+        added[kind_of[k]] += 1
+    new_starts[0] = 0
+    for g in range(nk):
+        new_starts[g + 1] = new_starts[g] + keep[g] + added[g]
+        if new_starts[g + 1] == new_starts[g]:
+            return -1
+    fill = np.empty(nk, dtype=np.intp)
+    for g in range(nk):
+        new_rows[new_starts[g]:new_starts[g] + keep[g]] = rows[starts[g]:starts[g] + keep[g]]
+        fill[g] = new_starts[g] + keep[g]
+    for k in range(lo, n):
+        g = kind_of[k]
+        new_rows[fill[g]] = k
+        fill[g] += 1
+    return 1
 
 
 @kernel
