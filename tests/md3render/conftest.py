@@ -10,13 +10,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.gl_fixtures import BACKGROUND as BACKGROUND  # re-exported: the tests compare pixels with it
+from tests.gl_fixtures import gl_context as gl_context  # the fixture, for this folder
+from tests.gl_fixtures import make_target_fixture
+
 REPO = Path(__file__).resolve().parents[2]
 SHARED_MD3 = REPO.parent / "shared" / "md3"
 TREPIDATION = "q3shafe+trepidation/game-media"
 MAJOR = f"{TREPIDATION}/pak0-gpl2data/models/players/major"
 ZVEEEP = f"{TREPIDATION}/pak1-ccdata/models/players/zveeep"
 BFG = f"{TREPIDATION}/pak1-ccdata/models/weapons2/bfg/bfg.md3"
-BACKGROUND = (0.0, 0.0, 0.0, 1.0)
 
 
 def shared_md3(relative: str) -> Path:
@@ -27,35 +30,7 @@ def shared_md3(relative: str) -> Path:
     return path
 
 
-@pytest.fixture(scope="session")
-def gl_context():
-    """One headless moderngl context for the session (skips when EGL is unavailable)."""
-    from popecs.render import RenderContextError, create_headless
-
-    try:
-        target = create_headless(8, 8)
-    except RenderContextError as exc:
-        pytest.skip(f"no headless OpenGL: {exc}")
-    yield target.ctx
-    target.release()
-
-
-@pytest.fixture
-def make_target(gl_context):
-    """Factory: a cleared offscreen RenderTarget of (width, height) on the shared context."""
-    from popecs.render import RenderTarget
-
-    made = []
-
-    def make(width: int = 256, height: int = 256) -> RenderTarget:
-        target = RenderTarget(gl_context, width, height)
-        target.clear(BACKGROUND)
-        made.append(target)
-        return target
-
-    yield make
-    for t in made:
-        t.release()
+make_target = make_target_fixture(256, 256)
 
 
 def lit_mask(pixels: np.ndarray) -> np.ndarray:

@@ -11,10 +11,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.gl_fixtures import BACKGROUND as BACKGROUND  # re-exported: the tests compare pixels with it
+from tests.gl_fixtures import gl_context as gl_context  # the fixture, for this folder
+from tests.gl_fixtures import make_target_fixture
+
 REPO = Path(__file__).resolve().parents[2]
 SHARED = REPO.parent / "shared"
 SHARED_MODELS = SHARED / "md2" / "models"
-BACKGROUND = (0.0, 0.0, 0.0, 1.0)
 
 
 def shared_model(name: str) -> Path:
@@ -25,35 +28,7 @@ def shared_model(name: str) -> Path:
     return path
 
 
-@pytest.fixture(scope="session")
-def gl_context():
-    """One headless moderngl context for the whole session (skips when EGL is unavailable)."""
-    from popecs.render import RenderContextError, create_headless
-
-    try:
-        target = create_headless(8, 8)
-    except RenderContextError as exc:
-        pytest.skip(f"no headless OpenGL: {exc}")
-    yield target.ctx
-    target.release()
-
-
-@pytest.fixture
-def make_target(gl_context):
-    """Factory: a cleared offscreen RenderTarget of (width, height) on the shared context."""
-    from popecs.render import RenderTarget
-
-    made = []
-
-    def make(width: int = 320, height: int = 180) -> RenderTarget:
-        target = RenderTarget(gl_context, width, height)
-        target.clear(BACKGROUND)
-        made.append(target)
-        return target
-
-    yield make
-    for t in made:
-        t.release()
+make_target = make_target_fixture(320, 180)
 
 
 def red_mask(pixels: np.ndarray) -> np.ndarray:
