@@ -9,10 +9,7 @@ of the claimed size is allocated or looped over.
 """
 from __future__ import annotations
 
-import sys
 import tracemalloc
-from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,6 +17,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import popecs.md2
+from tests import load_work
+from tests.load_work import Work, WorkBound
 from md2_testdata import REAL_MODELS, small_model
 from popecs.md2 import MD2Error, load, save
 from popecs.md2 import format as fmt
@@ -31,7 +30,6 @@ MEMORY_BASE, MEMORY_PER_BYTE = 256 * 2**10, 32  # at most this many bytes alloca
 INTERESTING = [0, 1, -1, 2, 3, 4, 67, 68, 69, 255, 256, 511, 512, 513, 2047, 2048, 2049, 4095, 4096, 4097,
                2**15, 2**16, 2**31 - 1, -2**31, 844121161]
 
-MD2_CODE = str(Path(popecs.md2.__file__).resolve().parent)
 
 
 @pytest.fixture(autouse=True, scope="module")
@@ -40,60 +38,17 @@ def _warm_kernels() -> None:
     load(save(small_model()))
 
 
-@dataclass
-class Work:
-    """What one load cost: lines of popecs.md2 executed and the peak bytes allocated above the start."""
-
-    lines: int = 0
-    peak_bytes: int = 0
-
-    def within(self, size: int) -> bool:
-        """Whether this is no more than a load of a ``size``-byte input may do."""
-        return (self.lines <= LINES_BASE + LINES_PER_BYTE * size
-                and self.peak_bytes <= MEMORY_BASE + MEMORY_PER_BYTE * size)
+BOUND = WorkBound(LINES_BASE, LINES_PER_BYTE, MEMORY_BASE, MEMORY_PER_BYTE)
 
 
 def measured_load(data: bytes) -> tuple[str, Work]:
     """('ok' or 'error', the work done) for loading ``data``; any exception but MD2Error propagates."""
-    work = Work()
-
-    def count_lines(frame, event, arg):
-        if event == "line":
-            work.lines += 1
-        return count_lines
-
-    def only_md2(frame, event, arg):  # trace popecs.md2's own frames, not numpy's or the test's
-        return count_lines if frame.f_code.co_filename.startswith(MD2_CODE) else None
-
-    started = tracemalloc.is_tracing()
-    if not started:
-        tracemalloc.start()
-    tracemalloc.reset_peak()
-    base = tracemalloc.get_traced_memory()[0]
-    previous = sys.gettrace()
-    sys.settrace(only_md2)
-    try:
-        load(data)
-        outcome = "ok"
-    except MD2Error as exc:
-        assert str(exc)
-        outcome = "error"
-    finally:
-        sys.settrace(previous)
-        work.peak_bytes = tracemalloc.get_traced_memory()[1] - base
-        if not started:
-            tracemalloc.stop()
-    return outcome, work
+    return load_work.measured_load(load, MD2Error, popecs.md2, data)
 
 
 def load_or_md2error(data: bytes) -> str:
     """'ok' or 'error', after checking the load's work stayed within the bound for the input's size."""
-    outcome, work = measured_load(data)
-    assert work.within(len(data)), (
-        f"a {len(data)}-byte input ran {work.lines} lines of popecs.md2 and allocated {work.peak_bytes} bytes "
-        f"at the peak; allowed {LINES_BASE + LINES_PER_BYTE * len(data):.0f} lines and "
-        f"{MEMORY_BASE + MEMORY_PER_BYTE * len(data):.0f} bytes")
-    return outcome
+    return load_work.checked_load(load, MD2Error, popecs.md2, BOUND, data)
 
 
 def bases() -> list[bytes]:
@@ -139,7 +94,7 @@ def test_seeded_mutations_load_or_raise_md2error():
                 data = mutate(base, rng)
                 try:
                     outcome, work = measured_load(data)
-                    assert work.within(len(data)), f"{work} is beyond the bound for {len(data)} bytes"
+                    assert BOUND.allows(work, len(data)), f"{work} is beyond the bound for {len(data)} bytes"
                 except Exception as exc:  # report the input that broke the contract
                     header = np.frombuffer(data[:68].ljust(68, b"\0"), "<i4").tolist()
                     pytest.fail(f"{type(exc).__name__}: {exc} (input of {len(data)} bytes, header {header})")

@@ -9,10 +9,7 @@ is allocated or looped over.
 """
 from __future__ import annotations
 
-import sys
 import tracemalloc
-from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,6 +17,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import popecs.md3
+from tests import load_work
+from tests.load_work import Work, WorkBound
 from md3_testdata import SHARED, real_files, small_model
 from popecs.md3 import MD3Error, load, save
 from popecs.md3 import format as fmt
@@ -31,70 +30,24 @@ MEMORY_BASE, MEMORY_PER_BYTE = 256 * 2**10, 32
 INTERESTING = [0, 1, -1, 2, 3, 4, 8, 12, 56, 68, 107, 108, 109, 112, 255, 256, 257, 1023, 1024, 1025, 4095, 4096,
                4097, 8191, 8192, 8193, 2**15, 2**16, 2**31 - 1, -2**31, fmt.IDENT]
 
-MD3_CODE = str(Path(popecs.md3.__file__).resolve().parent)
 #: word offsets of the header's int32 fields (ident, version, then flags .. ofs_eof after the 64-byte name)
 HEADER_WORDS = [0, 1, *range(18, 27)]
 #: word offsets (from a surface's start) of its int32 fields
 SURFACE_WORDS = [0, *range(17, 27)]
 
 
-@dataclass
-class Work:
-    """What one load cost: lines of popecs.md3 executed and the peak bytes allocated above the start."""
-
-    lines: int = 0
-    peak_bytes: int = 0
-
-    def within(self, size: int) -> bool:
-        """Whether this is no more than a load of a ``size``-byte input may do."""
-        return (self.lines <= LINES_BASE + LINES_PER_BYTE * size
-                and self.peak_bytes <= MEMORY_BASE + MEMORY_PER_BYTE * size)
+SMALL_REAL = ["katana_leo.md3", "missile.md3", "r_flag.md3", "bfg.md3", "vwep_hand.md3"]
+BOUND = WorkBound(LINES_BASE, LINES_PER_BYTE, MEMORY_BASE, MEMORY_PER_BYTE)
 
 
 def measured_load(data: bytes) -> tuple[str, Work]:
     """('ok' or 'error', the work done) for loading ``data``; any exception but MD3Error propagates."""
-    work = Work()
-
-    def count_lines(frame, event, arg):
-        if event == "line":
-            work.lines += 1
-        return count_lines
-
-    def only_md3(frame, event, arg):
-        return count_lines if frame.f_code.co_filename.startswith(MD3_CODE) else None
-
-    started = tracemalloc.is_tracing()
-    if not started:
-        tracemalloc.start()
-    tracemalloc.reset_peak()
-    base = tracemalloc.get_traced_memory()[0]
-    previous = sys.gettrace()
-    sys.settrace(only_md3)
-    try:
-        load(data)
-        outcome = "ok"
-    except MD3Error as exc:
-        assert str(exc)
-        outcome = "error"
-    finally:
-        sys.settrace(previous)
-        work.peak_bytes = tracemalloc.get_traced_memory()[1] - base
-        if not started:
-            tracemalloc.stop()
-    return outcome, work
+    return load_work.measured_load(load, MD3Error, popecs.md3, data)
 
 
 def load_or_md3error(data: bytes) -> str:
     """'ok' or 'error', after checking the load's work stayed within the bound for the input's size."""
-    outcome, work = measured_load(data)
-    assert work.within(len(data)), (
-        f"a {len(data)}-byte input ran {work.lines} lines of popecs.md3 and allocated {work.peak_bytes} bytes "
-        f"at the peak; allowed {LINES_BASE + LINES_PER_BYTE * len(data):.0f} lines and "
-        f"{MEMORY_BASE + MEMORY_PER_BYTE * len(data):.0f} bytes")
-    return outcome
-
-
-SMALL_REAL = ["katana_leo.md3", "missile.md3", "r_flag.md3", "bfg.md3", "vwep_hand.md3"]
+    return load_work.checked_load(load, MD3Error, popecs.md3, BOUND, data)
 
 
 def bases() -> list[bytes]:
@@ -156,7 +109,7 @@ def test_seeded_mutations_load_or_raise_md3error():
                 data = mutate(base, starts, rng)
                 try:
                     outcome, work = measured_load(data)
-                    assert work.within(len(data)), f"{work} is beyond the bound for {len(data)} bytes"
+                    assert BOUND.allows(work, len(data)), f"{work} is beyond the bound for {len(data)} bytes"
                 except Exception as exc:  # report the input that broke the contract
                     header = np.frombuffer(data[:108].ljust(108, b"\0"), "<i4").tolist()
                     pytest.fail(f"{type(exc).__name__}: {exc} (input of {len(data)} bytes, header {header})")
