@@ -6,19 +6,16 @@ memory than the file could describe.
 """
 from __future__ import annotations
 
-import os
-from pathlib import Path
-from typing import BinaryIO
 
 import numpy as np
 
+from popecs.binary_source import Source, read_source
 from popecs.md2 import format as fmt
 from popecs.md2.errors import MD2Error
 from popecs.md2._kernels import GLCMDS_BAD_INDEX, GLCMDS_NO_END, GLCMDS_OVERRUN, decode_frames, walk_glcmds
 from popecs.md2.model import GLCommandList, MD2Model
 from popecs.md2.normals import NORMALS
 
-Source = str | os.PathLike[str] | bytes | bytearray | memoryview | BinaryIO
 
 
 def load(source: Source) -> MD2Model:
@@ -31,22 +28,7 @@ def load(source: Source) -> MD2Model:
 
 
 def _read_bytes(source: Source) -> bytes:
-    if isinstance(source, (bytes, bytearray, memoryview)):
-        return bytes(source)
-    if isinstance(source, (str, os.PathLike)):
-        try:
-            return Path(source).read_bytes()
-        except OSError as exc:
-            raise MD2Error(f"cannot read MD2 file {os.fspath(source)!r}: {exc.strerror or exc}") from exc
-    if hasattr(source, "read"):
-        try:
-            data = source.read()
-        except (OSError, ValueError) as exc:
-            raise MD2Error(f"cannot read MD2 from file object: {exc}") from exc
-        if not isinstance(data, (bytes, bytearray, memoryview)):
-            raise MD2Error(f"MD2 file object must be opened in binary mode (read() gave {type(data).__name__})")
-        return bytes(data)
-    raise MD2Error(f"MD2 source must be a path, bytes or a binary file object, not {type(source).__name__}")
+    return read_source(source, "MD2", MD2Error)
 
 
 def parse(data: bytes) -> MD2Model:

@@ -10,16 +10,14 @@ surfaces, odd header fields) are tolerated: recorded in the model's
 from __future__ import annotations
 
 import os
-from pathlib import Path
-from typing import BinaryIO
 
 import numpy as np
 
+from popecs.binary_source import Source, read_source
 from popecs.md3 import format as fmt
 from popecs.md3.errors import MD3Error, warn
 from popecs.md3.model import MD3Model, MD3Surface
 
-Source = str | os.PathLike[str] | bytes | bytearray | memoryview | BinaryIO
 
 
 def load(source: Source) -> MD3Model:
@@ -40,22 +38,7 @@ def load(source: Source) -> MD3Model:
 
 def read_bytes(source: Source) -> bytes:
     """The bytes of ``source`` (a path, bytes-like or binary file object); MD3Error when unreadable."""
-    if isinstance(source, (bytes, bytearray, memoryview)):
-        return bytes(source)
-    if isinstance(source, (str, os.PathLike)):
-        try:
-            return Path(source).read_bytes()
-        except OSError as exc:
-            raise MD3Error(f"cannot read MD3 file {os.fspath(source)!r}: {exc.strerror or exc}") from exc
-    if hasattr(source, "read"):
-        try:
-            data = source.read()
-        except (OSError, ValueError) as exc:
-            raise MD3Error(f"cannot read MD3 from file object: {exc}") from exc
-        if not isinstance(data, (bytes, bytearray, memoryview)):
-            raise MD3Error(f"MD3 file object must be opened in binary mode (read() gave {type(data).__name__})")
-        return bytes(data)
-    raise MD3Error(f"MD3 source must be a path, bytes or a binary file object, not {type(source).__name__}")
+    return read_source(source, "MD3", MD3Error)
 
 
 def cstring(raw: bytes) -> str:
