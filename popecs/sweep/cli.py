@@ -42,6 +42,9 @@ def register(groups: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     p.add_argument("--workers", type=int, metavar="W", help="processes (local) or CPUs of a local Ray cluster "
                                                             "(default: every core; 1 runs in this process)")
     p.add_argument("--group-size", type=int, metavar="G", help="seeds per task (default: about 4 tasks per worker)")
+    p.add_argument("--no-digest", action="store_false", dest="digest",
+                   help="rows without state_digest: then a batch-ready game (Ballworld) with --policy none or "
+                        "random steps each group as one batch of worlds (the other columns are unchanged)")
     p.add_argument("--out", required=True, metavar="results.csv", help="the table (CSV)")
     p.add_argument("--plot", metavar="results.png", help="score and survival per setting (.png, .svg or .pdf)")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary lines")
@@ -110,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     try:
         rows = run_sweep(game, settings, seeds, args.frames, args.policy, workers=workers, ray=args.ray,
-                         group_size=args.group_size, on_runs=bar.update)
+                         group_size=args.group_size, on_runs=bar.update, digest=args.digest)
     except SweepError as exc:
         print(f"{PROG}: {exc}", file=sys.stderr)
         return 2

@@ -60,7 +60,8 @@ def sort_rows(groups: Sequence[Group], results: Sequence[list[dict[str, Any]]]) 
 
 def run_sweep(game: GameRef, settings: Sequence[Mapping[str, Any]], seeds: Sequence[int], frames: int,
               policy: str = "autopilot", *, workers: int | None = None, ray: str | None = None,
-              group_size: int | None = None, on_runs: Callable[[int], None] | None = None) -> list[dict[str, Any]]:
+              group_size: int | None = None, on_runs: Callable[[int], None] | None = None,
+              digest: bool = True) -> list[dict[str, Any]]:
     """Every run of the sweep, one row each, sorted by (setting, seed).
 
     ``workers`` processes (default: every core; 1 runs in this process),
@@ -68,30 +69,33 @@ def run_sweep(game: GameRef, settings: Sequence[Mapping[str, Any]], seeds: Seque
     ``workers`` CPUs (and stops it at the end), an address joins that
     cluster; a Ray already initialised in this process is used as it is.
     ``on_runs(n)`` is called as each group's ``n`` runs finish.
+    ``digest=False``: rows without ``state_digest``, each group of a
+    batch-ready game stepped as one batch of worlds where the policy allows
+    (:func:`popecs.sweep.runs.run_group`).
     """
     workers = default_workers() if workers is None else max(1, int(workers))
     done = on_runs or (lambda n: None)
     if ray is not None:
-        return _on_ray(game, settings, seeds, frames, policy, ray, workers, group_size, done)
+        return _on_ray(game, settings, seeds, frames, policy, ray, workers, group_size, done, digest)
     groups = make_groups(settings, seeds, group_size or auto_group_size(len(settings), len(seeds), workers))
     if workers == 1:
         results = []
         for g in groups:  # bounded by the sweep's groups
-            results.append(run_group(game, g.settings, g.seeds, frames, policy))
+            results.append(run_group(game, g.settings, g.seeds, frames, policy, digest))
             done(len(g.seeds))
     else:
-        results = _on_pool(game, groups, frames, policy, workers, done)
+        results = _on_pool(game, groups, frames, policy, workers, done, digest)
     return sort_rows(groups, results)
 
 
 def _on_pool(game: GameRef, groups: list[Group], frames: int, policy: str, workers: int,
-             done: Callable[[int], None]) -> list[list[dict[str, Any]]]:
+             done: Callable[[int], None], digest: bool = True) -> list[list[dict[str, Any]]]:
     """Each group's rows, run on a pool of ``workers`` spawned processes."""
     results: dict[int, list[dict[str, Any]]] = {}
     context = multiprocessing.get_context("spawn")  # no fork of a process that holds threads or a GL context
     with ProcessPoolExecutor(max_workers=min(workers, len(groups)) or 1, mp_context=context) as pool:
         pending: dict[Future[list[dict[str, Any]]], int] = {
-            pool.submit(run_group, game, g.settings, g.seeds, frames, policy): k for k, g in enumerate(groups)}
+            pool.submit(run_group, game, g.settings, g.seeds, frames, policy, digest): k for k, g in enumerate(groups)}
         while pending:
             finished, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in finished:
@@ -102,7 +106,8 @@ def _on_pool(game: GameRef, groups: list[Group], frames: int, policy: str, worke
 
 
 def _on_ray(game: GameRef, settings: Sequence[Mapping[str, Any]], seeds: Sequence[int], frames: int, policy: str,
-            address: str, workers: int, group_size: int | None, done: Callable[[int], None]) -> list[dict[str, Any]]:
+            address: str, workers: int, group_size: int | None, done: Callable[[int], None],
+            digest: bool = True) -> list[dict[str, Any]]:
     """The sweep's rows, each group a Ray task (on a local cluster started here, or the one at ``address``).
 
     Left to the sweep, the group size follows the cluster's CPUs.
@@ -128,7 +133,7 @@ def _on_ray(game: GameRef, settings: Sequence[Mapping[str, Any]], seeds: Sequenc
         cpus = max(1, int(ray.cluster_resources().get("CPU", workers)))
         groups = make_groups(settings, seeds, group_size or auto_group_size(len(settings), len(seeds), cpus))
         task = ray.remote(run_group)
-        refs = {task.remote(game, dict(g.settings), g.seeds, frames, policy): k for k, g in enumerate(groups)}
+        refs = {task.remote(game, dict(g.settings), g.seeds, frames, policy, digest): k for k, g in enumerate(groups)}
         results: dict[int, list[dict[str, Any]]] = {}
         pending = list(refs)
         while pending:

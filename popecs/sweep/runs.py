@@ -23,6 +23,8 @@ from popecs.sweep.games import GameRef
 from popecs.sweep.names import SEED
 from popecs.sweep.policies import PolicyMaker, policy_maker
 
+#: the policies whose inputs a batch of worlds reproduces exactly (see :func:`batchable`)
+BATCH_POLICIES = ("none", "random")
 
 
 @functools.lru_cache(maxsize=64)
@@ -75,18 +77,47 @@ def run_one(config: GameConfig, seed: int, frames: int, policy: Any = None) -> d
     return {**result, **game.summary(digest=True)}
 
 
+def batchable(config: GameConfig, policy: str) -> bool:
+    """Whether a group of ``config``'s seeds can be stepped as one batch of worlds with ``policy``.
+
+    The rules must be batch-ready (``BATCH_READY``, nothing else in the
+    configuration refused by :func:`popecs.config.batch.batch_problems`)
+    and the policy ``none`` or ``random``, whose inputs a batch reproduces
+    exactly; the autopilot and ``MODULE:FN`` read one world each.
+    """
+    from popecs.config.batch import batch_problems
+
+    return policy in BATCH_POLICIES and not batch_problems(config)
+
+
 def run_group(game: GameRef, settings: Mapping[str, Any], seeds: Sequence[int], frames: int,
-              policy: str = "autopilot") -> list[dict[str, Any]]:
+              policy: str = "autopilot", digest: bool = True) -> list[dict[str, Any]]:
     """Run ``game`` with ``settings`` once per seed of ``seeds``; one row per run, in seed order.
 
     A row is the setting's values (its dotted keys), ``seed``, then the
     run's ``--json`` summary. ``policy`` names who plays (see
-    :mod:`popecs.sweep.policies`).
+    :mod:`popecs.sweep.policies`). With ``digest=False`` the rows leave
+    out ``state_digest`` and, where :func:`batchable`, the group's seeds
+    are stepped as ONE :class:`~popecs.config.batch.BatchGame` (a world per
+    seed; :mod:`popecs.sweep.batched`): every other key is the single
+    run's, value for value.
     """
     config = setting_config(game, settings)
     make: PolicyMaker = policy_maker(policy, game, config)
+    if not digest and batchable(config, policy):
+        from popecs.loop.runner import RunOptions
+        from popecs.sweep.batched import batched_summaries
+        from popecs.sweep.policies import play_actions
+
+        steps_per_frame = max(1, round((1.0 / RunOptions.fps) / config.game["step"]))
+        summaries = batched_summaries(config, [int(s) for s in seeds], frames, steps_per_frame, policy,
+                                      play_actions(config))
+        return [{**settings, SEED: int(seed), **dict(sorted({"frames": frames, **summary}.items()))}
+                for seed, summary in zip(seeds, summaries, strict=True)]
     rows = []
     for seed in seeds:  # bounded by the group's seeds; each run steps whole columns
         summary = run_one(config, int(seed), frames, make(int(seed)))
+        if not digest:
+            summary.pop("state_digest", None)
         rows.append({**settings, SEED: int(seed), **dict(sorted(summary.items()))})
     return rows

@@ -38,6 +38,10 @@ def test_a_sweep_of_1000_seeds_x_2_settings_on_ray_equals_the_local_table(ray_cl
     write_csv(on_ray, tmp_path / "ray.csv", ["rules.first_balls"])
     write_csv(local, tmp_path / "local.csv", ["rules.first_balls"])
     assert (tmp_path / "ray.csv").read_bytes() == (tmp_path / "local.csv").read_bytes()
+    # without digests each task steps its 250 seeds as one batch of worlds: the same rows, less the digest
+    batched = run_sweep(game, settings, SEEDS, FRAMES, "random", ray=LOCAL_RAY, workers=2, group_size=250,
+                        digest=False)
+    assert batched == [{k: v for k, v in r.items() if k != "state_digest"} for r in local]
 
 
 def test_the_command_line_with_ray_writes_the_table_the_local_one_does(ray_cluster, tmp_path, capsys):
