@@ -58,7 +58,12 @@ def world_summary(game: BatchGame, k: int) -> dict[str, Any]:
 
 
 def random_draws(seeds: Sequence[int], steps: int, actions: int) -> np.ndarray:
-    """(K, steps, actions) uniform draws: world k's are ``steps`` calls of RandomPolicy(seed_k)'s ``rng.random(actions)``."""
+    """(K, steps, actions) uniform draws: world k's are ``steps`` calls of ``rng.random(actions)``.
+
+    ``rng`` is ``numpy.random.default_rng(seeds[k])``, as in
+    :class:`~popecs.sweep.policies.RandomPolicy` (one array of draws fills in
+    the order those calls would).
+    """
     return np.stack([np.random.default_rng(int(s)).random((steps, actions)) for s in seeds])  # bounded by K
 
 
