@@ -46,7 +46,8 @@ def test_batched_random_draws_are_the_random_policys(game):
     draws = random_draws([11, 12], 5, len(actions)) < 0.5
     for k, seed in enumerate((11, 12)):
         policy = RandomPolicy(actions, seed)
-        assert [policy(None, s) for s in range(5)] == [{a for a, d in zip(actions, row, strict=True) if d} for row in draws[k]]
+        expected = [{a for a, d in zip(actions, row, strict=True) if d} for row in draws[k]]
+        assert [policy(None, s) for s in range(5)] == expected
 
 
 def test_only_exact_policies_are_batched(game):
