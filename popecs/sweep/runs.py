@@ -1,7 +1,10 @@
 """The unit of a sweep's work: one setting, a group of seeds, each run headless to its summary.
 
 :func:`run_group` is the one place that decides how a group is stepped.
-Today each seed is one :class:`~popecs.config.game.ConfiguredGame` run
+With ``digest=False`` a group of a batch-ready game (policy ``none`` or
+``random``) is ONE :class:`~popecs.config.batch.BatchGame`, a world per
+seed (:mod:`popecs.sweep.batched`), its rows the single runs' less the
+digest. Otherwise each seed is one :class:`~popecs.config.game.ConfiguredGame` run
 exactly as ``python -m games.X --headless --json --seed S`` runs it
 (:func:`popecs.loop.runner.run_headless`, then the summary with the state
 digest), so a row equals that command's JSON. What a group can share
