@@ -20,6 +20,7 @@ import json
 from typing import Any
 from collections.abc import Mapping, Sequence
 
+from popecs.config.errors import ConfigError
 from popecs.config.game import ConfiguredGame
 from popecs.config.loader import GameConfig, load_config
 from popecs.sweep.games import GameRef
@@ -113,10 +114,14 @@ def run_group(game: GameRef, settings: Mapping[str, Any], seeds: Sequence[int], 
         from popecs.sweep.policies import play_actions
 
         steps_per_frame = max(1, round((1.0 / RunOptions.fps) / config.game["step"]))
-        summaries = batched_summaries(config, [int(s) for s in seeds], frames, steps_per_frame, policy,
-                                      play_actions(config))
-        return [{**settings, SEED: int(seed), **dict(sorted({"frames": frames, **summary}.items()))}
-                for seed, summary in zip(seeds, summaries, strict=True)]
+        try:
+            summaries = batched_summaries(config, [int(s) for s in seeds], frames, steps_per_frame, policy,
+                                          play_actions(config))
+        except ConfigError:  # a setting the batch refuses as it builds (stress balls): single games, as below
+            summaries = None
+        if summaries is not None:
+            return [{**settings, SEED: int(seed), **dict(sorted({"frames": frames, **summary}.items()))}
+                    for seed, summary in zip(seeds, summaries, strict=True)]
     rows = []
     for seed in seeds:  # bounded by the group's seeds; each run steps whole columns
         summary = run_one(config, int(seed), frames, make(int(seed)))

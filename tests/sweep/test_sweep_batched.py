@@ -54,6 +54,8 @@ def test_only_exact_policies_are_batched(game):
     config = setting_config(game, {})
     assert batchable(config, "random") and batchable(config, "none")
     assert not batchable(config, "autopilot") and not batchable(config, "games.ballworld.autopilot:autopilot")
+    stress = run_group(game, {"rules.extra_balls": 3}, [0], 2, "random", digest=False)  # a batch refuses these
+    assert stress == _without_digest(run_group(game, {"rules.extra_balls": 3}, [0], 2, "random"))
     rows = run_group(game, {}, [0, 1], 2, "autopilot", digest=False)  # single games, the digest left out
     assert [sorted(r) for r in rows] == [sorted(r) for r in _without_digest(run_group(game, {}, [0, 1], 2))]
 
