@@ -5,7 +5,8 @@ corrupt file raises :class:`MD3Error` quickly and never asks for more memory
 than the file could describe. Oddities real files have (trailing bytes,
 bytes no offset describes, scaled tag axes, empty surfaces, more than 32
 surfaces, odd header fields) are tolerated: recorded in the model's
-``warnings`` and logged on the ``popecs.md3`` logger.
+``warnings`` and logged on the ``popecs.md3`` logger (a file's once per process:
+:func:`popecs.md3.errors.reading_file`).
 """
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from typing import BinaryIO
 import numpy as np
 
 from popecs.md3 import format as fmt
-from popecs.md3.errors import MD3Error, warn
+from popecs.md3.errors import MD3Error, reading_file, warn
 from popecs.md3.model import MD3Model, MD3Surface
 
 Source = str | os.PathLike[str] | bytes | bytearray | memoryview | BinaryIO
@@ -31,7 +32,10 @@ def load(source: Source) -> MD3Model:
     data = read_bytes(source)
     where = os.fspath(source) if isinstance(source, (str, os.PathLike)) else None
     try:
-        return parse(data)
+        if where is None:
+            return parse(data)
+        with reading_file(where):
+            return parse(data)
     except MD3Error as exc:
         if where is None:
             raise

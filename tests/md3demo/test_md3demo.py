@@ -99,3 +99,21 @@ def test_a_saved_game_resumes_with_its_animation_clocks(have_models):
     assert TORSO_STATE in resumed.world.columns.names
     resumed.run_steps(80)
     assert state_digest(resumed.world) == state_digest(straight.world)
+
+
+def test_the_guns_header_oddity_is_logged_once_per_file_and_kept_on_every_load(have_models, tmp_path, caplog):
+    import logging
+    import shutil
+
+    from popecs.md3 import load
+
+    bfg = SHARED_MD3 / "q3shafe+trepidation/game-media/pak1-ccdata/models/weapons2/bfg/bfg.md3"
+    copy = tmp_path / "bfg.md3"  # a path no earlier test of this process has read
+    shutil.copyfile(bfg, copy)
+    oddity = "header flags 1 and num_skins 2"
+    with caplog.at_level(logging.DEBUG, logger="popecs.md3"):
+        models = [load(copy) for _ in range(3)]
+    assert all(any(oddity in w for w in m.warnings) for m in models), "the model keeps its warning on every load"
+    mine = [r for r in caplog.records if oddity in r.getMessage()]
+    assert [r.levelno for r in mine] == [logging.WARNING, logging.DEBUG, logging.DEBUG]
+    assert str(copy) in mine[0].getMessage(), "the warning names its file"
