@@ -9,8 +9,8 @@ the parts of a :class:`~popecs.render.md3_rig.PlayerRig`.
 
 :meth:`MD3Renderer.draw_player` places N players in bulk on the CPU (the rig
 lerps the tags and chains lower -> upper -> head / weapon), writes one
-instance buffer per part (origin, a 3x3 placement, two frames and a blend per
-instance) and issues one instanced draw per surface: the vertex shader
+instance buffer per part (origin, a 3x3 placement, two frames, a blend and a
+tint per instance) and issues one instanced draw per surface: the vertex shader
 interpolates the two frames. A frame's draw count is the number of surfaces
 of the parts in use, whatever N is; :class:`~popecs.render.stats.RenderStats`
 counts them under the kind ``"md3"``.
@@ -32,9 +32,9 @@ from popecs.render.shaders import load_program, uniform
 from popecs.render.skins import resolve_skin
 from popecs.render.stats import RenderStats
 
-ROW_FLOATS = 16
+ROW_FLOATS = 20
 INSTANCE_ATTRS = [("3f", "i_origin"), ("3f", "i_ax"), ("3f", "i_ay"), ("3f", "i_az"), ("2f", "i_frames"),
-                  ("1f", "i_blend"), ("1f", "i_pad")]
+                  ("1f", "i_blend"), ("1f", "i_pad"), ("4f", "i_tint")]
 FRAME_TEXTURE_WIDTH = 4096
 LIGHT = np.array([-0.4, 0.6, 0.7], dtype=np.float32) / np.linalg.norm([-0.4, 0.6, 0.7])
 
@@ -177,8 +177,13 @@ class MD3Renderer:
         uniform(prog, "u_frames").value = 1
         return prog
 
-    def draw(self, mesh: MD3Mesh, view: Camera | np.ndarray, placement: PartPlacement) -> int:
-        """Draw N instances of ``mesh`` placed by ``placement``: one draw call per surface; returns N."""
+    def draw(self, mesh: MD3Mesh, view: Camera | np.ndarray, placement: PartPlacement,
+             tints: npt.ArrayLike | None = None) -> int:
+        """Draw N instances of ``mesh`` placed by ``placement``: one draw call per surface; returns N.
+
+        ``tints`` ((N, 3) or (N, 4) RGB[A] in 0..1, or one colour for all; default white) multiplies
+        each instance's skin colour (alpha is ignored: players are opaque).
+        """
         n = len(placement.origins)
         if n == 0 or not mesh.surfaces:
             return 0
@@ -190,6 +195,13 @@ class MD3Renderer:
         rows[:, 13] = np.clip(placement.frame_b, 0, last)
         rows[:, 14] = placement.blend
         rows[:, 15] = 0.0
+        if tints is None:
+            rows[:, 16:20] = 1.0
+        else:
+            tint = np.asarray(tints, dtype=np.float32)
+            tint = tint.reshape(-1, tint.shape[-1]) if tint.ndim else np.full((1, 3), tint)
+            rows[:, 16:19] = np.broadcast_to(tint[:, :3], (n, 3))
+            rows[:, 19] = 1.0
         mesh.stream.upload(n)
         prog = self._begin(view)
         mesh.frames.use(location=1)
@@ -205,13 +217,16 @@ class MD3Renderer:
 
     def draw_player(self, mesh: PlayerMesh, view: Camera | np.ndarray, positions: np.ndarray,
                     yaws: npt.ArrayLike, scales: npt.ArrayLike, legs: tuple[np.ndarray, np.ndarray, np.ndarray],
-                    torso: tuple[np.ndarray, np.ndarray, np.ndarray]) -> int:
-        """Draw N players (``scales`` in model units per world unit); legs/torso: (frame_a, frame_b, blend)."""
+                    torso: tuple[np.ndarray, np.ndarray, np.ndarray], tints: npt.ArrayLike | None = None) -> int:
+        """Draw N players (``scales`` in model units per world unit); legs/torso: (frame_a, frame_b, blend).
+
+        ``tints`` (N RGB[A] colours, or one) multiplies every part's skin, the weapon's too (default white).
+        """
         if len(positions) == 0:
             return 0
         placed = mesh.rig.place(positions, yaws, scales, legs, torso)
         for name, part in mesh.parts.items():  # bounded by the four parts
-            self.draw(part, view, placed[name])
+            self.draw(part, view, placed[name], tints)
         return len(positions)
 
     def release(self) -> None:

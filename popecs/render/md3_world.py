@@ -3,7 +3,8 @@
 Rows whose ``sprite_kind`` is md3 are grouped by player (``sprite_layer``);
 for each player one :class:`~popecs.render.world_renderer.Batch` carries the
 instance positions, yaws (heading turned toward the viewer, as the MD2
-critters), scales and both clocks' frame pairs, and drawing it issues one
+critters), scales, tints (the sprite's ``color`` column: white draws the skin
+as it is) and both clocks' frame pairs, and drawing it issues one
 draw call per surface of the player's parts, however many rows show it.
 """
 from __future__ import annotations
@@ -63,15 +64,15 @@ class MD3Layer:
             yaw = heading + np.where(np.cos(heading) >= 0, -self.view_turn, self.view_turn)
             legs = anims.frames(np.clip(cols.anim_state[rows], 0, len(anims.names) - 1), cols.anim_time[rows])
             torso = anims.frames(np.clip(torso_state[rows], 0, len(anims.names) - 1), torso_time[rows])
-            out.append(Batch("md3", index, pos[sel], size[rows] * self.unit_scales[index], None, yaw, frames=legs,
-                             torso=torso))
+            out.append(Batch("md3", index, pos[sel], size[rows] * self.unit_scales[index], cols.color[rows], yaw,
+                             frames=legs, torso=torso))
         return out
 
     def draw(self, batch: Batch, view: Camera | np.ndarray) -> None:
         """Draw one player batch: one instanced draw per surface."""
         assert batch.frames is not None and batch.torso is not None, "an md3 batch carries both clocks"
         self.renderer.draw_player(self.meshes[batch.key], view, batch.pos, batch.headings, batch.sizes,
-                                  batch.frames, batch.torso)
+                                  batch.frames, batch.torso, batch.colors)
 
     def release(self) -> None:
         """Free the meshes and skins."""

@@ -127,3 +127,30 @@ def test_the_real_player_is_textured_and_recognisable(gl_context, make_target):
     assert colours.std(axis=0).mean() > 12, "textured: many colours, not one flat shade"
     magenta = (colours[:, 0] > 200) & (colours[:, 1] < 40) & (colours[:, 2] > 200)
     assert magenta.mean() < 0.01, "no missing-skin checker"
+
+
+def test_each_instance_takes_its_own_tint_in_one_draw_per_surface(gl_context, make_target):
+    """Two white players in the same draws: one tinted red, one blue, each part of each takes its tint."""
+    rig = player()
+    renderer = MD3Renderer(gl_context)
+    skins = {part: {s.name: solid((255, 255, 255)) for s in model.surfaces} for part, model in rig.parts().items()}
+    mesh = renderer.upload_player(rig, skins)
+    target = make_target(200, 100)
+    target.use()
+    view = orbit_matrix(0.0, 0.0, 3.2, 2.0)
+    pos = np.array([[-0.8, 0.0, 0.0], [0.8, 0.0, 0.0]])
+    renderer.stats.begin_frame()
+    renderer.draw_player(mesh, view, pos, 0.0, rig.unit_scale * 0.6, *pose(rig, 2),
+                         tints=np.array([[1.0, 0.0, 0.0, 1.0], [0.0, 0.0, 1.0, 1.0]]))
+    assert renderer.stats.draw_calls == 5  # the tints ride in the instance rows: still one draw per surface
+    px = target.read_pixels()
+    left, right = px[:, :100], px[:, 100:]
+    red, blue = (220, 0, 0), (0, 0, 220)
+    assert colour_mask(left, red).sum() > 100 and colour_mask(left, blue).sum() == 0
+    assert colour_mask(right, blue).sum() > 100 and colour_mask(right, red).sum() == 0
+    # untinted (the default) draws the skin as it is: white, lit
+    target.clear((0.0, 0.0, 0.0, 1.0))
+    renderer.draw_player(mesh, view, pos, 0.0, rig.unit_scale * 0.6, *pose(rig, 2))
+    lit = target.read_pixels()[..., :3].astype(int)
+    grey = lit_mask(lit) & (np.ptp(lit, axis=-1) < 8)
+    assert grey.sum() > 0.9 * lit_mask(lit).sum() > 200

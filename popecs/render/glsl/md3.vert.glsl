@@ -4,7 +4,7 @@
 // u_base + vertex) * 2, +1 for the normal); each instance brings two frames,
 // a blend and its placement (an origin and three columns: the world images of
 // the model's x, y and z axes, scale included), computed on the CPU from the
-// player's interpolated tags.
+// player's interpolated tags; and a tint.
 uniform mat4 u_mvp;
 uniform sampler2D u_frames;
 uniform int u_nverts;         // vertices per frame, all surfaces of the model together
@@ -18,9 +18,11 @@ in vec3 i_ay;
 in vec3 i_az;
 in vec2 i_frames;             // frame_a, frame_b (whole numbers stored as floats)
 in float i_blend;
+in vec4 i_tint;               // multiplies the skin (the sprite's colour; white: the skin as it is)
 
 out vec2 v_uv;
 out vec3 v_normal;
+flat out vec3 v_tint;
 
 vec3 fetch(int texel) {
     return texelFetch(u_frames, ivec2(texel % u_width, texel / u_width), 0).xyz;
@@ -35,6 +37,7 @@ void main() {
     n = dot(n, n) > 1e-8 ? normalize(n) : na;
     mat3 place = mat3(i_ax, i_ay, i_az);
     v_uv = in_uv;
+    v_tint = i_tint.rgb;
     v_normal = place * n;     // uniform scale: the direction is right, the fragment shader normalises
     gl_Position = u_mvp * vec4(i_origin + place * p, 1.0);
 }
