@@ -3,7 +3,7 @@
 The armed system (popecs.combat) fires the player's gun, deals the damage, deletes a killed target
 and scores the kill; this module's one system, running after it in the same step, puts a ``corpse``
 (health 0: the MD3 animation system plays BOTH_DEATH1 and holds it) where each killed target stood,
-facing the same way. The spawner brings new targets.
+facing the same way, in the same tint. The spawner brings new targets.
 """
 from __future__ import annotations
 
@@ -36,8 +36,8 @@ class CorpseSystem(System):
         world.delete_many_later(dead)  # the armed system deletes its kills too: the queue keeps each once
         rows = np.array([world.row_of(e) for e in dead], dtype=np.intp)
         cols = world.columns
-        for (x, y), heading in zip(cols.pos[rows].tolist(), cols.heading[rows].tolist(), strict=True):
-            self.game.prefabs.spawn("corpse", (x, y), (0.0, 0.0), later=True, heading=heading)
+        self.game.prefabs.spawn_many("corpse", cols.pos[rows], np.zeros((len(rows), 2)), later=True,
+                                     columns={"heading": cols.heading[rows], "color": cols.color[rows]})
         player = self.game.player
         counters = world.try_component(player, Counters) if player is not None else None
         if counters is not None:

@@ -43,11 +43,13 @@ def test_shooting_a_target_leaves_a_corpse_playing_the_death(have_models):
     targets = game.prefab_rows("target")
     assert len(targets) == 4
     victim = int(world.columns.entity[targets[0]])
+    tint = world.columns.color[targets[0]].copy()
     world.component(victim, Health).damage(10.0, world.time)  # as the armed system's last hit would
     game.run_steps(2)
     assert not world.exists(victim)
     corpses = game.prefab_rows("corpse")
     assert len(corpses) == 1
+    assert (world.columns.color[corpses[0]] == tint).all(), "the corpse keeps the robot's tint"
     entry = game.md3.entries[int(world.columns.sprite_layer[corpses[0]])]
     anims = entry.rig.animations
     assert anims.names[int(world.columns.anim_state[corpses[0]])] == "BOTH_DEATH1"
@@ -117,3 +119,15 @@ def test_the_guns_header_oddity_is_logged_once_per_file_and_kept_on_every_load(h
     mine = [r for r in caplog.records if oddity in r.getMessage()]
     assert [r.levelno for r in mine] == [logging.WARNING, logging.DEBUG, logging.DEBUG]
     assert str(copy) in mine[0].getMessage(), "the warning names its file"
+
+
+def test_the_robots_are_tinted_from_the_spawners_palette(have_models):
+    from popecs.config.loader import load_config
+
+    palette = np.array(load_config(CONFIG).spawners["targets"]["colors"], dtype=np.float32)
+    game = ConfiguredGame(CONFIG, seed=1, input_source=ScriptedInput.steps([]))
+    tints = game.world.columns.color[game.prefab_rows("target"), :3]
+    assert all((np.abs(palette - t).max(axis=1) < 1e-6).any() for t in tints), tints
+    assert len({tuple(t) for t in tints.tolist()}) > 1, "seed 1's four robots do not all look alike"
+    player = game.world.row_of(game.player)
+    assert (game.world.columns.color[player] == 1.0).all(), "the player is drawn as her skin is"
