@@ -68,3 +68,30 @@ def test_players_draw_in_one_draw_per_surface(tmp_path, gl_context, count):
     finally:
         renderer.release()
         surface.release()
+
+
+def test_the_sprite_colour_tints_each_player_in_the_world(tmp_path, gl_context):
+    """The world's ``color`` column rides to the MD3 draw: a player turned pure red draws no green or blue."""
+
+    from popecs.render import RenderTarget
+
+    game = crowd(tmp_path, 2)
+    cols = game.world.columns
+    rows = game.prefab_rows("hero")
+    surface = RenderTarget(gl_context, 480, 120)
+    renderer = make_renderer(game, surface)
+    try:
+        renderer.draw()
+        white = surface.read_pixels()[..., :3].astype(int)
+        cols.color[rows] = (1.0, 0.0, 0.0, 1.0)
+        (batch,) = [b for b in renderer.pack() if b.kind == "md3"]
+        assert batch.colors is not None and (batch.colors[:, :3] == (1.0, 0.0, 0.0)).all()
+        renderer.draw()
+        red = surface.read_pixels()[..., :3].astype(int)
+        drawn = white.sum(axis=-1) > 0  # the background is black
+        assert lit_mask(white).sum() > 50
+        assert (red[~drawn] == 0).all(), "the same pixels are drawn"
+        assert red[drawn][:, 1:].max() <= 2 and red[drawn][:, 0].max() > 60, "the players keep only their red"
+    finally:
+        renderer.release()
+        surface.release()
