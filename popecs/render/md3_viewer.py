@@ -72,6 +72,7 @@ class Subject:
     path: str
     entry: PlayerEntry | None = None
     model: Any = None
+    skin: str = "default"
 
     def animation_names(self) -> list[str]:
         """A player's animation.cfg names; a model's one pseudo-animation over all its frames."""
@@ -87,7 +88,7 @@ def load_subject(args: argparse.Namespace, command: str) -> Subject | None:
     try:
         if path.is_dir():
             return Subject(str(path), entry=load_rig(path, args.skin, args.weapon))
-        return Subject(str(path), model=md3.load(path))
+        return Subject(str(path), model=md3.load(path), skin=args.skin)
     except md3.MD3Error as exc:
         print(f"{PROG} {command}: {args.path}: {exc}", file=sys.stderr)
     except OSError as exc:
@@ -155,12 +156,20 @@ def _showing(anims: Any, anim: str | None, part: str, subject: Subject) -> int:
 
 
 def upload(renderer: MD3Renderer, subject: Subject) -> Drawn:
-    """Send the subject to the GPU (a model's textures: its shaders' images, found as a player's are)."""
+    """Send the subject to the GPU (a model's textures: its shaders' images, found as a player's are).
+
+    A model that is one part of a player (``lower.md3`` beside ``lower_default.skin``) takes its images
+    from that skin, as the player would: a part's own shader names are often an exporter's material names.
+    """
     if subject.entry is not None:
         return Drawn(renderer, player=renderer.upload_player(subject.entry.rig, subject.entry.skin_images()))
+    from popecs.md3.skins import load_skin_file
     from popecs.md3.textures import surface_textures
 
-    found = surface_textures(subject.model, Path(subject.path).resolve())
+    path = Path(subject.path).resolve()
+    skin_file = path.with_name(f"{path.stem}_{subject.skin}.skin")
+    skin = load_skin_file(skin_file) if skin_file.is_file() else None
+    found = surface_textures(subject.model, path, skin)
     skins: dict[str, Any] = {s.name: path for s, path in zip(subject.model.surfaces, found, strict=True)}
     return Drawn(renderer, mesh=renderer.upload(subject.model, skins))
 

@@ -32,6 +32,21 @@ def test_render_one_model_file(tmp_path):
     assert Image.open(out).size == (64, 64)
 
 
+def test_one_part_of_a_player_is_drawn_with_the_players_skin(tmp_path):
+    """beret's lower.md3 names Blender materials; alone it must still take lower_default.skin's images."""
+    beret_lower = shared_md3(MAJOR.replace("/major", "/beret") + "/lower.md3")
+    out = tmp_path / "legs.png"
+    assert popecs_main(["md3", "render", str(beret_lower), "--size", "96x96", "-o", str(out)]) == 0
+    image = np.asarray(Image.open(out).convert("RGB")).astype(int)
+    background = np.array([0.15, 0.15, 0.2]) * 255
+    drawn = np.abs(image - background).sum(axis=2) > 30
+    assert drawn.sum() > 200, "the legs are not in the picture"
+    magenta = (image[..., 0] > 200) & (image[..., 2] > 200) & (image[..., 1] < 80)
+    assert magenta.sum() < 0.02 * drawn.sum(), "the missing-texture checker was drawn instead of the skin's images"
+    camouflage = (image[..., 1] > image[..., 0] + 10) & (image[..., 1] > image[..., 2] + 10)   # green trousers
+    assert camouflage.sum() > 0.1 * drawn.sum()
+
+
 def test_an_unknown_animation_lists_the_players(tmp_path, capsys):
     code = popecs_main(["md3", "render", str(shared_md3(MAJOR)), "--anim", "LEGS_MOONWALK", "-o",
                         str(tmp_path / "x.png")])
