@@ -28,6 +28,9 @@ from popecs.ecs import esper_internals
 
 #: which entities have one component type, as an iterable of ids (the world's, or esper's sets by default)
 MemberSource = Callable[[type], Iterable[int]]
+#: a cheap, exact summary of everything :data:`MemberSource` reads for one type (equal summaries: equal
+#: members), or None where there is none cheap enough (then that type's arrays are rebuilt after a change)
+MemberFingerprint = Callable[[type], Any]
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -85,17 +88,25 @@ class KindIndex:
 
     ``members(T)`` lists the ids of the entities with ``T`` (the world's own
     source: esper's index plus the bodies kept packed in columns); the
-    arrays built from it are dropped together whenever the component index
-    changes (see :func:`popecs.ecs.esper_internals.component_index_token`)
-    and built again on the next question. ``rows`` is the world's
+    arrays built from it are dropped whenever the component index changes
+    (see :func:`popecs.ecs.esper_internals.component_index_token`) and built
+    again on the next question -- except a type whose ``fingerprint`` (a
+    small, exact summary of its members, such as the set of a few target
+    ids) is the same as when its arrays were built: its id and membership
+    arrays stay (a step that spawns and deletes shots leaves the Health and
+    Target answers alone). Body rows are always looked up again, since rows
+    move. ``rows`` is the world's
     :class:`RowTable` and ``body_count()`` the number of rows. Memory per
     type asked about: the id and row arrays, and (for :meth:`has`) one byte
     per entity id.
     """
 
     def __init__(self, members: MemberSource | None = None, rows: RowTable | None = None,
-                 body_count: Callable[[], int] | None = None) -> None:
+                 body_count: Callable[[], int] | None = None,
+                 fingerprint: MemberFingerprint | None = None) -> None:
         self._members = members or _esper_members
+        self._fingerprint = fingerprint
+        self._prints: dict[type, Any] = {}  # type -> its fingerprint when its cached arrays were built
         self._row_table = rows
         self._body_count = body_count
         self._token: object | None = None
@@ -109,13 +120,29 @@ class KindIndex:
         """Answer :meth:`rows_of` from this table from now on (the world made a fresh one) and drop the cache."""
         self._row_table = rows
         self._token = None
+        self._prints = {}
 
     def _check(self) -> bool:
-        """Drop the cache if the component index changed since it was built; whether answers may be cached."""
+        """Drop the cache if the component index changed since it was built; whether answers may be cached.
+
+        Types whose fingerprint is unchanged keep their id and membership
+        arrays (and keys made only of such types theirs).
+        """
         token = esper_internals.component_index_token()
         if token is None or token is not self._token:
-            self._ids, self._body_rows, self._member, self._other, self._token = {}, {}, {}, {}, token
+            kept = self._unchanged() if token is not None and self._token is not None else set()
+            self._ids = {key: ids for key, ids in self._ids.items() if kept.issuperset(key)} if kept else {}
+            self._member = {t: m for t, m in self._member.items() if t in kept} if kept else {}
+            self._prints = {t: p for t, p in self._prints.items() if t in kept} if kept else {}
+            self._body_rows, self._other, self._token = {}, {}, token
         return token is not None
+
+    def _unchanged(self) -> set[type]:
+        """The fingerprinted types whose members are the same as when their arrays were built."""
+        fingerprint = self._fingerprint
+        if fingerprint is None or not self._prints:
+            return set()
+        return {t for t, was in self._prints.items() if was == fingerprint(t)}
 
     def cached(self, key: Any, build: Callable[[], Any]) -> Any:
         """``build()``, kept under ``key`` until the component index changes (for answers derived from it)."""
@@ -137,6 +164,10 @@ class KindIndex:
         found = self._ids.get(key)
         if found is None:
             self.builds += 1
+            if len(key) == 1 and self._fingerprint is not None and cacheable:
+                summary = self._fingerprint(key[0])  # what this build reads (none: rebuilt after any change)
+                if summary is not None:
+                    self._prints[key[0]] = summary
             first = self._members(key[0])
             ids = np.sort(first if isinstance(first, np.ndarray) else np.fromiter(first, dtype=np.int64),
                           kind="stable")

@@ -63,6 +63,10 @@ _world_ids = itertools.count(1)
 #: save) share their component types; fewer are made ordinary esper entities with their handles
 PACK_MIN = 8
 
+#: a kind with at most this many esper entities (and no packed body) keeps its cached index arrays across
+#: spawns and deletes of other kinds: checking its id set costs less than building them again
+FINGERPRINT_MAX = 64
+
 #: what :meth:`World.spawn_many` accepts as components: a per-entity factory, one sequence per entity,
 #: a :class:`~popecs.ecs.shared.SharedComponents` template, or None
 ComponentSource: TypeAlias = "Callable[[], Sequence[Any]] | Sequence[Sequence[Any]] | SharedComponents | None"
@@ -224,7 +228,7 @@ class World:
         self._row_table = RowTable(capacity)
         self._packed = PackedBodies(self.columns, self._row_table)
         #: cached "which entities / rows have component T" arrays (see :meth:`ids_with`, :meth:`rows_with`)
-        self.kinds = KindIndex(self._members, self._row_table, self.columns.__len__)
+        self.kinds = KindIndex(self._members, self._row_table, self.columns.__len__, self._members_fingerprint)
         self.rng = np.random.default_rng(self.seed)
         self.time = 0.0
         self.step_count = 0
@@ -615,6 +619,18 @@ class World:
         found = esper_internals.entities_with(component_type)
         real = np.fromiter(real_members(found), dtype=np.int64) if found else np.empty(0, np.int64)
         return np.concatenate([real, self._packed.ids(component_type)])
+
+    def _members_fingerprint(self, component_type: type) -> frozenset[int] | None:
+        """What :meth:`_members` reads for a type, where that is a few esper entities and no packed body, else None.
+
+        The set of those ids: equal sets mean equal members, so the cached
+        arrays of a rare kind (the targets, the player) outlive the spawns
+        and deletes of other kinds.
+        """
+        found = esper_internals.entities_with(component_type)
+        if found is None or set.__len__(found) > FINGERPRINT_MAX or self._packed.count(component_type):
+            return None
+        return frozenset(real_members(found))
 
     def _fresh_row_table(self) -> None:
         """A new, empty entity -> row table; handles made before read -1 from the old one (they are dead)."""
