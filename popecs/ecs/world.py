@@ -750,7 +750,7 @@ class World:
         if velocities is not None:
             values["vel"] = _vec2_rows("velocities", velocities, count)
         for name, value in (columns or {}).items():
-            if name not in self.columns.names or name == "entity":
+            if not self.columns.has_column(name) or name == "entity":
                 raise v.ComponentValueError(
                     f"columns names unknown column {name!r}; known: {', '.join(self.columns.names)}")
             col_spec = self.columns.spec(name)
@@ -788,9 +788,8 @@ class World:
         raise TypeError(f"body must be a BodySpec or a dict, got {type(body).__name__}")
 
     def _check_extra(self, values: dict[str, Any]) -> None:
-        known = self.columns.names if values else ()
         for key, value in values.items():
-            if key not in known:
+            if not self.columns.has_column(key):
                 raise v.ComponentValueError(
                     f"body.extra names unknown column {key!r}; known: {', '.join(self.columns.names)}")
             arr = np.asarray(value)
