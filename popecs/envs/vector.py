@@ -34,7 +34,7 @@ from popecs.config.spawners import PREFAB_COLUMN
 from popecs.ecs.components import Health, Score
 from popecs.ecs.worlds import WORLD
 from popecs.envs import spec as S
-from popecs.envs._vector_kernels import FEATURE_CODES, PLAYER_CODES, clip_rows, nearest_bodies, player_features
+from popecs.envs._vector_kernels import FEATURE_CODES, PLAYER_CODES, clip_rows, observe_worlds
 from popecs.envs.env import resolve_config
 
 
@@ -172,14 +172,17 @@ class PopVectorEnv(gym.vector.VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         out = np.zeros((self.num_envs, s.size_of_observation), dtype=np.float32)
         prows = rows.astype(np.int64)
         half_x, half_y = 0.5 * s.size[0], 0.5 * s.size[1]
-        player_features(prows, cols.pos, cols.vel, cols.heading, np.asarray(health, dtype=np.float64), s.origin[0],
-                        s.origin[1], half_x, half_y, float(s.velocity_scale), self._player_features, out)
-        kind = self._kind_of[np.clip(cols.column(PREFAB_COLUMN), -1, len(self._kind_of) - 2)]
-        nearest_bodies(np.ascontiguousarray(cols.column(WORLD), dtype=np.int64), self.num_envs, prows, cols.pos,
-                       cols.vel, cols.radius, kind, len(s.kinds), float(s.sight), float(s.position_scale),
-                       float(s.velocity_scale), s.nearest, self._features, out[:, s.player_width:])
-        clip_rows(out, float(s.clip))
+        limit = float(s.clip)
+        sight2 = s.sight * s.sight if np.isfinite(s.sight) else np.inf  # as spec.observe measures sight
+        observe_worlds(cols.column(WORLD), prows, cols.pos, cols.vel, cols.heading, cols.radius,
+                       cols.column(PREFAB_COLUMN), self._kind_of, np.asarray(health, dtype=np.float64),
+                       s.origin[0], s.origin[1], half_x, half_y, len(s.kinds), float(sight2),
+                       float(s.position_scale), float(s.velocity_scale), s.nearest, self._player_features,
+                       self._features, s.player_width, limit if limit >= 0.0 else np.inf, out)
+        if not limit >= 0.0:  # a negative (or NaN) clip also moves the zeros: the whole-array pass
+            clip_rows(out, limit)
         return out
+
 
 def make_vec(game: str | Path | GameConfig = "ballworld", num_envs: int = 1, **options: Any) -> PopVectorEnv:
     """A Gymnasium VectorEnv of ``num_envs`` worlds of ``game`` in one set of columns (next-step autoreset)."""

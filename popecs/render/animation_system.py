@@ -8,9 +8,11 @@ zero (held on its last frame), pain just after a hit, jump while off the
 ground, run while moving sideways, otherwise stand. Critters face the way
 they walk.
 
-The whole step is bulk numpy over the MD2 rows: clocks, facing and the
-state choice for every critter at once, with each model's state ids looked
-up from per-model tables built once (:class:`StateTable`). The one Python
+The whole step is one compiled pass over the rows
+(:func:`popecs.render._animation_kernels.animate`): clocks, facing and the
+state choice for every critter, with each model's state ids looked up from
+per-model tables built once (:class:`StateTable`); :meth:`MD2AnimationSystem.process_reference`
+is the same step in whole-array numpy, and the tests hold the two equal. The one Python
 loop left is over the entities that hold a :class:`Health` component (an
 esper object, not a column; found from the cached index): it is bounded by
 the number of Health holders (the player, bosses), not by the number of
@@ -29,6 +31,7 @@ from popecs.ecs import priorities
 from popecs.ecs.columns import ColumnSpec
 from popecs.ecs.components import Health
 from popecs.ecs.system import System
+from popecs.render._animation_kernels import animate
 from popecs.render.animation import AnimationSet
 from popecs.render.components import KIND_CODES
 
@@ -36,6 +39,9 @@ if TYPE_CHECKING:
     from popecs.ecs.world import World
 
 MD2 = KIND_CODES["md2"]
+_NO_SPEED = np.zeros(0)
+_NO_FLAGS = np.zeros(0, dtype=bool)
+_NO_IDS = np.zeros(1, dtype=np.int64)
 
 #: The states the motion policy picks from, in priority order (stand is the fallback).
 POLICY_STATES = ("death", "pain", "jump", "run", "stand")
@@ -152,6 +158,47 @@ class MD2AnimationSystem(System):
         return dead, hurt
 
     def process(self, dt: float) -> None:
+        """Advance the MD2 clocks, facing and states in one compiled pass (:func:`animate`)."""
+        cols = self.world.columns
+        n = len(cols)
+        if n == 0:
+            return
+        speed = cols.column(ANIM_SPEED) if ANIM_SPEED in cols.names else _NO_SPEED
+        if self.auto:
+            dead, hurt = self._row_flags(n)
+            ids = self.state_table().ids
+            death, pain, jump, run, stand = (ids[s] for s in POLICY_STATES)
+        else:
+            dead = hurt = _NO_FLAGS
+            death = pain = jump = run = stand = _NO_IDS
+        animate(cols.sprite_kind, MD2, cols.anim_time, speed, float(dt), self.auto, cols.vel, cols.heading,
+                float(self.run_speed), cols.sprite_layer, death, pain, jump, run, stand, dead, hurt, cols.pos,
+                cols.radius, float(self.world.border.ymin), float(self.ground_gap), cols.anim_state)
+
+    def _row_flags(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """(dead, hurt) over all ``n`` rows: :meth:`_health`'s flags, set only at the Health holders' rows.
+
+        In a batch the holders are the players: one gather of each world's
+        player row, its Health value and last hit (bounded by the worlds).
+        """
+        dead = np.zeros(n, dtype=bool)
+        hurt = np.zeros(n, dtype=bool)
+        batch = self.world.batch
+        if batch is not None:
+            rows = batch.player_rows_now()
+            has = rows >= 0
+            value = batch.player_values(Health, "value", np.inf)
+            last_hit = batch.player_values(Health, "last_hit", -np.inf)
+            at = rows[has]
+            dead[at] = value[has] <= 0
+            hurt[at] = batch.clock[has] - last_hit[has] < self.pain_time
+            return dead, hurt
+        rows = np.flatnonzero(self.world.columns.sprite_kind == MD2)
+        dead[rows], hurt[rows] = self._health(rows)
+        return dead, hurt
+
+    def process_reference(self, dt: float) -> None:
+        """:meth:`process` in whole-array numpy over the MD2 rows (the form the kernel replaced; tests compare)."""
         cols = self.world.columns
         if len(cols) == 0:
             return

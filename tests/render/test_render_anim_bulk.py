@@ -193,3 +193,40 @@ def test_speed_column_scales_each_clock_and_survives_save_and_load():
     np.testing.assert_array_equal(twin.columns.anim_speed, cols.anim_speed)
     np.testing.assert_array_equal(twin.columns.anim_time, cols.anim_time)
     assert persist.state_digest(twin) == persist.state_digest(world)
+
+
+@pytest.mark.parametrize("speed", [False, True])
+def test_compiled_step_matches_the_numpy_bulk_step(speed):
+    """The compiled pass (process) and the whole-array numpy form (process_reference) agree to the bit."""
+    from popecs.render.animation_system import add_animation_speed
+
+    n, seed = 300, 13
+    (wa, fast, ents_a), (wb, ref, ents_b) = twin_worlds(n, seed)
+    rng = np.random.default_rng(5)
+    if speed:
+        for world in (wa, wb):
+            add_animation_speed(world)
+            world.columns.column("anim_speed")[:] = np.random.default_rng(1).uniform(0.5, 2.0, n)
+    changes = 0
+    for step in range(60):
+        vel = rng.normal(scale=0.4, size=(n, 2))
+        height = np.where(rng.random(n) < 0.3, rng.uniform(0, 0.2, n), 0.0)
+        dt = 0.0 if step % 11 == 3 else float(rng.choice([1 / 120, 1 / 60]))
+        kills = rng.random(n) < 0.01
+        for world, ents in ((wa, ents_a), (wb, ents_b)):
+            world.columns.vel[:] = vel
+            world.columns.pos[:, 1] = world.border.ymin + world.columns.radius + height
+            world.time += dt
+            world.activate()
+            for i in np.flatnonzero(kills).tolist():
+                health = world.try_component(ents[i], Health)
+                if health is not None:
+                    health.last_hit, health.value = world.time, 0.0
+        fast.auto = ref.auto = step < 50
+        before = wa.columns.anim_state.copy()
+        fast.process(dt)
+        ref.process_reference(dt)
+        changes += int((wa.columns.anim_state != before).sum())
+        for name in ("anim_state", "anim_time", "heading"):
+            np.testing.assert_array_equal(wa.columns.column(name), wb.columns.column(name), err_msg=f"{name} {step}")
+    assert changes > 100
