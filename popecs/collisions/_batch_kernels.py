@@ -34,28 +34,45 @@ def world_pairs(world: np.ndarray, count: int, pos: np.ndarray, radius: np.ndarr
         w = world[r]
         order[fill[w]] = r
         fill[w] += 1
-    cap = max(16, n)
+    # the rows' numbers in world order, so each world's pair tests read contiguous memory
+    sx = np.empty(n)
+    sy = np.empty(n)
+    sr = np.empty(n)
+    sl = np.empty(n, dtype=layer.dtype)
+    sm = np.empty(n, dtype=mask.dtype)
+    for a in range(n):
+        r = order[a]
+        sx[a] = pos[r, 0]
+        sy[a] = pos[r, 1]
+        sr[a] = radius[r] + half
+        sl[a] = layer[r]
+        sm[a] = mask[r]
+    cap = max(16, 2 * n)
     out_i = np.empty(cap, dtype=np.intp)
     out_j = np.empty(cap, dtype=np.intp)
     m = 0
     for k in range(count):
-        for a in range(start[k], start[k + 1]):
+        end = start[k + 1]
+        c = end - start[k]
+        need = m + c * (c - 1) // 2  # room for every pair of this world, before its branch-free loop
+        if need > cap:
+            cap = max(2 * cap, need)
+            grown_i = np.empty(cap, dtype=np.intp)
+            grown_j = np.empty(cap, dtype=np.intp)
+            grown_i[:m] = out_i[:m]
+            grown_j[:m] = out_j[:m]
+            out_i, out_j = grown_i, grown_j
+        for a in range(start[k], end):
+            xa, ya, rra, la, ma = sx[a], sy[a], sr[a], sl[a], sm[a]
             ra = order[a]
-            xa, ya, rra, la, ma = pos[ra, 0], pos[ra, 1], radius[ra] + half, layer[ra], mask[ra]
-            for b in range(a + 1, start[k + 1]):
+            for b in range(a + 1, end):
+                reach = rra + sr[b]
+                # branch-free: the tests as bitwise ands of their truth values; every pair is written at m
+                # and kept (m moves on) only when it passes, so a world's pairs keep their order
+                hit = (((la & sm[b]) != 0) & ((sl[b] & ma) != 0)
+                       & (abs(xa - sx[b]) < reach) & (abs(ya - sy[b]) < reach))
                 rb = order[b]
-                if (la & mask[rb]) == 0 or (layer[rb] & ma) == 0:
-                    continue
-                reach = rra + (radius[rb] + half)
-                if abs(xa - pos[rb, 0]) < reach and abs(ya - pos[rb, 1]) < reach:
-                    if m == cap:
-                        cap *= 2
-                        grown_i = np.empty(cap, dtype=np.intp)
-                        grown_j = np.empty(cap, dtype=np.intp)
-                        grown_i[:m] = out_i[:m]
-                        grown_j[:m] = out_j[:m]
-                        out_i, out_j = grown_i, grown_j
-                    out_i[m] = min(ra, rb)
-                    out_j[m] = max(ra, rb)
-                    m += 1
+                out_i[m] = min(ra, rb)
+                out_j[m] = max(ra, rb)
+                m += np.int64(hit)
     return out_i[:m].copy(), out_j[:m].copy(), biggest
