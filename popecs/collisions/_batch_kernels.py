@@ -74,5 +74,5 @@ def world_pairs(world: np.ndarray, count: int, pos: np.ndarray, radius: np.ndarr
                 rb = order[b]
                 out_i[m] = min(ra, rb)
                 out_j[m] = max(ra, rb)
-                m += np.int64(hit)
+                m += int(hit)
     return out_i[:m].copy(), out_j[:m].copy(), biggest

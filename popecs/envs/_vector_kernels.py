@@ -174,7 +174,7 @@ def observe_worlds(world: np.ndarray, player_rows: np.ndarray, pos: np.ndarray, 
             p = player_rows[w]
             if p < 0 or p == i:
                 continue
-            t = np.int64(prefab[i])
+            t = int(prefab[i])
             if t < -1:
                 t = -1
             if t > n_table - 2:
@@ -241,7 +241,7 @@ def observe_worlds(world: np.ndarray, player_rows: np.ndarray, pos: np.ndarray, 
                     out[k, col] = _clipped(radius[r] / position_scale, limit)
                     col += 1
                 else:
-                    t = np.int64(prefab[r])
+                    t = int(prefab[r])
                     if t < -1:
                         t = -1
                     if t > n_table - 2:

@@ -50,7 +50,7 @@ def animate(sprite_kind: np.ndarray, md2: int, anim_time: np.ndarray, speed: np.
                 heading[r] = 0.0
             if vx < -run_speed:
                 heading[r] = math.pi
-        m = np.int64(layer[r])
+        m = int(layer[r])
         if m < 0:
             m += n_models
         if m < 0 or m >= n_models:
