@@ -16,6 +16,7 @@ steps, which is a count of simulation work too, and says where it stalled.
 from __future__ import annotations
 
 import subprocess
+import time
 from collections import Counter
 from typing import Any
 from collections.abc import Callable, Generator, Iterator
@@ -130,8 +131,17 @@ def xdotool(*args: str) -> str:
     return result.stdout.strip()
 
 
-def focus_window(title: str) -> None:
-    """Wait for the window named ``title`` to exist and give it the keyboard focus (fails the test otherwise)."""
-    found = subprocess.run(["xdotool", "search", "--sync", "--name", title, "windowfocus", "--sync"],
-                           capture_output=True, text=True, timeout=120)
-    assert found.returncode == 0, f"xdotool could not find and focus the window {title!r}: {found.stderr}"
+def focus_window(title: str, attempts: int = 20) -> None:
+    """Wait for the window named ``title`` to be mapped and give it the keyboard focus (fails the test otherwise).
+
+    ``--onlyvisible`` waits for a viewable window: focusing one that exists but is not mapped yet fails
+    with BadMatch (seen on a busy machine). A window that is unmapped again between the search and the
+    focus is tried again, ``attempts`` times at most (a count, not a time limit).
+    """
+    for _ in range(attempts):
+        found = subprocess.run(["xdotool", "search", "--sync", "--onlyvisible", "--name", title,
+                                "windowfocus", "--sync"], capture_output=True, text=True, timeout=120)
+        if found.returncode == 0:
+            return
+        time.sleep(0.1)  # let the window manager-less server finish mapping; not a speed bound
+    raise AssertionError(f"xdotool could not find and focus the window {title!r}: {found.stderr}")

@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from tests.key_script import focus_window
+
 REPO = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.xvfb
 
@@ -31,9 +33,7 @@ def test_pressing_plus_many_times_zooms_in_on_the_player_standing_on_the_ground(
          "--screenshot", str(shot)],
         cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        found = subprocess.run(["xdotool", "search", "--sync", "--name", "Ballworld", "windowfocus", "--sync"],
-                               capture_output=True, text=True, timeout=600)  # a hang guard
-        assert found.returncode == 0, f"no Ballworld window: {found.stderr} {game.poll()}"
+        focus_window("Ballworld")
         keys = subprocess.run(["xdotool", "key", "--delay", "60"] + ["equal"] * 20 + ["sleep", "1", "key", "Escape"],
                               capture_output=True, text=True, timeout=600)
         assert keys.returncode == 0, keys.stderr
