@@ -320,6 +320,7 @@ class AnimationTable:
         """
         ids = np.asarray(ids, np.intp)
         t = np.maximum(np.asarray(elapsed, np.float64), 0.0) * self.fps[ids]
+        t = np.nan_to_num(t, nan=0.0, posinf=2.0**52)  # an absurd fps or time: a finite, whole-number step
         step = np.floor(t)
         k = step.astype(np.int64)
         frames = np.stack([self.frame_of(ids, k), self.frame_of(ids, k + 1)], axis=1)
