@@ -274,23 +274,8 @@ def run_view(args: argparse.Namespace) -> int:
         elif key in (glfw.KEY_MINUS, glfw.KEY_KP_SUBTRACT):
             state.distance *= 1.1
 
-    def on_button(win: Any, button: int, action: int, mods: int) -> None:
-        state.dragging = glfw.get_cursor_pos(win) if action == glfw.PRESS else None
-
-    def on_cursor(win: Any, x: float, y: float) -> None:
-        if state.dragging is not None:
-            px, py = state.dragging
-            state.yaw += (x - px) * 0.01
-            state.pitch = float(np.clip(state.pitch + (y - py) * 0.01, -1.4, 1.4))
-            state.dragging = (x, y)
-
-    def on_scroll(win: Any, dx: float, dy: float) -> None:
-        state.distance *= 1.1 ** (-dy)
-
     window.key_callback = on_key
-    glfw.set_mouse_button_callback(window.window, on_button)
-    glfw.set_cursor_pos_callback(window.window, on_cursor)
-    glfw.set_scroll_callback(window.window, on_scroll)
+    attach_orbit_mouse(window, state)
 
     frames, last = 0, time.perf_counter()
     try:
@@ -319,3 +304,29 @@ def run_view(args: argparse.Namespace) -> int:
     finally:
         window.release()
     return 0
+
+
+def attach_orbit_mouse(window: Any, state: Any) -> None:
+    """The viewers' mouse: drag to orbit (``state.yaw``/``pitch``), the wheel to move in or out (``distance``).
+
+    ``state`` holds ``dragging`` (the press point, or None), ``yaw``, ``pitch`` and ``distance``; both the
+    MD2 and the MD3 viewer use it.
+    """
+    import glfw
+
+    def on_button(win: Any, button: int, action: int, mods: int) -> None:
+        state.dragging = glfw.get_cursor_pos(win) if action == glfw.PRESS else None
+
+    def on_cursor(win: Any, x: float, y: float) -> None:
+        if state.dragging is not None:
+            px, py = state.dragging
+            state.yaw += (x - px) * 0.01
+            state.pitch = float(np.clip(state.pitch + (y - py) * 0.01, -1.4, 1.4))
+            state.dragging = (x, y)
+
+    def on_scroll(win: Any, dx: float, dy: float) -> None:
+        state.distance *= 1.1 ** (-dy)
+
+    glfw.set_mouse_button_callback(window.window, on_button)
+    glfw.set_cursor_pos_callback(window.window, on_cursor)
+    glfw.set_scroll_callback(window.window, on_scroll)

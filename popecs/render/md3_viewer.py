@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from popecs.render.md2_viewer import orbit_matrix, parse_size
+from popecs.render.md2_viewer import attach_orbit_mouse, orbit_matrix, parse_size
 
 if TYPE_CHECKING:
     from popecs.render.md3_plugin import PlayerEntry
@@ -303,23 +303,8 @@ def run_view(args: argparse.Namespace) -> int:
         if key in actions:
             actions[key]()
 
-    def on_button(win: Any, button: int, action: int, mods: int) -> None:
-        state.dragging = glfw.get_cursor_pos(win) if action == glfw.PRESS else None
-
-    def on_cursor(win: Any, x: float, y: float) -> None:
-        if state.dragging is not None:
-            px, py = state.dragging
-            state.yaw += (x - px) * 0.01
-            state.pitch = float(np.clip(state.pitch + (y - py) * 0.01, -1.4, 1.4))
-            state.dragging = (x, y)
-
-    def on_scroll(win: Any, dx: float, dy: float) -> None:
-        state.distance *= 1.1 ** (-dy)
-
     window.key_callback = on_key
-    glfw.set_mouse_button_callback(window.window, on_button)
-    glfw.set_cursor_pos_callback(window.window, on_cursor)
-    glfw.set_scroll_callback(window.window, on_scroll)
+    attach_orbit_mouse(window, state)
     frames, last = 0, time.perf_counter()
     try:
         while not window.should_close:
